@@ -1,0 +1,239 @@
+//! Denavit-Hartenberg parameters from joint axis lines (paper section 5, METHOD.md conventions).
+//!
+//! Distal DH in Angeles' notation: frame i to i+1 is Rz(theta_i) Tz(b_i) Tx(a_i) Rx(alpha_i).
+//! a_i and alpha_i come from axes i and i+1; b_i needs axes i-1, i and i+1. For nearly parallel
+//! neighbours the common perpendicular is not unique, so b is undefined and Hayati's beta (a
+//! rotation about Y) is given instead.
+
+use nalgebra::Vector3;
+
+/// An infinite line: a joint axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Line {
+    pub point: Vector3<f64>,
+    /// Unit direction.
+    pub direction: Vector3<f64>,
+}
+
+impl Line {
+    pub fn new(point: Vector3<f64>, direction: Vector3<f64>) -> Self {
+        Line {
+            point,
+            direction: direction.normalize(),
+        }
+    }
+
+    /// The point of the line nearest `p`.
+    pub fn nearest_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.point + self.direction * (p - self.point).dot(&self.direction)
+    }
+}
+
+/// Tolerances of the line geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DhOptions {
+    /// Neighbouring axes closer than this to parallel (degrees) have no usable common perpendicular.
+    pub parallel_tol_deg: f64,
+    /// Neighbouring axes closer than this (mm) are taken as intersecting: the sign of X_{i+1} is
+    /// then chosen to bring alpha_i nearest its nominal value.
+    pub intersect_tol_mm: f64,
+}
+
+impl Default for DhOptions {
+    fn default() -> Self {
+        DhOptions {
+            parallel_tol_deg: 1.0,
+            intersect_tol_mm: 2.0,
+        }
+    }
+}
+
+/// One row of a DH table. `None` is a parameter the axes do not determine (the paper's asterisk).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DhRow {
+    pub joint: u32,
+    pub a_mm: Option<f64>,
+    pub b_mm: Option<f64>,
+    pub alpha_deg: Option<f64>,
+    /// Hayati's tilt for nearly parallel neighbours; `None` otherwise.
+    pub beta_deg: Option<f64>,
+    /// How conventions were applied to this row.
+    pub notes: Vec<String>,
+}
+
+/// The geometry of two neighbouring axes i and i+1.
+struct Pair {
+    a: f64,
+    alpha: f64,
+    beta: Option<f64>,
+    /// Where the common perpendicular (or Hayati's plane) meets axis i and axis i+1.
+    foot_on_first: Vector3<f64>,
+    foot_on_second: Vector3<f64>,
+    parallel: bool,
+    note: Option<String>,
+}
+
+/// Signed angle of a (degrees) wrapped into (-180, 180].
+pub fn wrap_deg(a: f64) -> f64 {
+    let w = (a + 180.0).rem_euclid(360.0) - 180.0;
+    if w == -180.0 { 180.0 } else { w }
+}
+
+/// The angle from z_i to z_next, right-handed about x.
+fn signed_angle(z_i: &Vector3<f64>, z_next: &Vector3<f64>, x: &Vector3<f64>) -> f64 {
+    z_i.cross(z_next).dot(x).atan2(z_i.dot(z_next))
+}
+
+fn pair_geometry(
+    first: &Line,
+    second: &Line,
+    origin_on_first: &Vector3<f64>,
+    nominal_alpha_deg: Option<f64>,
+    options: &DhOptions,
+) -> Pair {
+    let (zi, zn) = (first.direction, second.direction);
+    let normal = zi.cross(&zn);
+    let sin = normal.norm();
+    if sin < options.parallel_tol_deg.to_radians().sin() {
+        // Hayati: measure in the plane normal to axis i through the origin on axis i.
+        let along = zn.dot(&zi);
+        let u = (origin_on_first - second.point).dot(&zi) / along;
+        let on_second = second.point + zn * u;
+        let offset = on_second - origin_on_first;
+        let a = offset.norm();
+        let x = offset
+            .try_normalize(1e-12)
+            .unwrap_or_else(|| any_perpendicular(&zi));
+        let y = zi.cross(&x);
+        return Pair {
+            a,
+            alpha: (-zn.dot(&y)).atan2(zn.dot(&zi)),
+            beta: Some(zn.dot(&x).clamp(-1.0, 1.0).asin()),
+            foot_on_first: *origin_on_first,
+            foot_on_second: on_second,
+            parallel: true,
+            note: Some(format!(
+                "axes {} deg from parallel (within {} deg): b undefined, Hayati's beta given, a measured in the plane normal to the axis",
+                sin.asin().to_degrees(),
+                options.parallel_tol_deg
+            )),
+        };
+    }
+    let w0 = first.point - second.point;
+    let b = zi.dot(&zn);
+    let (d, e) = (zi.dot(&w0), zn.dot(&w0));
+    let denominator = 1.0 - b * b;
+    let foot_on_first = first.point + zi * ((b * e - d) / denominator);
+    let foot_on_second = second.point + zn * ((e - b * d) / denominator);
+    let gap = foot_on_second - foot_on_first;
+    let a = gap.norm();
+    let n = normal / sin;
+    let (x, note) = if a < options.intersect_tol_mm {
+        match nominal_alpha_deg {
+            Some(nominal) => {
+                let plus = signed_angle(&zi, &zn, &n).to_degrees();
+                let minus = signed_angle(&zi, &zn, &-n).to_degrees();
+                let x = if wrap_deg(plus - nominal).abs() <= wrap_deg(minus - nominal).abs() {
+                    n
+                } else {
+                    -n
+                };
+                (
+                    x,
+                    Some(format!(
+                        "axes intersect (a < {} mm): X sign chosen to bring alpha nearest its nominal {nominal} deg",
+                        options.intersect_tol_mm
+                    )),
+                )
+            }
+            None => (
+                n,
+                Some(format!(
+                    "axes intersect (a < {} mm): X = z_i x z_i+1, so alpha is in (0, 180) deg",
+                    options.intersect_tol_mm
+                )),
+            ),
+        }
+    } else if gap.dot(&n) >= 0.0 {
+        (n, None)
+    } else {
+        (-n, None)
+    };
+    Pair {
+        a,
+        alpha: signed_angle(&zi, &zn, &x),
+        beta: None,
+        foot_on_first,
+        foot_on_second,
+        parallel: false,
+        note,
+    }
+}
+
+fn any_perpendicular(v: &Vector3<f64>) -> Vector3<f64> {
+    let helper = if v.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    v.cross(&helper).normalize()
+}
+
+/// DH rows from joint axes, sorted by joint number; neighbours are joints numbered i and i+1.
+///
+/// `nominal` supplies the alpha used to sign X when axes intersect. `base_origin`, when known,
+/// stands in for the perpendicular from a previous axis on the first joint (b_1 is measured
+/// from the foot of the base origin on axis 1, as in the paper's Table 1).
+pub fn dh_from_axes(
+    axes: &[(u32, Line)],
+    nominal: Option<&[DhRow]>,
+    base_origin: Option<Vector3<f64>>,
+    options: &DhOptions,
+) -> Vec<DhRow> {
+    let mut sorted: Vec<(u32, Line)> = axes.to_vec();
+    sorted.sort_by_key(|(joint, _)| *joint);
+    let nominal_alpha = |joint: u32| {
+        nominal
+            .and_then(|rows| rows.iter().find(|r| r.joint == joint))
+            .and_then(|r| r.alpha_deg)
+    };
+    let mut rows = Vec::new();
+    // The foot on the current axis of the perpendicular shared with the previous axis, and
+    // whether it came from a parallel pair.
+    let mut incoming: Option<(Vector3<f64>, bool)> = base_origin
+        .zip(sorted.first())
+        .map(|(origin, (_, line))| (line.nearest_point(&origin), false));
+    for (index, (joint, line)) in sorted.iter().enumerate() {
+        let next = sorted.get(index + 1).filter(|(n, _)| *n == joint + 1);
+        let mut row = DhRow {
+            joint: *joint,
+            a_mm: None,
+            b_mm: None,
+            alpha_deg: None,
+            beta_deg: None,
+            notes: Vec::new(),
+        };
+        let mut outgoing = None;
+        if let Some((_, next_line)) = next {
+            let origin = incoming.map_or(line.point, |(foot, _)| foot);
+            let pair = pair_geometry(line, next_line, &origin, nominal_alpha(*joint), options);
+            row.a_mm = Some(pair.a);
+            row.alpha_deg = Some(pair.alpha.to_degrees());
+            row.beta_deg = pair.beta.map(f64::to_degrees);
+            row.notes.extend(pair.note.clone());
+            if let (false, Some((foot, _))) = (pair.parallel, incoming) {
+                row.b_mm = Some((pair.foot_on_first - foot).dot(&line.direction));
+            }
+            if row.b_mm.is_some() && matches!(incoming, Some((_, true))) {
+                row.notes
+                    .push("b measured from the foot in Hayati's plane of the previous, parallel axis".to_string());
+            }
+            outgoing = Some((pair.foot_on_second, pair.parallel));
+        }
+        incoming = outgoing;
+        if row.a_mm.is_some() || row.b_mm.is_some() || row.alpha_deg.is_some() {
+            rows.push(row);
+        }
+    }
+    rows
+}

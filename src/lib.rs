@@ -1,0 +1,16 @@
+//! axiscal: calibrates the joint axes of robot arms from 3D marker measurements.
+//!
+//! Data flow one way: [`measurements`] -> [`solver`] -> [`dh`] -> [`report`]. The numeric core
+//! (`measurements`, `solver`, `dh`, `kinematics`) uses nalgebra in f64 and knows nothing of
+//! files' presentation or of rendering.
+
+pub mod calibrate;
+pub mod dh;
+pub mod error;
+pub mod kinematics;
+pub mod measurements;
+pub mod model;
+pub mod output;
+pub mod report;
+pub mod solver;
+pub mod simulate;

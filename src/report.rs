@@ -1,0 +1,298 @@
+//! The calibration report: the JSON contract other tools read, and the table people read.
+//!
+//! Field names here are a contract: add fields freely, never rename these.
+
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use crate::dh::{DhRow, wrap_deg};
+use crate::solver::{AxisEstimate, SolveOptions};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    pub method: String,
+    pub axiscal_version: String,
+    /// The measurement file this report was computed from.
+    pub measurements: String,
+    pub options: ReportOptions,
+    pub axes: Vec<AxisReport>,
+    pub dh: Vec<DhReport>,
+    /// The nominal table from `--model`, when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nominal: Option<NominalReport>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReportOptions {
+    pub max_polar_error: f64,
+    pub min_rotation_deg: f64,
+    pub max_condition: f64,
+    pub rigidity_sigmas: f64,
+    pub parallel_tol_deg: f64,
+    pub intersect_tol_mm: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisReport {
+    pub joint: u32,
+    pub direction: [f64; 3],
+    pub point: [f64; 3],
+    pub poses: Vec<PoseReport>,
+    pub rejected_poses: Vec<RejectedReport>,
+    pub reference_markers: usize,
+    /// Condition number of the centred reference marker cloud.
+    pub marker_cloud_condition: f64,
+    pub marker_cloud_singular_values_mm: [f64; 3],
+    /// Robust noise level of inter-marker distances across poses.
+    pub distance_noise_mm: f64,
+    pub samples: SamplesReport,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseReport {
+    pub pose: u32,
+    pub angle_deg: f64,
+    pub commanded_deg: Option<f64>,
+    pub polar_error: f64,
+    pub rms_residual_mm: f64,
+    pub markers: usize,
+    /// This pose's own axis estimate e_k (before averaging).
+    pub direction: [f64; 3],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RejectedReport {
+    pub pose: u32,
+    pub reason: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SamplesReport {
+    /// Fewest and most samples averaged into one marker position.
+    pub min_per_marker: usize,
+    pub max_per_marker: usize,
+    /// RMS over markers of the samples' spread about their mean.
+    pub rms_spread_mm: f64,
+    pub missing: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DhReport {
+    pub joint: u32,
+    pub a_mm: Option<f64>,
+    pub b_mm: Option<f64>,
+    pub alpha_deg: Option<f64>,
+    #[serde(default)]
+    pub beta_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NominalReport {
+    pub model: String,
+    pub dh: Vec<DhReport>,
+    /// Calibrated minus nominal, for every parameter both define.
+    pub difference: Vec<DhReport>,
+}
+
+fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+impl From<&DhRow> for DhReport {
+    fn from(row: &DhRow) -> Self {
+        DhReport {
+            joint: row.joint,
+            a_mm: row.a_mm,
+            b_mm: row.b_mm,
+            alpha_deg: row.alpha_deg,
+            beta_deg: row.beta_deg,
+            notes: row.notes.clone(),
+        }
+    }
+}
+
+impl From<&AxisEstimate> for AxisReport {
+    fn from(axis: &AxisEstimate) -> Self {
+        AxisReport {
+            joint: axis.joint,
+            direction: xyz(&axis.direction),
+            point: xyz(&axis.point),
+            poses: axis
+                .poses
+                .iter()
+                .map(|p| PoseReport {
+                    pose: p.pose,
+                    angle_deg: p.angle_deg,
+                    commanded_deg: p.commanded_deg,
+                    polar_error: p.polar_error,
+                    rms_residual_mm: p.rms_residual_mm,
+                    markers: p.markers,
+                    direction: xyz(&p.axis),
+                })
+                .collect(),
+            rejected_poses: axis
+                .rejected
+                .iter()
+                .map(|r| RejectedReport {
+                    pose: r.pose,
+                    reason: r.reason.clone(),
+                })
+                .collect(),
+            reference_markers: axis.reference_markers,
+            marker_cloud_condition: axis.condition,
+            marker_cloud_singular_values_mm: axis.singular_values,
+            distance_noise_mm: axis.distance_noise_mm,
+            samples: SamplesReport {
+                min_per_marker: axis.samples.min_samples,
+                max_per_marker: axis.samples.max_samples,
+                rms_spread_mm: axis.samples.rms_spread_mm,
+                missing: axis.samples.missing_samples,
+            },
+        }
+    }
+}
+
+impl ReportOptions {
+    pub fn new(solve: &SolveOptions, dh: &crate::dh::DhOptions) -> Self {
+        ReportOptions {
+            max_polar_error: solve.max_polar_error,
+            min_rotation_deg: solve.min_rotation_deg,
+            max_condition: solve.max_condition,
+            rigidity_sigmas: solve.rigidity_sigmas,
+            parallel_tol_deg: dh.parallel_tol_deg,
+            intersect_tol_mm: dh.intersect_tol_mm,
+        }
+    }
+}
+
+/// Calibrated minus nominal, joint by joint; angles wrapped into (-180, 180].
+pub fn dh_difference(calibrated: &[DhReport], nominal: &[DhReport]) -> Vec<DhReport> {
+    let diff = |c: Option<f64>, n: Option<f64>| c.zip(n).map(|(c, n)| c - n);
+    calibrated
+        .iter()
+        .filter_map(|c| {
+            let n = nominal.iter().find(|n| n.joint == c.joint)?;
+            Some(DhReport {
+                joint: c.joint,
+                a_mm: diff(c.a_mm, n.a_mm),
+                b_mm: diff(c.b_mm, n.b_mm),
+                alpha_deg: diff(c.alpha_deg, n.alpha_deg).map(wrap_deg),
+                beta_deg: diff(c.beta_deg, n.beta_deg.or(c.beta_deg.map(|_| 0.0))),
+                notes: Vec::new(),
+            })
+        })
+        .collect()
+}
+
+fn cell(value: Option<f64>, decimals: usize) -> String {
+    value.map_or_else(|| "*".to_string(), |v| format!("{v:.decimals$}"))
+}
+
+/// The report as text: axes, poses, rejections, and the DH table(s).
+pub fn render_text(report: &Report) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "axiscal {} - method '{}' - {}",
+        report.axiscal_version, report.method, report.measurements
+    );
+    for axis in &report.axes {
+        let [dx, dy, dz] = axis.direction;
+        let [px, py, pz] = axis.point;
+        let _ = writeln!(
+            out,
+            "\njoint {}: direction ({dx:+.6}, {dy:+.6}, {dz:+.6})  point ({px:.3}, {py:.3}, {pz:.3}) mm",
+            axis.joint
+        );
+        let _ = writeln!(
+            out,
+            "  {} markers, cloud condition {:.1}, {}-{} samples per marker (spread {:.3} mm rms), distance noise {:.3} mm",
+            axis.reference_markers,
+            axis.marker_cloud_condition,
+            axis.samples.min_per_marker,
+            axis.samples.max_per_marker,
+            axis.samples.rms_spread_mm,
+            axis.distance_noise_mm
+        );
+        let _ = writeln!(
+            out,
+            "  {:>5} {:>10} {:>10} {:>11} {:>12} {:>8}",
+            "pose", "angle deg", "commanded", "polar err", "rms resid mm", "markers"
+        );
+        for pose in &axis.poses {
+            let _ = writeln!(
+                out,
+                "  {:>5} {:>10.3} {:>10} {:>11.2e} {:>12.4} {:>8}",
+                pose.pose,
+                pose.angle_deg,
+                cell(pose.commanded_deg, 3),
+                pose.polar_error,
+                pose.rms_residual_mm,
+                pose.markers
+            );
+        }
+        for rejected in &axis.rejected_poses {
+            let _ = writeln!(
+                out,
+                "  pose {} rejected: {}",
+                rejected.pose, rejected.reason
+            );
+        }
+    }
+    let _ = writeln!(out, "\nDenavit-Hartenberg parameters (* = not determined by the measured axes)");
+    match &report.nominal {
+        None => {
+            let _ = writeln!(
+                out,
+                "  {:>5} {:>10} {:>10} {:>10} {:>9}",
+                "joint", "a mm", "b mm", "alpha deg", "beta deg"
+            );
+            for row in &report.dh {
+                let _ = writeln!(
+                    out,
+                    "  {:>5} {:>10} {:>10} {:>10} {:>9}",
+                    row.joint,
+                    cell(row.a_mm, 3),
+                    cell(row.b_mm, 3),
+                    cell(row.alpha_deg, 3),
+                    cell(row.beta_deg, 3)
+                );
+            }
+        }
+        Some(nominal) => {
+            let _ = writeln!(out, "  nominal from {}", nominal.model);
+            let _ = writeln!(
+                out,
+                "  {:>5} | {:>8} {:>8} {:>8} | {:>9} {:>9} {:>9} | {:>8} {:>8} {:>8}",
+                "joint", "a nom", "b nom", "alpha", "a cal", "b cal", "alpha", "da", "db", "dalpha"
+            );
+            for row in &report.dh {
+                let nom = nominal.dh.iter().find(|n| n.joint == row.joint);
+                let diff = nominal.difference.iter().find(|n| n.joint == row.joint);
+                let _ = writeln!(
+                    out,
+                    "  {:>5} | {:>8} {:>8} {:>8} | {:>9} {:>9} {:>9} | {:>8} {:>8} {:>8}",
+                    row.joint,
+                    cell(nom.and_then(|n| n.a_mm), 1),
+                    cell(nom.and_then(|n| n.b_mm), 1),
+                    cell(nom.and_then(|n| n.alpha_deg), 1),
+                    cell(row.a_mm, 2),
+                    cell(row.b_mm, 2),
+                    cell(row.alpha_deg, 2),
+                    cell(diff.and_then(|d| d.a_mm), 2),
+                    cell(diff.and_then(|d| d.b_mm), 2),
+                    cell(diff.and_then(|d| d.alpha_deg), 2)
+                );
+            }
+        }
+    }
+    for row in &report.dh {
+        for note in &row.notes {
+            let _ = writeln!(out, "  joint {}: {note}", row.joint);
+        }
+    }
+    out
+}

@@ -1,0 +1,127 @@
+//! Cheap checks that catch degenerate or corrupted data before any fit.
+
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+/// Centroid of a set of points.
+pub fn centroid(points: &[Vector3<f64>]) -> Vector3<f64> {
+    points.iter().sum::<Vector3<f64>>() / points.len() as f64
+}
+
+/// Singular values (largest first) of the m x 3 matrix of centred points: the cloud's extent
+/// along its principal directions. The smallest is sqrt(m) times the RMS distance from the
+/// best-fit plane, so near-planar markers show as one small value.
+pub fn cloud_singular_values(centred: &[Vector3<f64>]) -> [f64; 3] {
+    let scatter: Matrix3<f64> = centred.iter().map(|r| r * r.transpose()).sum();
+    let eigen = SymmetricEigen::new(scatter);
+    let mut s: [f64; 3] = std::array::from_fn(|i| eigen.eigenvalues[i].max(0.0).sqrt());
+    s.sort_by(|a, b| b.total_cmp(a));
+    s
+}
+
+/// Condition number s_max / s_min of the centred cloud; infinite for a planar or collinear one.
+pub fn condition_number(singular_values: &[f64; 3]) -> f64 {
+    if singular_values[2] == 0.0 {
+        f64::INFINITY
+    } else {
+        singular_values[0] / singular_values[2]
+    }
+}
+
+/// Where one pose's inter-marker distances disagree with the other poses'.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidityViolation {
+    /// Index of the pose (into the slice given to [`rigidity_check`]).
+    pub pose_index: usize,
+    /// The markers most involved, as indices into the marker list.
+    pub markers: Vec<usize>,
+    /// Largest change of a distance from its median over the poses, mm.
+    pub largest_change_mm: f64,
+}
+
+/// The outcome of the rigid-body check over a joint's poses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidityReport {
+    /// Robust (MAD) standard deviation of a distance about its median over poses, mm.
+    pub noise_mm: f64,
+    /// The change beyond which a distance is flagged, mm.
+    pub threshold_mm: f64,
+    pub violations: Vec<RigidityViolation>,
+}
+
+/// Distances between markers are invariant under rigid motion: a pose whose distances differ
+/// from the median over all poses by more than `sigmas` robust standard deviations holds a
+/// swapped, moved or misidentified marker.
+///
+/// `poses[k][j]` is marker j in pose k, `None` where unseen. The median over poses makes one
+/// bad pose, the reference included, stand out instead of spoiling the noise estimate.
+pub fn rigidity_check(poses: &[Vec<Option<Vector3<f64>>>], sigmas: f64) -> RigidityReport {
+    let markers = poses.first().map_or(0, Vec::len);
+    // deviation[k] holds (j, l, change) for every pair seen in pose k and in at least 2 poses.
+    let mut deviations: Vec<Vec<(usize, usize, f64)>> = vec![Vec::new(); poses.len()];
+    let mut all_changes = Vec::new();
+    let mut scale: f64 = 0.0;
+    let mut distances = Vec::with_capacity(poses.len());
+    for j in 0..markers {
+        for l in (j + 1)..markers {
+            distances.clear();
+            for (k, pose) in poses.iter().enumerate() {
+                if let (Some(a), Some(b)) = (pose[j], pose[l]) {
+                    distances.push((k, (a - b).norm()));
+                }
+            }
+            if distances.len() < 2 {
+                continue;
+            }
+            let mut sorted: Vec<f64> = distances.iter().map(|d| d.1).collect();
+            let median = median_in_place(&mut sorted);
+            scale = scale.max(median);
+            for &(k, d) in &distances {
+                let change = d - median;
+                deviations[k].push((j, l, change));
+                all_changes.push(change.abs());
+            }
+        }
+    }
+    let noise_mm = if all_changes.is_empty() {
+        0.0
+    } else {
+        1.4826 * median_in_place(&mut all_changes)
+    };
+    // Noise-free data still carry rounding: never flag below a relative 1e-9 of the cloud size.
+    let threshold_mm = (sigmas * noise_mm).max(1e-9 * scale);
+    let mut violations = Vec::new();
+    for (k, pairs) in deviations.iter().enumerate() {
+        let mut count = vec![0usize; markers];
+        let mut largest: f64 = 0.0;
+        for &(j, l, change) in pairs {
+            if change.abs() > threshold_mm {
+                count[j] += 1;
+                count[l] += 1;
+                largest = largest.max(change.abs());
+            }
+        }
+        let most = count.iter().copied().max().unwrap_or(0);
+        if most > 0 {
+            violations.push(RigidityViolation {
+                pose_index: k,
+                markers: (0..markers).filter(|&j| count[j] == most).collect(),
+                largest_change_mm: largest,
+            });
+        }
+    }
+    RigidityReport {
+        noise_mm,
+        threshold_mm,
+        violations,
+    }
+}
+
+fn median_in_place(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}

@@ -1,0 +1,441 @@
+//! The paper's pipeline, per joint: least squares for Q, polar filtering, axis from the linear
+//! invariants, the normalised mean direction (eq. 8) and the axis point (eq. 9-10, corrected).
+
+use std::collections::HashMap;
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::checks::{centroid, cloud_singular_values, condition_number, rigidity_check};
+use super::lsq::ThinQr;
+use super::polar::polar_decomposition;
+use super::rotation::axis_angle;
+use super::{
+    AxisEstimate, JointError, PoseFit, RejectedPose, SampleSummary, SolveOptions,
+};
+use crate::measurements::{JointMeasurements, Measurements};
+
+/// Markers needed for an overdetermined, non-degenerate Q: the paper's m > 3.
+pub const MIN_MARKERS: usize = 4;
+
+/// The unconstrained least-squares map Q~ minimising sum |Q r_j - r'_j|^2 (eq. 1-4).
+///
+/// Row i of Q solves A q_i = (r'_j)_i with A the m x 3 matrix of reference vectors r_j, so the
+/// one QR of A in `qr` serves all three rows. `moved[j]` pairs with row j of A.
+pub fn least_squares_map(qr: &ThinQr, moved: &[Vector3<f64>]) -> Option<Matrix3<f64>> {
+    let mut q = Matrix3::zeros();
+    let mut rhs = vec![0.0; moved.len()];
+    for row in 0..3 {
+        for (slot, r) in rhs.iter_mut().zip(moved) {
+            *slot = r[row];
+        }
+        let solution = qr.solve_in_place(&mut rhs)?;
+        q.set_row(row, &solution.transpose());
+    }
+    Some(q)
+}
+
+/// The right-hand side b_k of eq. 10b, with the sign corrected (METHOD.md): from
+/// x' = O (x - s0) + s0 + d e and e^T O = e^T, d = e^T (c'_k - c) and
+/// (O - I) s0 = O c - c' + d e.
+pub fn axis_point_rhs(
+    rotation: &Matrix3<f64>,
+    reference_centroid: &Vector3<f64>,
+    centroid: &Vector3<f64>,
+    direction: &Vector3<f64>,
+) -> Vector3<f64> {
+    let axial_shift = (centroid - reference_centroid).dot(direction);
+    rotation * reference_centroid - centroid + direction * axial_shift
+}
+
+/// Least-squares solution of the stacked (3n+1) x 3 system of eq. 9-10a: rows O_k - I with
+/// right-hand sides `rhs[k]`, and e^T s0 = 0, which picks the axis point nearest the origin.
+pub fn axis_point(
+    rotations: &[Matrix3<f64>],
+    rhs: &[Vector3<f64>],
+    direction: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    let mut rows = Vec::with_capacity(3 * rotations.len() + 1);
+    let mut b = Vec::with_capacity(3 * rotations.len() + 1);
+    for (o, bk) in rotations.iter().zip(rhs) {
+        let a = o - Matrix3::identity();
+        for i in 0..3 {
+            rows.push(a.row(i).transpose());
+            b.push(bk[i]);
+        }
+    }
+    rows.push(*direction);
+    b.push(0.0);
+    ThinQr::new(&rows)?.solve_in_place(&mut b)
+}
+
+/// The normalised mean of the per-pose directions (eq. 8).
+pub fn mean_direction(directions: &[Vector3<f64>]) -> Option<Vector3<f64>> {
+    let f: Vector3<f64> = directions.iter().sum();
+    f.try_normalize(0.0)
+}
+
+/// The single-pose estimate: Q~ by least squares, O by the polar decomposition, axis and angle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotationFit {
+    pub rotation: Matrix3<f64>,
+    pub polar_error: f64,
+    /// Unit axis and angle (radians, in [0, pi]) of `rotation`.
+    pub axis: Vector3<f64>,
+    pub angle: f64,
+    pub rms_residual: f64,
+}
+
+/// Why a single pose gave no rotation.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RotationFailure {
+    Singular,
+    Reflection { determinant: f64 },
+    NoRotation,
+}
+
+/// Fits one pose: `reference` and `moved` are the centred marker vectors r_j and r'_j.
+pub fn fit_rotation(
+    qr: &ThinQr,
+    reference: &[Vector3<f64>],
+    moved: &[Vector3<f64>],
+) -> Result<RotationFit, RotationFailure> {
+    let q = least_squares_map(qr, moved).ok_or(RotationFailure::Singular)?;
+    let determinant = q.determinant();
+    if determinant < 0.0 {
+        return Err(RotationFailure::Reflection { determinant });
+    }
+    let polar = polar_decomposition(&q).ok_or(RotationFailure::Singular)?;
+    let rotation = polar.orthogonal;
+    let axis = axis_angle(&rotation).ok_or(RotationFailure::NoRotation)?;
+    let sum_sq: f64 = reference
+        .iter()
+        .zip(moved)
+        .map(|(r, rp)| (rp - rotation * r).norm_squared())
+        .sum();
+    Ok(RotationFit {
+        rotation,
+        polar_error: polar.max_error(),
+        axis: axis.axis,
+        angle: axis.angle,
+        rms_residual: (sum_sq / reference.len() as f64).sqrt(),
+    })
+}
+
+/// Solves every joint in the file with the paper's method.
+pub fn solve_paper(
+    measurements: &Measurements,
+    options: &SolveOptions,
+) -> Result<Vec<AxisEstimate>, JointError> {
+    measurements
+        .joints
+        .iter()
+        .map(|joint| solve_joint_paper(joint, &measurements.marker_names, options))
+        .collect()
+}
+
+fn joint_error(joint: u32, message: String, hint: &str) -> JointError {
+    JointError {
+        joint,
+        message,
+        hint: hint.to_string(),
+    }
+}
+
+fn marker_list(names: &[String], ids: &[usize]) -> String {
+    ids.iter()
+        .map(|&id| names[id].as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The reference pose restricted to some markers, factorised once for all poses that see them.
+struct ReferenceSubset {
+    qr: ThinQr,
+    centroid: Vector3<f64>,
+    centred: Vec<Vector3<f64>>,
+}
+
+/// One joint through the paper's pipeline.
+pub fn solve_joint_paper(
+    joint: &JointMeasurements,
+    marker_names: &[String],
+    options: &SolveOptions,
+) -> Result<AxisEstimate, JointError> {
+    let j = joint.joint;
+    let reference = &joint.poses[0];
+    let reference_ids: Vec<usize> = reference.seen().collect();
+    if reference_ids.len() < MIN_MARKERS {
+        return Err(joint_error(
+            j,
+            format!(
+                "only {} marker(s) in the reference pose 0; a rotation needs at least {MIN_MARKERS} markers not in one plane",
+                reference_ids.len()
+            ),
+            "mount more markers on the bracket, or check that pose 0 of this joint saw them all",
+        ));
+    }
+    let position = |pose: &crate::measurements::Pose, id: usize| {
+        pose.markers[id].as_ref().map(|o| o.position)
+    };
+    let reference_points: Vec<Vector3<f64>> = reference_ids
+        .iter()
+        .map(|&id| position(reference, id).expect("reference ids are seen markers"))
+        .collect();
+    let c = centroid(&reference_points);
+    let centred: Vec<Vector3<f64>> = reference_points.iter().map(|p| p - c).collect();
+    let singular_values = cloud_singular_values(&centred);
+    let condition = condition_number(&singular_values);
+    if condition > options.max_condition {
+        return Err(joint_error(
+            j,
+            format!(
+                "the markers are nearly in one plane (or on one line): the centred marker cloud has condition {condition:.1} \
+                 (singular values {:.2}, {:.2}, {:.3} mm), above --max-condition {}; least squares for Q amplifies noise \
+                 in the thin direction by about this factor (the failure of the paper's flat 12-LED plate)",
+                singular_values[0], singular_values[1], singular_values[2], options.max_condition
+            ),
+            "use a bracket with depth, like the paper's bent T-bracket, or raise --max-condition if you accept the noise",
+        ));
+    }
+
+    // Rigid-body check over all poses, restricted to the reference markers.
+    let clouds: Vec<Vec<Option<Vector3<f64>>>> = joint
+        .poses
+        .iter()
+        .map(|pose| reference_ids.iter().map(|&id| position(pose, id)).collect())
+        .collect();
+    let rigidity = rigidity_check(&clouds, options.rigidity_sigmas);
+    let mut rejected: Vec<RejectedPose> = Vec::new();
+    let mut bad_pose = vec![false; joint.poses.len()];
+    for violation in &rigidity.violations {
+        let ids: Vec<usize> = violation.markers.iter().map(|&i| reference_ids[i]).collect();
+        let what = format!(
+            "distances from marker(s) {} differ from the other poses by up to {:.3} mm (noise level {:.3} mm): \
+             a swapped, moved or misidentified marker",
+            marker_list(marker_names, &ids),
+            violation.largest_change_mm,
+            rigidity.noise_mm
+        );
+        if violation.pose_index == 0 && joint.poses.len() > 2 {
+            return Err(joint_error(
+                j,
+                format!("in the reference pose 0, {what}"),
+                "check the marker labels of pose 0 against the other poses; the bracket must not move on the flange",
+            ));
+        }
+        let index = violation.pose_index.max(1);
+        if !bad_pose[index] {
+            bad_pose[index] = true;
+            rejected.push(RejectedPose {
+                pose: joint.poses[index].pose,
+                reason: what,
+            });
+        }
+    }
+
+    let reference_command = reference.commanded_deg;
+    // One QR per distinct set of markers in common with the reference; usually just one.
+    let mut factorisations: HashMap<Vec<usize>, Option<ReferenceSubset>> = HashMap::new();
+    let mut fits: Vec<PoseFit> = Vec::new();
+    for (index, pose) in joint.poses.iter().enumerate().skip(1) {
+        if bad_pose[index] {
+            continue;
+        }
+        let reject = |reason: String| RejectedPose {
+            pose: pose.pose,
+            reason,
+        };
+        let common: Vec<usize> = reference_ids
+            .iter()
+            .copied()
+            .filter(|&id| pose.markers[id].is_some())
+            .collect();
+        if common.len() < MIN_MARKERS {
+            rejected.push(reject(format!(
+                "only {} marker(s) in common with the reference pose (need {MIN_MARKERS})",
+                common.len()
+            )));
+            continue;
+        }
+        let entry = factorisations.entry(common.clone()).or_insert_with(|| {
+            let points: Vec<Vector3<f64>> = common
+                .iter()
+                .map(|&id| position(reference, id).expect("common markers are in the reference"))
+                .collect();
+            let c = centroid(&points);
+            let r: Vec<Vector3<f64>> = points.iter().map(|p| p - c).collect();
+            let sub_condition = condition_number(&cloud_singular_values(&r));
+            if sub_condition > options.max_condition {
+                None
+            } else {
+                ThinQr::new(&r).map(|qr| ReferenceSubset {
+                    qr,
+                    centroid: c,
+                    centred: r,
+                })
+            }
+        });
+        let Some(subset) = entry.as_ref() else {
+            rejected.push(reject(format!(
+                "the {} markers in common with the reference are nearly in one plane (condition above --max-condition {})",
+                common.len(),
+                options.max_condition
+            )));
+            continue;
+        };
+        let points: Vec<Vector3<f64>> = common
+            .iter()
+            .map(|&id| position(pose, id).expect("common markers are seen in this pose"))
+            .collect();
+        let c_prime = centroid(&points);
+        let moved: Vec<Vector3<f64>> = points.iter().map(|p| p - c_prime).collect();
+        let fit = match fit_rotation(&subset.qr, &subset.centred, &moved) {
+            Ok(fit) => fit,
+            Err(RotationFailure::Reflection { determinant }) => {
+                rejected.push(reject(format!(
+                    "the least-squares map has det {determinant:.3} < 0: its polar factor is a reflection, not a rotation \
+                     (mislabelled or mirrored markers)"
+                )));
+                continue;
+            }
+            Err(RotationFailure::Singular) => {
+                rejected.push(reject("the least-squares map is singular".to_string()));
+                continue;
+            }
+            Err(RotationFailure::NoRotation) => {
+                rejected.push(reject(format!(
+                    "no measurable rotation from the reference (below --min-rotation-deg {})",
+                    options.min_rotation_deg
+                )));
+                continue;
+            }
+        };
+        if fit.polar_error > options.max_polar_error {
+            rejected.push(reject(format!(
+                "polar error {:.2e} (largest entry of E = U - I) above --max-polar-error {}",
+                fit.polar_error, options.max_polar_error
+            )));
+            continue;
+        }
+        let angle_deg = fit.angle.to_degrees();
+        if angle_deg < options.min_rotation_deg {
+            rejected.push(reject(format!(
+                "rotation of {angle_deg:.3} deg from the reference is below --min-rotation-deg {}: too small to define an axis",
+                options.min_rotation_deg
+            )));
+            continue;
+        }
+        let commanded_deg = match (pose.commanded_deg, reference_command) {
+            (Some(a), Some(a0)) => Some(a - a0),
+            _ => None,
+        };
+        fits.push(PoseFit {
+            pose: pose.pose,
+            angle_deg,
+            commanded_deg,
+            polar_error: fit.polar_error,
+            rms_residual_mm: fit.rms_residual,
+            markers: common.len(),
+            rotation: fit.rotation,
+            axis: fit.axis,
+            reference_centroid: subset.centroid,
+            centroid: c_prime,
+        });
+    }
+    rejected.sort_by_key(|r| r.pose);
+    if fits.is_empty() {
+        let reasons: Vec<String> = rejected
+            .iter()
+            .map(|r| format!("pose {}: {}", r.pose, r.reason))
+            .collect();
+        return Err(joint_error(
+            j,
+            format!("no pose could be used:\n    {}", reasons.join("\n    ")),
+            "see the reasons above; each joint needs pose 0 and at least one pose turned from it",
+        ));
+    }
+    orient_by_command(&mut fits);
+
+    let directions: Vec<Vector3<f64>> = fits.iter().map(|f| f.axis).collect();
+    let direction = mean_direction(&directions).ok_or_else(|| {
+        joint_error(
+            j,
+            "the per-pose axis directions cancel out".to_string(),
+            "check the angle_deg column: poses commanded in both directions must be signed",
+        )
+    })?;
+    let rotations: Vec<Matrix3<f64>> = fits.iter().map(|f| f.rotation).collect();
+    let rhs: Vec<Vector3<f64>> = fits
+        .iter()
+        .map(|f| axis_point_rhs(&f.rotation, &f.reference_centroid, &f.centroid, &direction))
+        .collect();
+    let point = axis_point(&rotations, &rhs, &direction).ok_or_else(|| {
+        joint_error(
+            j,
+            "the axis point system is singular".to_string(),
+            "the poses must turn about the axis by a measurable angle",
+        )
+    })?;
+
+    Ok(AxisEstimate {
+        joint: j,
+        direction,
+        point,
+        poses: fits,
+        rejected,
+        reference_markers: reference_ids.len(),
+        condition,
+        singular_values,
+        distance_noise_mm: rigidity.noise_mm,
+        samples: summarize_samples(joint),
+    })
+}
+
+/// Orients each pose's axis by the commanded motion: a positive commanded step turns
+/// right-handed about +e. Poses without a command follow the first oriented pose.
+fn orient_by_command(fits: &mut [PoseFit]) {
+    let anchor = fits
+        .iter()
+        .find_map(|f| match f.commanded_deg {
+            Some(step) if step != 0.0 => Some(f.axis * step.signum()),
+            _ => None,
+        })
+        .unwrap_or(fits[0].axis);
+    for fit in fits.iter_mut() {
+        let flip = match fit.commanded_deg {
+            Some(step) if step != 0.0 => step < 0.0,
+            _ => fit.axis.dot(&anchor) < 0.0,
+        };
+        if flip {
+            fit.axis = -fit.axis;
+            fit.angle_deg = -fit.angle_deg;
+        }
+    }
+}
+
+fn summarize_samples(joint: &JointMeasurements) -> SampleSummary {
+    let mut min_samples = usize::MAX;
+    let mut max_samples = 0;
+    let mut sum_sq = 0.0;
+    let mut count = 0usize;
+    let mut missing_samples = 0;
+    for pose in &joint.poses {
+        missing_samples += pose.missing_samples;
+        for obs in pose.markers.iter().flatten() {
+            min_samples = min_samples.min(obs.samples);
+            max_samples = max_samples.max(obs.samples);
+            sum_sq += obs.spread_mm * obs.spread_mm;
+            count += 1;
+        }
+    }
+    SampleSummary {
+        min_samples: if count == 0 { 0 } else { min_samples },
+        max_samples,
+        rms_spread_mm: if count == 0 {
+            0.0
+        } else {
+            (sum_sq / count as f64).sqrt()
+        },
+        missing_samples,
+    }
+}
