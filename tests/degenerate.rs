@@ -1,0 +1,141 @@
+//! Degenerate or corrupted data are caught with a clear message, not a silent bad answer.
+
+use std::path::Path;
+
+use axiscal::measurements::{Measurements, parse_measurements};
+use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
+use axiscal::solver::{JointError, SolveOptions, solve_paper};
+use nalgebra::Vector3;
+
+/// The paper's wrist protocol on the Table 2 robot with the given markers (flange frame, mm).
+fn measure(markers: &[(String, Vector3<f64>)], protocol: &Protocol, sigma_mm: f64, seed: u64) -> Measurements {
+    let rows = simulate(
+        &aid810_table2(),
+        &paper_base_pose(),
+        markers,
+        protocol,
+        &Camera { sigma_mm, samples: 1 },
+        seed,
+    );
+    let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
+    parse_measurements(to_csv(&rows, &names, "", None).as_bytes(), Path::new("sim.csv")).expect("valid")
+}
+
+fn markers(points: &[[f64; 3]]) -> Vec<(String, Vector3<f64>)> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (format!("L{}", i + 1), Vector3::from(*p)))
+        .collect()
+}
+
+fn t_bracket() -> Vec<(String, Vector3<f64>)> {
+    axiscal::simulate::t_bracket()
+}
+
+fn one_joint(joint: u32) -> Protocol {
+    Protocol { joints: vec![joint], ..Protocol::paper_wrist() }
+}
+
+fn solve_err(m: &Measurements) -> JointError {
+    solve_paper(m, &SolveOptions::default()).expect_err("the data are degenerate")
+}
+
+#[test]
+fn three_markers_are_too_few() {
+    let m = measure(&markers(&[[0.0, 0.0, 60.0], [100.0, 0.0, 60.0], [0.0, 100.0, 90.0]]), &one_joint(4), 0.0, 1);
+    let e = solve_err(&m);
+    assert_eq!(e.joint, 4);
+    assert!(e.message.contains("only 3 marker(s)"), "{e}");
+}
+
+#[test]
+fn a_flat_plate_is_refused_with_its_condition() {
+    // The paper's second experiment: 12 LEDs on a flat 150 x 150 mm plate.
+    let plate: Vec<[f64; 3]> = (0..12)
+        .map(|i| [(i % 4) as f64 * 50.0 - 75.0, (i / 4) as f64 * 75.0 - 75.0, 60.0])
+        .collect();
+    let m = measure(&markers(&plate), &one_joint(4), 0.3, 2);
+    let e = solve_err(&m);
+    assert!(e.message.contains("nearly in one plane"), "{e}");
+    assert!(e.message.contains("condition"), "{e}");
+    assert!(e.hint.contains("--max-condition"));
+}
+
+#[test]
+fn rotations_too_small_define_no_axis() {
+    let protocol = Protocol { joints: vec![5], steps: 3, step_deg: 0.2, ..Protocol::paper_wrist() };
+    let e = solve_err(&measure(&t_bracket(), &protocol, 0.0, 3));
+    assert!(e.message.contains("no pose could be used"), "{e}");
+    assert!(e.message.contains("below --min-rotation-deg"), "{e}");
+    // With some large steps, only the tiny ones are rejected.
+    let mut options = SolveOptions::default();
+    options.min_rotation_deg = 0.5;
+    let protocol = Protocol { joints: vec![5], steps: 6, step_deg: 0.3, ..Protocol::paper_wrist() };
+    let axes = solve_paper(&measure(&t_bracket(), &protocol, 0.0, 3), &options).expect("solvable");
+    assert_eq!(axes[0].rejected.iter().map(|r| r.pose).collect::<Vec<_>>(), vec![1]);
+    assert_eq!(axes[0].poses.len(), 5);
+}
+
+#[test]
+fn a_swapped_marker_rejects_its_pose_by_name() {
+    let mut m = measure(&t_bracket(), &one_joint(6), 0.05, 4);
+    m.joints[0].poses[3].markers.swap(1, 4);
+    let axes = solve_paper(&m, &SolveOptions::default()).expect("other poses solve");
+    let rejected = &axes[0].rejected;
+    assert_eq!(rejected.len(), 1, "{rejected:?}");
+    assert_eq!(rejected[0].pose, 3);
+    assert!(rejected[0].reason.contains("L2, L5"), "{}", rejected[0].reason);
+    assert!(rejected[0].reason.contains("swapped"));
+}
+
+#[test]
+fn a_corrupted_reference_pose_is_an_error_for_the_joint() {
+    let mut m = measure(&t_bracket(), &one_joint(3), 0.3, 5);
+    if let Some(obs) = m.joints[0].poses[0].markers[2].as_mut() {
+        obs.position.x += 25.0; // the marker moved on the bracket after pose 0
+    }
+    let e = solve_err(&m);
+    assert!(e.message.contains("reference pose 0"), "{e}");
+    assert!(e.message.contains("L3"), "{e}");
+}
+
+#[test]
+fn a_mirrored_pose_is_rejected_as_a_reflection() {
+    let mut m = measure(&t_bracket(), &one_joint(4), 0.0, 6);
+    // Mirror pose 2 through a plane: distances survive, orientation does not.
+    for obs in m.joints[0].poses[2].markers.iter_mut().flatten() {
+        obs.position.z = -obs.position.z;
+    }
+    let axes = solve_paper(&m, &SolveOptions::default()).expect("other poses solve");
+    let reasons: Vec<&str> = axes[0].rejected.iter().map(|r| r.reason.as_str()).collect();
+    assert_eq!(axes[0].rejected[0].pose, 2, "{reasons:?}");
+    assert!(reasons[0].contains("reflection"), "{reasons:?}");
+}
+
+#[test]
+fn poses_with_too_few_common_markers_are_rejected_with_the_reason() {
+    let mut m = measure(&t_bracket(), &one_joint(5), 0.0, 7);
+    for id in 0..2 {
+        m.joints[0].poses[4].markers[id] = None;
+    }
+    m.joints[0].poses[2].markers[0] = None;
+    let axes = solve_paper(&m, &SolveOptions::default()).expect("solvable");
+    let axis = &axes[0];
+    assert_eq!(axis.rejected.len(), 1);
+    assert_eq!(axis.rejected[0].pose, 4);
+    assert!(axis.rejected[0].reason.contains("only 3 marker(s) in common"));
+    // Pose 2 lost one marker and still solves, with 4.
+    let pose2 = axis.poses.iter().find(|p| p.pose == 2).expect("pose 2 used");
+    assert_eq!(pose2.markers, 4);
+    assert!(pose2.rms_residual_mm < 1e-9);
+}
+
+#[test]
+fn the_polar_error_threshold_is_applied() {
+    let m = measure(&t_bracket(), &one_joint(4), 0.3, 8);
+    let mut options = SolveOptions::default();
+    options.max_polar_error = 1e-6;
+    let e = solve_paper(&m, &options).expect_err("every pose fails the threshold");
+    assert!(e.message.contains("above --max-polar-error"), "{e}");
+}

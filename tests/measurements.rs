@@ -1,0 +1,214 @@
+//! The measurement CSV: what it accepts, what it averages, and how it refuses bad input.
+
+use std::path::Path;
+
+use axiscal::error::InputError;
+use axiscal::measurements::{Measurements, parse_measurements, read_measurements};
+
+fn parse(text: &str) -> Result<Measurements, InputError> {
+    parse_measurements(text.as_bytes(), Path::new("m.csv"))
+}
+
+fn parse_err(text: &[u8]) -> InputError {
+    parse_measurements(text, Path::new("m.csv")).expect_err("the input is bad")
+}
+
+const TWO_POSES: &str = "joint,pose,marker,x,y,z
+1,0,A,0,0,0
+1,0,B,1,0,0
+1,1,A,0,0,0
+1,1,B,0,1,0
+";
+
+#[test]
+fn reads_the_minimal_format() {
+    let m = parse(TWO_POSES).expect("valid");
+    assert_eq!(m.rows, 4);
+    assert_eq!(m.marker_names, vec!["A", "B"]);
+    assert_eq!(m.joints.len(), 1);
+    let joint = &m.joints[0];
+    assert_eq!(joint.joint, 1);
+    assert_eq!(joint.poses.len(), 2);
+    let b = joint.poses[1].markers[1].as_ref().expect("B seen");
+    assert_eq!(b.position, nalgebra::Vector3::new(0.0, 1.0, 0.0));
+    assert_eq!(b.samples, 1);
+    assert_eq!(b.spread_mm, 0.0);
+    assert_eq!(joint.poses[1].commanded_deg, None);
+}
+
+#[test]
+fn column_order_is_free_and_comments_and_blank_lines_are_skipped() {
+    let text = "# exported by a camera system\n\
+                z,y,x,marker,angle_deg,sample,pose,joint\n\
+                # reference pose\n\
+                3,2,1,A,0,0,0,4\n\
+                \n\
+                3,2,1,B,0,0,0,4\n\
+                6,5,4,A,10,0,1,4\n\
+                6,5,4,B,10,0,1,4\n";
+    let m = parse(text).expect("valid");
+    let pose = &m.joints[0].poses[1];
+    assert_eq!(m.joints[0].joint, 4);
+    assert_eq!(pose.commanded_deg, Some(10.0));
+    let a = pose.markers[0].as_ref().expect("A seen");
+    assert_eq!(a.position, nalgebra::Vector3::new(4.0, 5.0, 6.0));
+    assert_eq!(pose.first_line, 7);
+}
+
+#[test]
+fn samples_are_averaged_with_their_spread() {
+    let mut text = String::from("joint,pose,marker,sample,x,y,z\n");
+    for pose in 0..2 {
+        for marker in ["A", "B"] {
+            // Samples at +-1 mm along x about (10, 20, 30): mean exact, spread 1 mm.
+            text.push_str(&format!("2,{pose},{marker},0,9,20,30\n2,{pose},{marker},1,11,20,30\n"));
+        }
+    }
+    let m = parse(&text).expect("valid");
+    let a = m.joints[0].poses[0].markers[0].as_ref().expect("A seen");
+    assert_eq!(a.samples, 2);
+    assert!((a.position - nalgebra::Vector3::new(10.0, 20.0, 30.0)).norm() < 1e-12);
+    assert!((a.spread_mm - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn missing_markers_are_left_out_of_their_pose() {
+    let text = "joint,pose,marker,sample,x,y,z
+1,0,A,0,1,2,3
+1,0,B,0,4,5,6
+1,1,A,0,,,
+1,1,B,0,NaN,5,6
+1,1,B,1,4,5,6
+1,1,C,0,7,8,9
+";
+    let m = parse(text).expect("valid");
+    let pose = &m.joints[0].poses[1];
+    assert!(pose.markers[0].is_none(), "A has only an empty row in pose 1");
+    assert_eq!(pose.markers[1].as_ref().expect("B seen").samples, 1);
+    assert_eq!(pose.missing_samples, 2);
+    assert!(m.joints[0].poses[0].markers[2].is_none(), "C is not in pose 0");
+    assert_eq!(pose.seen().collect::<Vec<_>>(), vec![1, 2]);
+}
+
+#[test]
+fn a_non_numeric_coordinate_names_line_and_column() {
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,1,2,3\n1,0,B,1,two,3\n");
+    assert_eq!(e.line, Some(3));
+    assert_eq!(e.column.as_deref(), Some("y"));
+    let text = e.to_string();
+    assert!(text.starts_with("m.csv:3, column 'y': 'two' is not a number"), "{text}");
+    assert!(text.contains("hint:"));
+}
+
+#[test]
+fn infinity_is_refused() {
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,1,2,inf\n");
+    assert_eq!((e.line, e.column.as_deref()), (Some(2), Some("z")));
+    assert!(e.message.contains("infinite"));
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,-Infinity,2,3\n");
+    assert_eq!(e.column.as_deref(), Some("x"));
+}
+
+#[test]
+fn bad_indices_and_angles_are_refused() {
+    let e = parse_err(b"joint,pose,marker,x,y,z\nfour,0,A,1,2,3\n");
+    assert_eq!(e.column.as_deref(), Some("joint"));
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,-1,A,1,2,3\n");
+    assert_eq!(e.column.as_deref(), Some("pose"));
+    let e = parse_err(b"joint,pose,marker,sample,x,y,z\n1,0,A,1.5,1,2,3\n");
+    assert_eq!(e.column.as_deref(), Some("sample"));
+    let e = parse_err(b"joint,pose,marker,angle_deg,x,y,z\n1,0,A,ten,1,2,3\n");
+    assert_eq!(e.column.as_deref(), Some("angle_deg"));
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,,1,2,3\n");
+    assert_eq!(e.column.as_deref(), Some("marker"));
+}
+
+#[test]
+fn an_angle_that_changes_within_a_pose_is_refused() {
+    let e = parse_err(b"joint,pose,marker,angle_deg,x,y,z\n1,0,A,0,1,2,3\n1,0,B,5,1,2,3\n");
+    assert_eq!(e.line, Some(3));
+    assert!(e.message.contains("on line 2"), "{}", e.message);
+}
+
+#[test]
+fn duplicate_rows_are_refused_with_both_lines() {
+    let e = parse_err(b"joint,pose,marker,sample,x,y,z\n1,0,A,0,1,2,3\n1,0,B,0,1,2,3\n1,0,A,0,1,2,3\n");
+    assert_eq!(e.line, Some(4));
+    assert!(e.message.contains("sample 0 appears twice (also on line 2)"), "{}", e.message);
+    // Without a sample column a repeated marker is a duplicate, and the hint says what to add.
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,1,2,3\n1,0,A,1,2,3\n");
+    assert_eq!(e.line, Some(3));
+    assert!(e.hint.contains("'sample' column"));
+}
+
+#[test]
+fn a_joint_needs_a_reference_and_a_second_pose() {
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,1,2,3\n1,0,B,1,2,3\n");
+    assert!(e.message.contains("joint 1 has only one pose"), "{}", e.message);
+    assert_eq!(e.line, Some(2));
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,1,A,1,2,3\n1,2,A,1,2,3\n");
+    assert!(e.message.contains("no pose 0"), "{}", e.message);
+}
+
+#[test]
+fn the_column_set_is_checked() {
+    let e = parse_err(b"joint,pose,marker,x,y,z,temperature\n");
+    assert!(e.message.contains("unknown column 'temperature'"));
+    assert_eq!(e.line, Some(1));
+    let e = parse_err(b"joint,pose,x,y,z\n1,0,1,2,3\n");
+    assert!(e.message.contains("lacks the column(s) marker"), "{}", e.message);
+    let e = parse_err(b"joint,pose,marker,x,x,y,z\n");
+    assert!(e.message.contains("'x' appears twice"));
+    // A file without a header: its first row is read as one and found wanting.
+    let e = parse_err(b"1,0,A,1,2,3\n");
+    assert!(e.message.contains("unknown column '1'"), "{}", e.message);
+    // Header names are case-insensitive and a UTF-8 byte-order mark is ignored.
+    let m = parse_measurements(
+        "\u{feff}Joint,Pose,Marker,X,Y,Z\n1,0,A,1,2,3\n1,1,A,1,2,3\n".as_bytes(),
+        Path::new("m.csv"),
+    );
+    assert!(m.is_ok(), "{m:?}");
+}
+
+#[test]
+fn empty_inputs_are_refused() {
+    assert!(parse_err(b"").message.contains("empty"));
+    assert!(parse_err(b"# only a comment\n\n").message.contains("empty"));
+    assert!(parse_err(b"joint,pose,marker,x,y,z\n").message.contains("no data rows"));
+}
+
+#[test]
+fn a_ragged_row_is_refused() {
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,1,2\n");
+    assert_eq!(e.line, Some(2));
+    assert!(e.message.contains("5 fields but the header has 6"));
+}
+
+#[test]
+fn non_utf8_text_is_refused_with_its_place() {
+    let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,\xff\xfe,1,2,3\n");
+    assert_eq!((e.line, e.column.as_deref()), (Some(2), Some("marker")));
+    assert!(e.hint.contains("UTF-8"));
+    let e = parse_err(b"joint,pose,mark\xe9r,x,y,z\n");
+    assert!(e.message.contains("UTF-8"));
+}
+
+#[test]
+fn a_missing_file_is_a_clear_error() {
+    let e = read_measurements(Path::new("/nonexistent/m.csv")).expect_err("no such file");
+    assert!(e.to_string().starts_with("/nonexistent/m.csv: cannot open"));
+}
+
+#[test]
+fn the_bundled_measurements_parse() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/aid810_wrist.csv");
+    let m = read_measurements(&path).expect("bundled data are valid");
+    assert_eq!(m.joints.iter().map(|j| j.joint).collect::<Vec<_>>(), vec![3, 4, 5, 6]);
+    for joint in &m.joints {
+        assert_eq!(joint.poses.len(), 7);
+        for pose in &joint.poses {
+            assert_eq!(pose.seen().count(), 5);
+            assert!(pose.markers.iter().flatten().all(|o| o.samples == 50));
+        }
+    }
+}

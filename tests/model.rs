@@ -1,0 +1,90 @@
+//! The bundled URDF and the nominal DH table derived from it.
+
+use std::path::{Path, PathBuf};
+
+use axiscal::dh::{DhOptions, dh_from_axes};
+use axiscal::model::load_urdf;
+use axiscal::simulate::aid810_table2;
+use nalgebra::{Isometry3, Vector3};
+
+fn aid810() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("models/motoman_aid810.urdf")
+}
+
+#[test]
+fn the_aid810_urdf_gives_the_papers_table_1() {
+    let model = load_urdf(&aid810()).expect("the bundled model loads");
+    let names: Vec<&str> = model.chain.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"]);
+    let rows = dh_from_axes(&model.axes(&[]), None, Some(Vector3::zeros()), &DhOptions::default());
+    // Table 1: a = 0, 670, 0, 0, 0; alpha = 90, 0, 90, 90, 90. b1 = 785 from the base origin;
+    // b2 is undefined (axes 2 and 3 are parallel); b3 = 0 from Hayati's plane; b4 = 950, b5 = 90.
+    let a = [0.0, 670.0, 0.0, 0.0, 0.0];
+    let alpha = [90.0, 0.0, 90.0, 90.0, 90.0];
+    let b = [Some(785.0), None, Some(0.0), Some(950.0), Some(90.0)];
+    assert_eq!(rows.len(), 5);
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row.joint, i as u32 + 1);
+        assert!((row.a_mm.expect("a") - a[i]).abs() < 1e-9, "{row:?}");
+        assert!((row.alpha_deg.expect("alpha") - alpha[i]).abs() < 1e-9, "{row:?}");
+        match (row.b_mm, b[i]) {
+            (Some(got), Some(want)) => assert!((got - want).abs() < 1e-9, "{row:?}"),
+            (None, None) => assert!(row.beta_deg.expect("beta for parallel axes").abs() < 1e-9),
+            other => panic!("joint {}: b {other:?}", row.joint),
+        }
+    }
+}
+
+#[test]
+fn the_urdf_chain_matches_the_dh_chain_at_any_configuration() {
+    // The simulator's robot has the URDF's theta offsets; with the nominal wrist the axes agree.
+    let model = load_urdf(&aid810()).expect("loads");
+    let mut nominal = aid810_table2();
+    for (link, (a, b, alpha)) in nominal.links.iter_mut().zip([
+        (0.0, 785.0, 90.0),
+        (670.0, 0.0, 0.0),
+        (0.0, 0.0, 90.0),
+        (0.0, 950.0, 90.0),
+        (0.0, 90.0, 90.0),
+        (0.0, 0.0, 0.0),
+    ]) {
+        (link.a_mm, link.b_mm, link.alpha_deg) = (a, b, alpha);
+    }
+    for q in [[0.0; 6], [10.0, -20.0, 35.0, 50.0, -60.0, 70.0], [170.0, 90.0, -100.0, -45.0, 120.0, 5.0]] {
+        let from_urdf = model.axes(&q);
+        let from_dh = nominal.axes(&Isometry3::identity(), &q);
+        for ((j, u), (k, d)) in from_urdf.iter().zip(&from_dh) {
+            assert_eq!(j, k);
+            assert!((u.direction - d.direction).norm() < 1e-12, "joint {j} at {q:?}");
+            assert!((u.point - d.point).norm() < 1e-9, "joint {j} at {q:?}");
+        }
+    }
+}
+
+fn load_text(text: &str) -> String {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("robot.urdf");
+    std::fs::write(&path, text).expect("write");
+    load_urdf(&path).expect_err("the model is bad").to_string()
+}
+
+#[test]
+fn bad_urdf_files_are_clear_errors() {
+    let message = load_text("this is not xml");
+    assert!(message.contains("not a valid URDF"), "{message}");
+    let message = load_text(r#"<robot name="r"><link name="a"/><link name="b"/></robot>"#);
+    assert!(message.contains("2 root links"), "{message}");
+    let message = load_text(
+        r#"<robot name="r"><link name="a"/><link name="b"/>
+           <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#,
+    );
+    assert!(message.contains("no revolute joint"), "{message}");
+    let message = load_text(
+        r#"<robot name="r"><link name="a"/><link name="b"/>
+           <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/>
+           <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+    );
+    assert!(message.contains("zero axis"), "{message}");
+    let missing = load_urdf(Path::new("/nonexistent.urdf")).expect_err("missing").to_string();
+    assert!(missing.contains("cannot read"), "{missing}");
+}
