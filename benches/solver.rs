@@ -1,1 +1,125 @@
-fn main() {}
+//! Hot paths of the solve job: one pose's rotation, parsing, a whole data set.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use axiscal::measurements::parse_measurements;
+use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
+use axiscal::solver::checks::centroid;
+use axiscal::solver::lsq::ThinQr;
+use axiscal::solver::paper::fit_rotation;
+use axiscal::solver::{SolveOptions, solve_paper};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use nalgebra::{Rotation3, Unit, Vector3};
+
+/// Twelve markers on a 200 mm bracket with depth, in the flange frame.
+fn twelve_markers() -> Vec<(String, Vector3<f64>)> {
+    (0..12)
+        .map(|i| {
+            let p = Vector3::new(
+                (i % 4) as f64 * 60.0 - 90.0,
+                (i / 4) as f64 * 80.0 - 80.0,
+                60.0 + ((i * 7) % 5) as f64 * 20.0,
+            );
+            (format!("M{i}"), p)
+        })
+        .collect()
+}
+
+fn six_joint_csv(samples: usize) -> String {
+    let markers = twelve_markers();
+    let protocol = Protocol {
+        joints: vec![1, 2, 3, 4, 5, 6],
+        ..Protocol::paper_wrist()
+    };
+    let rows = simulate(
+        &aid810_table2(),
+        &paper_base_pose(),
+        &markers,
+        &protocol,
+        &Camera {
+            sigma_mm: 0.3,
+            samples,
+        },
+        1,
+    );
+    let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
+    to_csv(&rows, &names, "benchmark", Some(4))
+}
+
+fn one_pose(c: &mut Criterion) {
+    let points: Vec<Vector3<f64>> = twelve_markers().into_iter().map(|(_, p)| p).collect();
+    let c0 = centroid(&points);
+    let reference: Vec<Vector3<f64>> = points.iter().map(|p| p - c0).collect();
+    let rotation =
+        Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::new(0.2, -0.5, 1.0)), 0.4);
+    let moved: Vec<Vector3<f64>> = reference
+        .iter()
+        .enumerate()
+        .map(|(i, r)| rotation * r + Vector3::new(0.1, -0.2, 0.05) * ((i % 3) as f64 - 1.0))
+        .collect();
+    let qr = ThinQr::new(&reference).expect("12 rows");
+    let mut group = c.benchmark_group("one_pose_12_markers");
+    group.bench_function("least_squares_polar_axis", |b| {
+        b.iter(|| fit_rotation(black_box(&qr), black_box(&reference), black_box(&moved)))
+    });
+    group.bench_function("with_reference_qr", |b| {
+        b.iter(|| {
+            let qr = ThinQr::new(black_box(&reference)).expect("12 rows");
+            fit_rotation(&qr, &reference, black_box(&moved))
+        })
+    });
+    group.finish();
+}
+
+fn parse(c: &mut Criterion) {
+    // 6 joints x 7 poses x 12 markers x 200 samples = 100,800 rows; ten copies under other
+    // joint numbers make a million-row file.
+    let base = six_joint_csv(200);
+    let body: Vec<&str> = base
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .collect();
+    let mut million = String::from("joint,pose,marker,sample,angle_deg,x,y,z\n");
+    for copy in 0..10 {
+        for line in &body {
+            let (joint, rest) = line.split_once(',').expect("a row");
+            let joint: u32 = joint.parse().expect("joint");
+            million.push_str(&format!("{},{rest}\n", joint + 10 * copy));
+        }
+    }
+    let rows = body.len() as u64 * 10;
+    let mut group = c.benchmark_group("parse");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(rows));
+    group.bench_function("one_million_rows", |b| {
+        b.iter(|| {
+            parse_measurements(black_box(million.as_bytes()), Path::new("bench.csv"))
+                .expect("valid")
+        })
+    });
+    group.finish();
+}
+
+fn whole_dataset(c: &mut Criterion) {
+    let csv = six_joint_csv(200);
+    let options = SolveOptions::default();
+    let mut group = c.benchmark_group("six_joints_7_poses_12_markers_200_samples");
+    group.sample_size(20);
+    group.bench_function("parse_and_solve", |b| {
+        b.iter(|| {
+            let m = parse_measurements(black_box(csv.as_bytes()), Path::new("bench.csv"))
+                .expect("valid");
+            solve_paper(&m, &options).expect("solvable")
+        })
+    });
+    let m = parse_measurements(csv.as_bytes(), Path::new("bench.csv")).expect("valid");
+    group.bench_function("solve_only", |b| {
+        b.iter(|| solve_paper(black_box(&m), &options).expect("solvable"))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, one_pose, parse, whole_dataset);
+criterion_main!(benches);

@@ -225,8 +225,10 @@ pub fn dh_from_axes(
                 row.b_mm = Some((pair.foot_on_first - foot).dot(&line.direction));
             }
             if row.b_mm.is_some() && matches!(incoming, Some((_, true))) {
-                row.notes
-                    .push("b measured from the foot in Hayati's plane of the previous, parallel axis".to_string());
+                row.notes.push(
+                    "b measured from the foot in Hayati's plane of the previous, parallel axis"
+                        .to_string(),
+                );
             }
             outgoing = Some((pair.foot_on_second, pair.parallel));
         }

@@ -12,5 +12,5 @@ pub mod measurements;
 pub mod model;
 pub mod output;
 pub mod report;
-pub mod solver;
 pub mod simulate;
+pub mod solver;

@@ -12,11 +12,17 @@ use axiscal::measurements::read_measurements;
 use axiscal::model::load_urdf;
 use axiscal::output::write_atomic;
 use axiscal::report::render_text;
-use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv};
+use axiscal::simulate::{
+    Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
+};
 use axiscal::solver::SolveOptions;
 
 #[derive(Parser)]
-#[command(name = "axiscal", version, about = "Calibrates the joint axes of robot arms from 3D marker measurements")]
+#[command(
+    name = "axiscal",
+    version,
+    about = "Calibrates the joint axes of robot arms from 3D marker measurements"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -126,7 +132,10 @@ fn run_solve(args: SolveArgs) -> Result<()> {
         && path.exists()
         && !args.force
     {
-        bail!("{} already exists; pass --force to overwrite it", path.display());
+        bail!(
+            "{} already exists; pass --force to overwrite it",
+            path.display()
+        );
     }
     let measurements = read_measurements(&args.measurements)?;
     let model = args.model.as_deref().map(load_urdf).transpose()?;
@@ -155,14 +164,20 @@ fn run_solve(args: SolveArgs) -> Result<()> {
 
 fn run_simulate(args: SimulateArgs) -> Result<()> {
     if !(args.sigma.is_finite() && args.sigma >= 0.0) {
-        bail!("--sigma must be a non-negative number of mm, not {}", args.sigma);
+        bail!(
+            "--sigma must be a non-negative number of mm, not {}",
+            args.sigma
+        );
     }
     if args.samples == 0 {
         bail!("--samples must be at least 1");
     }
     for path in std::iter::once(&args.output).chain(args.truth.as_ref()) {
         if path.exists() && !args.force {
-            bail!("{} already exists; pass --force to overwrite it", path.display());
+            bail!(
+                "{} already exists; pass --force to overwrite it",
+                path.display()
+            );
         }
     }
     let robot = aid810_table2();
@@ -196,7 +211,8 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
             .axes(&base, &protocol.home_deg)
             .iter()
             .map(|(joint, Line { point, direction })| {
-                let nearest = Line::new(*point, *direction).nearest_point(&nalgebra::Vector3::zeros());
+                let nearest =
+                    Line::new(*point, *direction).nearest_point(&nalgebra::Vector3::zeros());
                 serde_json::json!({
                     "joint": joint,
                     "direction": [direction.x, direction.y, direction.z],

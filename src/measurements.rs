@@ -109,6 +109,15 @@ struct Accumulator {
     rows: Vec<(u32, u64)>,
 }
 
+/// What the previous row resolved to.
+#[derive(Clone, Copy)]
+struct LastRow {
+    joint: u32,
+    pose: u32,
+    commanded_deg: Option<f64>,
+    slot: usize,
+}
+
 struct PoseInfo {
     commanded_deg: Option<f64>,
     angle_line: u64,
@@ -119,7 +128,7 @@ struct PoseInfo {
 pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurements, InputError> {
     let mut csv = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
-        .trim(csv::Trim::All)
+        // Fields are trimmed as they are read: csv's own trimming rebuilds every record.
         .has_headers(false)
         .flexible(true)
         .from_reader(reader);
@@ -143,6 +152,8 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
     let mut accumulators: Vec<Accumulator> = Vec::new();
     let mut poses: HashMap<(u32, u32), PoseInfo> = HashMap::new();
     let mut rows = 0u64;
+    let mut last: Option<LastRow> = None;
+    let mut last_marker = 0u32;
 
     while let Some(line) = read_record(&mut csv, &mut record, path)? {
         if record.len() != names.len() {
@@ -159,7 +170,7 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
         }
         rows += 1;
         let field = |column: usize| -> Result<&str, InputError> {
-            std::str::from_utf8(&record[column]).map_err(|_| {
+            std::str::from_utf8(record[column].trim_ascii()).map_err(|_| {
                 InputError::new(
                     path,
                     "the field is not valid UTF-8 text",
@@ -198,12 +209,23 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
             None => None,
         };
 
-        let info = poses.entry((joint, pose)).or_insert(PoseInfo {
-            commanded_deg: commanded,
-            angle_line: line,
-            first_line: line,
-        });
-        if info.commanded_deg != commanded {
+        // Rows usually come grouped by pose and marker: skip the hash lookups while they do.
+        let same_pose = last.is_some_and(|l| l.joint == joint && l.pose == pose);
+        let pose_command = match last {
+            Some(l) if same_pose => l.commanded_deg,
+            _ => {
+                poses
+                    .entry((joint, pose))
+                    .or_insert(PoseInfo {
+                        commanded_deg: commanded,
+                        angle_line: line,
+                        first_line: line,
+                    })
+                    .commanded_deg
+            }
+        };
+        if pose_command != commanded {
+            let info = &poses[&(joint, pose)];
             return Err(InputError::new(
                 path,
                 format!(
@@ -218,28 +240,43 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
             .in_column("angle_deg"));
         }
 
-        let marker = match marker_ids.get(marker_name) {
-            Some(&id) => id,
-            None => {
-                let id = marker_names.len() as u32;
-                marker_ids.insert(marker_name.to_string(), id);
-                marker_names.push(marker_name.to_string());
-                id
+        let same_marker = last.is_some() && marker_names[last_marker as usize] == marker_name;
+        let marker = if same_marker {
+            last_marker
+        } else {
+            match marker_ids.get(marker_name) {
+                Some(&id) => id,
+                None => {
+                    let id = marker_names.len() as u32;
+                    marker_ids.insert(marker_name.to_string(), id);
+                    marker_names.push(marker_name.to_string());
+                    id
+                }
             }
         };
-        let slot = *slots.entry((joint, pose, marker)).or_insert_with(|| {
-            accumulators.push(Accumulator {
-                joint,
-                pose,
-                marker,
-                count: 0,
-                mean: Vector3::zeros(),
-                sum_sq_dev: 0.0,
-                missing: 0,
-                rows: Vec::new(),
-            });
-            accumulators.len() - 1
+        let slot = match last {
+            Some(l) if same_pose && same_marker => l.slot,
+            _ => *slots.entry((joint, pose, marker)).or_insert_with(|| {
+                accumulators.push(Accumulator {
+                    joint,
+                    pose,
+                    marker,
+                    count: 0,
+                    mean: Vector3::zeros(),
+                    sum_sq_dev: 0.0,
+                    missing: 0,
+                    rows: Vec::new(),
+                });
+                accumulators.len() - 1
+            }),
+        };
+        last = Some(LastRow {
+            joint,
+            pose,
+            commanded_deg: pose_command,
+            slot,
         });
+        last_marker = marker;
         let acc = &mut accumulators[slot];
         acc.rows.push((sample, line));
         if present {
@@ -260,7 +297,12 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
             "add one row per marker per sample",
         ));
     }
-    check_duplicates(&mut accumulators, &marker_names, columns.sample.is_some(), path)?;
+    check_duplicates(
+        &mut accumulators,
+        &marker_names,
+        columns.sample.is_some(),
+        path,
+    )?;
     assemble(accumulators, poses, marker_names, rows, path)
 }
 
@@ -297,7 +339,8 @@ fn parse_header(
             raw.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(raw)
         } else {
             raw
-        };
+        }
+        .trim_ascii();
         let name = std::str::from_utf8(raw).map_err(|_| {
             InputError::new(
                 path,

@@ -177,10 +177,7 @@ impl RobotModel {
                 frame *= joint.origin;
                 let axis = frame.rotation * joint.axis;
                 let line = Line::new(frame.translation.vector, axis);
-                let q = q_deg
-                    .get(joint.number as usize - 1)
-                    .copied()
-                    .unwrap_or(0.0);
+                let q = q_deg.get(joint.number as usize - 1).copied().unwrap_or(0.0);
                 frame *= UnitQuaternion::from_axis_angle(
                     &nalgebra::Unit::new_normalize(joint.axis),
                     q.to_radians(),

@@ -242,7 +242,10 @@ pub fn render_text(report: &Report) -> String {
             );
         }
     }
-    let _ = writeln!(out, "\nDenavit-Hartenberg parameters (* = not determined by the measured axes)");
+    let _ = writeln!(
+        out,
+        "\nDenavit-Hartenberg parameters (* = not determined by the measured axes)"
+    );
     match &report.nominal {
         None => {
             let _ = writeln!(

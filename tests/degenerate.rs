@@ -8,17 +8,29 @@ use axiscal::solver::{JointError, SolveOptions, solve_paper};
 use nalgebra::Vector3;
 
 /// The paper's wrist protocol on the Table 2 robot with the given markers (flange frame, mm).
-fn measure(markers: &[(String, Vector3<f64>)], protocol: &Protocol, sigma_mm: f64, seed: u64) -> Measurements {
+fn measure(
+    markers: &[(String, Vector3<f64>)],
+    protocol: &Protocol,
+    sigma_mm: f64,
+    seed: u64,
+) -> Measurements {
     let rows = simulate(
         &aid810_table2(),
         &paper_base_pose(),
         markers,
         protocol,
-        &Camera { sigma_mm, samples: 1 },
+        &Camera {
+            sigma_mm,
+            samples: 1,
+        },
         seed,
     );
     let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
-    parse_measurements(to_csv(&rows, &names, "", None).as_bytes(), Path::new("sim.csv")).expect("valid")
+    parse_measurements(
+        to_csv(&rows, &names, "", None).as_bytes(),
+        Path::new("sim.csv"),
+    )
+    .expect("valid")
 }
 
 fn markers(points: &[[f64; 3]]) -> Vec<(String, Vector3<f64>)> {
@@ -34,7 +46,10 @@ fn t_bracket() -> Vec<(String, Vector3<f64>)> {
 }
 
 fn one_joint(joint: u32) -> Protocol {
-    Protocol { joints: vec![joint], ..Protocol::paper_wrist() }
+    Protocol {
+        joints: vec![joint],
+        ..Protocol::paper_wrist()
+    }
 }
 
 fn solve_err(m: &Measurements) -> JointError {
@@ -43,7 +58,12 @@ fn solve_err(m: &Measurements) -> JointError {
 
 #[test]
 fn three_markers_are_too_few() {
-    let m = measure(&markers(&[[0.0, 0.0, 60.0], [100.0, 0.0, 60.0], [0.0, 100.0, 90.0]]), &one_joint(4), 0.0, 1);
+    let m = measure(
+        &markers(&[[0.0, 0.0, 60.0], [100.0, 0.0, 60.0], [0.0, 100.0, 90.0]]),
+        &one_joint(4),
+        0.0,
+        1,
+    );
     let e = solve_err(&m);
     assert_eq!(e.joint, 4);
     assert!(e.message.contains("only 3 marker(s)"), "{e}");
@@ -53,7 +73,13 @@ fn three_markers_are_too_few() {
 fn a_flat_plate_is_refused_with_its_condition() {
     // The paper's second experiment: 12 LEDs on a flat 150 x 150 mm plate.
     let plate: Vec<[f64; 3]> = (0..12)
-        .map(|i| [(i % 4) as f64 * 50.0 - 75.0, (i / 4) as f64 * 75.0 - 75.0, 60.0])
+        .map(|i| {
+            [
+                (i % 4) as f64 * 50.0 - 75.0,
+                (i / 4) as f64 * 75.0 - 75.0,
+                60.0,
+            ]
+        })
         .collect();
     let m = measure(&markers(&plate), &one_joint(4), 0.3, 2);
     let e = solve_err(&m);
@@ -64,16 +90,31 @@ fn a_flat_plate_is_refused_with_its_condition() {
 
 #[test]
 fn rotations_too_small_define_no_axis() {
-    let protocol = Protocol { joints: vec![5], steps: 3, step_deg: 0.2, ..Protocol::paper_wrist() };
+    let protocol = Protocol {
+        joints: vec![5],
+        steps: 3,
+        step_deg: 0.2,
+        ..Protocol::paper_wrist()
+    };
     let e = solve_err(&measure(&t_bracket(), &protocol, 0.0, 3));
     assert!(e.message.contains("no pose could be used"), "{e}");
     assert!(e.message.contains("below --min-rotation-deg"), "{e}");
     // With some large steps, only the tiny ones are rejected.
-    let mut options = SolveOptions::default();
-    options.min_rotation_deg = 0.5;
-    let protocol = Protocol { joints: vec![5], steps: 6, step_deg: 0.3, ..Protocol::paper_wrist() };
+    let options = SolveOptions {
+        min_rotation_deg: 0.5,
+        ..SolveOptions::default()
+    };
+    let protocol = Protocol {
+        joints: vec![5],
+        steps: 6,
+        step_deg: 0.3,
+        ..Protocol::paper_wrist()
+    };
     let axes = solve_paper(&measure(&t_bracket(), &protocol, 0.0, 3), &options).expect("solvable");
-    assert_eq!(axes[0].rejected.iter().map(|r| r.pose).collect::<Vec<_>>(), vec![1]);
+    assert_eq!(
+        axes[0].rejected.iter().map(|r| r.pose).collect::<Vec<_>>(),
+        vec![1]
+    );
     assert_eq!(axes[0].poses.len(), 5);
 }
 
@@ -85,7 +126,11 @@ fn a_swapped_marker_rejects_its_pose_by_name() {
     let rejected = &axes[0].rejected;
     assert_eq!(rejected.len(), 1, "{rejected:?}");
     assert_eq!(rejected[0].pose, 3);
-    assert!(rejected[0].reason.contains("L2, L5"), "{}", rejected[0].reason);
+    assert!(
+        rejected[0].reason.contains("L2, L5"),
+        "{}",
+        rejected[0].reason
+    );
     assert!(rejected[0].reason.contains("swapped"));
 }
 
@@ -124,9 +169,17 @@ fn poses_with_too_few_common_markers_are_rejected_with_the_reason() {
     let axis = &axes[0];
     assert_eq!(axis.rejected.len(), 1);
     assert_eq!(axis.rejected[0].pose, 4);
-    assert!(axis.rejected[0].reason.contains("only 3 marker(s) in common"));
+    assert!(
+        axis.rejected[0]
+            .reason
+            .contains("only 3 marker(s) in common")
+    );
     // Pose 2 lost one marker and still solves, with 4.
-    let pose2 = axis.poses.iter().find(|p| p.pose == 2).expect("pose 2 used");
+    let pose2 = axis
+        .poses
+        .iter()
+        .find(|p| p.pose == 2)
+        .expect("pose 2 used");
     assert_eq!(pose2.markers, 4);
     assert!(pose2.rms_residual_mm < 1e-9);
 }
@@ -134,8 +187,10 @@ fn poses_with_too_few_common_markers_are_rejected_with_the_reason() {
 #[test]
 fn the_polar_error_threshold_is_applied() {
     let m = measure(&t_bracket(), &one_joint(4), 0.3, 8);
-    let mut options = SolveOptions::default();
-    options.max_polar_error = 1e-6;
+    let options = SolveOptions {
+        max_polar_error: 1e-6,
+        ..SolveOptions::default()
+    };
     let e = solve_paper(&m, &options).expect_err("every pose fails the threshold");
     assert!(e.message.contains("above --max-polar-error"), "{e}");
 }

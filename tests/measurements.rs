@@ -56,12 +56,23 @@ fn column_order_is_free_and_comments_and_blank_lines_are_skipped() {
 }
 
 #[test]
+fn spaces_around_fields_are_ignored() {
+    let m =
+        parse("joint , pose, marker ,x,y,z\n 1, 0, A , 1.5, -2 ,3\n1,1,A,1,2,3\n").expect("valid");
+    let a = m.joints[0].poses[0].markers[0].as_ref().expect("A seen");
+    assert_eq!(a.position, nalgebra::Vector3::new(1.5, -2.0, 3.0));
+    assert_eq!(m.marker_names, vec!["A"]);
+}
+
+#[test]
 fn samples_are_averaged_with_their_spread() {
     let mut text = String::from("joint,pose,marker,sample,x,y,z\n");
     for pose in 0..2 {
         for marker in ["A", "B"] {
             // Samples at +-1 mm along x about (10, 20, 30): mean exact, spread 1 mm.
-            text.push_str(&format!("2,{pose},{marker},0,9,20,30\n2,{pose},{marker},1,11,20,30\n"));
+            text.push_str(&format!(
+                "2,{pose},{marker},0,9,20,30\n2,{pose},{marker},1,11,20,30\n"
+            ));
         }
     }
     let m = parse(&text).expect("valid");
@@ -83,10 +94,16 @@ fn missing_markers_are_left_out_of_their_pose() {
 ";
     let m = parse(text).expect("valid");
     let pose = &m.joints[0].poses[1];
-    assert!(pose.markers[0].is_none(), "A has only an empty row in pose 1");
+    assert!(
+        pose.markers[0].is_none(),
+        "A has only an empty row in pose 1"
+    );
     assert_eq!(pose.markers[1].as_ref().expect("B seen").samples, 1);
     assert_eq!(pose.missing_samples, 2);
-    assert!(m.joints[0].poses[0].markers[2].is_none(), "C is not in pose 0");
+    assert!(
+        m.joints[0].poses[0].markers[2].is_none(),
+        "C is not in pose 0"
+    );
     assert_eq!(pose.seen().collect::<Vec<_>>(), vec![1, 2]);
 }
 
@@ -96,7 +113,10 @@ fn a_non_numeric_coordinate_names_line_and_column() {
     assert_eq!(e.line, Some(3));
     assert_eq!(e.column.as_deref(), Some("y"));
     let text = e.to_string();
-    assert!(text.starts_with("m.csv:3, column 'y': 'two' is not a number"), "{text}");
+    assert!(
+        text.starts_with("m.csv:3, column 'y': 'two' is not a number"),
+        "{text}"
+    );
     assert!(text.contains("hint:"));
 }
 
@@ -132,9 +152,15 @@ fn an_angle_that_changes_within_a_pose_is_refused() {
 
 #[test]
 fn duplicate_rows_are_refused_with_both_lines() {
-    let e = parse_err(b"joint,pose,marker,sample,x,y,z\n1,0,A,0,1,2,3\n1,0,B,0,1,2,3\n1,0,A,0,1,2,3\n");
+    let e =
+        parse_err(b"joint,pose,marker,sample,x,y,z\n1,0,A,0,1,2,3\n1,0,B,0,1,2,3\n1,0,A,0,1,2,3\n");
     assert_eq!(e.line, Some(4));
-    assert!(e.message.contains("sample 0 appears twice (also on line 2)"), "{}", e.message);
+    assert!(
+        e.message
+            .contains("sample 0 appears twice (also on line 2)"),
+        "{}",
+        e.message
+    );
     // Without a sample column a repeated marker is a duplicate, and the hint says what to add.
     let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,1,2,3\n1,0,A,1,2,3\n");
     assert_eq!(e.line, Some(3));
@@ -144,7 +170,11 @@ fn duplicate_rows_are_refused_with_both_lines() {
 #[test]
 fn a_joint_needs_a_reference_and_a_second_pose() {
     let e = parse_err(b"joint,pose,marker,x,y,z\n1,0,A,1,2,3\n1,0,B,1,2,3\n");
-    assert!(e.message.contains("joint 1 has only one pose"), "{}", e.message);
+    assert!(
+        e.message.contains("joint 1 has only one pose"),
+        "{}",
+        e.message
+    );
     assert_eq!(e.line, Some(2));
     let e = parse_err(b"joint,pose,marker,x,y,z\n1,1,A,1,2,3\n1,2,A,1,2,3\n");
     assert!(e.message.contains("no pose 0"), "{}", e.message);
@@ -156,7 +186,11 @@ fn the_column_set_is_checked() {
     assert!(e.message.contains("unknown column 'temperature'"));
     assert_eq!(e.line, Some(1));
     let e = parse_err(b"joint,pose,x,y,z\n1,0,1,2,3\n");
-    assert!(e.message.contains("lacks the column(s) marker"), "{}", e.message);
+    assert!(
+        e.message.contains("lacks the column(s) marker"),
+        "{}",
+        e.message
+    );
     let e = parse_err(b"joint,pose,marker,x,x,y,z\n");
     assert!(e.message.contains("'x' appears twice"));
     // A file without a header: its first row is read as one and found wanting.
@@ -174,7 +208,11 @@ fn the_column_set_is_checked() {
 fn empty_inputs_are_refused() {
     assert!(parse_err(b"").message.contains("empty"));
     assert!(parse_err(b"# only a comment\n\n").message.contains("empty"));
-    assert!(parse_err(b"joint,pose,marker,x,y,z\n").message.contains("no data rows"));
+    assert!(
+        parse_err(b"joint,pose,marker,x,y,z\n")
+            .message
+            .contains("no data rows")
+    );
 }
 
 #[test]
@@ -203,7 +241,10 @@ fn a_missing_file_is_a_clear_error() {
 fn the_bundled_measurements_parse() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/aid810_wrist.csv");
     let m = read_measurements(&path).expect("bundled data are valid");
-    assert_eq!(m.joints.iter().map(|j| j.joint).collect::<Vec<_>>(), vec![3, 4, 5, 6]);
+    assert_eq!(
+        m.joints.iter().map(|j| j.joint).collect::<Vec<_>>(),
+        vec![3, 4, 5, 6]
+    );
     for joint in &m.joints {
         assert_eq!(joint.poses.len(), 7);
         for pose in &joint.poses {

@@ -15,8 +15,18 @@ fn aid810() -> PathBuf {
 fn the_aid810_urdf_gives_the_papers_table_1() {
     let model = load_urdf(&aid810()).expect("the bundled model loads");
     let names: Vec<&str> = model.chain.iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(names, ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"]);
-    let rows = dh_from_axes(&model.axes(&[]), None, Some(Vector3::zeros()), &DhOptions::default());
+    assert_eq!(
+        names,
+        [
+            "joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"
+        ]
+    );
+    let rows = dh_from_axes(
+        &model.axes(&[]),
+        None,
+        Some(Vector3::zeros()),
+        &DhOptions::default(),
+    );
     // Table 1: a = 0, 670, 0, 0, 0; alpha = 90, 0, 90, 90, 90. b1 = 785 from the base origin;
     // b2 is undefined (axes 2 and 3 are parallel); b3 = 0 from Hayati's plane; b4 = 950, b5 = 90.
     let a = [0.0, 670.0, 0.0, 0.0, 0.0];
@@ -26,7 +36,10 @@ fn the_aid810_urdf_gives_the_papers_table_1() {
     for (i, row) in rows.iter().enumerate() {
         assert_eq!(row.joint, i as u32 + 1);
         assert!((row.a_mm.expect("a") - a[i]).abs() < 1e-9, "{row:?}");
-        assert!((row.alpha_deg.expect("alpha") - alpha[i]).abs() < 1e-9, "{row:?}");
+        assert!(
+            (row.alpha_deg.expect("alpha") - alpha[i]).abs() < 1e-9,
+            "{row:?}"
+        );
         match (row.b_mm, b[i]) {
             (Some(got), Some(want)) => assert!((got - want).abs() < 1e-9, "{row:?}"),
             (None, None) => assert!(row.beta_deg.expect("beta for parallel axes").abs() < 1e-9),
@@ -50,12 +63,19 @@ fn the_urdf_chain_matches_the_dh_chain_at_any_configuration() {
     ]) {
         (link.a_mm, link.b_mm, link.alpha_deg) = (a, b, alpha);
     }
-    for q in [[0.0; 6], [10.0, -20.0, 35.0, 50.0, -60.0, 70.0], [170.0, 90.0, -100.0, -45.0, 120.0, 5.0]] {
+    for q in [
+        [0.0; 6],
+        [10.0, -20.0, 35.0, 50.0, -60.0, 70.0],
+        [170.0, 90.0, -100.0, -45.0, 120.0, 5.0],
+    ] {
         let from_urdf = model.axes(&q);
         let from_dh = nominal.axes(&Isometry3::identity(), &q);
         for ((j, u), (k, d)) in from_urdf.iter().zip(&from_dh) {
             assert_eq!(j, k);
-            assert!((u.direction - d.direction).norm() < 1e-12, "joint {j} at {q:?}");
+            assert!(
+                (u.direction - d.direction).norm() < 1e-12,
+                "joint {j} at {q:?}"
+            );
             assert!((u.point - d.point).norm() < 1e-9, "joint {j} at {q:?}");
         }
     }
@@ -85,6 +105,8 @@ fn bad_urdf_files_are_clear_errors() {
            <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
     );
     assert!(message.contains("zero axis"), "{message}");
-    let missing = load_urdf(Path::new("/nonexistent.urdf")).expect_err("missing").to_string();
+    let missing = load_urdf(Path::new("/nonexistent.urdf"))
+        .expect_err("missing")
+        .to_string();
     assert!(missing.contains("cannot read"), "{missing}");
 }

@@ -5,9 +5,9 @@ use std::path::Path;
 use axiscal::dh::{DhOptions, DhRow, Line, dh_from_axes};
 use axiscal::kinematics::{DhChain, DhLink};
 use axiscal::measurements::{JointMeasurements, MarkerObservation, Pose};
+use axiscal::solver::SolveOptions;
 use axiscal::solver::checks::{centroid, cloud_singular_values, condition_number};
 use axiscal::solver::paper::solve_joint_paper;
-use axiscal::solver::SolveOptions;
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
@@ -38,7 +38,8 @@ fn observation(position: Vector3<f64>) -> Option<MarkerObservation> {
 /// The poses of one joint turning about `axis` by `angles_deg` from the reference markers.
 fn joint_data(axis: &Line, markers: &[Vector3<f64>], angles_deg: &[f64]) -> JointMeasurements {
     let pose = |number: u32, angle: f64| {
-        let r = Rotation3::from_axis_angle(&Unit::new_normalize(axis.direction), angle.to_radians());
+        let r =
+            Rotation3::from_axis_angle(&Unit::new_normalize(axis.direction), angle.to_radians());
         Pose {
             pose: number,
             commanded_deg: Some(angle),
@@ -144,9 +145,24 @@ fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
     for alpha in [-120.0, -60.0, 60.0, 120.0] {
         let chain = DhChain {
             links: vec![
-                DhLink { a_mm: 100.0, b_mm: 50.0, alpha_deg: 90.0, theta_offset_deg: 0.0 },
-                DhLink { a_mm: 0.0, b_mm: 300.0, alpha_deg: alpha, theta_offset_deg: 20.0 },
-                DhLink { a_mm: 0.0, b_mm: 0.0, alpha_deg: 0.0, theta_offset_deg: 0.0 },
+                DhLink {
+                    a_mm: 100.0,
+                    b_mm: 50.0,
+                    alpha_deg: 90.0,
+                    theta_offset_deg: 0.0,
+                },
+                DhLink {
+                    a_mm: 0.0,
+                    b_mm: 300.0,
+                    alpha_deg: alpha,
+                    theta_offset_deg: 20.0,
+                },
+                DhLink {
+                    a_mm: 0.0,
+                    b_mm: 0.0,
+                    alpha_deg: 0.0,
+                    theta_offset_deg: 0.0,
+                },
             ],
         };
         let axes = chain.axes(&Isometry3::identity(), &[10.0, -30.0, 0.0]);
@@ -160,7 +176,10 @@ fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
         }];
         let rows = dh_from_axes(&axes, Some(&nominal), None, &DhOptions::default());
         let row = &rows[1];
-        assert!((row.alpha_deg.expect("alpha") - alpha).abs() < 1e-9, "{row:?}");
+        assert!(
+            (row.alpha_deg.expect("alpha") - alpha).abs() < 1e-9,
+            "{row:?}"
+        );
         assert!(row.a_mm.expect("a") < 1e-9);
         assert!((row.b_mm.expect("b") - 300.0).abs() < 1e-9);
         assert!(row.notes[0].contains("nominal"), "{:?}", row.notes);
@@ -181,23 +200,40 @@ fn parallel_neighbours_have_no_b_but_hayati_beta() {
         // Frame 2: X2 = +x, Z2 = -y, Y2 = Z2 x X2 = +z. Axis 3 from Tx(670) Rx(alpha) Ry(beta).
         let (x2, y2) = (Vector3::x(), z2_dir.cross(&Vector3::x()));
         let (alpha, beta) = (alpha_deg.to_radians(), beta_deg.to_radians());
-        let local = Vector3::new(beta.sin(), -alpha.sin() * beta.cos(), alpha.cos() * beta.cos());
+        let local = Vector3::new(
+            beta.sin(),
+            -alpha.sin() * beta.cos(),
+            alpha.cos() * beta.cos(),
+        );
         let z3_dir = x2 * local.x + y2 * local.y + z2_dir * local.z;
         let z3 = Line::new(o2 + x2 * 670.0 + z3_dir * 40.0, z3_dir);
-        let rows = dh_from_axes(&[(1, z1), (2, z2), (3, z3)], None, None, &DhOptions::default());
+        let rows = dh_from_axes(
+            &[(1, z1), (2, z2), (3, z3)],
+            None,
+            None,
+            &DhOptions::default(),
+        );
         let row = &rows[1];
         assert_eq!(row.joint, 2);
         assert!(row.b_mm.is_none(), "b undefined for parallel neighbours");
         assert!((row.a_mm.expect("a") - 670.0).abs() < 1e-9, "{row:?}");
-        assert!((row.alpha_deg.expect("alpha") - alpha_deg).abs() < 1e-9, "{row:?}");
-        assert!((row.beta_deg.expect("beta") - beta_deg).abs() < 1e-9, "{row:?}");
+        assert!(
+            (row.alpha_deg.expect("alpha") - alpha_deg).abs() < 1e-9,
+            "{row:?}"
+        );
+        assert!(
+            (row.beta_deg.expect("beta") - beta_deg).abs() < 1e-9,
+            "{row:?}"
+        );
         assert!(row.notes.iter().any(|n| n.contains("Hayati")));
     }
 }
 
 #[test]
 fn noise_free_simulation_recovers_the_papers_table_2() {
-    use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv};
+    use axiscal::simulate::{
+        Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
+    };
     let robot = aid810_table2();
     let markers = t_bracket();
     let rows = simulate(
@@ -205,7 +241,10 @@ fn noise_free_simulation_recovers_the_papers_table_2() {
         &paper_base_pose(),
         &markers,
         &Protocol::paper_wrist(),
-        &Camera { sigma_mm: 0.0, samples: 1 },
+        &Camera {
+            sigma_mm: 0.0,
+            samples: 1,
+        },
         7,
     );
     let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
@@ -219,18 +258,69 @@ fn noise_free_simulation_recovers_the_papers_table_2() {
         &Default::default(),
     )
     .expect("noise-free data solve");
-    let row = |j: u32| report.dh.iter().find(|r| r.joint == j).expect("row present");
+    let row = |j: u32| {
+        report
+            .dh
+            .iter()
+            .find(|r| r.joint == j)
+            .expect("row present")
+    };
     let close = |got: Option<f64>, want: f64| (got.expect("defined") - want).abs() < 1e-9;
     assert!(close(row(3).alpha_deg, 89.6));
-    assert!(row(3).b_mm.is_none(), "b3 needs axis 2, which was not measured");
+    assert!(
+        row(3).b_mm.is_none(),
+        "b3 needs axis 2, which was not measured"
+    );
     assert!(close(row(4).a_mm, 5.9) && close(row(4).b_mm, 962.1) && close(row(4).alpha_deg, 93.7));
     assert!(close(row(5).a_mm, 9.3) && close(row(5).b_mm, 97.3) && close(row(5).alpha_deg, 93.2));
     let truth = robot.axes(&paper_base_pose(), &Protocol::paper_wrist().home_deg);
     for axis in &report.axes {
-        let (_, line) = truth.iter().find(|(j, _)| *j == axis.joint).expect("true axis");
+        let (_, line) = truth
+            .iter()
+            .find(|(j, _)| *j == axis.joint)
+            .expect("true axis");
         let d = Vector3::from(axis.direction);
         assert!((d - line.direction).norm() < 1e-9, "joint {}", axis.joint);
         let p = Vector3::from(axis.point);
         assert!((p - line.nearest_point(&Vector3::zeros())).norm() < 1e-9);
+    }
+}
+
+#[test]
+fn without_commanded_angles_the_first_pose_orients_the_axis() {
+    let axis = Line::new(
+        Vector3::new(100.0, -50.0, 300.0),
+        Vector3::new(0.2, 0.9, -0.3),
+    );
+    let markers: Vec<Vector3<f64>> = [
+        [0.0, 0.0, 0.0],
+        [150.0, 0.0, 0.0],
+        [0.0, 120.0, 0.0],
+        [0.0, 0.0, 90.0],
+        [60.0, 60.0, 60.0],
+    ]
+    .iter()
+    .map(|p| Vector3::from(*p) + Vector3::new(200.0, 0.0, 0.0))
+    .collect();
+    let names: Vec<String> = (0..5).map(|i| format!("M{i}")).collect();
+    for (angles, flipped) in [
+        (vec![10.0, -20.0, 35.0], false),
+        (vec![-10.0, -20.0, 5.0], true),
+    ] {
+        let mut data = joint_data(&axis, &markers, &angles);
+        for pose in &mut data.poses {
+            pose.commanded_deg = None;
+        }
+        let estimate = solve_joint_paper(&data, &names, &SolveOptions::default()).expect("solves");
+        let sign = if flipped { -1.0 } else { 1.0 };
+        assert!((estimate.direction - axis.direction * sign).norm() < 1e-9);
+        for (fit, angle) in estimate.poses.iter().zip(&angles) {
+            assert!(
+                (fit.angle_deg - angle * sign).abs() < 1e-9,
+                "{} vs {angle}",
+                fit.angle_deg
+            );
+            assert_eq!(fit.commanded_deg, None);
+        }
     }
 }

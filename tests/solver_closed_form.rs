@@ -1,8 +1,6 @@
 //! Closed-form checks of every step of the paper's pipeline.
 
-use axiscal::solver::checks::{
-    centroid, cloud_singular_values, condition_number, rigidity_check,
-};
+use axiscal::solver::checks::{centroid, cloud_singular_values, condition_number, rigidity_check};
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::paper::{
     axis_point, axis_point_rhs, fit_rotation, least_squares_map, mean_direction,
@@ -51,7 +49,10 @@ fn householder_least_squares_matches_svd() {
                 .expect("full rank");
             // And the defining property: the residual is orthogonal to the columns of A.
             let residual = &a * DVector::from_column_slice(x.as_slice()) - DVector::from_vec(b);
-            assert!((a.transpose() * residual).amax() < 1e-9, "normal equations violated");
+            assert!(
+                (a.transpose() * residual).amax() < 1e-9,
+                "normal equations violated"
+            );
             for i in 0..3 {
                 assert!(
                     (x[i] - reference[i]).abs() <= 1e-12 * (1.0 + reference[i].abs()),
@@ -97,7 +98,10 @@ fn higham_polar_factor_agrees_with_svd_to_1e14() {
                 < 1e-14
         );
     }
-    assert!(worst < 1e-14, "largest deviation from the SVD polar factor: {worst:e}");
+    assert!(
+        worst < 1e-14,
+        "largest deviation from the SVD polar factor: {worst:e}"
+    );
     assert!(most_iterations <= 10, "{most_iterations} iterations");
 }
 
@@ -109,7 +113,11 @@ fn higham_converges_fast_on_ill_conditioned_matrices() {
         let v = random_rotation(&mut rng).into_inner();
         let s = Matrix3::from_diagonal(&Vector3::new(1.0, 0.5, 10f64.powi(-exponent)));
         let polar = polar_decomposition(&(u * s * v)).expect("nonsingular");
-        assert!(polar.iterations <= 12, "cond 1e{exponent}: {} iterations", polar.iterations);
+        assert!(
+            polar.iterations <= 12,
+            "cond 1e{exponent}: {} iterations",
+            polar.iterations
+        );
         assert!((polar.orthogonal - u * v).abs().max() < 1e-10);
     }
 }
@@ -124,7 +132,11 @@ fn polar_of_a_rotation_is_itself_with_zero_error() {
     assert!(polar.is_rotation());
     // A reflection is orthogonal too, but not a rotation.
     let mirror = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0)) * r;
-    assert!(!polar_decomposition(&mirror).expect("nonsingular").is_rotation());
+    assert!(
+        !polar_decomposition(&mirror)
+            .expect("nonsingular")
+            .is_rotation()
+    );
     assert!(polar_decomposition(&Matrix3::zeros()).is_none());
     assert!(polar_decomposition(&Matrix3::from_element(f64::NAN)).is_none());
 }
@@ -150,12 +162,28 @@ fn vect_of_a_rotation_is_axis_times_sine() {
 fn axis_and_angle_are_accurate_from_tiny_angles_to_180_degrees() {
     let mut rng = ChaCha8Rng::seed_from_u64(15);
     let pi = std::f64::consts::PI;
-    for phi in [1e-9, 1e-6, 1e-3, 0.1, 1.0, pi / 2.0, 2.0, 3.0, pi - 1e-4, pi - 1e-8, pi] {
+    for phi in [
+        1e-9,
+        1e-6,
+        1e-3,
+        0.1,
+        1.0,
+        pi / 2.0,
+        2.0,
+        3.0,
+        pi - 1e-4,
+        pi - 1e-8,
+        pi,
+    ] {
         for _ in 0..50 {
             let axis = random_vector(&mut rng, 1.0).normalize();
             let r = Rotation3::from_axis_angle(&Unit::new_normalize(axis), phi).into_inner();
             let got = axis_angle(&r).expect("not the identity");
-            assert!((got.angle - phi).abs() <= 4e-16 * phi.max(1.0) * 8.0, "phi {phi}: angle {}", got.angle);
+            assert!(
+                (got.angle - phi).abs() <= 4e-16 * phi.max(1.0) * 8.0,
+                "phi {phi}: angle {}",
+                got.angle
+            );
             // At exactly 180 degrees +e and -e are the same rotation.
             let error = if phi == pi {
                 (got.axis - axis).norm().min((got.axis + axis).norm())
@@ -207,7 +235,10 @@ fn a_mirrored_cloud_is_a_reflection_not_a_rotation() {
     let points: Vec<Vector3<f64>> = (0..6).map(|_| random_vector(&mut rng, 100.0)).collect();
     let c = centroid(&points);
     let reference: Vec<Vector3<f64>> = points.iter().map(|p| p - c).collect();
-    let moved: Vec<Vector3<f64>> = reference.iter().map(|r| Vector3::new(r.x, r.y, -r.z)).collect();
+    let moved: Vec<Vector3<f64>> = reference
+        .iter()
+        .map(|r| Vector3::new(r.x, r.y, -r.z))
+        .collect();
     let qr = ThinQr::new(&reference).expect("rows");
     assert!(matches!(
         fit_rotation(&qr, &reference, &moved),
@@ -224,7 +255,10 @@ fn screw(
     shift: f64,
 ) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
     let o = Rotation3::from_axis_angle(&Unit::new_normalize(*e), angle).into_inner();
-    let moved = points.iter().map(|p| o * (p - s0) + s0 + e * shift).collect();
+    let moved = points
+        .iter()
+        .map(|p| o * (p - s0) + s0 + e * shift)
+        .collect();
     (o, moved)
 }
 
@@ -235,7 +269,9 @@ fn corrected_eq_10b_recovers_the_axis_point_under_axial_shift() {
     let on_axis = Vector3::new(400.0, -120.0, 900.0);
     // The point of the axis nearest the origin.
     let s0 = on_axis - e * on_axis.dot(&e);
-    let points: Vec<Vector3<f64>> = (0..5).map(|_| on_axis + random_vector(&mut rng, 150.0)).collect();
+    let points: Vec<Vector3<f64>> = (0..5)
+        .map(|_| on_axis + random_vector(&mut rng, 150.0))
+        .collect();
     let c = centroid(&points);
     let mut rotations = Vec::new();
     let mut corrected = Vec::new();
@@ -269,7 +305,10 @@ fn corrected_eq_10b_recovers_the_axis_point_under_axial_shift() {
             .sqrt()
     };
     assert!(residual(&corrected, &point) < 1e-9);
-    let expected: f64 = (1..=6).map(|k| (5.0 * k as f64).powi(2)).sum::<f64>().sqrt();
+    let expected: f64 = (1..=6)
+        .map(|k| (5.0 * k as f64).powi(2))
+        .sum::<f64>()
+        .sqrt();
     let wrong = axis_point(&rotations, &printed, &e).expect("solvable");
     assert!((residual(&printed, &wrong) - expected).abs() < 1e-9);
 }
@@ -284,7 +323,10 @@ fn mean_direction_is_the_normalised_mean() {
 
 #[test]
 fn cloud_condition_separates_a_bent_bracket_from_a_flat_plate() {
-    let bent: Vec<Vector3<f64>> = axiscal::simulate::t_bracket().into_iter().map(|(_, p)| p).collect();
+    let bent: Vec<Vector3<f64>> = axiscal::simulate::t_bracket()
+        .into_iter()
+        .map(|(_, p)| p)
+        .collect();
     let c = centroid(&bent);
     let centred: Vec<Vector3<f64>> = bent.iter().map(|p| p - c).collect();
     let s = cloud_singular_values(&centred);
@@ -292,14 +334,26 @@ fn cloud_condition_separates_a_bent_bracket_from_a_flat_plate() {
     assert!(condition_number(&s) < 10.0, "{s:?}");
     // 12 LEDs on a flat 150 x 150 plate, 0.1 mm out of plane.
     let flat: Vec<Vector3<f64>> = (0..12)
-        .map(|i| Vector3::new((i % 4) as f64 * 50.0, (i / 4) as f64 * 75.0, if i % 2 == 0 { 0.1 } else { -0.1 }))
+        .map(|i| {
+            Vector3::new(
+                (i % 4) as f64 * 50.0,
+                (i / 4) as f64 * 75.0,
+                if i % 2 == 0 { 0.1 } else { -0.1 },
+            )
+        })
         .collect();
     let c = centroid(&flat);
     let centred: Vec<Vector3<f64>> = flat.iter().map(|p| p - c).collect();
     assert!(condition_number(&cloud_singular_values(&centred)) > 100.0);
     // Singular values of a cube's corners (side 2) centred: each sqrt(8).
     let cube: Vec<Vector3<f64>> = (0..8)
-        .map(|i| Vector3::new((i & 1) as f64 * 2.0 - 1.0, ((i >> 1) & 1) as f64 * 2.0 - 1.0, ((i >> 2) & 1) as f64 * 2.0 - 1.0))
+        .map(|i| {
+            Vector3::new(
+                (i & 1) as f64 * 2.0 - 1.0,
+                ((i >> 1) & 1) as f64 * 2.0 - 1.0,
+                ((i >> 2) & 1) as f64 * 2.0 - 1.0,
+            )
+        })
         .collect();
     for v in cloud_singular_values(&cube) {
         assert!((v - 8f64.sqrt()).abs() < 1e-12);
@@ -314,7 +368,10 @@ fn rigidity_check_names_the_swapped_markers() {
         .map(|_| {
             let r = random_rotation(&mut rng);
             let t = random_vector(&mut rng, 500.0);
-            markers.iter().map(|m| Some(r * m + t + random_vector(&mut rng, 0.05))).collect()
+            markers
+                .iter()
+                .map(|m| Some(r * m + t + random_vector(&mut rng, 0.05)))
+                .collect()
         })
         .collect();
     let clean = rigidity_check(&poses, 8.0);

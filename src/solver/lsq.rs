@@ -45,7 +45,11 @@ impl ThinQr {
             for (j, col) in rest.iter().enumerate() {
                 r[(k, k + 1 + j)] = col[k];
             }
-            reflectors[k] = if vnorm2 > 0.0 { (v, vnorm2) } else { (Vec::new(), 0.0) };
+            reflectors[k] = if vnorm2 > 0.0 {
+                (v, vnorm2)
+            } else {
+                (Vec::new(), 0.0)
+            };
         }
         Some(ThinQr {
             rows: m,

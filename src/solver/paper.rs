@@ -9,9 +9,7 @@ use super::checks::{centroid, cloud_singular_values, condition_number, rigidity_
 use super::lsq::ThinQr;
 use super::polar::polar_decomposition;
 use super::rotation::axis_angle;
-use super::{
-    AxisEstimate, JointError, PoseFit, RejectedPose, SampleSummary, SolveOptions,
-};
+use super::{AxisEstimate, JointError, PoseFit, RejectedPose, SampleSummary, SolveOptions};
 use crate::measurements::{JointMeasurements, Measurements};
 
 /// Markers needed for an overdetermined, non-degenerate Q: the paper's m > 3.
@@ -174,9 +172,8 @@ pub fn solve_joint_paper(
             "mount more markers on the bracket, or check that pose 0 of this joint saw them all",
         ));
     }
-    let position = |pose: &crate::measurements::Pose, id: usize| {
-        pose.markers[id].as_ref().map(|o| o.position)
-    };
+    let position =
+        |pose: &crate::measurements::Pose, id: usize| pose.markers[id].as_ref().map(|o| o.position);
     let reference_points: Vec<Vector3<f64>> = reference_ids
         .iter()
         .map(|&id| position(reference, id).expect("reference ids are seen markers"))
@@ -208,7 +205,11 @@ pub fn solve_joint_paper(
     let mut rejected: Vec<RejectedPose> = Vec::new();
     let mut bad_pose = vec![false; joint.poses.len()];
     for violation in &rigidity.violations {
-        let ids: Vec<usize> = violation.markers.iter().map(|&i| reference_ids[i]).collect();
+        let ids: Vec<usize> = violation
+            .markers
+            .iter()
+            .map(|&i| reference_ids[i])
+            .collect();
         let what = format!(
             "distances from marker(s) {} differ from the other poses by up to {:.3} mm (noise level {:.3} mm): \
              a swapped, moved or misidentified marker",

@@ -1,0 +1,203 @@
+//! The command line as a user runs it: real files in, real files out, clear errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn axiscal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn bundled() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/aid810_wrist.csv")
+}
+
+#[test]
+fn solve_prints_the_table_and_writes_the_json_contract() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = dir.path().join("report.json");
+    let out = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8 path"),
+        "--method",
+        "paper",
+        "--model",
+        "models/motoman_aid810.urdf",
+        "-o",
+        report.to_str().expect("utf-8 path"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("Denavit-Hartenberg"), "{stdout}");
+    assert!(stdout.contains("a nom"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("report written"))
+            .expect("valid JSON");
+    assert_eq!(json["method"], "paper");
+    let axes = json["axes"].as_array().expect("axes");
+    assert_eq!(axes.len(), 4);
+    for axis in axes {
+        let d: Vec<f64> = axis["direction"]
+            .as_array()
+            .expect("direction")
+            .iter()
+            .map(|v| v.as_f64().expect("number"))
+            .collect();
+        assert!(
+            (d.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-12,
+            "unit direction"
+        );
+        assert_eq!(axis["point"].as_array().expect("point").len(), 3);
+        let poses = axis["poses"].as_array().expect("poses");
+        assert_eq!(poses.len(), 6);
+        for key in [
+            "pose",
+            "angle_deg",
+            "commanded_deg",
+            "polar_error",
+            "rms_residual_mm",
+            "markers",
+        ] {
+            assert!(poses[0].get(key).is_some(), "pose field {key}");
+        }
+        // Each pose turned 10 deg further, measured within a fraction of a degree.
+        for (k, pose) in poses.iter().enumerate() {
+            let measured = pose["angle_deg"].as_f64().expect("angle");
+            assert!((measured - 10.0 * (k + 1) as f64).abs() < 0.5, "{measured}");
+        }
+    }
+    let dh = json["dh"].as_array().expect("dh");
+    let joint4 = dh.iter().find(|r| r["joint"] == 4).expect("joint 4 row");
+    for key in ["a_mm", "b_mm", "alpha_deg"] {
+        assert!(joint4[key].is_number(), "{key} of joint 4");
+    }
+    let joint3 = dh.iter().find(|r| r["joint"] == 3).expect("joint 3 row");
+    assert!(
+        joint3["b_mm"].is_null(),
+        "b3 cannot be computed without axis 2"
+    );
+    assert!(json["nominal"]["dh"].is_array());
+
+    // Refuses to overwrite without --force, and leaves the file as it was.
+    let before = std::fs::read(&report).expect("report");
+    let again = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8"),
+        "-o",
+        report.to_str().expect("utf-8"),
+    ]);
+    assert!(!again.status.success());
+    assert!(
+        text(&again.stderr).contains("--force"),
+        "{}",
+        text(&again.stderr)
+    );
+    assert_eq!(std::fs::read(&report).expect("report"), before);
+    let forced = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8"),
+        "-o",
+        report.to_str().expect("utf-8"),
+        "--force",
+    ]);
+    assert!(forced.status.success());
+    // No temporary file is left behind.
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["report.json"]);
+}
+
+#[test]
+fn bad_input_is_an_error_message_not_a_panic() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(
+        &bad,
+        "joint,pose,marker,x,y,z\n1,0,A,1,2,3\n1,1,A,1,oops,3\n",
+    )
+    .expect("write");
+    let out = axiscal(&["solve", bad.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("bad.csv:3, column 'y': 'oops' is not a number"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+
+    let out = axiscal(&["solve", "/nonexistent.csv"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("cannot open"));
+
+    let out = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8"),
+        "--model",
+        "/nonexistent.urdf",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("cannot read the URDF"));
+
+    let out = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8"),
+        "--max-polar-error",
+        "-1",
+    ]);
+    assert!(!out.status.success());
+    assert!(!text(&out.stderr).contains("panicked"));
+}
+
+#[test]
+fn simulate_is_deterministic_and_refuses_to_overwrite() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let a = dir.path().join("a.csv");
+    let b = dir.path().join("b.csv");
+    let truth = dir.path().join("truth.json");
+    for (path, extra) in [(&a, Some(&truth)), (&b, None)] {
+        let mut args = vec![
+            "simulate",
+            "--seed",
+            "42",
+            "--samples",
+            "3",
+            "-o",
+            path.to_str().expect("utf-8"),
+        ];
+        if let Some(t) = extra {
+            args.extend(["--truth", t.to_str().expect("utf-8")]);
+        }
+        let out = axiscal(&args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+    }
+    assert_eq!(std::fs::read(&a).expect("a"), std::fs::read(&b).expect("b"));
+    // The bundled file is what this command writes for seed 1.
+    let regenerated = dir.path().join("bundled.csv");
+    let out = axiscal(&[
+        "simulate",
+        "--seed",
+        "1",
+        "-o",
+        regenerated.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success());
+    assert_eq!(
+        std::fs::read(&regenerated).expect("regenerated"),
+        std::fs::read(bundled()).expect("bundled")
+    );
+    let out = axiscal(&["simulate", "-o", a.to_str().expect("utf-8")]);
+    assert!(!out.status.success());
+    assert!(text(&out.stderr).contains("already exists"));
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&truth).expect("truth")).expect("json");
+    assert_eq!(truth["axes"].as_array().expect("axes").len(), 6);
+}
