@@ -5,7 +5,7 @@ use std::path::Path;
 
 use axiscal::measurements::parse_measurements;
 use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
-use axiscal::solver::checks::centroid;
+use axiscal::solver::checks::centred;
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::paper::fit_rotation;
 use axiscal::solver::{SolveOptions, solve_paper};
@@ -49,8 +49,7 @@ fn six_joint_csv(samples: usize) -> String {
 
 fn one_pose(c: &mut Criterion) {
     let points: Vec<Vector3<f64>> = twelve_markers().into_iter().map(|(_, p)| p).collect();
-    let c0 = centroid(&points);
-    let reference: Vec<Vector3<f64>> = points.iter().map(|p| p - c0).collect();
+    let (_, reference) = centred(&points);
     let rotation =
         Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::new(0.2, -0.5, 1.0)), 0.4);
     let moved: Vec<Vector3<f64>> = reference

@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::dh::{DhRow, Line};
+use crate::dh::Line;
 
 /// One link of a distal DH chain (mm, degrees): frame i to i+1 is
 /// Rz(theta_offset + q_i) Tz(b) Tx(a) Rx(alpha).
@@ -58,22 +58,6 @@ impl DhChain {
                 let world = base_pose * frame;
                 let axis = world.rotation * Vector3::z();
                 ((i + 1) as u32, Line::new(world.translation.vector, axis))
-            })
-            .collect()
-    }
-
-    /// The chain's own table: what [`crate::dh::dh_from_axes`] should recover from its axes.
-    pub fn table(&self) -> Vec<DhRow> {
-        self.links
-            .iter()
-            .enumerate()
-            .map(|(i, link)| DhRow {
-                joint: (i + 1) as u32,
-                a_mm: Some(link.a_mm),
-                b_mm: Some(link.b_mm),
-                alpha_deg: Some(link.alpha_deg),
-                beta_deg: None,
-                notes: Vec::new(),
             })
             .collect()
     }

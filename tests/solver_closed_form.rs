@@ -1,6 +1,8 @@
 //! Closed-form checks of every step of the paper's pipeline.
 
-use axiscal::solver::checks::{centroid, cloud_singular_values, condition_number, rigidity_check};
+use axiscal::solver::checks::{
+    centred, centroid, cloud_singular_values, condition_number, rigidity_check,
+};
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::paper::{
     axis_point, axis_point_rhs, fit_rotation, least_squares_map, mean_direction,
@@ -17,6 +19,12 @@ fn random_vector(rng: &mut ChaCha8Rng, scale: f64) -> Vector3<f64> {
         rng.random_range(-1.0..1.0),
         rng.random_range(-1.0..1.0),
     ) * scale
+}
+
+/// `count` random points within `scale` of the origin, centred on their centroid.
+fn random_centred_cloud(rng: &mut ChaCha8Rng, count: usize, scale: f64) -> Vec<Vector3<f64>> {
+    let points: Vec<Vector3<f64>> = (0..count).map(|_| random_vector(rng, scale)).collect();
+    centred(&points).1
 }
 
 fn random_matrix(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
@@ -68,7 +76,6 @@ fn householder_needs_three_rows_and_full_rank() {
     assert!(ThinQr::new(&[Vector3::x(), Vector3::y()]).is_none());
     let rank_two = [Vector3::x(), Vector3::y(), Vector3::x() + Vector3::y()];
     let qr = ThinQr::new(&rank_two).expect("three rows");
-    assert!(qr.rcond_estimate() < 1e-15);
     assert!(qr.solve_in_place(&mut [1.0, 2.0, 3.0]).is_none());
 }
 
@@ -199,9 +206,7 @@ fn axis_and_angle_are_accurate_from_tiny_angles_to_180_degrees() {
 #[test]
 fn noise_free_poses_give_the_exact_rotation() {
     let mut rng = ChaCha8Rng::seed_from_u64(16);
-    let points: Vec<Vector3<f64>> = (0..6).map(|_| random_vector(&mut rng, 100.0)).collect();
-    let c = centroid(&points);
-    let reference: Vec<Vector3<f64>> = points.iter().map(|p| p - c).collect();
+    let reference = random_centred_cloud(&mut rng, 6, 100.0);
     let rotation = random_rotation(&mut rng).into_inner();
     let moved: Vec<Vector3<f64>> = reference.iter().map(|r| rotation * r).collect();
     let qr = ThinQr::new(&reference).expect("six rows");
@@ -217,9 +222,7 @@ fn noise_free_poses_give_the_exact_rotation() {
 fn least_squares_map_is_affine_and_polar_removes_the_stretch() {
     // Q~ is the best linear map, not a rotation: a stretched cloud gives the stretch back in E.
     let mut rng = ChaCha8Rng::seed_from_u64(17);
-    let points: Vec<Vector3<f64>> = (0..8).map(|_| random_vector(&mut rng, 80.0)).collect();
-    let c = centroid(&points);
-    let reference: Vec<Vector3<f64>> = points.iter().map(|p| p - c).collect();
+    let reference = random_centred_cloud(&mut rng, 8, 80.0);
     let rotation = random_rotation(&mut rng).into_inner();
     let stretch = Matrix3::from_diagonal(&Vector3::new(1.005, 1.0, 1.0));
     let moved: Vec<Vector3<f64>> = reference.iter().map(|r| rotation * stretch * r).collect();
@@ -232,9 +235,7 @@ fn least_squares_map_is_affine_and_polar_removes_the_stretch() {
 #[test]
 fn a_mirrored_cloud_is_a_reflection_not_a_rotation() {
     let mut rng = ChaCha8Rng::seed_from_u64(18);
-    let points: Vec<Vector3<f64>> = (0..6).map(|_| random_vector(&mut rng, 100.0)).collect();
-    let c = centroid(&points);
-    let reference: Vec<Vector3<f64>> = points.iter().map(|p| p - c).collect();
+    let reference = random_centred_cloud(&mut rng, 6, 100.0);
     let moved: Vec<Vector3<f64>> = reference
         .iter()
         .map(|r| Vector3::new(r.x, r.y, -r.z))
@@ -327,9 +328,7 @@ fn cloud_condition_separates_a_bent_bracket_from_a_flat_plate() {
         .into_iter()
         .map(|(_, p)| p)
         .collect();
-    let c = centroid(&bent);
-    let centred: Vec<Vector3<f64>> = bent.iter().map(|p| p - c).collect();
-    let s = cloud_singular_values(&centred);
+    let s = cloud_singular_values(&centred(&bent).1);
     assert!(s[0] >= s[1] && s[1] >= s[2] && s[2] > 0.0);
     assert!(condition_number(&s) < 10.0, "{s:?}");
     // 12 LEDs on a flat 150 x 150 plate, 0.1 mm out of plane.
@@ -342,9 +341,7 @@ fn cloud_condition_separates_a_bent_bracket_from_a_flat_plate() {
             )
         })
         .collect();
-    let c = centroid(&flat);
-    let centred: Vec<Vector3<f64>> = flat.iter().map(|p| p - c).collect();
-    assert!(condition_number(&cloud_singular_values(&centred)) > 100.0);
+    assert!(condition_number(&cloud_singular_values(&centred(&flat).1)) > 100.0);
     // Singular values of a cube's corners (side 2) centred: each sqrt(8).
     let cube: Vec<Vector3<f64>> = (0..8)
         .map(|i| {

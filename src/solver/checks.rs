@@ -7,6 +7,12 @@ pub fn centroid(points: &[Vector3<f64>]) -> Vector3<f64> {
     points.iter().sum::<Vector3<f64>>() / points.len() as f64
 }
 
+/// The centroid of a set of points and the points relative to it.
+pub fn centred(points: &[Vector3<f64>]) -> (Vector3<f64>, Vec<Vector3<f64>>) {
+    let c = centroid(points);
+    (c, points.iter().map(|p| p - c).collect())
+}
+
 /// Singular values (largest first) of the m x 3 matrix of centred points: the cloud's extent
 /// along its principal directions. The smallest is sqrt(m) times the RMS distance from the
 /// best-fit plane, so near-planar markers show as one small value.

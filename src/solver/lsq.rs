@@ -58,23 +58,6 @@ impl ThinQr {
         })
     }
 
-    /// Number of rows of the factorised matrix.
-    pub fn rows(&self) -> usize {
-        self.rows
-    }
-
-    /// The upper-triangular factor R (3 x 3).
-    pub fn r(&self) -> &Matrix3<f64> {
-        &self.r
-    }
-
-    /// Reciprocal condition estimate |r_min| / |r_max| of R's diagonal: 0 for a rank-deficient matrix.
-    pub fn rcond_estimate(&self) -> f64 {
-        let d = self.r.diagonal().abs();
-        let max = d.max();
-        if max == 0.0 { 0.0 } else { d.min() / max }
-    }
-
     /// Solves min |A x - b| for one right-hand side `b` of length m, overwriting `b` with Q^T b.
     /// Returns `None` when R is singular.
     pub fn solve_in_place(&self, b: &mut [f64]) -> Option<Vector3<f64>> {

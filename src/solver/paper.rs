@@ -5,12 +5,12 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::checks::{centroid, cloud_singular_values, condition_number, rigidity_check};
+use super::checks::{centred, cloud_singular_values, condition_number, rigidity_check};
 use super::lsq::ThinQr;
 use super::polar::polar_decomposition;
 use super::rotation::axis_angle;
 use super::{AxisEstimate, JointError, PoseFit, RejectedPose, SampleSummary, SolveOptions};
-use crate::measurements::{JointMeasurements, Measurements};
+use crate::measurements::{JointMeasurements, Measurements, Pose};
 
 /// Markers needed for an overdetermined, non-degenerate Q: the paper's m > 3.
 pub const MIN_MARKERS: usize = 4;
@@ -146,6 +146,20 @@ fn marker_list(names: &[String], ids: &[usize]) -> String {
         .join(", ")
 }
 
+/// The centroid of the markers `ids` of a pose, and their positions relative to it.
+fn centred_markers(pose: &Pose, ids: &[usize]) -> (Vector3<f64>, Vec<Vector3<f64>>) {
+    let points: Vec<Vector3<f64>> = ids
+        .iter()
+        .filter_map(|&id| pose.markers[id].as_ref().map(|o| o.position))
+        .collect();
+    debug_assert_eq!(
+        points.len(),
+        ids.len(),
+        "every id is a marker seen in the pose"
+    );
+    centred(&points)
+}
+
 /// The reference pose restricted to some markers, factorised once for all poses that see them.
 struct ReferenceSubset {
     qr: ThinQr,
@@ -172,15 +186,9 @@ pub fn solve_joint_paper(
             "mount more markers on the bracket, or check that pose 0 of this joint saw them all",
         ));
     }
-    let position =
-        |pose: &crate::measurements::Pose, id: usize| pose.markers[id].as_ref().map(|o| o.position);
-    let reference_points: Vec<Vector3<f64>> = reference_ids
-        .iter()
-        .map(|&id| position(reference, id).expect("reference ids are seen markers"))
-        .collect();
-    let c = centroid(&reference_points);
-    let centred: Vec<Vector3<f64>> = reference_points.iter().map(|p| p - c).collect();
-    let singular_values = cloud_singular_values(&centred);
+    let position = |pose: &Pose, id: usize| pose.markers[id].as_ref().map(|o| o.position);
+    let (_, reference_cloud) = centred_markers(reference, &reference_ids);
+    let singular_values = cloud_singular_values(&reference_cloud);
     let condition = condition_number(&singular_values);
     if condition > options.max_condition {
         return Err(joint_error(
@@ -259,12 +267,7 @@ pub fn solve_joint_paper(
             continue;
         }
         let entry = factorisations.entry(common.clone()).or_insert_with(|| {
-            let points: Vec<Vector3<f64>> = common
-                .iter()
-                .map(|&id| position(reference, id).expect("common markers are in the reference"))
-                .collect();
-            let c = centroid(&points);
-            let r: Vec<Vector3<f64>> = points.iter().map(|p| p - c).collect();
+            let (c, r) = centred_markers(reference, &common);
             let sub_condition = condition_number(&cloud_singular_values(&r));
             if sub_condition > options.max_condition {
                 None
@@ -284,12 +287,7 @@ pub fn solve_joint_paper(
             )));
             continue;
         };
-        let points: Vec<Vector3<f64>> = common
-            .iter()
-            .map(|&id| position(pose, id).expect("common markers are seen in this pose"))
-            .collect();
-        let c_prime = centroid(&points);
-        let moved: Vec<Vector3<f64>> = points.iter().map(|p| p - c_prime).collect();
+        let (c_prime, moved) = centred_markers(pose, &common);
         let fit = match fit_rotation(&subset.qr, &subset.centred, &moved) {
             Ok(fit) => fit,
             Err(RotationFailure::Reflection { determinant }) => {
