@@ -7,8 +7,8 @@ use axiscal::measurements::parse_measurements;
 use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
 use axiscal::solver::checks::centred;
 use axiscal::solver::lsq::ThinQr;
-use axiscal::solver::paper::fit_rotation;
-use axiscal::solver::{SolveOptions, solve_paper};
+use axiscal::solver::per_pose::fit_rotation;
+use axiscal::solver::{RotationEstimator, SolveOptions, solve_per_pose};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Rotation3, Unit, Vector3};
 
@@ -110,12 +110,19 @@ fn whole_dataset(c: &mut Criterion) {
         b.iter(|| {
             let m = parse_measurements(black_box(csv.as_bytes()), Path::new("bench.csv"))
                 .expect("valid");
-            solve_paper(&m, &options).expect("solvable")
+            solve_per_pose(&m, RotationEstimator::LeastSquaresPolar, &options).expect("solvable")
         })
     });
     let m = parse_measurements(csv.as_bytes(), Path::new("bench.csv")).expect("valid");
     group.bench_function("solve_only", |b| {
-        b.iter(|| solve_paper(black_box(&m), &options).expect("solvable"))
+        b.iter(|| {
+            solve_per_pose(
+                black_box(&m),
+                RotationEstimator::LeastSquaresPolar,
+                &options,
+            )
+            .expect("solvable")
+        })
     });
     group.finish();
 }

@@ -6,19 +6,22 @@ use crate::dh::{DhOptions, dh_from_axes};
 use crate::measurements::Measurements;
 use crate::model::RobotModel;
 use crate::report::{AxisReport, DhReport, NominalReport, Report, ReportOptions, dh_difference};
-use crate::solver::{SolveOptions, solve_paper};
+use crate::solver::{RotationEstimator, SolveOptions, solve_per_pose};
 
 /// The estimators `solve` offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Method {
     /// The paper's: least squares for Q, polar filtering, mean of the per-pose axes.
     Paper,
+    /// The optimal rotation per pose (Kabsch), then the paper's averaging and axis point.
+    Kabsch,
 }
 
 impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Method::Paper => "paper",
+            Method::Kabsch => "kabsch",
         }
     }
 }
@@ -40,7 +43,12 @@ pub fn calibrate(
     options: &CalibrationOptions,
 ) -> Result<Report> {
     let axes = match method {
-        Method::Paper => solve_paper(measurements, &options.solve)?,
+        Method::Paper => solve_per_pose(
+            measurements,
+            RotationEstimator::LeastSquaresPolar,
+            &options.solve,
+        )?,
+        Method::Kabsch => solve_per_pose(measurements, RotationEstimator::Kabsch, &options.solve)?,
     };
     let nominal_rows = model.map(|m| {
         dh_from_axes(

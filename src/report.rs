@@ -54,7 +54,8 @@ pub struct PoseReport {
     pub pose: u32,
     pub angle_deg: f64,
     pub commanded_deg: Option<f64>,
-    pub polar_error: f64,
+    /// Largest entry of E = U - I (the paper's method; null for the others).
+    pub polar_error: Option<f64>,
     pub rms_residual_mm: f64,
     pub markers: usize,
     /// This pose's own axis estimate e_k (before averaging).
@@ -225,11 +226,12 @@ pub fn render_text(report: &Report) -> String {
         for pose in &axis.poses {
             let _ = writeln!(
                 out,
-                "  {:>5} {:>10.3} {:>10} {:>11.2e} {:>12.4} {:>8}",
+                "  {:>5} {:>10.3} {:>10} {:>11} {:>12.4} {:>8}",
                 pose.pose,
                 pose.angle_deg,
                 cell(pose.commanded_deg, 3),
-                pose.polar_error,
+                pose.polar_error
+                    .map_or_else(|| "-".to_string(), |e| format!("{e:.2e}")),
                 pose.rms_residual_mm,
                 pose.markers
             );

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use axiscal::measurements::{Measurements, parse_measurements};
 use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
-use axiscal::solver::{JointError, SolveOptions, solve_paper};
+use axiscal::solver::{JointError, RotationEstimator, SolveOptions, solve_per_pose};
 use nalgebra::Vector3;
 
 /// The paper's wrist protocol on the Table 2 robot with the given markers (flange frame, mm).
@@ -53,7 +53,12 @@ fn one_joint(joint: u32) -> Protocol {
 }
 
 fn solve_err(m: &Measurements) -> JointError {
-    solve_paper(m, &SolveOptions::default()).expect_err("the data are degenerate")
+    solve_per_pose(
+        m,
+        RotationEstimator::LeastSquaresPolar,
+        &SolveOptions::default(),
+    )
+    .expect_err("the data are degenerate")
 }
 
 #[test]
@@ -110,7 +115,12 @@ fn rotations_too_small_define_no_axis() {
         step_deg: 0.3,
         ..Protocol::paper_wrist()
     };
-    let axes = solve_paper(&measure(&t_bracket(), &protocol, 0.0, 3), &options).expect("solvable");
+    let axes = solve_per_pose(
+        &measure(&t_bracket(), &protocol, 0.0, 3),
+        RotationEstimator::LeastSquaresPolar,
+        &options,
+    )
+    .expect("solvable");
     assert_eq!(
         axes[0].rejected.iter().map(|r| r.pose).collect::<Vec<_>>(),
         vec![1]
@@ -122,7 +132,12 @@ fn rotations_too_small_define_no_axis() {
 fn a_swapped_marker_rejects_its_pose_by_name() {
     let mut m = measure(&t_bracket(), &one_joint(6), 0.05, 4);
     m.joints[0].poses[3].markers.swap(1, 4);
-    let axes = solve_paper(&m, &SolveOptions::default()).expect("other poses solve");
+    let axes = solve_per_pose(
+        &m,
+        RotationEstimator::LeastSquaresPolar,
+        &SolveOptions::default(),
+    )
+    .expect("other poses solve");
     let rejected = &axes[0].rejected;
     assert_eq!(rejected.len(), 1, "{rejected:?}");
     assert_eq!(rejected[0].pose, 3);
@@ -152,7 +167,12 @@ fn a_mirrored_pose_is_rejected_as_a_reflection() {
     for obs in m.joints[0].poses[2].markers.iter_mut().flatten() {
         obs.position.z = -obs.position.z;
     }
-    let axes = solve_paper(&m, &SolveOptions::default()).expect("other poses solve");
+    let axes = solve_per_pose(
+        &m,
+        RotationEstimator::LeastSquaresPolar,
+        &SolveOptions::default(),
+    )
+    .expect("other poses solve");
     let reasons: Vec<&str> = axes[0].rejected.iter().map(|r| r.reason.as_str()).collect();
     assert_eq!(axes[0].rejected[0].pose, 2, "{reasons:?}");
     assert!(reasons[0].contains("reflection"), "{reasons:?}");
@@ -165,7 +185,12 @@ fn poses_with_too_few_common_markers_are_rejected_with_the_reason() {
         m.joints[0].poses[4].markers[id] = None;
     }
     m.joints[0].poses[2].markers[0] = None;
-    let axes = solve_paper(&m, &SolveOptions::default()).expect("solvable");
+    let axes = solve_per_pose(
+        &m,
+        RotationEstimator::LeastSquaresPolar,
+        &SolveOptions::default(),
+    )
+    .expect("solvable");
     let axis = &axes[0];
     assert_eq!(axis.rejected.len(), 1);
     assert_eq!(axis.rejected[0].pose, 4);
@@ -191,6 +216,7 @@ fn the_polar_error_threshold_is_applied() {
         max_polar_error: 1e-6,
         ..SolveOptions::default()
     };
-    let e = solve_paper(&m, &options).expect_err("every pose fails the threshold");
+    let e = solve_per_pose(&m, RotationEstimator::LeastSquaresPolar, &options)
+        .expect_err("every pose fails the threshold");
     assert!(e.message.contains("above --max-polar-error"), "{e}");
 }

@@ -5,9 +5,10 @@ use std::path::Path;
 use axiscal::dh::{DhOptions, DhRow, Line, dh_from_axes};
 use axiscal::kinematics::{DhChain, DhLink};
 use axiscal::measurements::{JointMeasurements, MarkerObservation, Pose};
+use axiscal::solver::RotationEstimator;
 use axiscal::solver::SolveOptions;
 use axiscal::solver::checks::{centroid, cloud_singular_values, condition_number};
-use axiscal::solver::paper::solve_joint_paper;
+use axiscal::solver::per_pose::solve_joint_per_pose;
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
@@ -83,7 +84,7 @@ proptest! {
         let axis = Line::new(on_axis, direction);
         let names: Vec<String> = (0..markers.len()).map(|i| format!("M{i}")).collect();
         let data = joint_data(&axis, &markers, &angles);
-        let estimate = solve_joint_paper(&data, &names, &SolveOptions::default())
+        let estimate = solve_joint_per_pose(&data, &names, RotationEstimator::LeastSquaresPolar, &SolveOptions::default())
             .expect("noise-free data solve");
         prop_assert!(estimate.rejected.is_empty(), "{:?}", estimate.rejected);
         let direction_error = (estimate.direction - axis.direction).norm();
@@ -93,7 +94,7 @@ proptest! {
         prop_assert!(point_error < 1e-9, "point error {point_error:e} mm");
         for (fit, angle) in estimate.poses.iter().zip(&angles) {
             prop_assert!((fit.angle_deg - angle).abs() < 1e-9, "angle {} vs {angle}", fit.angle_deg);
-            prop_assert!(fit.polar_error < 1e-9);
+            prop_assert!(fit.polar_error.is_some_and(|e| e < 1e-9));
             prop_assert!(fit.rms_residual_mm < 1e-9);
         }
     }
@@ -311,7 +312,13 @@ fn without_commanded_angles_the_first_pose_orients_the_axis() {
         for pose in &mut data.poses {
             pose.commanded_deg = None;
         }
-        let estimate = solve_joint_paper(&data, &names, &SolveOptions::default()).expect("solves");
+        let estimate = solve_joint_per_pose(
+            &data,
+            &names,
+            RotationEstimator::LeastSquaresPolar,
+            &SolveOptions::default(),
+        )
+        .expect("solves");
         let sign = if flipped { -1.0 } else { 1.0 };
         assert!((estimate.direction - axis.direction * sign).norm() < 1e-9);
         for (fit, angle) in estimate.poses.iter().zip(&angles) {

@@ -4,7 +4,7 @@ use axiscal::solver::checks::{
     centred, centroid, cloud_singular_values, condition_number, rigidity_check,
 };
 use axiscal::solver::lsq::ThinQr;
-use axiscal::solver::paper::{
+use axiscal::solver::per_pose::{
     axis_point, axis_point_rhs, fit_rotation, least_squares_map, mean_direction,
 };
 use axiscal::solver::polar::polar_decomposition;
@@ -214,7 +214,7 @@ fn noise_free_poses_give_the_exact_rotation() {
     assert!((q - rotation).abs().max() < 1e-13);
     let fit = fit_rotation(&qr, &reference, &moved).expect("a rotation");
     assert!((fit.rotation - rotation).abs().max() < 1e-13);
-    assert!(fit.polar_error < 1e-13);
+    assert!(fit.polar_error.is_some_and(|e| e < 1e-13));
     assert!(fit.rms_residual < 1e-12);
 }
 
@@ -229,7 +229,7 @@ fn least_squares_map_is_affine_and_polar_removes_the_stretch() {
     let qr = ThinQr::new(&reference).expect("rows");
     let fit = fit_rotation(&qr, &reference, &moved).expect("a rotation");
     assert!((fit.rotation - rotation).abs().max() < 1e-12);
-    assert!((fit.polar_error - 0.005).abs() < 1e-12);
+    assert!((fit.polar_error.expect("paper fit") - 0.005).abs() < 1e-12);
 }
 
 #[test]
@@ -243,7 +243,7 @@ fn a_mirrored_cloud_is_a_reflection_not_a_rotation() {
     let qr = ThinQr::new(&reference).expect("rows");
     assert!(matches!(
         fit_rotation(&qr, &reference, &moved),
-        Err(axiscal::solver::paper::RotationFailure::Reflection { .. })
+        Err(axiscal::solver::per_pose::RotationFailure::Reflection { .. })
     ));
 }
 

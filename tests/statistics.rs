@@ -7,7 +7,7 @@ use axiscal::measurements::parse_measurements;
 use axiscal::simulate::{
     Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
 };
-use axiscal::solver::{SolveOptions, solve_paper};
+use axiscal::solver::{RotationEstimator, SolveOptions, solve_per_pose};
 
 /// RMS direction error (deg) and RMS distance of the estimated point from the true axis (mm),
 /// per joint 3..6, over `trials` seeds.
@@ -41,7 +41,8 @@ fn paper_errors(sigma_mm: f64, trials: u64) -> Vec<(f64, f64)> {
             Path::new("mc.csv"),
         )
         .expect("valid");
-        let axes = solve_paper(&m, &options).expect("solvable");
+        let axes =
+            solve_per_pose(&m, RotationEstimator::LeastSquaresPolar, &options).expect("solvable");
         for (sum, axis) in sums.iter_mut().zip(&axes) {
             let (_, line) = truth
                 .iter()

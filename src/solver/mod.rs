@@ -2,13 +2,13 @@
 
 pub mod checks;
 pub mod lsq;
-pub mod paper;
+pub mod per_pose;
 pub mod polar;
 pub mod rotation;
 
 use nalgebra::{Matrix3, Vector3};
 
-pub use paper::solve_paper;
+pub use per_pose::{RotationEstimator, solve_per_pose};
 
 /// Acceptance thresholds of the solver; the defaults are the paper's where it gives one.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,8 +43,8 @@ pub struct PoseFit {
     pub angle_deg: f64,
     /// Commanded rotation from the reference pose (angle_deg of this pose minus pose 0's).
     pub commanded_deg: Option<f64>,
-    /// Largest entry of E = U - I from the polar decomposition.
-    pub polar_error: f64,
+    /// Largest entry of E = U - I from the polar decomposition (the paper's method only).
+    pub polar_error: Option<f64>,
     /// RMS distance between the measured centred markers and the rotated reference ones, mm.
     pub rms_residual_mm: f64,
     /// Markers in common with the reference pose.

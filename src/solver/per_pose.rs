@@ -1,5 +1,7 @@
-//! The paper's pipeline, per joint: least squares for Q, polar filtering, axis from the linear
-//! invariants, the normalised mean direction (eq. 8) and the axis point (eq. 9-10, corrected).
+//! The per-pose pipeline of the paper, per joint: a rotation for every pose against the
+//! reference, its axis from the linear invariants, the normalised mean direction (eq. 8) and the
+//! axis point (eq. 9-10, corrected). The paper estimates each rotation by least squares and
+//! polar filtering; `kabsch` by the optimal rotation. The rest is shared.
 
 use std::collections::HashMap;
 
@@ -12,8 +14,40 @@ use super::rotation::axis_angle;
 use super::{AxisEstimate, JointError, PoseFit, RejectedPose, SampleSummary, SolveOptions};
 use crate::measurements::{JointMeasurements, Measurements, Pose};
 
-/// Markers needed for an overdetermined, non-degenerate Q: the paper's m > 3.
-pub const MIN_MARKERS: usize = 4;
+/// How each pose's rotation from the reference is estimated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RotationEstimator {
+    /// The paper's: unconstrained least squares for Q, then its polar factor.
+    LeastSquaresPolar,
+    /// The optimal rotation: the det-corrected polar factor of sum r'_j r_j^T.
+    Kabsch,
+}
+
+impl RotationEstimator {
+    /// Markers a pose needs: the paper's m > 3 for an overdetermined Q; three non-collinear
+    /// markers fix a rotation.
+    pub fn min_markers(self) -> usize {
+        match self {
+            RotationEstimator::LeastSquaresPolar => 4,
+            RotationEstimator::Kabsch => 3,
+        }
+    }
+
+    /// The degeneracy that matters: least squares for Q needs a cloud that is not flat
+    /// (s1 / s3); the optimal rotation only one that is not a line (s1 / s2).
+    fn conditioning(self, singular_values: &[f64; 3]) -> f64 {
+        match self {
+            RotationEstimator::LeastSquaresPolar => condition_number(singular_values),
+            RotationEstimator::Kabsch => {
+                if singular_values[1] == 0.0 {
+                    f64::INFINITY
+                } else {
+                    singular_values[0] / singular_values[1]
+                }
+            }
+        }
+    }
+}
 
 /// The unconstrained least-squares map Q~ minimising sum |Q r_j - r'_j|^2 (eq. 1-4).
 ///
@@ -76,7 +110,8 @@ pub fn mean_direction(directions: &[Vector3<f64>]) -> Option<Vector3<f64>> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotationFit {
     pub rotation: Matrix3<f64>,
-    pub polar_error: f64,
+    /// Largest entry of E = U - I, for the paper's estimator.
+    pub polar_error: Option<f64>,
     /// Unit axis and angle (radians, in [0, pi]) of `rotation`.
     pub axis: Vector3<f64>,
     pub angle: f64,
@@ -104,6 +139,27 @@ pub fn fit_rotation(
     }
     let polar = polar_decomposition(&q).ok_or(RotationFailure::Singular)?;
     let rotation = polar.orthogonal;
+    finish_fit(rotation, Some(polar.max_error()), reference, moved)
+}
+
+/// Fits one pose by the optimal rotation: the polar factor of H = sum r'_j r_j^T, corrected to
+/// det +1 (Kabsch). For a 3D cloud (`flat` false) a negative det H means the pose is mirrored
+/// and is refused like the paper's reflections; for a flat cloud its sign is noise.
+pub fn fit_rotation_kabsch(
+    reference: &[Vector3<f64>],
+    moved: &[Vector3<f64>],
+    flat: bool,
+) -> Result<RotationFit, RotationFailure> {
+    let rotation = kabsch_rotation(reference, moved, flat)?;
+    finish_fit(rotation, None, reference, moved)
+}
+
+fn finish_fit(
+    rotation: Matrix3<f64>,
+    polar_error: Option<f64>,
+    reference: &[Vector3<f64>],
+    moved: &[Vector3<f64>],
+) -> Result<RotationFit, RotationFailure> {
     let axis = axis_angle(&rotation).ok_or(RotationFailure::NoRotation)?;
     let sum_sq: f64 = reference
         .iter()
@@ -112,22 +168,50 @@ pub fn fit_rotation(
         .sum();
     Ok(RotationFit {
         rotation,
-        polar_error: polar.max_error(),
+        polar_error,
         axis: axis.axis,
         angle: axis.angle,
         rms_residual: (sum_sq / reference.len() as f64).sqrt(),
     })
 }
 
-/// Solves every joint in the file with the paper's method.
-pub fn solve_paper(
+/// The det-corrected optimal rotation taking `reference` onto `moved` (both centred).
+pub fn kabsch_rotation(
+    reference: &[Vector3<f64>],
+    moved: &[Vector3<f64>],
+    flat: bool,
+) -> Result<Matrix3<f64>, RotationFailure> {
+    let h: Matrix3<f64> = moved
+        .iter()
+        .zip(reference)
+        .map(|(rp, r)| rp * r.transpose())
+        .sum();
+    let determinant = h.determinant();
+    if determinant < 0.0 && !flat {
+        return Err(RotationFailure::Reflection { determinant });
+    }
+    let svd = h.svd(true, true);
+    let (u, v_t) = svd.u.zip(svd.v_t).ok_or(RotationFailure::Singular)?;
+    if svd.singular_values.iter().filter(|s| **s > 0.0).count() < 2 {
+        return Err(RotationFailure::Singular);
+    }
+    let mut correction = Matrix3::identity();
+    if (u * v_t).determinant() < 0.0 {
+        correction[(2, 2)] = -1.0;
+    }
+    Ok(u * correction * v_t)
+}
+
+/// Solves every joint in the file with a per-pose estimator.
+pub fn solve_per_pose(
     measurements: &Measurements,
+    estimator: RotationEstimator,
     options: &SolveOptions,
 ) -> Result<Vec<AxisEstimate>, JointError> {
     measurements
         .joints
         .iter()
-        .map(|joint| solve_joint_paper(joint, &measurements.marker_names, options))
+        .map(|joint| solve_joint_per_pose(joint, &measurements.marker_names, estimator, options))
         .collect()
 }
 
@@ -165,23 +249,28 @@ struct ReferenceSubset {
     qr: ThinQr,
     centroid: Vector3<f64>,
     centred: Vec<Vector3<f64>>,
+    /// Whether the cloud is too thin for least squares (what the optimal rotation tolerates).
+    flat: bool,
 }
 
-/// One joint through the paper's pipeline.
-pub fn solve_joint_paper(
+/// One joint through the per-pose pipeline.
+pub fn solve_joint_per_pose(
     joint: &JointMeasurements,
     marker_names: &[String],
+    estimator: RotationEstimator,
     options: &SolveOptions,
 ) -> Result<AxisEstimate, JointError> {
     let j = joint.joint;
+    let min_markers = estimator.min_markers();
     let reference = &joint.poses[0];
     let reference_ids: Vec<usize> = reference.seen().collect();
-    if reference_ids.len() < MIN_MARKERS {
+    if reference_ids.len() < min_markers {
         return Err(joint_error(
             j,
             format!(
-                "only {} marker(s) in the reference pose 0; a rotation needs at least {MIN_MARKERS} markers not in one plane",
-                reference_ids.len()
+                "only {} marker(s) in the reference pose 0; this method needs at least {min_markers} markers not in one {}",
+                reference_ids.len(),
+                if min_markers == 4 { "plane" } else { "line" }
             ),
             "mount more markers on the bracket, or check that pose 0 of this joint saw them all",
         ));
@@ -190,15 +279,23 @@ pub fn solve_joint_paper(
     let (_, reference_cloud) = centred_markers(reference, &reference_ids);
     let singular_values = cloud_singular_values(&reference_cloud);
     let condition = condition_number(&singular_values);
-    if condition > options.max_condition {
-        return Err(joint_error(
-            j,
-            format!(
+    if estimator.conditioning(&singular_values) > options.max_condition {
+        let message = match estimator {
+            RotationEstimator::LeastSquaresPolar => format!(
                 "the markers are nearly in one plane (or on one line): the centred marker cloud has condition {condition:.1} \
                  (singular values {:.2}, {:.2}, {:.3} mm), above --max-condition {}; least squares for Q amplifies noise \
                  in the thin direction by about this factor (the failure of the paper's flat 12-LED plate)",
                 singular_values[0], singular_values[1], singular_values[2], options.max_condition
             ),
+            RotationEstimator::Kabsch => format!(
+                "the markers are nearly on one line: the centred marker cloud has singular values {:.2}, {:.3}, {:.3} mm \
+                 (ratio of the two largest above --max-condition {}); a rotation about that line is not observable",
+                singular_values[0], singular_values[1], singular_values[2], options.max_condition
+            ),
+        };
+        return Err(joint_error(
+            j,
+            message,
             "use a bracket with depth, like the paper's bent T-bracket, or raise --max-condition if you accept the noise",
         ));
     }
@@ -259,46 +356,56 @@ pub fn solve_joint_paper(
             .copied()
             .filter(|&id| pose.markers[id].is_some())
             .collect();
-        if common.len() < MIN_MARKERS {
+        if common.len() < min_markers {
             rejected.push(reject(format!(
-                "only {} marker(s) in common with the reference pose (need {MIN_MARKERS})",
+                "only {} marker(s) in common with the reference pose (need {min_markers})",
                 common.len()
             )));
             continue;
         }
         let entry = factorisations.entry(common.clone()).or_insert_with(|| {
             let (c, r) = centred_markers(reference, &common);
-            let sub_condition = condition_number(&cloud_singular_values(&r));
-            if sub_condition > options.max_condition {
+            let s = cloud_singular_values(&r);
+            if estimator.conditioning(&s) > options.max_condition {
                 None
             } else {
                 ThinQr::new(&r).map(|qr| ReferenceSubset {
                     qr,
                     centroid: c,
                     centred: r,
+                    flat: condition_number(&s) > options.max_condition,
                 })
             }
         });
         let Some(subset) = entry.as_ref() else {
             rejected.push(reject(format!(
-                "the {} markers in common with the reference are nearly in one plane (condition above --max-condition {})",
+                "the {} markers in common with the reference are too close to a {} (conditioning above --max-condition {})",
                 common.len(),
+                if min_markers == 4 { "plane" } else { "line" },
                 options.max_condition
             )));
             continue;
         };
         let (c_prime, moved) = centred_markers(pose, &common);
-        let fit = match fit_rotation(&subset.qr, &subset.centred, &moved) {
+        let fit = match estimator {
+            RotationEstimator::LeastSquaresPolar => {
+                fit_rotation(&subset.qr, &subset.centred, &moved)
+            }
+            RotationEstimator::Kabsch => fit_rotation_kabsch(&subset.centred, &moved, subset.flat),
+        };
+        let fit = match fit {
             Ok(fit) => fit,
             Err(RotationFailure::Reflection { determinant }) => {
                 rejected.push(reject(format!(
-                    "the least-squares map has det {determinant:.3} < 0: its polar factor is a reflection, not a rotation \
+                    "the best linear map has det {determinant:.3e} < 0: its polar factor is a reflection, not a rotation \
                      (mislabelled or mirrored markers)"
                 )));
                 continue;
             }
             Err(RotationFailure::Singular) => {
-                rejected.push(reject("the least-squares map is singular".to_string()));
+                rejected.push(reject(
+                    "the markers give a singular map from the reference".to_string(),
+                ));
                 continue;
             }
             Err(RotationFailure::NoRotation) => {
@@ -309,10 +416,10 @@ pub fn solve_joint_paper(
                 continue;
             }
         };
-        if fit.polar_error > options.max_polar_error {
+        if let Some(error) = fit.polar_error.filter(|e| *e > options.max_polar_error) {
             rejected.push(reject(format!(
-                "polar error {:.2e} (largest entry of E = U - I) above --max-polar-error {}",
-                fit.polar_error, options.max_polar_error
+                "polar error {error:.2e} (largest entry of E = U - I) above --max-polar-error {}",
+                options.max_polar_error
             )));
             continue;
         }
