@@ -6,7 +6,7 @@ use crate::dh::{DhOptions, dh_from_axes};
 use crate::measurements::Measurements;
 use crate::model::RobotModel;
 use crate::report::{AxisReport, DhReport, NominalReport, Report, ReportOptions, dh_difference};
-use crate::solver::{RotationEstimator, SolveOptions, solve_per_pose};
+use crate::solver::{Estimator, MlOptions, RotationEstimator, SolveOptions, solve};
 
 /// The estimators `solve` offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -15,6 +15,8 @@ pub enum Method {
     Paper,
     /// The optimal rotation per pose (Kabsch), then the paper's averaging and axis point.
     Kabsch,
+    /// One maximum-likelihood fit over all poses and markers of a joint, started from kabsch.
+    Ml,
 }
 
 impl Method {
@@ -22,6 +24,7 @@ impl Method {
         match self {
             Method::Paper => "paper",
             Method::Kabsch => "kabsch",
+            Method::Ml => "ml",
         }
     }
 }
@@ -31,6 +34,7 @@ impl Method {
 pub struct CalibrationOptions {
     pub solve: SolveOptions,
     pub dh: DhOptions,
+    pub ml: MlOptions,
     /// Joint angles (degrees, by joint number) at which the nominal model's axes are taken.
     pub home_deg: Vec<f64>,
 }
@@ -42,14 +46,12 @@ pub fn calibrate(
     model: Option<&RobotModel>,
     options: &CalibrationOptions,
 ) -> Result<Report> {
-    let axes = match method {
-        Method::Paper => solve_per_pose(
-            measurements,
-            RotationEstimator::LeastSquaresPolar,
-            &options.solve,
-        )?,
-        Method::Kabsch => solve_per_pose(measurements, RotationEstimator::Kabsch, &options.solve)?,
+    let estimator = match method {
+        Method::Paper => Estimator::PerPose(RotationEstimator::LeastSquaresPolar),
+        Method::Kabsch => Estimator::PerPose(RotationEstimator::Kabsch),
+        Method::Ml => Estimator::MaximumLikelihood(options.ml),
     };
+    let axes = solve(measurements, estimator, &options.solve)?;
     let nominal_rows = model.map(|m| {
         dh_from_axes(
             &m.axes(&options.home_deg),

@@ -10,6 +10,7 @@ pub mod error;
 pub mod kinematics;
 pub mod measurements;
 pub mod model;
+pub mod montecarlo;
 pub mod output;
 pub mod report;
 pub mod simulate;

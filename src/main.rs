@@ -15,7 +15,7 @@ use axiscal::report::render_text;
 use axiscal::simulate::{
     Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
 };
-use axiscal::solver::SolveOptions;
+use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 
 #[derive(Parser)]
 #[command(
@@ -41,8 +41,15 @@ struct SolveArgs {
     /// Measurement CSV: columns joint,pose,marker,x,y,z (mm), optional sample,angle_deg.
     measurements: PathBuf,
     /// Estimator.
-    #[arg(long, value_enum, default_value = "paper")]
+    #[arg(long, value_enum, default_value = "ml")]
     method: Method,
+    /// Robust loss for --method ml: down-weights and reports outlying observations.
+    #[arg(long, value_enum)]
+    robust: Option<Robust>,
+    /// Camera noise per coordinate per sample (mm) for the uncertainties; estimated from the
+    /// residuals when not given.
+    #[arg(long, value_name = "MM")]
+    sigma: Option<f64>,
     /// Nominal robot (URDF): print its DH table beside the calibrated one, with differences.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
@@ -73,6 +80,12 @@ struct SolveArgs {
     /// Neighbouring axes closer than this (mm) count as intersecting.
     #[arg(long, default_value_t = DhOptions::default().intersect_tol_mm)]
     intersect_tol_mm: f64,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Robust {
+    Huber,
+    Cauchy,
 }
 
 #[derive(Args)]
@@ -128,6 +141,11 @@ fn run_solve(args: SolveArgs) -> Result<()> {
             bail!("{name} must be a non-negative number, not {value}");
         }
     }
+    if let Some(sigma) = args.sigma
+        && !(sigma.is_finite() && sigma > 0.0)
+    {
+        bail!("--sigma must be a positive number of mm, not {sigma}");
+    }
     if let Some(path) = &args.output
         && path.exists()
         && !args.force
@@ -149,6 +167,13 @@ fn run_solve(args: SolveArgs) -> Result<()> {
         dh: DhOptions {
             parallel_tol_deg: args.parallel_tol_deg,
             intersect_tol_mm: args.intersect_tol_mm,
+        },
+        ml: MlOptions {
+            robust: args.robust.map(|r| match r {
+                Robust::Huber => RobustLoss::Huber,
+                Robust::Cauchy => RobustLoss::Cauchy,
+            }),
+            sigma_mm: args.sigma,
         },
         home_deg: args.home_deg,
     };

@@ -47,6 +47,32 @@ pub struct AxisReport {
     /// Robust noise level of inter-marker distances across poses.
     pub distance_noise_mm: f64,
     pub samples: SamplesReport,
+    /// Expected RMS angle between this direction and the true one (sqrt of the trace of the
+    /// direction's covariance), degrees; null where the method gives no covariance.
+    pub direction_std_deg: Option<f64>,
+    /// Expected RMS miss of `point` in the plane normal to the axis, mm.
+    pub point_std_mm: Option<f64>,
+    /// Per-sample noise per coordinate behind those figures, mm, and whether it was estimated
+    /// from the residuals (else given with --sigma).
+    pub sigma_mm: Option<f64>,
+    pub sigma_estimated: Option<bool>,
+    /// The 4 x 4 covariance (row-major): direction tilt (rad) along `covariance_basis[0]` and
+    /// `[1]`, then the point's shift (mm) along them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covariance: Option<[[f64; 4]; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covariance_basis: Option<[[f64; 3]; 2]>,
+    /// Observations a robust loss down-weighted.
+    #[serde(default)]
+    pub outliers: Vec<OutlierReport>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OutlierReport {
+    pub pose: u32,
+    pub marker: String,
+    pub residual_mm: f64,
+    pub weight: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -117,6 +143,7 @@ impl From<&DhRow> for DhReport {
 
 impl From<&AxisEstimate> for AxisReport {
     fn from(axis: &AxisEstimate) -> Self {
+        let u = axis.uncertainty.as_ref();
         AxisReport {
             joint: axis.joint,
             direction: xyz(&axis.direction),
@@ -152,6 +179,25 @@ impl From<&AxisEstimate> for AxisReport {
                 rms_spread_mm: axis.samples.rms_spread_mm,
                 missing: axis.samples.missing_samples,
             },
+            direction_std_deg: u.map(|u| u.covariance.direction_std_deg()),
+            point_std_mm: u.map(|u| u.covariance.point_std_mm()),
+            sigma_mm: u.map(|u| u.sigma_mm),
+            sigma_estimated: u.map(|u| u.sigma_estimated),
+            covariance: u.map(|u| {
+                let c = &u.covariance.covariance;
+                std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]))
+            }),
+            covariance_basis: u.map(|u| u.covariance.basis.map(|b| xyz(&b))),
+            outliers: axis
+                .outliers
+                .iter()
+                .map(|o| OutlierReport {
+                    pose: o.pose,
+                    marker: o.marker.clone(),
+                    residual_mm: o.residual_mm,
+                    weight: o.weight,
+                })
+                .collect(),
         }
     }
 }
@@ -218,6 +264,20 @@ pub fn render_text(report: &Report) -> String {
             axis.samples.rms_spread_mm,
             axis.distance_noise_mm
         );
+        if let (Some(d), Some(p), Some(sigma)) = (axis.direction_std_deg, axis.point_std_mm, axis.sigma_mm) {
+            let _ = writeln!(
+                out,
+                "  uncertainty: direction {d:.4} deg, point {p:.3} mm (1 sigma; noise {sigma:.3} mm per sample, {})",
+                if axis.sigma_estimated == Some(true) { "estimated from the residuals" } else { "given" }
+            );
+        }
+        for outlier in &axis.outliers {
+            let _ = writeln!(
+                out,
+                "  outlier: pose {} marker {} off by {:.3} mm (weight {:.2})",
+                outlier.pose, outlier.marker, outlier.residual_mm, outlier.weight
+            );
+        }
         let _ = writeln!(
             out,
             "  {:>5} {:>10} {:>10} {:>11} {:>12} {:>8}",

@@ -2,13 +2,17 @@
 
 pub mod checks;
 pub mod lsq;
+pub mod ml;
 pub mod per_pose;
 pub mod polar;
 pub mod rotation;
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use ml::{AxisCovariance, MlOptions, RobustLoss};
 pub use per_pose::{RotationEstimator, solve_per_pose};
+
+use crate::measurements::{JointMeasurements, Measurements};
 
 /// Acceptance thresholds of the solver; the defaults are the paper's where it gives one.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,6 +99,139 @@ pub struct AxisEstimate {
     /// Robust noise level of inter-marker distances across poses, mm.
     pub distance_noise_mm: f64,
     pub samples: SampleSummary,
+    /// The axis covariance and the noise it was scaled by, where the method gives one.
+    pub uncertainty: Option<AxisUncertainty>,
+    /// Observations a robust loss down-weighted.
+    pub outliers: Vec<Outlier>,
+}
+
+/// How well the data determine an axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisUncertainty {
+    pub covariance: AxisCovariance,
+    /// Per-sample noise per coordinate the covariance assumes, mm.
+    pub sigma_mm: f64,
+    /// Whether `sigma_mm` was estimated from the residuals (otherwise given).
+    pub sigma_estimated: bool,
+}
+
+/// One marker in one pose that a robust loss down-weighted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outlier {
+    pub pose: u32,
+    pub marker: String,
+    pub residual_mm: f64,
+    pub weight: f64,
+}
+
+/// The estimators.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Estimator {
+    PerPose(RotationEstimator),
+    MaximumLikelihood(MlOptions),
+}
+
+/// Solves every joint in the file.
+pub fn solve(
+    measurements: &Measurements,
+    estimator: Estimator,
+    options: &SolveOptions,
+) -> Result<Vec<AxisEstimate>, JointError> {
+    match estimator {
+        Estimator::PerPose(rotation) => solve_per_pose(measurements, rotation, options),
+        Estimator::MaximumLikelihood(ml) => measurements
+            .joints
+            .iter()
+            .map(|joint| solve_joint_ml(joint, &measurements.marker_names, options, &ml))
+            .collect(),
+    }
+}
+
+/// Robust weights below this flag an observation as an outlier in the report.
+const OUTLIER_WEIGHT: f64 = 0.5;
+
+/// One joint by maximum likelihood, started from (and using the poses accepted by) Kabsch.
+pub fn solve_joint_ml(
+    joint: &JointMeasurements,
+    marker_names: &[String],
+    options: &SolveOptions,
+    ml: &MlOptions,
+) -> Result<AxisEstimate, JointError> {
+    let start = per_pose::solve_joint_per_pose(joint, marker_names, RotationEstimator::Kabsch, options)?;
+    let used: Vec<&crate::measurements::Pose> = std::iter::once(&joint.poses[0])
+        .chain(start.poses.iter().filter_map(|fit| joint.poses.iter().find(|p| p.pose == fit.pose)))
+        .collect();
+    // Markers seen at least twice carry information about the axis.
+    let seen_twice: Vec<usize> = (0..marker_names.len())
+        .filter(|&id| used.iter().filter(|p| p.markers[id].is_some()).count() >= 2)
+        .collect();
+    let observations: Vec<ml::Observation> = used
+        .iter()
+        .enumerate()
+        .flat_map(|(k, pose)| {
+            seen_twice.iter().enumerate().filter_map(move |(local, &id)| {
+                pose.markers[id].as_ref().map(|o| ml::Observation {
+                    pose: k,
+                    marker: local,
+                    position: o.position,
+                    samples: o.samples as f64,
+                })
+            })
+        })
+        .collect();
+    let angles: Vec<f64> = std::iter::once(0.0)
+        .chain(start.poses.iter().map(|p| p.angle_deg.to_radians()))
+        .collect();
+    let initial = ml::MlStart {
+        direction: start.direction,
+        point: start.point,
+        angles,
+    };
+    let fit = ml::fit_axis(&observations, seen_twice.len(), &initial, ml).ok_or_else(|| JointError {
+        joint: joint.joint,
+        message: "the maximum-likelihood fit has no unique solution (too few observations for its unknowns)".to_string(),
+        hint: "measure more poses or more markers, or use --method kabsch".to_string(),
+    })?;
+
+    let mut poses = Vec::with_capacity(start.poses.len());
+    for (k, per_pose_fit) in start.poses.iter().enumerate().map(|(i, f)| (i + 1, f)) {
+        let in_pose: Vec<usize> = (0..observations.len())
+            .filter(|&i| observations[i].pose == k)
+            .collect();
+        let sum_sq: f64 = in_pose.iter().map(|&i| fit.residuals[i].norm_squared()).sum();
+        poses.push(PoseFit {
+            angle_deg: fit.angles[k].to_degrees(),
+            polar_error: None,
+            rms_residual_mm: (sum_sq / in_pose.len().max(1) as f64).sqrt(),
+            markers: in_pose.len(),
+            rotation: ml::rotation_about(&fit.direction, fit.angles[k]),
+            axis: fit.direction,
+            ..per_pose_fit.clone()
+        });
+    }
+    let outliers = observations
+        .iter()
+        .zip(fit.weights.iter().zip(&fit.residuals))
+        .filter(|(_, (w, _))| **w < OUTLIER_WEIGHT)
+        .map(|(o, (w, r))| Outlier {
+            pose: used[o.pose].pose,
+            marker: marker_names[seen_twice[o.marker]].clone(),
+            residual_mm: r.norm(),
+            weight: *w,
+        })
+        .collect();
+    Ok(AxisEstimate {
+        direction: fit.direction,
+        point: fit.point,
+        poses,
+        uncertainty: Some(AxisUncertainty {
+            covariance: fit.covariance,
+            sigma_mm: fit.sigma_mm,
+            sigma_estimated: fit.sigma_estimated,
+        }),
+        outliers,
+        ..start
+    })
 }
 
 /// A joint that cannot be calibrated from its data.

@@ -494,6 +494,8 @@ pub fn solve_joint_per_pose(
         singular_values,
         distance_noise_mm: rigidity.noise_mm,
         samples: summarize_samples(joint),
+        uncertainty: None,
+        outliers: Vec::new(),
     })
 }
 

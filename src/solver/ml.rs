@@ -1,0 +1,461 @@
+//! Maximum-likelihood fit of one revolute axis over all poses and markers of a joint.
+//!
+//! Model (METHOD.md): x_jk = R(e, phi_k) (p_j - s) + s, with phi_0 = 0, under isotropic
+//! Gaussian noise whose variance is sigma^2 / (samples averaged). Unknowns: the axis (2 for the
+//! direction, 2 for where it crosses the plane normal to it), the angles phi_1..phi_n and the
+//! marker positions p_j in the reference pose. Levenberg-Marquardt with the analytic Jacobian;
+//! as in bundle adjustment, each marker's three coordinates form their own block, eliminated by
+//! a Schur complement, so one iteration costs a small dense solve of 4 + n unknowns. A marker
+//! missing from a pose simply has no residual there.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
+
+/// One averaged marker position: marker `marker` seen in pose `pose` (indices into the fit's
+/// markers and poses; pose 0 is the reference, at angle 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    pub pose: usize,
+    pub marker: usize,
+    pub position: Vector3<f64>,
+    /// Samples averaged into `position`: its weight.
+    pub samples: f64,
+}
+
+/// Where the iteration starts: an axis and each pose's angle (radians; `angles[0]` is 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MlStart {
+    pub direction: Vector3<f64>,
+    pub point: Vector3<f64>,
+    pub angles: Vec<f64>,
+}
+
+/// Robust losses on the 3D residual of one observation, in units of its standard deviation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RobustLoss {
+    Huber,
+    Cauchy,
+}
+
+/// Tuning constant of both losses: about the 97th percentile of the norm of a 3D standard
+/// normal (chi with 3 degrees of freedom), so inliers keep full weight.
+pub const ROBUST_THRESHOLD: f64 = 3.0;
+/// Median of the chi distribution with 3 degrees of freedom: turns a median residual norm
+/// into a per-coordinate sigma.
+const CHI3_MEDIAN: f64 = 1.538;
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MlOptions {
+    pub robust: Option<RobustLoss>,
+    /// Per-sample noise per coordinate, mm; estimated from the residuals when `None`.
+    pub sigma_mm: Option<f64>,
+}
+
+/// The covariance of an axis: first the direction's tilt (radians) along `basis[0]` and
+/// `basis[1]`, then the shift (mm) along them of where the axis crosses the plane normal to it
+/// through its point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisCovariance {
+    pub basis: [Vector3<f64>; 2],
+    pub covariance: Matrix4<f64>,
+}
+
+impl AxisCovariance {
+    /// sqrt(trace) of the direction block: the expected RMS angle to the truth, degrees.
+    pub fn direction_std_deg(&self) -> f64 {
+        (self.covariance[(0, 0)] + self.covariance[(1, 1)])
+            .max(0.0)
+            .sqrt()
+            .to_degrees()
+    }
+
+    /// sqrt(trace) of the position block: the expected RMS miss of the axis point, mm.
+    pub fn point_std_mm(&self) -> f64 {
+        (self.covariance[(2, 2)] + self.covariance[(3, 3)])
+            .max(0.0)
+            .sqrt()
+    }
+}
+
+/// The solution of the fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MlFit {
+    pub direction: Vector3<f64>,
+    /// The axis point nearest the origin.
+    pub point: Vector3<f64>,
+    /// Angle of every pose, radians (`angles[0]` = 0).
+    pub angles: Vec<f64>,
+    /// Marker positions in the reference pose.
+    pub markers: Vec<Vector3<f64>>,
+    /// Measured minus modelled position, per observation, mm.
+    pub residuals: Vec<Vector3<f64>>,
+    /// Robust weight per observation (1 without a robust loss).
+    pub weights: Vec<f64>,
+    /// Per-sample noise per coordinate, mm: given, or estimated from the residuals.
+    pub sigma_mm: f64,
+    pub sigma_estimated: bool,
+    /// Residual degrees of freedom: coordinates observed minus unknowns.
+    pub dof: usize,
+    pub covariance: AxisCovariance,
+    pub iterations: usize,
+}
+
+/// Rodrigues: the rotation by `angle` about the unit vector `e`.
+pub fn rotation_about(e: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (sin, cos) = angle.sin_cos();
+    Matrix3::identity() * cos + e.cross_matrix() * sin + e * e.transpose() * (1.0 - cos)
+}
+
+/// Two unit vectors completing `e` to a right-handed orthonormal basis.
+pub fn normal_basis(e: &Vector3<f64>) -> [Vector3<f64>; 2] {
+    let helper = if e.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let w1 = e.cross(&helper).normalize();
+    [w1, e.cross(&w1)]
+}
+
+/// The current estimate.
+#[derive(Debug, Clone)]
+struct State {
+    e: Vector3<f64>,
+    s: Vector3<f64>,
+    angles: Vec<f64>,
+    markers: Vec<Vector3<f64>>,
+}
+
+impl State {
+    fn rotations(&self) -> Vec<Matrix3<f64>> {
+        self.angles
+            .iter()
+            .map(|&a| rotation_about(&self.e, a))
+            .collect()
+    }
+
+    fn residual(&self, rotations: &[Matrix3<f64>], o: &Observation) -> Vector3<f64> {
+        o.position - (rotations[o.pose] * (self.markers[o.marker] - self.s) + self.s)
+    }
+
+    fn cost(&self, observations: &[Observation], weights: &[f64]) -> f64 {
+        let rotations = self.rotations();
+        observations
+            .iter()
+            .zip(weights)
+            .map(|(o, w)| w * self.residual(&rotations, o).norm_squared())
+            .sum()
+    }
+}
+
+/// The Gauss-Newton system, with the marker blocks already eliminated.
+struct Reduced {
+    /// Schur complement over the global unknowns (axis 4, then angles 1..n).
+    schur: DMatrix<f64>,
+    rhs: DVector<f64>,
+    /// Per marker: the coupling W_j (globals x 3), the scalar block v_j (its 3 x 3 block is
+    /// v_j I because every d x / d p_j is a rotation) and the marker gradient b_j.
+    couplings: Vec<(DMatrix<f64>, f64, Vector3<f64>)>,
+}
+
+/// The normal equations at `state`, damped by `lambda` (Marquardt: diagonal scaled by 1 + lambda).
+fn reduced_system(
+    state: &State,
+    observations: &[Observation],
+    weights: &[f64],
+    lambda: f64,
+) -> Reduced {
+    let poses = state.angles.len();
+    let globals = 3 + poses;
+    let basis = normal_basis(&state.e);
+    let rotations = state.rotations();
+    let mut u = DMatrix::<f64>::zeros(globals, globals);
+    let mut b = DVector::<f64>::zeros(globals);
+    let mut couplings: Vec<(DMatrix<f64>, f64, Vector3<f64>)> = (0..state.markers.len())
+        .map(|_| (DMatrix::zeros(globals, 3), 0.0, Vector3::zeros()))
+        .collect();
+    let mut columns: [Vector3<f64>; 5] = [Vector3::zeros(); 5];
+    let mut indices: [usize; 5] = [0, 1, 2, 3, 0];
+    for (o, &w) in observations.iter().zip(weights) {
+        let r_k = &rotations[o.pose];
+        let (sin, cos) = state.angles[o.pose].sin_cos();
+        let q = state.markers[o.marker] - state.s;
+        let rq = r_k * q;
+        let residual = o.position - (rq + state.s);
+        for (i, wi) in basis.iter().enumerate() {
+            columns[i] = wi.cross(&q) * sin + (wi * state.e.dot(&q) + state.e * wi.dot(&q)) * (1.0 - cos);
+            columns[2 + i] = wi - r_k * wi;
+        }
+        let count = if o.pose > 0 {
+            columns[4] = state.e.cross(&rq);
+            indices[4] = 3 + o.pose;
+            5
+        } else {
+            4
+        };
+        for a in 0..count {
+            let ia = indices[a];
+            b[ia] += w * columns[a].dot(&residual);
+            for c in a..count {
+                let v = w * columns[a].dot(&columns[c]);
+                u[(ia, indices[c])] += v;
+                if c != a {
+                    u[(indices[c], ia)] += v;
+                }
+            }
+        }
+        let (coupling, block, gradient) = &mut couplings[o.marker];
+        let rt = r_k.transpose();
+        for a in 0..count {
+            let row = rt * columns[a] * w;
+            for c in 0..3 {
+                coupling[(indices[a], c)] += row[c];
+            }
+        }
+        *block += w;
+        *gradient += rt * residual * w;
+    }
+    for i in 0..globals {
+        u[(i, i)] *= 1.0 + lambda;
+    }
+    let mut schur = u;
+    let mut rhs = b;
+    for (coupling, block, gradient) in couplings.iter_mut() {
+        *block *= 1.0 + lambda;
+        if *block > 0.0 {
+            schur -= &*coupling * coupling.transpose() / *block;
+            rhs -= &*coupling * *gradient / *block;
+        }
+    }
+    Reduced {
+        schur,
+        rhs,
+        couplings,
+    }
+}
+
+/// One damped step from `state`; `None` when the system is singular.
+fn step(state: &State, reduced: &Reduced) -> Option<State> {
+    let delta = reduced.schur.clone().cholesky()?.solve(&reduced.rhs);
+    let basis = normal_basis(&state.e);
+    let mut next = state.clone();
+    next.e = (state.e + basis[0] * delta[0] + basis[1] * delta[1]).normalize();
+    next.s = state.s + basis[0] * delta[2] + basis[1] * delta[3];
+    for k in 1..state.angles.len() {
+        next.angles[k] += delta[3 + k];
+    }
+    for (j, (coupling, block, gradient)) in reduced.couplings.iter().enumerate() {
+        if *block > 0.0 {
+            let back = coupling.transpose() * &delta;
+            next.markers[j] += (gradient - Vector3::new(back[0], back[1], back[2])) / *block;
+        }
+    }
+    Some(next)
+}
+
+/// Levenberg-Marquardt to convergence with fixed observation weights.
+fn minimise(mut state: State, observations: &[Observation], weights: &[f64]) -> (State, usize) {
+    let mut lambda = 1e-6;
+    let mut cost = state.cost(observations, weights);
+    let mut iterations = 0;
+    while iterations < 200 && lambda < 1e12 {
+        iterations += 1;
+        let reduced = reduced_system(&state, observations, weights, lambda);
+        let Some(next) = step(&state, &reduced) else {
+            lambda *= 10.0;
+            continue;
+        };
+        let next_cost = next.cost(observations, weights);
+        if next_cost <= cost {
+            let improvement = cost - next_cost;
+            state = next;
+            cost = next_cost;
+            lambda = (lambda * 0.1).max(1e-15);
+            if improvement <= 1e-15 * cost.max(f64::MIN_POSITIVE) || cost == 0.0 {
+                break;
+            }
+        } else {
+            lambda *= 10.0;
+        }
+    }
+    (state, iterations)
+}
+
+fn robust_weight(loss: RobustLoss, u: f64) -> f64 {
+    match loss {
+        RobustLoss::Huber if u <= ROBUST_THRESHOLD => 1.0,
+        RobustLoss::Huber => ROBUST_THRESHOLD / u,
+        RobustLoss::Cauchy => 1.0 / (1.0 + (u / ROBUST_THRESHOLD).powi(2)),
+    }
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n == 0 {
+        0.0
+    } else if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
+/// Fits the axis. Every marker index in `observations` must be below `markers`, every pose
+/// index below `start.angles.len()`. Returns `None` when the problem has no unique solution.
+pub fn fit_axis(
+    observations: &[Observation],
+    markers: usize,
+    start: &MlStart,
+    options: &MlOptions,
+) -> Option<MlFit> {
+    let poses = start.angles.len();
+    let e = start.direction.try_normalize(1e-12)?;
+    // Markers start where the reference saw them, or turned back from the first pose that did.
+    let mut initial = vec![None; markers];
+    for o in observations {
+        if initial[o.marker].is_none() || o.pose == 0 {
+            let back = rotation_about(&e, start.angles[o.pose]).transpose();
+            initial[o.marker] = Some(back * (o.position - start.point) + start.point);
+        }
+    }
+    let state = State {
+        e,
+        s: start.point,
+        angles: start.angles.clone(),
+        markers: initial
+            .into_iter()
+            .map(|p| p.unwrap_or_else(Vector3::zeros))
+            .collect(),
+    };
+    let unknowns = 3 + poses + 3 * markers;
+    let dof = (3 * observations.len()).checked_sub(unknowns)?;
+
+    let samples: Vec<f64> = observations.iter().map(|o| o.samples).collect();
+    let (mut state, mut iterations) = minimise(state, observations, &samples);
+    let mut robust_weights = vec![1.0; observations.len()];
+    let mut sigma_estimate = None;
+    if let Some(loss) = options.robust {
+        // Iteratively reweighted least squares with a robust scale.
+        for _ in 0..30 {
+            let rotations = state.rotations();
+            let norms: Vec<f64> = observations
+                .iter()
+                .map(|o| state.residual(&rotations, o).norm() * o.samples.sqrt())
+                .collect();
+            let scale = options
+                .sigma_mm
+                .unwrap_or_else(|| median(norms.clone()) / CHI3_MEDIAN)
+                .max(f64::MIN_POSITIVE);
+            sigma_estimate = Some(scale);
+            let next: Vec<f64> = norms
+                .iter()
+                .map(|n| robust_weight(loss, n / scale))
+                .collect();
+            let change = next
+                .iter()
+                .zip(&robust_weights)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            robust_weights = next;
+            let weights: Vec<f64> = samples
+                .iter()
+                .zip(&robust_weights)
+                .map(|(s, w)| s * w)
+                .collect();
+            let (refit, more) = minimise(state, observations, &weights);
+            state = refit;
+            iterations += more;
+            if change < 1e-6 {
+                break;
+            }
+        }
+    }
+    let weights: Vec<f64> = samples
+        .iter()
+        .zip(&robust_weights)
+        .map(|(s, w)| s * w)
+        .collect();
+    let (sigma_mm, sigma_estimated) = match options.sigma_mm {
+        Some(sigma) => (sigma, false),
+        None => match sigma_estimate {
+            Some(robust) => (robust, true),
+            None if dof > 0 => ((state.cost(observations, &weights) / dof as f64).sqrt(), true),
+            None => (0.0, true),
+        },
+    };
+    let covariance = axis_covariance(&state, observations, &weights, sigma_mm)?;
+    let point = state.s - state.e * state.s.dot(&state.e);
+    let rotations = state.rotations();
+    let residuals = observations
+        .iter()
+        .map(|o| state.residual(&rotations, o))
+        .collect();
+    Some(MlFit {
+        direction: state.e,
+        point,
+        covariance,
+        angles: state.angles,
+        markers: state.markers,
+        residuals,
+        weights: robust_weights,
+        sigma_mm,
+        sigma_estimated,
+        dof,
+        iterations,
+    })
+}
+
+/// The Cramer-Rao bound of the axis for noise `sigma_mm` per sample: the covariance an
+/// unbiased estimator cannot beat, sigma^2 (J^T J)^-1 at the true parameters, before anything
+/// is measured. `true_markers` are the reference-pose positions, `angles` the true angles.
+pub fn cramer_rao_bound(
+    direction: &Vector3<f64>,
+    point: &Vector3<f64>,
+    angles: &[f64],
+    true_markers: &[Vector3<f64>],
+    samples: f64,
+    sigma_mm: f64,
+) -> Option<AxisCovariance> {
+    let e = direction.try_normalize(1e-12)?;
+    let state = State {
+        e,
+        s: *point,
+        angles: angles.to_vec(),
+        markers: true_markers.to_vec(),
+    };
+    let rotations = state.rotations();
+    let observations: Vec<Observation> = (0..angles.len())
+        .flat_map(|k| {
+            let rotations = &rotations;
+            true_markers.iter().enumerate().map(move |(j, p)| Observation {
+                pose: k,
+                marker: j,
+                position: rotations[k] * (p - point) + point,
+                samples,
+            })
+        })
+        .collect();
+    let weights: Vec<f64> = observations.iter().map(|o| o.samples).collect();
+    axis_covariance(&state, &observations, &weights, sigma_mm)
+}
+
+/// sigma^2 (J^T J)^-1 of the axis unknowns at `state`, with the position part moved from s to
+/// the axis point nearest the origin (a distance t along e: the shift there is ds + t de).
+fn axis_covariance(
+    state: &State,
+    observations: &[Observation],
+    weights: &[f64],
+    sigma_mm: f64,
+) -> Option<AxisCovariance> {
+    let reduced = reduced_system(state, observations, weights, 0.0);
+    let inverse = reduced.schur.cholesky()?.inverse();
+    let at_s = Matrix4::from_fn(|i, j| inverse[(i, j)]) * (sigma_mm * sigma_mm);
+    let t = -state.s.dot(&state.e);
+    let mut shift = Matrix4::identity();
+    shift[(2, 0)] = t;
+    shift[(3, 1)] = t;
+    Some(AxisCovariance {
+        basis: normal_basis(&state.e),
+        covariance: shift * at_s * shift.transpose(),
+    })
+}
