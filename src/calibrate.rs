@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 
-use crate::dh::{DhOptions, dh_from_axes};
+use crate::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
 use crate::measurements::Measurements;
 use crate::model::RobotModel;
 use crate::report::{AxisReport, DhReport, NominalReport, Report, ReportOptions, dh_difference};
@@ -57,6 +57,7 @@ pub fn calibrate(
             &m.axes(&options.home_deg),
             None,
             Some(nalgebra::Vector3::zeros()),
+            &[],
             &options.dh,
         )
     });
@@ -64,10 +65,28 @@ pub fn calibrate(
         .iter()
         .map(|a| (a.joint, crate::dh::Line::new(a.point, a.direction)))
         .collect();
-    let dh: Vec<DhReport> = dh_from_axes(&lines, nominal_rows.as_deref(), None, &options.dh)
+    let uncertain: Option<Vec<UncertainLine>> = axes
         .iter()
-        .map(DhReport::from)
+        .zip(&lines)
+        .map(|(a, (joint, line))| {
+            a.uncertainty.map(|u| UncertainLine {
+                joint: *joint,
+                line: *line,
+                basis: u.covariance.basis,
+                covariance: u.covariance.covariance,
+            })
+        })
         .collect();
+    let dh: Vec<DhReport> = match uncertain {
+        Some(axes) => dh_with_std(&axes, nominal_rows.as_deref(), None, &options.dh)
+            .iter()
+            .map(|(row, std)| DhReport::from(row).with_std(std))
+            .collect(),
+        None => dh_from_axes(&lines, nominal_rows.as_deref(), None, &[], &options.dh)
+            .iter()
+            .map(DhReport::from)
+            .collect(),
+    };
     let nominal = model.zip(nominal_rows).map(|(m, rows)| {
         let nominal_dh: Vec<DhReport> = rows.iter().map(DhReport::from).collect();
         NominalReport {

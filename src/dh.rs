@@ -48,6 +48,10 @@ impl Default for DhOptions {
     }
 }
 
+/// Axes whose distance a is within this many standard deviations of zero are taken as
+/// intersecting: for truly intersecting axes a is half-normal, beyond 4 sigma once in 16000.
+pub const INTERSECT_SIGMAS: f64 = 4.0;
+
 /// One row of a DH table. `None` is a parameter the axes do not determine (the paper's asterisk).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DhRow {
@@ -89,6 +93,7 @@ fn pair_geometry(
     second: &Line,
     origin_on_first: &Vector3<f64>,
     nominal_alpha_deg: Option<f64>,
+    intersect_tol_mm: f64,
     options: &DhOptions,
 ) -> Pair {
     let (zi, zn) = (first.direction, second.direction);
@@ -128,7 +133,7 @@ fn pair_geometry(
     let gap = foot_on_second - foot_on_first;
     let a = gap.norm();
     let n = normal / sin;
-    let (x, note) = if a < options.intersect_tol_mm {
+    let (x, note) = if a < intersect_tol_mm {
         match nominal_alpha_deg {
             Some(nominal) => {
                 let plus = signed_angle(&zi, &zn, &n).to_degrees();
@@ -141,16 +146,14 @@ fn pair_geometry(
                 (
                     x,
                     Some(format!(
-                        "axes intersect (a < {} mm): X sign chosen to bring alpha nearest its nominal {nominal} deg",
-                        options.intersect_tol_mm
+                        "axes intersect (a < {intersect_tol_mm:.3} mm): X sign chosen to bring alpha nearest its nominal {nominal} deg"
                     )),
                 )
             }
             None => (
                 n,
                 Some(format!(
-                    "axes intersect (a < {} mm): X = z_i x z_i+1, so alpha is in (0, 180) deg",
-                    options.intersect_tol_mm
+                    "axes intersect (a < {intersect_tol_mm:.3} mm): X = z_i x z_i+1, so alpha is in (0, 180) deg"
                 )),
             ),
         }
@@ -183,11 +186,14 @@ fn any_perpendicular(v: &Vector3<f64>) -> Vector3<f64> {
 ///
 /// `nominal` supplies the alpha used to sign X when axes intersect. `base_origin`, when known,
 /// stands in for the perpendicular from a previous axis on the first joint (b_1 is measured
-/// from the foot of the base origin on axis 1, as in the paper's Table 1).
+/// from the foot of the base origin on axis 1, as in the paper's Table 1). `a_std_mm` gives,
+/// per joint, the standard deviation of a where known: axes closer than [`INTERSECT_SIGMAS`] of them count as
+/// intersecting too, since the direction of their perpendicular is then noise.
 pub fn dh_from_axes(
     axes: &[(u32, Line)],
     nominal: Option<&[DhRow]>,
     base_origin: Option<Vector3<f64>>,
+    a_std_mm: &[(u32, f64)],
     options: &DhOptions,
 ) -> Vec<DhRow> {
     let mut sorted: Vec<(u32, Line)> = axes.to_vec();
@@ -216,7 +222,20 @@ pub fn dh_from_axes(
         let mut outgoing = None;
         if let Some((_, next_line)) = next {
             let origin = incoming.map_or(line.point, |(foot, _)| foot);
-            let pair = pair_geometry(line, next_line, &origin, nominal_alpha(*joint), options);
+            let tolerance = a_std_mm
+                .iter()
+                .find(|(j, _)| j == joint)
+                .map_or(options.intersect_tol_mm, |(_, std)| {
+                    options.intersect_tol_mm.max(INTERSECT_SIGMAS * std)
+                });
+            let pair = pair_geometry(
+                line,
+                next_line,
+                &origin,
+                nominal_alpha(*joint),
+                tolerance,
+                options,
+            );
             row.a_mm = Some(pair.a);
             row.alpha_deg = Some(pair.alpha.to_degrees());
             row.beta_deg = pair.beta.map(f64::to_degrees);
@@ -238,4 +257,124 @@ pub fn dh_from_axes(
         }
     }
     rows
+}
+
+/// One standard deviation of each parameter of a DH row, to first order.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DhStd {
+    pub a_mm: Option<f64>,
+    pub b_mm: Option<f64>,
+    pub alpha_deg: Option<f64>,
+    pub beta_deg: Option<f64>,
+}
+
+/// An axis with its covariance: tilt (rad) and shift (mm) of its point along `basis`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UncertainLine {
+    pub joint: u32,
+    pub line: Line,
+    pub basis: [Vector3<f64>; 2],
+    /// Row/column order: tilt along basis[0], basis[1], shift along basis[0], basis[1].
+    pub covariance: nalgebra::Matrix4<f64>,
+}
+
+/// Central-difference steps: small against any real uncertainty, large against rounding.
+const TILT_STEP_RAD: f64 = 1e-6;
+const SHIFT_STEP_MM: f64 = 1e-4;
+
+/// DH rows with their standard deviations, propagated to first order from the axes'
+/// covariances (axes independent of each other: each comes from its own joint's data).
+/// Derivatives are taken by central differences of the same line geometry. A first pass gives
+/// the standard deviation of each a, and axes within [`INTERSECT_SIGMAS`] of them of intersecting are signed as
+/// intersecting (see [`dh_from_axes`]).
+pub fn dh_with_std(
+    axes: &[UncertainLine],
+    nominal: Option<&[DhRow]>,
+    base_origin: Option<Vector3<f64>>,
+    options: &DhOptions,
+) -> Vec<(DhRow, DhStd)> {
+    let first = dh_std(axes, nominal, base_origin, &[], options);
+    let a_std: Vec<(u32, f64)> = first
+        .iter()
+        .filter_map(|(row, std)| std.a_mm.map(|s| (row.joint, s)))
+        .collect();
+    dh_std(axes, nominal, base_origin, &a_std, options)
+}
+
+fn dh_std(
+    axes: &[UncertainLine],
+    nominal: Option<&[DhRow]>,
+    base_origin: Option<Vector3<f64>>,
+    a_std_mm: &[(u32, f64)],
+    options: &DhOptions,
+) -> Vec<(DhRow, DhStd)> {
+    let lines: Vec<(u32, Line)> = axes.iter().map(|a| (a.joint, a.line)).collect();
+    let values = |rows: &[DhRow]| -> Vec<[Option<f64>; 4]> {
+        rows.iter()
+            .map(|r| [r.a_mm, r.b_mm, r.alpha_deg, r.beta_deg])
+            .collect()
+    };
+    let centre = dh_from_axes(&lines, nominal, base_origin, a_std_mm, options);
+    let mut variance: Vec<[f64; 4]> = vec![[0.0; 4]; centre.len()];
+    for (index, axis) in axes.iter().enumerate() {
+        // d(parameter of row) / d(unknown of this axis), by unknown, row and parameter.
+        let derivatives: Vec<Vec<[f64; 4]>> = (0..4)
+            .map(|unknown| {
+                let w = axis.basis[unknown % 2];
+                let step = if unknown < 2 {
+                    TILT_STEP_RAD
+                } else {
+                    SHIFT_STEP_MM
+                };
+                let perturbed = |sign: f64| {
+                    let mut moved = lines.clone();
+                    let line = &mut moved[index].1;
+                    if unknown < 2 {
+                        line.direction = (line.direction + w * (sign * step)).normalize();
+                    } else {
+                        line.point += w * (sign * step);
+                    }
+                    values(&dh_from_axes(
+                        &moved,
+                        nominal,
+                        base_origin,
+                        a_std_mm,
+                        options,
+                    ))
+                };
+                let (plus, minus) = (perturbed(1.0), perturbed(-1.0));
+                plus.iter()
+                    .zip(&minus)
+                    .map(|(p, m)| {
+                        std::array::from_fn(|parameter| match (p[parameter], m[parameter]) {
+                            (Some(p), Some(m)) if parameter >= 2 => wrap_deg(p - m) / (2.0 * step),
+                            (Some(p), Some(m)) => (p - m) / (2.0 * step),
+                            _ => 0.0,
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        for (row, row_variance) in variance.iter_mut().enumerate() {
+            for (parameter, v) in row_variance.iter_mut().enumerate() {
+                let g =
+                    nalgebra::Vector4::from_fn(|unknown, _| derivatives[unknown][row][parameter]);
+                *v += (g.transpose() * axis.covariance * g)[(0, 0)];
+            }
+        }
+    }
+    centre
+        .into_iter()
+        .zip(&variance)
+        .map(|(row, v)| {
+            let std = |value: Option<f64>, var: f64| value.map(|_| var.max(0.0).sqrt());
+            let std = DhStd {
+                a_mm: std(row.a_mm, v[0]),
+                b_mm: std(row.b_mm, v[1]),
+                alpha_deg: std(row.alpha_deg, v[2]),
+                beta_deg: std(row.beta_deg, v[3]),
+            };
+            (row, std)
+        })
+        .collect()
 }

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::dh::Line;
 use crate::kinematics::DhChain;
-use crate::measurements::{JointMeasurements, Measurements, MarkerObservation, Pose};
+use crate::measurements::{JointMeasurements, MarkerObservation, Measurements, Pose};
 use crate::simulate::{
     Camera, Protocol, SimulatedRow, aid810_table2, paper_base_pose, simulate, t_bracket,
 };
@@ -77,8 +77,12 @@ impl Scenario {
             .iter()
             .filter_map(|(joint, line)| {
                 let data = exact.joints.iter().find(|j| j.joint == *joint)?;
-                let reference: Vec<Vector3<f64>> =
-                    data.poses[0].markers.iter().flatten().map(|o| o.position).collect();
+                let reference: Vec<Vector3<f64>> = data.poses[0]
+                    .markers
+                    .iter()
+                    .flatten()
+                    .map(|o| o.position)
+                    .collect();
                 let point = line.nearest_point(&Vector3::zeros());
                 cramer_rao_bound(
                     &line.direction,
@@ -164,9 +168,7 @@ pub fn axis_errors(estimates: &[AxisEstimate], truth: &[(u32, Line)]) -> Vec<Axi
                 joint: axis.joint,
                 direction_deg: axis.direction.angle(&line.direction).to_degrees(),
                 point_mm: (axis.point - line.nearest_point(&axis.point)).norm(),
-                direction_std_deg: axis
-                    .uncertainty
-                    .map(|u| u.covariance.direction_std_deg()),
+                direction_std_deg: axis.uncertainty.map(|u| u.covariance.direction_std_deg()),
                 point_std_mm: axis.uncertainty.map(|u| u.covariance.point_std_mm()),
             })
         })

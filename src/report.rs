@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::dh::{DhRow, wrap_deg};
+use crate::dh::{DhRow, DhStd, wrap_deg};
 use crate::solver::{AxisEstimate, SolveOptions};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -112,6 +112,16 @@ pub struct DhReport {
     pub alpha_deg: Option<f64>,
     #[serde(default)]
     pub beta_deg: Option<f64>,
+    /// One standard deviation of each parameter, propagated to first order from the axes'
+    /// covariances (present where the method gives them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_std_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b_std_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_std_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta_std_deg: Option<f64>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
 }
@@ -136,8 +146,23 @@ impl From<&DhRow> for DhReport {
             b_mm: row.b_mm,
             alpha_deg: row.alpha_deg,
             beta_deg: row.beta_deg,
+            a_std_mm: None,
+            b_std_mm: None,
+            alpha_std_deg: None,
+            beta_std_deg: None,
             notes: row.notes.clone(),
         }
+    }
+}
+
+impl DhReport {
+    /// Attaches standard deviations.
+    pub fn with_std(mut self, std: &DhStd) -> Self {
+        self.a_std_mm = std.a_mm;
+        self.b_std_mm = std.b_mm;
+        self.alpha_std_deg = std.alpha_deg;
+        self.beta_std_deg = std.beta_deg;
+        self
     }
 }
 
@@ -228,6 +253,10 @@ pub fn dh_difference(calibrated: &[DhReport], nominal: &[DhReport]) -> Vec<DhRep
                 b_mm: diff(c.b_mm, n.b_mm),
                 alpha_deg: diff(c.alpha_deg, n.alpha_deg).map(wrap_deg),
                 beta_deg: diff(c.beta_deg, n.beta_deg.or(c.beta_deg.map(|_| 0.0))),
+                a_std_mm: c.a_std_mm,
+                b_std_mm: c.b_std_mm,
+                alpha_std_deg: c.alpha_std_deg,
+                beta_std_deg: c.beta_std_deg,
                 notes: Vec::new(),
             })
         })
@@ -236,6 +265,14 @@ pub fn dh_difference(calibrated: &[DhReport], nominal: &[DhReport]) -> Vec<DhRep
 
 fn cell(value: Option<f64>, decimals: usize) -> String {
     value.map_or_else(|| "*".to_string(), |v| format!("{v:.decimals$}"))
+}
+
+/// A value with its standard deviation when there is one: "962.24 +-0.41".
+fn cell_std(value: Option<f64>, std: Option<f64>, decimals: usize) -> String {
+    match (value, std) {
+        (Some(v), Some(s)) => format!("{v:.decimals$} +-{s:.decimals$}"),
+        _ => cell(value, decimals),
+    }
 }
 
 /// The report as text: axes, poses, rejections, and the DH table(s).
@@ -264,11 +301,17 @@ pub fn render_text(report: &Report) -> String {
             axis.samples.rms_spread_mm,
             axis.distance_noise_mm
         );
-        if let (Some(d), Some(p), Some(sigma)) = (axis.direction_std_deg, axis.point_std_mm, axis.sigma_mm) {
+        if let (Some(d), Some(p), Some(sigma)) =
+            (axis.direction_std_deg, axis.point_std_mm, axis.sigma_mm)
+        {
             let _ = writeln!(
                 out,
                 "  uncertainty: direction {d:.4} deg, point {p:.3} mm (1 sigma; noise {sigma:.3} mm per sample, {})",
-                if axis.sigma_estimated == Some(true) { "estimated from the residuals" } else { "given" }
+                if axis.sigma_estimated == Some(true) {
+                    "estimated from the residuals"
+                } else {
+                    "given"
+                }
             );
         }
         for outlier in &axis.outliers {
@@ -312,18 +355,18 @@ pub fn render_text(report: &Report) -> String {
         None => {
             let _ = writeln!(
                 out,
-                "  {:>5} {:>10} {:>10} {:>10} {:>9}",
+                "  {:>5} {:>18} {:>18} {:>18} {:>18}",
                 "joint", "a mm", "b mm", "alpha deg", "beta deg"
             );
             for row in &report.dh {
                 let _ = writeln!(
                     out,
-                    "  {:>5} {:>10} {:>10} {:>10} {:>9}",
+                    "  {:>5} {:>18} {:>18} {:>18} {:>18}",
                     row.joint,
-                    cell(row.a_mm, 3),
-                    cell(row.b_mm, 3),
-                    cell(row.alpha_deg, 3),
-                    cell(row.beta_deg, 3)
+                    cell_std(row.a_mm, row.a_std_mm, 3),
+                    cell_std(row.b_mm, row.b_std_mm, 3),
+                    cell_std(row.alpha_deg, row.alpha_std_deg, 3),
+                    cell_std(row.beta_deg, row.beta_std_deg, 3)
                 );
             }
         }
@@ -331,7 +374,7 @@ pub fn render_text(report: &Report) -> String {
             let _ = writeln!(out, "  nominal from {}", nominal.model);
             let _ = writeln!(
                 out,
-                "  {:>5} | {:>8} {:>8} {:>8} | {:>9} {:>9} {:>9} | {:>8} {:>8} {:>8}",
+                "  {:>5} | {:>8} {:>8} {:>8} | {:>14} {:>16} {:>14} | {:>8} {:>8} {:>8}",
                 "joint", "a nom", "b nom", "alpha", "a cal", "b cal", "alpha", "da", "db", "dalpha"
             );
             for row in &report.dh {
@@ -339,14 +382,14 @@ pub fn render_text(report: &Report) -> String {
                 let diff = nominal.difference.iter().find(|n| n.joint == row.joint);
                 let _ = writeln!(
                     out,
-                    "  {:>5} | {:>8} {:>8} {:>8} | {:>9} {:>9} {:>9} | {:>8} {:>8} {:>8}",
+                    "  {:>5} | {:>8} {:>8} {:>8} | {:>14} {:>16} {:>14} | {:>8} {:>8} {:>8}",
                     row.joint,
                     cell(nom.and_then(|n| n.a_mm), 1),
                     cell(nom.and_then(|n| n.b_mm), 1),
                     cell(nom.and_then(|n| n.alpha_deg), 1),
-                    cell(row.a_mm, 2),
-                    cell(row.b_mm, 2),
-                    cell(row.alpha_deg, 2),
+                    cell_std(row.a_mm, row.a_std_mm, 2),
+                    cell_std(row.b_mm, row.b_std_mm, 2),
+                    cell_std(row.alpha_deg, row.alpha_std_deg, 2),
                     cell(diff.and_then(|d| d.a_mm), 2),
                     cell(diff.and_then(|d| d.b_mm), 2),
                     cell(diff.and_then(|d| d.alpha_deg), 2)

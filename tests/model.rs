@@ -25,6 +25,7 @@ fn the_aid810_urdf_gives_the_papers_table_1() {
         &model.axes(&[]),
         None,
         Some(Vector3::zeros()),
+        &[],
         &DhOptions::default(),
     );
     // Table 1: a = 0, 670, 0, 0, 0; alpha = 90, 0, 90, 90, 90. b1 = 785 from the base origin;

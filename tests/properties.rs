@@ -120,7 +120,7 @@ proptest! {
             Translation3::from(base_shift),
             UnitQuaternion::from_axis_angle(&Unit::new_normalize(base_axis), base_angle),
         );
-        let rows = dh_from_axes(&chain.axes(&base, &q), None, None, &DhOptions::default());
+        let rows = dh_from_axes(&chain.axes(&base, &q), None, None, &[], &DhOptions::default());
         let n = chain.links.len();
         // Rows 1..n-1 have a next axis; the last joint has none.
         prop_assert_eq!(rows.len(), n - 1);
@@ -175,7 +175,7 @@ fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
             beta_deg: None,
             notes: Vec::new(),
         }];
-        let rows = dh_from_axes(&axes, Some(&nominal), None, &DhOptions::default());
+        let rows = dh_from_axes(&axes, Some(&nominal), None, &[], &DhOptions::default());
         let row = &rows[1];
         assert!(
             (row.alpha_deg.expect("alpha") - alpha).abs() < 1e-9,
@@ -185,7 +185,7 @@ fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
         assert!((row.b_mm.expect("b") - 300.0).abs() < 1e-9);
         assert!(row.notes[0].contains("nominal"), "{:?}", row.notes);
         // Without a nominal, alpha is taken in (0, 180).
-        let rows = dh_from_axes(&axes, None, None, &DhOptions::default());
+        let rows = dh_from_axes(&axes, None, None, &[], &DhOptions::default());
         assert!((rows[1].alpha_deg.expect("alpha") - alpha.abs()).abs() < 1e-9);
     }
 }
@@ -212,6 +212,7 @@ fn parallel_neighbours_have_no_b_but_hayati_beta() {
             &[(1, z1), (2, z2), (3, z3)],
             None,
             None,
+            &[],
             &DhOptions::default(),
         );
         let row = &rows[1];

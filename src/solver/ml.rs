@@ -182,7 +182,8 @@ fn reduced_system(
         let rq = r_k * q;
         let residual = o.position - (rq + state.s);
         for (i, wi) in basis.iter().enumerate() {
-            columns[i] = wi.cross(&q) * sin + (wi * state.e.dot(&q) + state.e * wi.dot(&q)) * (1.0 - cos);
+            columns[i] =
+                wi.cross(&q) * sin + (wi * state.e.dot(&q) + state.e * wi.dot(&q)) * (1.0 - cos);
             columns[2 + i] = wi - r_k * wi;
         }
         let count = if o.pose > 0 {
@@ -379,7 +380,10 @@ pub fn fit_axis(
         Some(sigma) => (sigma, false),
         None => match sigma_estimate {
             Some(robust) => (robust, true),
-            None if dof > 0 => ((state.cost(observations, &weights) / dof as f64).sqrt(), true),
+            None if dof > 0 => (
+                (state.cost(observations, &weights) / dof as f64).sqrt(),
+                true,
+            ),
             None => (0.0, true),
         },
     };
@@ -427,12 +431,15 @@ pub fn cramer_rao_bound(
     let observations: Vec<Observation> = (0..angles.len())
         .flat_map(|k| {
             let rotations = &rotations;
-            true_markers.iter().enumerate().map(move |(j, p)| Observation {
-                pose: k,
-                marker: j,
-                position: rotations[k] * (p - point) + point,
-                samples,
-            })
+            true_markers
+                .iter()
+                .enumerate()
+                .map(move |(j, p)| Observation {
+                    pose: k,
+                    marker: j,
+                    position: rotations[k] * (p - point) + point,
+                    samples,
+                })
         })
         .collect();
     let weights: Vec<f64> = observations.iter().map(|o| o.samples).collect();

@@ -157,9 +157,15 @@ pub fn solve_joint_ml(
     options: &SolveOptions,
     ml: &MlOptions,
 ) -> Result<AxisEstimate, JointError> {
-    let start = per_pose::solve_joint_per_pose(joint, marker_names, RotationEstimator::Kabsch, options)?;
+    let start =
+        per_pose::solve_joint_per_pose(joint, marker_names, RotationEstimator::Kabsch, options)?;
     let used: Vec<&crate::measurements::Pose> = std::iter::once(&joint.poses[0])
-        .chain(start.poses.iter().filter_map(|fit| joint.poses.iter().find(|p| p.pose == fit.pose)))
+        .chain(
+            start
+                .poses
+                .iter()
+                .filter_map(|fit| joint.poses.iter().find(|p| p.pose == fit.pose)),
+        )
         .collect();
     // Markers seen at least twice carry information about the axis.
     let seen_twice: Vec<usize> = (0..marker_names.len())
@@ -169,14 +175,17 @@ pub fn solve_joint_ml(
         .iter()
         .enumerate()
         .flat_map(|(k, pose)| {
-            seen_twice.iter().enumerate().filter_map(move |(local, &id)| {
-                pose.markers[id].as_ref().map(|o| ml::Observation {
-                    pose: k,
-                    marker: local,
-                    position: o.position,
-                    samples: o.samples as f64,
+            seen_twice
+                .iter()
+                .enumerate()
+                .filter_map(move |(local, &id)| {
+                    pose.markers[id].as_ref().map(|o| ml::Observation {
+                        pose: k,
+                        marker: local,
+                        position: o.position,
+                        samples: o.samples as f64,
+                    })
                 })
-            })
         })
         .collect();
     let angles: Vec<f64> = std::iter::once(0.0)
@@ -198,7 +207,10 @@ pub fn solve_joint_ml(
         let in_pose: Vec<usize> = (0..observations.len())
             .filter(|&i| observations[i].pose == k)
             .collect();
-        let sum_sq: f64 = in_pose.iter().map(|&i| fit.residuals[i].norm_squared()).sum();
+        let sum_sq: f64 = in_pose
+            .iter()
+            .map(|&i| fit.residuals[i].norm_squared())
+            .sum();
         poses.push(PoseFit {
             angle_deg: fit.angles[k].to_degrees(),
             polar_error: None,
