@@ -62,7 +62,8 @@ pub struct AxisReport {
     pub covariance: Option<[[f64; 4]; 4]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub covariance_basis: Option<[[f64; 3]; 2]>,
-    /// Observations a robust loss down-weighted.
+    /// With --robust: observations more than 5 standard deviations off the fit, with the
+    /// weight the loss gave them.
     #[serde(default)]
     pub outliers: Vec<OutlierReport>,
 }

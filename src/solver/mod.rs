@@ -101,7 +101,7 @@ pub struct AxisEstimate {
     pub samples: SampleSummary,
     /// The axis covariance and the noise it was scaled by, where the method gives one.
     pub uncertainty: Option<AxisUncertainty>,
-    /// Observations a robust loss down-weighted.
+    /// With a robust loss: observations beyond [`OUTLIER_SIGMAS`] standard deviations.
     pub outliers: Vec<Outlier>,
 }
 
@@ -115,7 +115,7 @@ pub struct AxisUncertainty {
     pub sigma_estimated: bool,
 }
 
-/// One marker in one pose that a robust loss down-weighted.
+/// One marker in one pose that the robust fit found far off its model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outlier {
     pub pose: u32,
@@ -147,8 +147,9 @@ pub fn solve(
     }
 }
 
-/// Robust weights below this flag an observation as an outlier in the report.
-const OUTLIER_WEIGHT: f64 = 0.5;
+/// With a robust loss, observations whose residual exceeds this many standard deviations are
+/// reported as outliers (a 3D Gaussian residual gets there once in 50000).
+pub const OUTLIER_SIGMAS: f64 = 5.0;
 
 /// One joint by maximum likelihood, started from (and using the poses accepted by) Kabsch.
 pub fn solve_joint_ml(
@@ -224,7 +225,9 @@ pub fn solve_joint_ml(
     let outliers = observations
         .iter()
         .zip(fit.weights.iter().zip(&fit.residuals))
-        .filter(|(_, (w, _))| **w < OUTLIER_WEIGHT)
+        .filter(|(o, (_, r))| {
+            ml.robust.is_some() && r.norm() * o.samples.sqrt() > OUTLIER_SIGMAS * fit.sigma_mm
+        })
         .map(|(o, (w, r))| Outlier {
             pose: used[o.pose].pose,
             marker: marker_names[seen_twice[o.marker]].clone(),
