@@ -77,6 +77,11 @@ struct Pair {
     note: Option<String>,
 }
 
+/// The angle between two vectors, radians, accurate at small angles too (acos is not).
+pub fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    a.cross(b).norm().atan2(a.dot(b))
+}
+
 /// Signed angle of a (degrees) wrapped into (-180, 180].
 pub fn wrap_deg(a: f64) -> f64 {
     let w = (a + 180.0).rem_euclid(360.0) - 180.0;

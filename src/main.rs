@@ -53,7 +53,8 @@ struct SolveArgs {
     /// Nominal robot (URDF): print its DH table beside the calibrated one, with differences.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
-    /// Joint angles (deg, comma-separated, joint 1 first) where the nominal model's axes are taken.
+    /// Home configuration (deg, comma-separated, joint 1 first) at which the axes were measured;
+    /// by default each joint's angle_deg in its pose 0, others 0.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...")]
     home_deg: Vec<f64>,
     /// Write the JSON report here.

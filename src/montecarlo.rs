@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Vector3};
 use rayon::prelude::*;
 
-use crate::dh::Line;
+use crate::dh::{Line, angle_between};
 use crate::kinematics::DhChain;
 use crate::measurements::{JointMeasurements, MarkerObservation, Measurements, Pose};
 use crate::simulate::{
@@ -166,7 +166,7 @@ pub fn axis_errors(estimates: &[AxisEstimate], truth: &[(u32, Line)]) -> Vec<Axi
             let (_, line) = truth.iter().find(|(j, _)| *j == axis.joint)?;
             Some(AxisError {
                 joint: axis.joint,
-                direction_deg: axis.direction.angle(&line.direction).to_degrees(),
+                direction_deg: angle_between(&axis.direction, &line.direction).to_degrees(),
                 point_mm: (axis.point - line.nearest_point(&axis.point)).norm(),
                 direction_std_deg: axis.uncertainty.map(|u| u.covariance.direction_std_deg()),
                 point_std_mm: axis.uncertainty.map(|u| u.covariance.point_std_mm()),

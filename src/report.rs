@@ -133,6 +133,21 @@ pub struct NominalReport {
     pub dh: Vec<DhReport>,
     /// Calibrated minus nominal, for every parameter both define.
     pub difference: Vec<DhReport>,
+    /// The joint angles (deg) at which the axes were measured and the model evaluated.
+    pub home_deg: Vec<f64>,
+    /// The rigid transform (4 x 4, row-major, mm) taking robot-base coordinates to the
+    /// measurement frame that best fits the nominal axes to the measured ones; null with fewer
+    /// than two non-parallel measured axes.
+    pub base_to_measurement: Option<[[f64; 4]; 4]>,
+    /// How far each measured axis is from its nominal one after that transform.
+    pub base_fit_residuals: Vec<BaseFitResidual>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BaseFitResidual {
+    pub joint: u32,
+    pub angle_deg: f64,
+    pub distance_mm: f64,
 }
 
 fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
@@ -396,6 +411,21 @@ pub fn render_text(report: &Report) -> String {
                     cell(diff.and_then(|d| d.alpha_deg), 2)
                 );
             }
+        }
+    }
+    if let Some(nominal) = &report.nominal
+        && nominal.base_to_measurement.is_some()
+    {
+        let _ = writeln!(
+            out,
+            "\nnominal axes fitted into the measurement frame (base_to_measurement in the report):"
+        );
+        for r in &nominal.base_fit_residuals {
+            let _ = writeln!(
+                out,
+                "  joint {}: measured axis {:.3} deg and {:.3} mm from nominal",
+                r.joint, r.angle_deg, r.distance_mm
+            );
         }
     }
     for row in &report.dh {

@@ -83,7 +83,7 @@ fn a_robust_loss_flags_and_survives_an_outlier() {
                 .expect("joint 5")
                 .direction
         };
-        let moved = joint5(&axes).angle(&joint5(&on_clean)).to_degrees();
+        let moved = axiscal::dh::angle_between(&joint5(&axes), &joint5(&on_clean)).to_degrees();
         let plain_moved = (plain - baseline).abs();
         assert!(moved < 0.1 * plain_moved, "{loss:?}: {moved} deg");
         assert!(direction_error(&axes) < plain, "{loss:?}");

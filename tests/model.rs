@@ -111,3 +111,39 @@ fn bad_urdf_files_are_clear_errors() {
         .to_string();
     assert!(missing.contains("cannot read"), "{missing}");
 }
+
+#[test]
+fn the_base_frame_fit_recovers_a_known_transform() {
+    use axiscal::frame_fit::fit_base_to_measurement;
+    use nalgebra::{Translation3, UnitQuaternion};
+    let model = load_urdf(&aid810()).expect("loads");
+    let home = [0.0, 0.0, 0.0, 0.0, 30.0, 0.0];
+    let truth = Isometry3::from_parts(
+        Translation3::new(-700.0, 300.0, -1200.0),
+        UnitQuaternion::from_euler_angles(0.1, -0.2, 0.4),
+    );
+    let pairs: Vec<_> = model
+        .axes(&home)
+        .into_iter()
+        .filter(|(j, _)| *j >= 3)
+        .map(|(j, nominal)| {
+            let measured = axiscal::dh::Line::new(
+                (truth * nalgebra::Point3::from(nominal.point)).coords
+                    + truth.rotation * nominal.direction * 37.0,
+                truth.rotation * nominal.direction,
+            );
+            (j, nominal, measured)
+        })
+        .collect();
+    let fit = fit_base_to_measurement(&pairs).expect("four wrist axes fix the frame");
+    let error = fit.base_to_measurement.inverse() * truth;
+    assert!(error.translation.vector.norm() < 1e-9, "{error}");
+    assert!(error.rotation.angle() < 1e-12);
+    for (_, angle, distance) in fit.residuals {
+        assert!(angle < 1e-9 && distance < 1e-9);
+    }
+    assert!(
+        fit_base_to_measurement(&pairs[..1]).is_none(),
+        "one axis cannot fix a frame"
+    );
+}

@@ -48,7 +48,7 @@ fn paper_errors(sigma_mm: f64, trials: u64) -> Vec<(f64, f64)> {
                 .iter()
                 .find(|(j, _)| *j == axis.joint)
                 .expect("true axis");
-            let angle = axis.direction.angle(&line.direction).to_degrees();
+            let angle = axiscal::dh::angle_between(&axis.direction, &line.direction).to_degrees();
             let offset = (axis.point - line.nearest_point(&axis.point)).norm();
             sum.0 += angle * angle;
             sum.1 += offset * offset;
