@@ -7,6 +7,7 @@
 pub mod calibrate;
 pub mod dh;
 pub mod error;
+pub mod export;
 pub mod frame_fit;
 pub mod kinematics;
 pub mod measurements;

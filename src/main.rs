@@ -8,9 +8,10 @@ use clap::{Args, Parser, Subcommand};
 
 use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
 use axiscal::dh::{DhOptions, Line};
+use axiscal::export::calibrated_urdf_from_report;
 use axiscal::measurements::read_measurements;
 use axiscal::model::load_urdf;
-use axiscal::output::write_atomic;
+use axiscal::output::{refuse_overwrite, write_atomic};
 use axiscal::report::render_text;
 use axiscal::simulate::{
     Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
@@ -60,7 +61,11 @@ struct SolveArgs {
     /// Write the JSON report here.
     #[arg(short, long, value_name = "REPORT.json")]
     output: Option<PathBuf>,
-    /// Overwrite an existing output file.
+    /// Write the calibrated robot here: the --model URDF with every calibrated joint on its
+    /// measured axis (needs --model).
+    #[arg(long, value_name = "OUT.urdf")]
+    export_urdf: Option<PathBuf>,
+    /// Overwrite existing output files.
     #[arg(long)]
     force: bool,
     /// Reject a pose whose polar error (largest entry of E = U - I) exceeds this.
@@ -147,14 +152,15 @@ fn run_solve(args: SolveArgs) -> Result<()> {
     {
         bail!("--sigma must be a positive number of mm, not {sigma}");
     }
-    if let Some(path) = &args.output
-        && path.exists()
-        && !args.force
-    {
-        bail!(
-            "{} already exists; pass --force to overwrite it",
-            path.display()
-        );
+    refuse_overwrite(
+        args.output
+            .iter()
+            .chain(&args.export_urdf)
+            .map(PathBuf::as_path),
+        args.force,
+    )?;
+    if args.export_urdf.is_some() && args.model.is_none() {
+        bail!("--export-urdf needs the nominal model: pass --model FILE.urdf");
     }
     let measurements = read_measurements(&args.measurements)?;
     let model = args.model.as_deref().map(load_urdf).transpose()?;
@@ -185,6 +191,13 @@ fn run_solve(args: SolveArgs) -> Result<()> {
         write_atomic(path, json.as_bytes(), args.force)?;
         println!("\nreport written to {}", path.display());
     }
+    if let (Some(path), Some(model)) = (&args.export_urdf, &model) {
+        let text = calibrated_urdf_from_report(model, &report)?;
+        write_atomic(path, text.as_bytes(), args.force)?;
+        // Read it back as any URDF consumer would.
+        load_urdf(path).context("the calibrated URDF does not read back")?;
+        println!("calibrated URDF written to {}", path.display());
+    }
     Ok(())
 }
 
@@ -198,14 +211,12 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
     if args.samples == 0 {
         bail!("--samples must be at least 1");
     }
-    for path in std::iter::once(&args.output).chain(args.truth.as_ref()) {
-        if path.exists() && !args.force {
-            bail!(
-                "{} already exists; pass --force to overwrite it",
-                path.display()
-            );
-        }
-    }
+    refuse_overwrite(
+        std::iter::once(&args.output)
+            .chain(&args.truth)
+            .map(PathBuf::as_path),
+        args.force,
+    )?;
     let robot = aid810_table2();
     let base = paper_base_pose();
     let markers = t_bracket();

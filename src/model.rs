@@ -56,7 +56,8 @@ pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {
     })
 }
 
-fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
+/// A URDF origin (metres, roll-pitch-yaw) as a transform in millimetres.
+pub fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
     let [x, y, z] = *pose.xyz;
     let [roll, pitch, yaw] = *pose.rpy;
     Isometry3::from_parts(

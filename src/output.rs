@@ -6,16 +6,23 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
+/// Fails if any of `paths` exists and `force` is not set: checked before a job starts, so a
+/// refused run writes nothing.
+pub fn refuse_overwrite<'a>(paths: impl IntoIterator<Item = &'a Path>, force: bool) -> Result<()> {
+    match paths.into_iter().find(|p| p.exists()) {
+        Some(path) if !force => bail!(
+            "{} already exists; pass --force to overwrite it",
+            path.display()
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to disk,
 /// then renamed over the target, so a reader (or a crash) never sees a partial file.
 /// An existing file is replaced only with `force`.
 pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
-    if path.exists() && !force {
-        bail!(
-            "{} already exists; pass --force to overwrite it",
-            path.display()
-        );
-    }
+    refuse_overwrite([path], force)?;
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),

@@ -84,6 +84,12 @@ fn solve_prints_the_table_and_writes_the_json_contract() {
         "b3 cannot be computed without axis 2"
     );
     assert!(json["nominal"]["dh"].is_array());
+    // base_to_measurement: a 4 x 4 row-major rigid transform.
+    let matrix = json["nominal"]["base_to_measurement"]
+        .as_array()
+        .expect("base_to_measurement");
+    assert_eq!(matrix.len(), 4);
+    assert_eq!(matrix[3], serde_json::json!([0.0, 0.0, 0.0, 1.0]));
 
     // Refuses to overwrite without --force, and leaves the file as it was.
     let before = std::fs::read(&report).expect("report");
@@ -200,4 +206,29 @@ fn simulate_is_deterministic_and_refuses_to_overwrite() {
     let truth: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&truth).expect("truth")).expect("json");
     assert_eq!(truth["axes"].as_array().expect("axes").len(), 6);
+}
+
+#[test]
+fn solve_exports_a_calibrated_urdf_that_reads_back() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = dir.path().join("calibrated.urdf");
+    let out = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8"),
+        "--model",
+        "models/motoman_aid810.urdf",
+        "--export-urdf",
+        urdf.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let written = std::fs::read_to_string(&urdf).expect("written");
+    assert!(written.contains("<robot name=\"motoman_aid810\">"));
+    let out = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8"),
+        "--export-urdf",
+        "x.urdf",
+    ]);
+    assert!(!out.status.success());
+    assert!(text(&out.stderr).contains("--model"));
 }

@@ -1,0 +1,103 @@
+//! The calibrated URDF reproduces the measured axes and keeps everything else.
+
+use std::path::Path;
+
+use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
+use axiscal::dh::{Line, angle_between};
+use axiscal::export::calibrated_urdf_from_report;
+use axiscal::measurements::read_measurements;
+use axiscal::model::load_urdf;
+use nalgebra::{Matrix4, Point3, Vector3};
+
+fn root(path: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+#[test]
+fn the_exported_model_puts_its_joints_on_the_measured_axes() {
+    let model = load_urdf(&root("models/motoman_aid810.urdf")).expect("loads");
+    let data = read_measurements(&root("tests/data/aid810_wrist.csv")).expect("reads");
+    let report = calibrate(
+        &data,
+        Method::Ml,
+        Some(&model),
+        &CalibrationOptions::default(),
+    )
+    .expect("solves");
+    let text = calibrated_urdf_from_report(&model, &report).expect("exports");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("calibrated.urdf");
+    std::fs::write(&path, &text).expect("write");
+    let calibrated = load_urdf(&path).expect("urdf-rs reads the exported file back");
+
+    let nominal = report.nominal.as_ref().expect("nominal section");
+    let m = nominal.base_to_measurement.expect("frame fitted");
+    let to_measurement = Matrix4::from_fn(|i, j| m[i][j]);
+    for (joint, line) in calibrated.axes(&nominal.home_deg) {
+        let point = to_measurement
+            .transform_point(&Point3::from(line.point))
+            .coords;
+        let direction = to_measurement.fixed_view::<3, 3>(0, 0) * line.direction;
+        match report.axes.iter().find(|a| a.joint == joint) {
+            Some(measured) => {
+                let measured = Line::new(
+                    Vector3::from(measured.point),
+                    Vector3::from(measured.direction),
+                );
+                assert!(
+                    angle_between(&direction, &measured.direction) < 1e-9,
+                    "joint {joint}"
+                );
+                assert!(
+                    (point - measured.nearest_point(&point)).norm() < 1e-9,
+                    "joint {joint}"
+                );
+            }
+            None => {
+                // Joints 1 and 2 were not measured: they stay where the nominal model has them.
+                let (_, nominal_line) = model.axes(&nominal.home_deg)[joint as usize - 1];
+                assert!((line.direction - nominal_line.direction).norm() < 1e-12);
+                assert!((line.point - nominal_line.point).norm() < 1e-9);
+            }
+        }
+    }
+    // Links, visuals, materials and joint limits are untouched.
+    assert_eq!(
+        format!("{:?}", calibrated.urdf.links),
+        format!("{:?}", model.urdf.links)
+    );
+    assert_eq!(
+        format!("{:?}", calibrated.urdf.materials),
+        format!("{:?}", model.urdf.materials)
+    );
+    for (a, b) in calibrated.urdf.joints.iter().zip(&model.urdf.joints) {
+        assert_eq!(a.name, b.name);
+        assert_eq!(format!("{:?}", a.axis), format!("{:?}", b.axis));
+        if !matches!(b.joint_type, urdf_rs::JointType::Fixed) {
+            assert_eq!(format!("{:?}", a.limit), format!("{:?}", b.limit));
+        }
+    }
+    assert!(text.contains("Calibrated by axiscal"));
+}
+
+#[test]
+fn export_needs_a_model_and_two_axes() {
+    let model = load_urdf(&root("models/motoman_aid810.urdf")).expect("loads");
+    let data = read_measurements(&root("tests/data/aid810_wrist.csv")).expect("reads");
+    let without =
+        calibrate(&data, Method::Ml, None, &CalibrationOptions::default()).expect("solves");
+    let e = calibrated_urdf_from_report(&model, &without).expect_err("no nominal section");
+    assert!(e.to_string().contains("--model"));
+    let mut one_axis = data.clone();
+    one_axis.joints.truncate(1);
+    let report = calibrate(
+        &one_axis,
+        Method::Ml,
+        Some(&model),
+        &CalibrationOptions::default(),
+    )
+    .expect("solves");
+    let e =
+        calibrated_urdf_from_report(&model, &report).expect_err("one axis cannot place the base");
+    assert!(e.to_string().contains("two non-parallel"), "{e}");
+}
