@@ -3,12 +3,15 @@
 use std::hint::black_box;
 use std::path::Path;
 
-use axiscal::measurements::parse_measurements;
+use axiscal::measurements::{Measurements, parse_measurements};
+use axiscal::montecarlo::{Scenario, run_trials};
 use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
 use axiscal::solver::checks::centred;
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::per_pose::fit_rotation;
-use axiscal::solver::{RotationEstimator, SolveOptions, solve_per_pose};
+use axiscal::solver::{
+    Estimator, MlOptions, RotationEstimator, SolveOptions, solve, solve_per_pose,
+};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Rotation3, Unit, Vector3};
 
@@ -127,5 +130,40 @@ fn whole_dataset(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, one_pose, parse, whole_dataset);
+fn maximum_likelihood(c: &mut Criterion) {
+    let scenario = Scenario {
+        markers: twelve_markers(),
+        protocol: Protocol {
+            joints: vec![1, 2, 3, 4, 5, 6],
+            ..Protocol::paper_wrist()
+        },
+        ..Scenario::paper()
+    };
+    let one_joint = Measurements {
+        joints: vec![scenario.measure(1).joints[3].clone()],
+        ..scenario.measure(1)
+    };
+    let options = SolveOptions {
+        max_polar_error: 1.0,
+        ..SolveOptions::default()
+    };
+    let ml = Estimator::MaximumLikelihood(MlOptions::default());
+    assert!(
+        run_trials(&scenario, ml, &options, 20, 1)
+            .iter()
+            .all(Result::is_ok),
+        "every trial solves"
+    );
+    let mut group = c.benchmark_group("ml");
+    group.bench_function("one_joint_7_poses_12_markers", |b| {
+        b.iter(|| solve(black_box(&one_joint), ml, &options).expect("solvable"))
+    });
+    group.sample_size(10);
+    group.bench_function("monte_carlo_200_trials_6_joints", |b| {
+        b.iter(|| run_trials(black_box(&scenario), ml, &options, 200, 1))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, one_pose, parse, whole_dataset, maximum_likelihood);
 criterion_main!(benches);

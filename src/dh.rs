@@ -61,6 +61,10 @@ pub struct DhRow {
     pub alpha_deg: Option<f64>,
     /// Hayati's tilt for nearly parallel neighbours; `None` otherwise.
     pub beta_deg: Option<f64>,
+    /// a with a sign: the gap between the axes along the fixed normal z_i x z_i+1 (along
+    /// Hayati's X for parallel axes). |a_signed| = a; unlike a it stays smooth through zero,
+    /// so it is what a's standard deviation is taken from.
+    pub a_signed_mm: Option<f64>,
     /// How conventions were applied to this row.
     pub notes: Vec<String>,
 }
@@ -68,6 +72,7 @@ pub struct DhRow {
 /// The geometry of two neighbouring axes i and i+1.
 struct Pair {
     a: f64,
+    a_signed: f64,
     alpha: f64,
     beta: Option<f64>,
     /// Where the common perpendicular (or Hayati's plane) meets axis i and axis i+1.
@@ -117,6 +122,7 @@ fn pair_geometry(
         let y = zi.cross(&x);
         return Pair {
             a,
+            a_signed: a,
             alpha: (-zn.dot(&y)).atan2(zn.dot(&zi)),
             beta: Some(zn.dot(&x).clamp(-1.0, 1.0).asin()),
             foot_on_first: *origin_on_first,
@@ -169,6 +175,7 @@ fn pair_geometry(
     };
     Pair {
         a,
+        a_signed: gap.dot(&n),
         alpha: signed_angle(&zi, &zn, &x),
         beta: None,
         foot_on_first,
@@ -222,6 +229,7 @@ pub fn dh_from_axes(
             b_mm: None,
             alpha_deg: None,
             beta_deg: None,
+            a_signed_mm: None,
             notes: Vec::new(),
         };
         let mut outgoing = None;
@@ -242,6 +250,7 @@ pub fn dh_from_axes(
                 options,
             );
             row.a_mm = Some(pair.a);
+            row.a_signed_mm = Some(pair.a_signed);
             row.alpha_deg = Some(pair.alpha.to_degrees());
             row.beta_deg = pair.beta.map(f64::to_degrees);
             row.notes.extend(pair.note.clone());
@@ -316,7 +325,7 @@ fn dh_std(
     let lines: Vec<(u32, Line)> = axes.iter().map(|a| (a.joint, a.line)).collect();
     let values = |rows: &[DhRow]| -> Vec<[Option<f64>; 4]> {
         rows.iter()
-            .map(|r| [r.a_mm, r.b_mm, r.alpha_deg, r.beta_deg])
+            .map(|r| [r.a_signed_mm, r.b_mm, r.alpha_deg, r.beta_deg])
             .collect()
     };
     let centre = dh_from_axes(&lines, nominal, base_origin, a_std_mm, options);

@@ -9,9 +9,11 @@ use clap::{Args, Parser, Subcommand};
 use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
 use axiscal::dh::{DhOptions, Line};
 use axiscal::export::calibrated_urdf_from_report;
+use axiscal::markers::load_marker_set;
 use axiscal::measurements::read_measurements;
-use axiscal::model::load_urdf;
+use axiscal::model::{AID810_URDF, load_urdf, parse_urdf};
 use axiscal::output::{refuse_overwrite, write_atomic};
+use axiscal::plan::{Experiment, plan, render_plans};
 use axiscal::report::render_text;
 use axiscal::simulate::{
     Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
@@ -35,6 +37,47 @@ enum Command {
     Solve(SolveArgs),
     /// Simulate the paper's wrist experiment on the AID 810 of its Table 2, with a known truth.
     Simulate(SimulateArgs),
+    /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
+    /// for several marker sets side by side.
+    Plan(PlanArgs),
+}
+
+#[derive(Args)]
+struct PlanArgs {
+    /// Robot model (URDF); the bundled Motoman AID 810 by default.
+    #[arg(long, value_name = "FILE.urdf")]
+    model: Option<PathBuf>,
+    /// Marker sets to compare: bundled names (t-bracket, flat-plate, cube) or marker-set files.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "t-bracket,flat-plate,cube"
+    )]
+    markers: Vec<String>,
+    /// Joints to calibrate, one at a time.
+    #[arg(long, value_delimiter = ',', default_value = "3,4,5,6")]
+    joints: Vec<u32>,
+    /// Home configuration (deg, joint 1 first).
+    #[arg(long, value_delimiter = ',', default_value = "0,0,0,0,30,0")]
+    home_deg: Vec<f64>,
+    /// Steps per joint.
+    #[arg(long, default_value_t = 6)]
+    steps: usize,
+    /// Size of each step, degrees.
+    #[arg(long, default_value_t = 10.0)]
+    step_deg: f64,
+    /// Camera noise per coordinate per sample, mm.
+    #[arg(long, default_value_t = 0.3)]
+    sigma: f64,
+    /// Samples averaged per marker per pose.
+    #[arg(long, default_value_t = 1)]
+    samples: usize,
+    /// Also write the bounds as JSON.
+    #[arg(short, long, value_name = "PLAN.json")]
+    output: Option<PathBuf>,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -124,6 +167,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Solve(args) => run_solve(args),
         Command::Simulate(args) => run_simulate(args),
+        Command::Plan(args) => run_plan(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -269,6 +313,47 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
         let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
         write_atomic(path, json.as_bytes(), args.force)?;
         println!("truth written to {}", path.display());
+    }
+    Ok(())
+}
+
+fn run_plan(args: PlanArgs) -> Result<()> {
+    if !(args.sigma.is_finite() && args.sigma > 0.0) {
+        bail!(
+            "--sigma must be a positive number of mm, not {}",
+            args.sigma
+        );
+    }
+    if !(args.step_deg.is_finite() && args.step_deg != 0.0) || args.steps == 0 || args.samples == 0
+    {
+        bail!("--steps, --step-deg and --samples must be non-zero");
+    }
+    refuse_overwrite(args.output.as_deref(), args.force)?;
+    let model = match &args.model {
+        Some(path) => load_urdf(path)?,
+        None => parse_urdf(
+            AID810_URDF,
+            std::path::Path::new("models/motoman_aid810.urdf"),
+        )?,
+    };
+    let experiment = Experiment {
+        joints: args.joints,
+        home_deg: args.home_deg,
+        steps: args.steps,
+        step_deg: args.step_deg,
+        sigma_mm: args.sigma,
+        samples: args.samples,
+    };
+    let plans = args
+        .markers
+        .iter()
+        .map(|name| plan(&model, &load_marker_set(name)?, &experiment))
+        .collect::<Result<Vec<_>>>()?;
+    print!("{}", render_plans(&plans, &experiment));
+    if let Some(path) = &args.output {
+        let json = serde_json::to_string_pretty(&plans).context("cannot encode the plan")?;
+        write_atomic(path, json.as_bytes(), args.force)?;
+        println!("\nplan written to {}", path.display());
     }
     Ok(())
 }

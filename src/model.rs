@@ -32,6 +32,9 @@ pub struct RobotModel {
     pub chain: Vec<ChainJoint>,
 }
 
+/// The bundled Motoman AID 810 (`models/motoman_aid810.urdf`), for commands that default to it.
+pub const AID810_URDF: &str = include_str!("../models/motoman_aid810.urdf");
+
 /// Reads a URDF file and finds its serial chain of revolute joints.
 pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {
     let text = std::fs::read_to_string(path).map_err(|e| {
@@ -41,7 +44,12 @@ pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {
             "check the path; the file must be UTF-8 XML",
         )
     })?;
-    let urdf = urdf_rs::read_from_string(&text).map_err(|e| {
+    parse_urdf(&text, path)
+}
+
+/// Parses URDF text; `path` names it in errors.
+pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
+    let urdf = urdf_rs::read_from_string(text).map_err(|e| {
         InputError::new(
             path,
             format!("not a valid URDF: {e}"),
@@ -168,6 +176,39 @@ fn serial_chain(urdf: &urdf_rs::Robot, path: &Path) -> Result<Vec<ChainJoint>, I
 }
 
 impl RobotModel {
+    /// The pose of link `name` in the base frame (mm) at joint angles `q_deg` (by chain joint
+    /// number; joints off the chain at 0). `None` for an unknown link.
+    pub fn link_pose(&self, name: &str, q_deg: &[f64]) -> Option<Isometry3<f64>> {
+        if !self.urdf.links.iter().any(|l| l.name == name) {
+            return None;
+        }
+        let mut pose = Isometry3::identity();
+        let mut link = name;
+        // Walk up to the root; a tree has at most as many joints as links.
+        for _ in 0..=self.urdf.joints.len() {
+            let Some(joint) = self.urdf.joints.iter().find(|j| j.child.link == link) else {
+                return Some(pose);
+            };
+            let mut local = pose_to_isometry(&joint.origin);
+            if is_revolute(joint) {
+                let q = self
+                    .chain
+                    .iter()
+                    .find(|c| c.name == joint.name)
+                    .and_then(|c| q_deg.get(c.number as usize - 1))
+                    .copied()
+                    .unwrap_or(0.0);
+                let axis = Vector3::from(*joint.axis.xyz);
+                if let Some(axis) = nalgebra::Unit::try_new(axis, 1e-12) {
+                    local *= UnitQuaternion::from_axis_angle(&axis, q.to_radians());
+                }
+            }
+            pose = local * pose;
+            link = &joint.parent.link;
+        }
+        None
+    }
+
     /// The joint axes (mm) in the robot base frame at joint angles `q_deg` (by joint number,
     /// missing ones 0).
     pub fn axes(&self, q_deg: &[f64]) -> Vec<(u32, Line)> {

@@ -29,19 +29,11 @@ pub fn aid810_table2() -> DhChain {
     }
 }
 
-/// The paper's T-bracket: five LEDs on a T (220 mm bar, 170 mm stem) held 60 mm off the flange,
-/// its stem's end bent 70 mm out of the plane so the set is not planar. Flange frame, mm.
+/// The paper's T-bracket (`models/markers/t_bracket.json`), in the flange frame, mm.
 pub fn t_bracket() -> Vec<(String, Vector3<f64>)> {
-    [
-        ("L1", Vector3::new(-110.0, 0.0, 60.0)),
-        ("L2", Vector3::new(110.0, 0.0, 60.0)),
-        ("L3", Vector3::new(0.0, 0.0, 60.0)),
-        ("L4", Vector3::new(0.0, 100.0, 60.0)),
-        ("L5", Vector3::new(0.0, 170.0, 130.0)),
-    ]
-    .into_iter()
-    .map(|(name, p)| (name.to_string(), p))
-    .collect()
+    crate::markers::load_marker_set("t-bracket")
+        .expect("the bundled T-bracket is valid (a test parses every bundled set)")
+        .markers
 }
 
 /// Where the robot base sits in the measurement frame (the calibration cube's edges): the cube

@@ -173,6 +173,7 @@ fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
             b_mm: None,
             alpha_deg: Some(alpha.signum() * 90.0),
             beta_deg: None,
+            a_signed_mm: Some(0.0),
             notes: Vec::new(),
         }];
         let rows = dh_from_axes(&axes, Some(&nominal), None, &[], &DhOptions::default());
