@@ -214,6 +214,7 @@ fn run_solve(args: SolveArgs) -> Result<()> {
             min_rotation_deg: args.min_rotation_deg,
             max_condition: args.max_condition,
             rigidity_sigmas: args.rigidity_sigmas,
+            sigma_mm: args.sigma,
         },
         dh: DhOptions {
             parallel_tol_deg: args.parallel_tol_deg,
@@ -224,7 +225,6 @@ fn run_solve(args: SolveArgs) -> Result<()> {
                 Robust::Huber => RobustLoss::Huber,
                 Robust::Cauchy => RobustLoss::Cauchy,
             }),
-            sigma_mm: args.sigma,
         },
         home_deg: args.home_deg,
     };

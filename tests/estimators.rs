@@ -10,26 +10,26 @@ const TRIALS: u64 = 400;
 /// std, RMS reported point std).
 type JointSummary = (u32, f64, f64, Option<f64>, Option<f64>);
 
-fn study(scenario: &Scenario, estimator: Estimator) -> Vec<JointSummary> {
+fn study(scenario: &Scenario, estimator: Estimator, trials: u64) -> Vec<JointSummary> {
     // The paper's 1% polar threshold would drop single-sample poses; compare on all of them.
     let options = SolveOptions {
         max_polar_error: 1.0,
         ..SolveOptions::default()
     };
     let truth = scenario.true_axes();
-    let trials: Vec<_> = run_trials(scenario, estimator, &options, TRIALS, 10_000)
+    let outcomes: Vec<_> = run_trials(scenario, estimator, &options, trials, 10_000)
         .into_iter()
         .map(|t| axis_errors(&t.expect("every trial solves"), &truth))
         .collect();
     truth
         .iter()
         .map(|(joint, _)| {
-            let errors: Vec<_> = trials
+            let errors: Vec<_> = outcomes
                 .iter()
                 .flatten()
                 .filter(|e| e.joint == *joint)
                 .collect();
-            assert_eq!(errors.len() as u64, TRIALS);
+            assert_eq!(errors.len() as u64, trials);
             let reported = |f: fn(&axiscal::montecarlo::AxisError) -> Option<f64>| {
                 errors
                     .iter()
@@ -55,12 +55,18 @@ fn ml_reaches_the_cramer_rao_bound_and_beats_the_paper_fourfold() {
     let ml = study(
         &scenario,
         Estimator::MaximumLikelihood(MlOptions::default()),
+        TRIALS,
     );
     let paper = study(
         &scenario,
         Estimator::PerPose(RotationEstimator::LeastSquaresPolar),
+        TRIALS,
     );
-    let kabsch = study(&scenario, Estimator::PerPose(RotationEstimator::Kabsch));
+    let kabsch = study(
+        &scenario,
+        Estimator::PerPose(RotationEstimator::Kabsch),
+        TRIALS,
+    );
     println!("joint | CRB dir deg, pos mm | ml dir, pos | kabsch dir, pos | paper dir, pos");
     for (((joint, b), m), (p, k)) in bound.iter().zip(&ml).zip(paper.iter().zip(&kabsch)) {
         let (bd, bp) = (b.direction_std_deg(), b.point_std_mm());
@@ -95,22 +101,34 @@ fn ml_reaches_the_cramer_rao_bound_and_beats_the_paper_fourfold() {
 #[test]
 fn reported_uncertainties_match_the_monte_carlo_spread() {
     let scenario = Scenario::paper();
-    for (joint, direction, point, direction_std, point_std) in study(
-        &scenario,
-        Estimator::MaximumLikelihood(MlOptions::default()),
-    ) {
-        let (direction_std, point_std) = (
-            direction_std.expect("ml reports"),
-            point_std.expect("ml reports"),
-        );
-        println!(
-            "{joint}: direction {direction:.4} vs reported {direction_std:.4}; point {point:.3} vs {point_std:.3}"
-        );
-        assert!(
-            (direction_std / direction - 1.0).abs() < 0.2,
-            "joint {joint} direction"
-        );
-        assert!((point_std / point - 1.0).abs() < 0.2, "joint {joint} point");
+    // The per-pose methods' delta-method covariances cost a re-solve per coordinate: 200 trials.
+    for (estimator, trials) in [
+        (Estimator::MaximumLikelihood(MlOptions::default()), TRIALS),
+        (Estimator::PerPose(RotationEstimator::Kabsch), 200),
+        (
+            Estimator::PerPose(RotationEstimator::LeastSquaresPolar),
+            200,
+        ),
+    ] {
+        for (joint, direction, point, direction_std, point_std) in
+            study(&scenario, estimator, trials)
+        {
+            let (direction_std, point_std) = (
+                direction_std.expect("every method reports"),
+                point_std.expect("every method reports"),
+            );
+            println!(
+                "{estimator:?} joint {joint}: direction {direction:.4} vs reported {direction_std:.4}; point {point:.3} vs {point_std:.3}"
+            );
+            assert!(
+                (direction_std / direction - 1.0).abs() < 0.2,
+                "{estimator:?} joint {joint} direction"
+            );
+            assert!(
+                (point_std / point - 1.0).abs() < 0.2,
+                "{estimator:?} joint {joint} point"
+            );
+        }
     }
 }
 

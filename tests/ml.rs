@@ -3,8 +3,8 @@
 use axiscal::montecarlo::Scenario;
 use axiscal::solver::{AxisEstimate, Estimator, MlOptions, RobustLoss, SolveOptions, solve};
 
-fn ml(robust: Option<RobustLoss>, sigma_mm: Option<f64>) -> Estimator {
-    Estimator::MaximumLikelihood(MlOptions { robust, sigma_mm })
+fn ml(robust: Option<RobustLoss>) -> Estimator {
+    Estimator::MaximumLikelihood(MlOptions { robust })
 }
 
 fn errors(scenario: &Scenario, axes: &[AxisEstimate]) -> Vec<(f64, f64)> {
@@ -18,12 +18,7 @@ fn errors(scenario: &Scenario, axes: &[AxisEstimate]) -> Vec<(f64, f64)> {
 fn noise_free_data_give_the_truth() {
     let mut scenario = Scenario::paper();
     scenario.camera.sigma_mm = 0.0;
-    let axes = solve(
-        &scenario.measure(1),
-        ml(None, None),
-        &SolveOptions::default(),
-    )
-    .expect("solves");
+    let axes = solve(&scenario.measure(1), ml(None), &SolveOptions::default()).expect("solves");
     for (axis, (direction, point)) in axes.iter().zip(errors(&scenario, &axes)) {
         assert!(
             direction.to_radians() < 1e-9,
@@ -66,15 +61,15 @@ fn a_robust_loss_flags_and_survives_an_outlier() {
             .map(|(_, e)| e.0)
             .expect("joint 5")
     };
-    let baseline = direction_error(&solve(&clean, ml(None, None), &options).expect("solves"));
-    let plain = direction_error(&solve(&corrupted, ml(None, None), &options).expect("solves"));
+    let baseline = direction_error(&solve(&clean, ml(None), &options).expect("solves"));
+    let plain = direction_error(&solve(&corrupted, ml(None), &options).expect("solves"));
     assert!(
         plain > 2.0 * baseline,
         "the outlier should hurt a plain fit: {plain} vs {baseline}"
     );
     for loss in [RobustLoss::Huber, RobustLoss::Cauchy] {
-        let axes = solve(&corrupted, ml(Some(loss), None), &options).expect("solves");
-        let on_clean = solve(&clean, ml(Some(loss), None), &options).expect("solves");
+        let axes = solve(&corrupted, ml(Some(loss)), &options).expect("solves");
+        let on_clean = solve(&clean, ml(Some(loss)), &options).expect("solves");
         // The outlier's influence is gone: the same loss gives nearly the same axis with it
         // as without it, where the plain fit moved several times further.
         let joint5 = |axes: &[AxisEstimate]| {
@@ -110,7 +105,7 @@ fn missing_markers_drop_out_of_the_fit() {
         joint.poses[2].markers[0] = None;
         joint.poses[5].markers[4] = None;
     }
-    let axes = solve(&m, ml(None, None), &SolveOptions::default()).expect("solves");
+    let axes = solve(&m, ml(None), &SolveOptions::default()).expect("solves");
     for (axis, (direction, point)) in axes.iter().zip(errors(&scenario, &axes)) {
         assert!(direction.to_radians() < 1e-9 && point < 1e-9);
         assert_eq!(axis.poses[1].markers, 4, "pose 2 saw four markers");
@@ -125,8 +120,16 @@ fn the_covariance_scales_with_a_given_sigma_and_otherwise_estimates_it() {
         max_polar_error: 1.0,
         ..SolveOptions::default()
     };
-    let estimated = solve(&m, ml(None, None), &options).expect("solves");
-    let given = solve(&m, ml(None, Some(0.6)), &options).expect("solves");
+    let estimated = solve(&m, ml(None), &options).expect("solves");
+    let given = solve(
+        &m,
+        ml(None),
+        &SolveOptions {
+            sigma_mm: Some(0.6),
+            ..options
+        },
+    )
+    .expect("solves");
     for (e, g) in estimated.iter().zip(&given) {
         let (ue, ug) = (e.uncertainty.expect("ml"), g.uncertainty.expect("ml"));
         assert!(ue.sigma_estimated && !ug.sigma_estimated);

@@ -46,8 +46,6 @@ const CHI3_MEDIAN: f64 = 1.538;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MlOptions {
     pub robust: Option<RobustLoss>,
-    /// Per-sample noise per coordinate, mm; estimated from the residuals when `None`.
-    pub sigma_mm: Option<f64>,
 }
 
 /// The covariance of an axis: first the direction's tilt (radians) along `basis[0]` and
@@ -302,12 +300,15 @@ fn median(mut values: Vec<f64>) -> f64 {
 }
 
 /// Fits the axis. Every marker index in `observations` must be below `markers`, every pose
-/// index below `start.angles.len()`. Returns `None` when the problem has no unique solution.
+/// index below `start.angles.len()`. `sigma_mm` is the per-sample noise per coordinate, or
+/// `None` to estimate it from the residuals. Returns `None` when the problem has no unique
+/// solution.
 pub fn fit_axis(
     observations: &[Observation],
     markers: usize,
     start: &MlStart,
     options: &MlOptions,
+    sigma_mm: Option<f64>,
 ) -> Option<MlFit> {
     let poses = start.angles.len();
     let e = start.direction.try_normalize(1e-12)?;
@@ -343,8 +344,7 @@ pub fn fit_axis(
                 .iter()
                 .map(|o| state.residual(&rotations, o).norm() * o.samples.sqrt())
                 .collect();
-            let scale = options
-                .sigma_mm
+            let scale = sigma_mm
                 .unwrap_or_else(|| median(norms.clone()) / CHI3_MEDIAN)
                 .max(f64::MIN_POSITIVE);
             sigma_estimate = Some(scale);
@@ -376,7 +376,7 @@ pub fn fit_axis(
         .zip(&robust_weights)
         .map(|(s, w)| s * w)
         .collect();
-    let (sigma_mm, sigma_estimated) = match options.sigma_mm {
+    let (sigma_mm, sigma_estimated) = match sigma_mm {
         Some(sigma) => (sigma, false),
         None => match sigma_estimate {
             Some(robust) => (robust, true),

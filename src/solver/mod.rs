@@ -1,6 +1,7 @@
 //! The numeric core: marker measurements in, joint axes out (nalgebra, f64, no GPU types).
 
 pub mod checks;
+pub mod delta;
 pub mod lsq;
 pub mod ml;
 pub mod per_pose;
@@ -14,7 +15,8 @@ pub use per_pose::{RotationEstimator, solve_per_pose};
 
 use crate::measurements::{JointMeasurements, Measurements};
 
-/// Acceptance thresholds of the solver; the defaults are the paper's where it gives one.
+/// Acceptance thresholds of the solver (the defaults are the paper's where it gives one), and
+/// the noise level when it is known.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolveOptions {
     /// Largest accepted entry of E = U - I (the paper accepted 1%).
@@ -26,6 +28,9 @@ pub struct SolveOptions {
     /// A distance between two markers that changes by more than this many noise standard
     /// deviations across poses marks a swapped or moved marker.
     pub rigidity_sigmas: f64,
+    /// Per-sample camera noise per coordinate (mm) for the uncertainties; estimated from the
+    /// maximum-likelihood residuals when `None`.
+    pub sigma_mm: Option<f64>,
 }
 
 impl Default for SolveOptions {
@@ -35,6 +40,7 @@ impl Default for SolveOptions {
             min_rotation_deg: 1.0,
             max_condition: 20.0,
             rigidity_sigmas: 8.0,
+            sigma_mm: None,
         }
     }
 }
@@ -138,7 +144,30 @@ pub fn solve(
     options: &SolveOptions,
 ) -> Result<Vec<AxisEstimate>, JointError> {
     match estimator {
-        Estimator::PerPose(rotation) => solve_per_pose(measurements, rotation, options),
+        Estimator::PerPose(rotation) => measurements
+            .joints
+            .iter()
+            .map(|joint| {
+                let names = &measurements.marker_names;
+                let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
+                let sigma = match options.sigma_mm {
+                    Some(sigma) => Some((sigma, false)),
+                    None => solve_joint_ml(joint, names, options, &MlOptions::default())
+                        .ok()
+                        .and_then(|ml| ml.uncertainty)
+                        .map(|u| (u.sigma_mm, true)),
+                };
+                estimate.uncertainty = sigma.and_then(|(sigma_mm, sigma_estimated)| {
+                    delta::per_pose_covariance(joint, names, rotation, options, &estimate, sigma_mm)
+                        .map(|covariance| AxisUncertainty {
+                            covariance,
+                            sigma_mm,
+                            sigma_estimated,
+                        })
+                });
+                Ok(estimate)
+            })
+            .collect(),
         Estimator::MaximumLikelihood(ml) => measurements
             .joints
             .iter()
@@ -197,7 +226,7 @@ pub fn solve_joint_ml(
         point: start.point,
         angles,
     };
-    let fit = ml::fit_axis(&observations, seen_twice.len(), &initial, ml).ok_or_else(|| JointError {
+    let fit = ml::fit_axis(&observations, seen_twice.len(), &initial, ml, options.sigma_mm).ok_or_else(|| JointError {
         joint: joint.joint,
         message: "the maximum-likelihood fit has no unique solution (too few observations for its unknowns)".to_string(),
         hint: "measure more poses or more markers, or use --method kabsch".to_string(),
