@@ -107,17 +107,17 @@ fn parse(c: &mut Criterion) {
 fn whole_dataset(c: &mut Criterion) {
     let csv = six_joint_csv(200);
     let options = SolveOptions::default();
+    let paper = Estimator::PerPose(RotationEstimator::LeastSquaresPolar);
+    let ml = Estimator::MaximumLikelihood(MlOptions::default());
     let mut group = c.benchmark_group("six_joints_7_poses_12_markers_200_samples");
     group.sample_size(20);
-    group.bench_function("parse_and_solve", |b| {
+    let m = parse_measurements(csv.as_bytes(), Path::new("bench.csv")).expect("valid");
+    group.bench_function("parse", |b| {
         b.iter(|| {
-            let m = parse_measurements(black_box(csv.as_bytes()), Path::new("bench.csv"))
-                .expect("valid");
-            solve_per_pose(&m, RotationEstimator::LeastSquaresPolar, &options).expect("solvable")
+            parse_measurements(black_box(csv.as_bytes()), Path::new("bench.csv")).expect("valid")
         })
     });
-    let m = parse_measurements(csv.as_bytes(), Path::new("bench.csv")).expect("valid");
-    group.bench_function("solve_only", |b| {
+    group.bench_function("paper_axes_only", |b| {
         b.iter(|| {
             solve_per_pose(
                 black_box(&m),
@@ -125,6 +125,16 @@ fn whole_dataset(c: &mut Criterion) {
                 &options,
             )
             .expect("solvable")
+        })
+    });
+    group.bench_function("paper_with_uncertainty", |b| {
+        b.iter(|| solve(black_box(&m), paper, &options).expect("solvable"))
+    });
+    group.bench_function("parse_and_solve_ml", |b| {
+        b.iter(|| {
+            let m = parse_measurements(black_box(csv.as_bytes()), Path::new("bench.csv"))
+                .expect("valid");
+            solve(&m, ml, &options).expect("solvable")
         })
     });
     group.finish();
