@@ -8,6 +8,7 @@ use crate::measurements::Measurements;
 use crate::model::RobotModel;
 use crate::report::{
     AxisReport, BaseFitResidual, DhReport, NominalReport, Report, ReportOptions, dh_difference,
+    rows_of,
 };
 use crate::solver::{Estimator, MlOptions, RotationEstimator, SolveOptions, solve};
 
@@ -139,10 +140,9 @@ pub fn calibrate(
             home_deg: home_deg.clone(),
             difference: dh_difference(&dh, &nominal_dh),
             dh: nominal_dh,
-            base_to_measurement: fit.as_ref().map(|f| {
-                let h = f.base_to_measurement.to_homogeneous();
-                std::array::from_fn(|i| std::array::from_fn(|j| h[(i, j)]))
-            }),
+            base_to_measurement: fit
+                .as_ref()
+                .map(|f| rows_of(&f.base_to_measurement.to_homogeneous())),
             base_fit_residuals: fit
                 .map(|f| {
                     f.residuals

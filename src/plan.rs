@@ -8,6 +8,7 @@ use serde::Serialize;
 use crate::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
 use crate::markers::MarkerSet;
 use crate::model::RobotModel;
+use crate::report::cell;
 use crate::solver::ml::cramer_rao_bound;
 
 /// A proposed experiment: one joint at a time turned from home while the camera looks.
@@ -139,10 +140,6 @@ pub fn plan(model: &RobotModel, markers: &MarkerSet, experiment: &Experiment) ->
         axes: bounds,
         dh,
     })
-}
-
-fn cell(value: Option<f64>, decimals: usize) -> String {
-    value.map_or_else(|| "*".to_string(), |v| format!("{v:.decimals$}"))
 }
 
 /// The plans side by side: one column per marker set.

@@ -154,6 +154,11 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
+/// A 4 x 4 matrix as rows, the report's row-major layout.
+pub fn rows_of(m: &nalgebra::Matrix4<f64>) -> [[f64; 4]; 4] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
+
 impl From<&DhRow> for DhReport {
     fn from(row: &DhRow) -> Self {
         DhReport {
@@ -224,10 +229,7 @@ impl From<&AxisEstimate> for AxisReport {
             point_std_mm: u.map(|u| u.covariance.point_std_mm()),
             sigma_mm: u.map(|u| u.sigma_mm),
             sigma_estimated: u.map(|u| u.sigma_estimated),
-            covariance: u.map(|u| {
-                let c = &u.covariance.covariance;
-                std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]))
-            }),
+            covariance: u.map(|u| rows_of(&u.covariance.covariance)),
             covariance_basis: u.map(|u| u.covariance.basis.map(|b| xyz(&b))),
             outliers: axis
                 .outliers
@@ -279,7 +281,8 @@ pub fn dh_difference(calibrated: &[DhReport], nominal: &[DhReport]) -> Vec<DhRep
         .collect()
 }
 
-fn cell(value: Option<f64>, decimals: usize) -> String {
+/// A table cell: the value, or the paper's asterisk where it is undetermined.
+pub(crate) fn cell(value: Option<f64>, decimals: usize) -> String {
     value.map_or_else(|| "*".to_string(), |v| format!("{v:.decimals$}"))
 }
 

@@ -122,10 +122,13 @@ pub fn rigidity_check(poses: &[Vec<Option<Vector3<f64>>>], sigmas: f64) -> Rigid
     }
 }
 
-fn median_in_place(values: &mut [f64]) -> f64 {
+/// The median (0 for no values); sorts `values`.
+pub fn median_in_place(values: &mut [f64]) -> f64 {
     values.sort_by(f64::total_cmp);
     let n = values.len();
-    if n % 2 == 1 {
+    if n == 0 {
+        0.0
+    } else if n % 2 == 1 {
         values[n / 2]
     } else {
         0.5 * (values[n / 2 - 1] + values[n / 2])

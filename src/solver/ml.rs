@@ -10,6 +10,8 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 
+use super::checks::median_in_place;
+
 /// One averaged marker position: marker `marker` seen in pose `pose` (indices into the fit's
 /// markers and poses; pose 0 is the reference, at angle 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -287,18 +289,6 @@ fn robust_weight(loss: RobustLoss, u: f64) -> f64 {
     }
 }
 
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n == 0 {
-        0.0
-    } else if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
-}
-
 /// Fits the axis. Every marker index in `observations` must be below `markers`, every pose
 /// index below `start.angles.len()`. `sigma_mm` is the per-sample noise per coordinate, or
 /// `None` to estimate it from the residuals. Returns `None` when the problem has no unique
@@ -345,7 +335,7 @@ pub fn fit_axis(
                 .map(|o| state.residual(&rotations, o).norm() * o.samples.sqrt())
                 .collect();
             let scale = sigma_mm
-                .unwrap_or_else(|| median(norms.clone()) / CHI3_MEDIAN)
+                .unwrap_or_else(|| median_in_place(&mut norms.clone()) / CHI3_MEDIAN)
                 .max(f64::MIN_POSITIVE);
             sigma_estimate = Some(scale);
             let next: Vec<f64> = norms
