@@ -5,7 +5,9 @@ use std::path::Path;
 
 use axiscal::measurements::{Measurements, parse_measurements};
 use axiscal::montecarlo::{Scenario, run_trials};
-use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
+use axiscal::simulate::{
+    Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, to_csv,
+};
 use axiscal::solver::checks::centred;
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::per_pose::fit_rotation;
@@ -44,6 +46,7 @@ fn six_joint_csv(samples: usize) -> String {
             sigma_mm: 0.3,
             samples,
         },
+        &Disturbances::default(),
         1,
     );
     let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();

@@ -7,6 +7,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 
 use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
+use axiscal::dh::dh_from_axes;
 use axiscal::dh::{DhOptions, Line};
 use axiscal::export::calibrated_urdf_from_report;
 use axiscal::markers::load_marker_set;
@@ -15,10 +16,13 @@ use axiscal::model::{AID810_URDF, load_urdf, parse_urdf};
 use axiscal::output::{refuse_overwrite, write_atomic};
 use axiscal::plan::{Experiment, plan, render_plans};
 use axiscal::report::render_text;
+use axiscal::report::rows_of;
 use axiscal::simulate::{
-    Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
+    Camera, Disturbances, MountedUrdf, Protocol, Robot, aid810_nominal, aid810_table2,
+    paper_base_pose, perturb, simulate, to_csv,
 };
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 #[derive(Parser)]
 #[command(
@@ -137,14 +141,71 @@ enum Robust {
     Cauchy,
 }
 
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SimulatedRobot {
+    /// The AID 810 whose wrist is the paper's Table 2 (the calibrated values).
+    Table2,
+    /// The nominal AID 810 of the paper's Table 1.
+    Nominal,
+    /// The nominal AID 810 with random DH errors (see --dh-seed, --dh-error-mm, --dh-error-deg).
+    Random,
+}
+
 #[derive(Args)]
 struct SimulateArgs {
     /// Write the measurement CSV here.
     #[arg(short, long, value_name = "MEASUREMENTS.csv")]
     output: PathBuf,
-    /// Also write the true axes (measurement frame) as JSON.
+    /// Also write the truth as JSON: the true axes (measurement frame) and DH table.
     #[arg(long, value_name = "TRUTH.json")]
     truth: Option<PathBuf>,
+    /// The robot, as DH parameters.
+    #[arg(long, value_enum, default_value = "table2")]
+    robot: SimulatedRobot,
+    /// Simulate this URDF robot exactly instead (the markers go on their set's frame link).
+    #[arg(long, value_name = "FILE.urdf", conflicts_with = "robot")]
+    model: Option<PathBuf>,
+    /// Seed of the random DH errors of --robot random.
+    #[arg(long, default_value_t = 1)]
+    dh_seed: u64,
+    /// Standard deviation of the random errors of a and b, mm.
+    #[arg(long, default_value_t = 1.0)]
+    dh_error_mm: f64,
+    /// Standard deviation of the random errors of alpha, degrees.
+    #[arg(long, default_value_t = 0.5)]
+    dh_error_deg: f64,
+    /// Marker set: a bundled name (t-bracket, flat-plate, cube) or a marker-set file.
+    #[arg(long, default_value = "t-bracket")]
+    markers: String,
+    /// Joints to turn, one at a time.
+    #[arg(long, value_delimiter = ',', default_value = "3,4,5,6")]
+    joints: Vec<u32>,
+    /// Home configuration (deg, joint 1 first).
+    #[arg(long, value_delimiter = ',', default_value = "0,0,0,0,30,0")]
+    home_deg: Vec<f64>,
+    /// Steps per joint.
+    #[arg(long, default_value_t = 6)]
+    steps: usize,
+    /// Size of each step, degrees.
+    #[arg(long, default_value_t = 10.0)]
+    step_deg: f64,
+    /// Position of the robot base in the measurement frame, mm (default: the paper-like set-up
+    /// of the README).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "X,Y,Z",
+        requires = "base_rpy_deg"
+    )]
+    base_xyz: Option<Vec<f64>>,
+    /// Orientation of the robot base in the measurement frame: roll, pitch, yaw in degrees.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "R,P,Y",
+        requires = "base_xyz"
+    )]
+    base_rpy_deg: Option<Vec<f64>>,
     /// Random seed: the same seed gives the same file.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -154,6 +215,15 @@ struct SimulateArgs {
     /// Samples per marker per pose; the paper averaged 50.
     #[arg(long, default_value_t = 50)]
     samples: usize,
+    /// Probability that a sample is not seen (written with empty coordinates).
+    #[arg(long, default_value_t = 0.0)]
+    occlusion: f64,
+    /// Probability that a sample is an outlier.
+    #[arg(long, default_value_t = 0.0)]
+    outliers: f64,
+    /// How far an outlier is displaced, mm.
+    #[arg(long, default_value_t = 20.0)]
+    outlier_mm: f64,
     /// Decimals written per coordinate.
     #[arg(long, default_value_t = 4)]
     decimals: usize,
@@ -252,8 +322,16 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
             args.sigma
         );
     }
-    if args.samples == 0 {
-        bail!("--samples must be at least 1");
+    if args.samples == 0 || args.steps == 0 {
+        bail!("--samples and --steps must be at least 1");
+    }
+    for (name, p) in [
+        ("--occlusion", args.occlusion),
+        ("--outliers", args.outliers),
+    ] {
+        if !(0.0..1.0).contains(&p) {
+            bail!("{name} is a probability in [0, 1), not {p}");
+        }
     }
     refuse_overwrite(
         std::iter::once(&args.output)
@@ -261,21 +339,115 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
             .map(PathBuf::as_path),
         args.force,
     )?;
-    let robot = aid810_table2();
-    let base = paper_base_pose();
-    let markers = t_bracket();
-    let protocol = Protocol::paper_wrist();
+    let markers = load_marker_set(&args.markers)?;
+    let base = match (&args.base_xyz, &args.base_rpy_deg) {
+        (Some(xyz), Some(rpy)) => {
+            let ([x, y, z], [r, p, yaw]) = (
+                <[f64; 3]>::try_from(xyz.as_slice())
+                    .map_err(|_| anyhow::anyhow!("--base-xyz takes three numbers"))?,
+                <[f64; 3]>::try_from(rpy.as_slice())
+                    .map_err(|_| anyhow::anyhow!("--base-rpy-deg takes three numbers"))?,
+            );
+            Isometry3::from_parts(
+                Translation3::new(x, y, z),
+                UnitQuaternion::from_euler_angles(r.to_radians(), p.to_radians(), yaw.to_radians()),
+            )
+        }
+        _ => paper_base_pose(),
+    };
+    let protocol = Protocol {
+        joints: args.joints,
+        home_deg: args.home_deg,
+        steps: args.steps,
+        step_deg: args.step_deg,
+    };
     let camera = Camera {
         sigma_mm: args.sigma,
         samples: args.samples,
     };
-    let rows = simulate(&robot, &base, &markers, &protocol, &camera, args.seed);
-    let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
+    let disturbances = Disturbances {
+        occlusion: args.occlusion,
+        outlier_rate: args.outliers,
+        outlier_mm: args.outlier_mm,
+    };
+    let model = args.model.as_deref().map(load_urdf).transpose()?;
+    let (rows, truth_axes, truth_dh, described) = match &model {
+        Some(model) => {
+            let robot = MountedUrdf::new(model, &markers.frame)?;
+            check_joints(&protocol.joints, robot.joints())?;
+            let axes = Robot::axes(&robot, &protocol.home_deg);
+            let dh = dh_from_axes(&axes, None, Some(nalgebra::Vector3::zeros()), &[], &DhOptions::default())
+                .iter()
+                .map(|r| serde_json::json!({"joint": r.joint, "a_mm": r.a_mm, "b_mm": r.b_mm, "alpha_deg": r.alpha_deg, "beta_deg": r.beta_deg}))
+                .collect::<Vec<_>>();
+            let rows = simulate(
+                &robot,
+                &base,
+                &markers.markers,
+                &protocol,
+                &camera,
+                &disturbances,
+                args.seed,
+            );
+            (rows, axes, dh, model.source.display().to_string())
+        }
+        None => {
+            let (chain, described) = match args.robot {
+                SimulatedRobot::Table2 => (
+                    aid810_table2(),
+                    "the Motoman AID 810 of the paper's Table 2".to_string(),
+                ),
+                SimulatedRobot::Nominal => (
+                    aid810_nominal(),
+                    "the nominal Motoman AID 810 (Table 1)".to_string(),
+                ),
+                SimulatedRobot::Random => (
+                    perturb(
+                        &aid810_nominal(),
+                        args.dh_error_mm,
+                        args.dh_error_deg,
+                        args.dh_seed,
+                    ),
+                    format!(
+                        "the Motoman AID 810 with random DH errors (seed {}, {} mm, {} deg)",
+                        args.dh_seed, args.dh_error_mm, args.dh_error_deg
+                    ),
+                ),
+            };
+            if !matches!(markers.frame.as_str(), "tool0" | "flange") {
+                bail!(
+                    "a DH robot carries its markers on the flange (tool0), not on '{}'; pass --model FILE.urdf to mount them elsewhere",
+                    markers.frame
+                );
+            }
+            check_joints(&protocol.joints, chain.links.len())?;
+            let axes = Robot::axes(&chain, &protocol.home_deg);
+            let dh = chain
+                .links
+                .iter()
+                .enumerate()
+                .map(|(i, l)| serde_json::json!({"joint": i + 1, "a_mm": l.a_mm, "b_mm": l.b_mm, "alpha_deg": l.alpha_deg, "theta_offset_deg": l.theta_offset_deg}))
+                .collect::<Vec<_>>();
+            let rows = simulate(
+                &chain,
+                &base,
+                &markers.markers,
+                &protocol,
+                &camera,
+                &disturbances,
+                args.seed,
+            );
+            (rows, axes, dh, described)
+        }
+    };
+    let names: Vec<String> = markers.markers.iter().map(|(n, _)| n.clone()).collect();
     let comment = format!(
-        "Simulated by axiscal {}: the paper's wrist experiment on the Motoman AID 810 of its Table 2.\n\
-         T-bracket with 5 LEDs, joints {:?} turned {} x {} deg from home {:?} deg, sigma {} mm, {} samples, seed {}.\n\
+        "Simulated by axiscal {}: the paper's joint-by-joint protocol on {described}.\n\
+         {} with {} LEDs, joints {:?} turned {} x {} deg from home {:?} deg, sigma {} mm, {} samples, seed {}.\n\
          Millimetres in the measurement frame (the calibration cube's edges).",
         env!("CARGO_PKG_VERSION"),
+        markers.name,
+        markers.markers.len(),
         protocol.joints,
         protocol.steps,
         protocol.step_deg,
@@ -288,12 +460,13 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
     write_atomic(&args.output, csv.as_bytes(), args.force)?;
     println!("{} rows written to {}", rows.len(), args.output.display());
     if let Some(path) = &args.truth {
-        let axes: Vec<serde_json::Value> = robot
-            .axes(&base, &protocol.home_deg)
+        let axes: Vec<serde_json::Value> = truth_axes
             .iter()
-            .map(|(joint, Line { point, direction })| {
+            .map(|(joint, line)| {
+                let direction = base.rotation * line.direction;
+                let point = (base * nalgebra::Point3::from(line.point)).coords;
                 let nearest =
-                    Line::new(*point, *direction).nearest_point(&nalgebra::Vector3::zeros());
+                    Line::new(point, direction).nearest_point(&nalgebra::Vector3::zeros());
                 serde_json::json!({
                     "joint": joint,
                     "direction": [direction.x, direction.y, direction.z],
@@ -301,20 +474,26 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
                 })
             })
             .collect();
-        let dh: Vec<serde_json::Value> = robot
-            .links
-            .iter()
-            .enumerate()
-            .map(|(i, l)| {
-                serde_json::json!({"joint": i + 1, "a_mm": l.a_mm, "b_mm": l.b_mm, "alpha_deg": l.alpha_deg, "theta_offset_deg": l.theta_offset_deg})
-            })
-            .collect();
-        let truth = serde_json::json!({"frame": "measurement", "home_deg": protocol.home_deg, "axes": axes, "dh": dh});
+        let truth = serde_json::json!({
+            "frame": "measurement",
+            "robot": described,
+            "base_to_measurement": rows_of(&base.to_homogeneous()),
+            "home_deg": protocol.home_deg,
+            "axes": axes,
+            "dh": truth_dh,
+        });
         let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
         write_atomic(path, json.as_bytes(), args.force)?;
         println!("truth written to {}", path.display());
     }
     Ok(())
+}
+
+fn check_joints(joints: &[u32], available: usize) -> Result<()> {
+    match joints.iter().find(|&&j| j == 0 || j as usize > available) {
+        Some(j) => bail!("joint {j} does not exist: the robot has joints 1 to {available}"),
+        None => Ok(()),
+    }
 }
 
 fn run_plan(args: PlanArgs) -> Result<()> {

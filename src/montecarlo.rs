@@ -7,7 +7,8 @@ use crate::dh::{Line, angle_between};
 use crate::kinematics::DhChain;
 use crate::measurements::{JointMeasurements, MarkerObservation, Measurements, Pose};
 use crate::simulate::{
-    Camera, Protocol, SimulatedRow, aid810_table2, paper_base_pose, simulate, t_bracket,
+    Camera, Disturbances, Protocol, SimulatedRow, aid810_table2, paper_base_pose, simulate,
+    t_bracket,
 };
 use crate::solver::ml::{AxisCovariance, cramer_rao_bound};
 use crate::solver::{AxisEstimate, Estimator, JointError, SolveOptions, solve};
@@ -20,6 +21,7 @@ pub struct Scenario {
     pub markers: Vec<(String, Vector3<f64>)>,
     pub protocol: Protocol,
     pub camera: Camera,
+    pub disturbances: Disturbances,
 }
 
 impl Scenario {
@@ -35,6 +37,7 @@ impl Scenario {
                 sigma_mm: 0.3,
                 samples: 1,
             },
+            disturbances: Disturbances::default(),
         }
     }
 
@@ -55,6 +58,7 @@ impl Scenario {
             &self.markers,
             &self.protocol,
             &self.camera,
+            &self.disturbances,
             seed,
         );
         measurements_from_rows(&rows, &self.markers)
@@ -67,6 +71,7 @@ impl Scenario {
                 sigma_mm: 0.0,
                 samples: 1,
             },
+            disturbances: Disturbances::default(),
             ..self.clone()
         }
         .measure(0);
@@ -122,18 +127,22 @@ pub fn measurements_from_rows(
             });
         }
         let pose = joint.poses.last_mut().expect("pushed above");
+        let Some(position) = row.position else {
+            pose.missing_samples += 1;
+            continue;
+        };
         let slot = &mut pose.markers[row.marker];
         match slot {
             None => {
                 *slot = Some(MarkerObservation {
-                    position: row.position,
+                    position,
                     samples: 1,
                     spread_mm: 0.0,
                 })
             }
             Some(obs) => {
                 obs.samples += 1;
-                obs.position += (row.position - obs.position) / obs.samples as f64;
+                obs.position += (position - obs.position) / obs.samples as f64;
             }
         }
     }

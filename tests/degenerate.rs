@@ -3,7 +3,9 @@
 use std::path::Path;
 
 use axiscal::measurements::{Measurements, parse_measurements};
-use axiscal::simulate::{Camera, Protocol, aid810_table2, paper_base_pose, simulate, to_csv};
+use axiscal::simulate::{
+    Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, to_csv,
+};
 use axiscal::solver::{JointError, RotationEstimator, SolveOptions, solve_per_pose};
 use nalgebra::Vector3;
 
@@ -23,6 +25,7 @@ fn measure(
             sigma_mm,
             samples: 1,
         },
+        &Disturbances::default(),
         seed,
     );
     let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();

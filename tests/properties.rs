@@ -235,7 +235,7 @@ fn parallel_neighbours_have_no_b_but_hayati_beta() {
 #[test]
 fn noise_free_simulation_recovers_the_papers_table_2() {
     use axiscal::simulate::{
-        Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
+        Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
     };
     let robot = aid810_table2();
     let markers = t_bracket();
@@ -248,6 +248,7 @@ fn noise_free_simulation_recovers_the_papers_table_2() {
             sigma_mm: 0.0,
             samples: 1,
         },
+        &Disturbances::default(),
         7,
     );
     let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use axiscal::measurements::parse_measurements;
 use axiscal::simulate::{
-    Camera, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
+    Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
 };
 use axiscal::solver::{RotationEstimator, SolveOptions, solve_per_pose};
 
@@ -34,6 +34,7 @@ fn paper_errors(sigma_mm: f64, trials: u64) -> Vec<(f64, f64)> {
                 sigma_mm,
                 samples: 1,
             },
+            &Disturbances::default(),
             1000 + seed,
         );
         let m = parse_measurements(
