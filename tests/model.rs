@@ -147,3 +147,36 @@ fn the_base_frame_fit_recovers_a_known_transform() {
         "one axis cannot fix a frame"
     );
 }
+
+#[test]
+fn the_calibration_cube_is_21_inches_with_the_frame_on_its_edges() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/calibration_cube.urdf"),
+    )
+    .expect("bundled");
+    let cube = urdf_rs::read_from_string(&text).expect("urdf-rs reads it");
+    assert_eq!(cube.links.len(), 1);
+    assert_eq!(cube.links[0].name, "measurement_frame");
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    let mut edges = 0;
+    for visual in &cube.links[0].visual {
+        if let urdf_rs::Geometry::Box { size } = &visual.geometry {
+            edges += 1;
+            for axis in 0..3 {
+                lo[axis] = lo[axis].min(visual.origin.xyz[axis]);
+                hi[axis] = hi[axis].max(visual.origin.xyz[axis]);
+                // Each bar runs along one axis over the full side.
+                assert!(size[axis] == 0.02 || (size[axis] - 0.5534).abs() < 1e-12);
+            }
+        }
+    }
+    assert_eq!(edges, 12);
+    for axis in 0..3 {
+        // Bar centres reach from the corner at the origin to the far corner, 533.4 mm away.
+        assert!(
+            lo[axis].abs() < 1e-12 && (hi[axis] - 0.5334).abs() < 1e-12,
+            "axis {axis}"
+        );
+    }
+}
