@@ -5,6 +5,7 @@
 //! files' presentation or of rendering.
 
 pub mod calibrate;
+pub mod demo;
 pub mod dh;
 pub mod error;
 pub mod export;

@@ -7,6 +7,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 
 use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
+use axiscal::demo::run_demo;
 use axiscal::dh::dh_from_axes;
 use axiscal::dh::{DhOptions, Line};
 use axiscal::export::calibrated_urdf_from_report;
@@ -37,6 +38,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The paper's experiment simulated on its Table 2 robot, solved by every estimator and set
+    /// beside the paper's tables; writes the data, reports and calibrated URDF to a folder.
+    Demo(DemoArgs),
     /// Calibrate joint axes from a measurement CSV and print the DH table.
     Solve(SolveArgs),
     /// Simulate the paper's wrist experiment on the AID 810 of its Table 2, with a known truth.
@@ -44,6 +48,19 @@ enum Command {
     /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
     /// for several marker sets side by side.
     Plan(PlanArgs),
+}
+
+#[derive(Args)]
+struct DemoArgs {
+    /// Output folder.
+    #[arg(long, default_value = "captures/demo")]
+    out: PathBuf,
+    /// Random seed of the simulated camera noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Overwrite files in the folder that the demo did not write.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -238,6 +255,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => run_solve(args),
         Command::Simulate(args) => run_simulate(args),
         Command::Plan(args) => run_plan(args),
+        Command::Demo(args) => run_demo_command(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -533,6 +551,20 @@ fn run_plan(args: PlanArgs) -> Result<()> {
         let json = serde_json::to_string_pretty(&plans).context("cannot encode the plan")?;
         write_atomic(path, json.as_bytes(), args.force)?;
         println!("\nplan written to {}", path.display());
+    }
+    Ok(())
+}
+
+fn run_demo_command(args: DemoArgs) -> Result<()> {
+    let model = parse_urdf(
+        AID810_URDF,
+        std::path::Path::new("models/motoman_aid810.urdf"),
+    )?;
+    let output = run_demo(&model, &args.out, args.seed, args.force)?;
+    print!("{}", output.text);
+    println!();
+    for file in &output.files {
+        println!("wrote {}", file.display());
     }
     Ok(())
 }

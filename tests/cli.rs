@@ -232,3 +232,79 @@ fn solve_exports_a_calibrated_urdf_that_reads_back() {
     assert!(!out.status.success());
     assert!(text(&out.stderr).contains("--model"));
 }
+
+#[test]
+fn the_demo_writes_its_folder_and_only_overwrites_its_own_files() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out_dir = dir.path().join("demo");
+    let run = |force: bool| {
+        let mut args = vec!["demo", "--out", out_dir.to_str().expect("utf-8")];
+        if force {
+            args.push("--force");
+        }
+        axiscal(&args)
+    };
+    let first = run(false);
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    let stdout = text(&first.stdout);
+    assert!(stdout.contains("Table 2"), "{stdout}");
+    for name in [
+        "measurements.csv",
+        "report.json",
+        "report_kabsch.json",
+        "report_paper.json",
+        "calibrated.urdf",
+    ] {
+        assert!(out_dir.join(name).is_file(), "{name}");
+    }
+    // Every estimate of the Table 2 parameters is within 4 of its own sigmas of the truth.
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("report.json")).expect("report"),
+    )
+    .expect("json");
+    for (joint, key, truth) in [
+        (3, "alpha_deg", 89.6),
+        (4, "a_mm", 5.9),
+        (4, "b_mm", 962.1),
+        (4, "alpha_deg", 93.7),
+        (5, "a_mm", 9.3),
+        (5, "b_mm", 97.3),
+        (5, "alpha_deg", 93.2),
+    ] {
+        let row = report["dh"]
+            .as_array()
+            .expect("dh")
+            .iter()
+            .find(|r| r["joint"] == joint)
+            .expect("row");
+        let value = row[key].as_f64().expect("value");
+        let std_key = key.replace("_mm", "_std_mm").replace("_deg", "_std_deg");
+        let std = row[std_key.as_str()].as_f64().expect("std");
+        assert!(
+            (value - truth).abs() < 4.0 * std,
+            "joint {joint} {key}: {value} +- {std} vs {truth}"
+        );
+    }
+    // Running again replaces its own files.
+    assert!(run(false).status.success());
+    // A file it did not write is refused, unless forced.
+    let foreign = dir.path().join("foreign");
+    std::fs::create_dir_all(&foreign).expect("dir");
+    std::fs::write(foreign.join("report.json"), "mine").expect("write");
+    let refused = axiscal(&["demo", "--out", foreign.to_str().expect("utf-8")]);
+    assert!(!refused.status.success());
+    assert!(
+        text(&refused.stderr).contains("not written by the demo"),
+        "{}",
+        text(&refused.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(foreign.join("report.json")).expect("kept"),
+        "mine"
+    );
+    assert!(
+        axiscal(&["demo", "--out", foreign.to_str().expect("utf-8"), "--force"])
+            .status
+            .success()
+    );
+}
