@@ -21,12 +21,16 @@ use crate::simulate::{
 /// The record of what the demo wrote into its folder, so that it overwrites only its own files.
 const MANIFEST: &str = ".axiscal-demo";
 
-/// The paper's Table 2 (calibrated), as printed: joint, a, b, alpha; `None` for its asterisks.
-pub const PAPER_TABLE_2: [(u32, Option<f64>, Option<f64>, Option<f64>); 3] = [
-    (3, None, None, Some(89.6)),
-    (4, Some(5.9), Some(962.1), Some(93.7)),
-    (5, Some(9.3), Some(97.3), Some(93.2)),
+/// The paper's Table 2 (calibrated), as printed: joint, then a, b, alpha; `None` for its
+/// asterisks.
+pub const PAPER_TABLE_2: [(u32, [Option<f64>; 3]); 3] = [
+    (3, [None, None, Some(89.6)]),
+    (4, [Some(5.9), Some(962.1), Some(93.7)]),
+    (5, [Some(9.3), Some(97.3), Some(93.2)]),
 ];
+
+/// A DH parameter of a report row and its standard deviation.
+type Parameter = fn(&DhReport) -> (Option<f64>, Option<f64>);
 
 /// What the demo made.
 pub struct DemoOutput {
@@ -148,14 +152,13 @@ fn comparison(reports: &[(Method, Report)], truth: &[DhRow]) -> String {
         out,
         "\nThe paper's tables beside axiscal (estimate +- 1 sigma as reported [error against the simulated truth])"
     );
-    let parameters: [(&str, fn(&DhReport) -> (Option<f64>, Option<f64>), usize); 3] = [
+    let parameters: [(&str, Parameter, usize); 3] = [
         ("a mm", |r| (r.a_mm, r.a_std_mm), 0),
         ("b mm", |r| (r.b_mm, r.b_std_mm), 1),
         ("alpha deg", |r| (r.alpha_deg, r.alpha_std_deg), 2),
     ];
-    for (joint, a2, b2, alpha2) in PAPER_TABLE_2 {
+    for (joint, table2) in PAPER_TABLE_2 {
         let _ = writeln!(out, "  joint {joint}");
-        let table2 = [a2, b2, alpha2];
         for (name, get, index) in &parameters {
             let nominal_value = nominal
                 .iter()
