@@ -1,18 +1,17 @@
 //! The demo: the paper's experiment simulated on the AID 810 whose wrist is its Table 2 robot,
 //! solved by every estimator, set beside the paper's Tables 1 and 2 and the truth.
 
-use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 
 use crate::calibrate::{CalibrationOptions, Method, calibrate, home_configuration};
 use crate::dh::{DhRow, wrap_deg};
 use crate::export::calibrated_urdf_from_report;
 use crate::model::RobotModel;
 use crate::montecarlo::measurements_from_rows;
-use crate::output::write_atomic;
+use crate::output::OwnedFolder;
 use crate::report::{DhReport, Report, cell};
 use crate::simulate::{
     Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
@@ -38,25 +37,6 @@ pub struct DemoOutput {
     pub files: Vec<PathBuf>,
 }
 
-/// Files in `folder` the demo may write: its own from an earlier run, or any with `force`.
-fn check_folder(folder: &Path, names: &[&str], force: bool) -> Result<BTreeSet<String>> {
-    let manifest = folder.join(MANIFEST);
-    let ours: BTreeSet<String> = std::fs::read_to_string(&manifest)
-        .map(|t| t.lines().map(str::to_string).collect())
-        .unwrap_or_default();
-    if !force {
-        for name in names {
-            if folder.join(name).exists() && !ours.contains(*name) {
-                bail!(
-                    "{} exists and was not written by the demo; pass --force to overwrite it, or --out to write elsewhere",
-                    folder.join(name).display()
-                );
-            }
-        }
-    }
-    Ok(ours)
-}
-
 /// Runs the demo into `folder`.
 pub fn run_demo(model: &RobotModel, folder: &Path, seed: u64, force: bool) -> Result<DemoOutput> {
     let names = [
@@ -66,7 +46,8 @@ pub fn run_demo(model: &RobotModel, folder: &Path, seed: u64, force: bool) -> Re
         "report_paper.json",
         "calibrated.urdf",
     ];
-    let mut ours = check_folder(folder, &names, force)?;
+    let names: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+    let mut out = OwnedFolder::open(folder, MANIFEST, &names, force)?;
     let robot = aid810_table2();
     let base = paper_base_pose();
     let markers = t_bracket();
@@ -102,25 +83,14 @@ pub fn run_demo(model: &RobotModel, folder: &Path, seed: u64, force: bool) -> Re
     let urdf = calibrated_urdf_from_report(model, &reports[0].1)?;
 
     // Write everything only once all of it has been computed.
-    std::fs::create_dir_all(folder)
-        .with_context(|| format!("cannot create the folder {}", folder.display()))?;
-    let mut files = Vec::new();
-    let mut write = |name: &str, bytes: &[u8]| -> Result<()> {
-        let path = folder.join(name);
-        write_atomic(&path, bytes, true)?;
-        ours.insert(name.to_string());
-        files.push(path);
-        Ok(())
-    };
-    write("measurements.csv", csv.as_bytes())?;
+    out.write("measurements.csv", csv.as_bytes())?;
     for ((method, report), name) in reports.iter().zip(&names[1..4]) {
         let json = serde_json::to_string_pretty(report)
             .with_context(|| format!("cannot encode the {} report", method.name()))?;
-        write(name, json.as_bytes())?;
+        out.write(name, json.as_bytes())?;
     }
-    write("calibrated.urdf", urdf.as_bytes())?;
-    let manifest: String = ours.iter().map(|n| format!("{n}\n")).collect();
-    write_atomic(&folder.join(MANIFEST), manifest.as_bytes(), true)?;
+    out.write("calibrated.urdf", urdf.as_bytes())?;
+    let files = out.finish()?;
 
     let truth = crate::dh::dh_from_axes(
         &robot.axes(&base, &home_configuration(&measurements, Some(model), &[])),

@@ -17,6 +17,8 @@ pub mod model;
 pub mod montecarlo;
 pub mod output;
 pub mod plan;
+pub mod plot;
 pub mod report;
 pub mod simulate;
 pub mod solver;
+pub mod study;

@@ -14,8 +14,9 @@ use axiscal::export::calibrated_urdf_from_report;
 use axiscal::markers::load_marker_set;
 use axiscal::measurements::read_measurements;
 use axiscal::model::{AID810_URDF, load_urdf, parse_urdf};
-use axiscal::output::{refuse_overwrite, write_atomic};
+use axiscal::output::{OwnedFolder, refuse_overwrite, write_atomic};
 use axiscal::plan::{Experiment, plan, render_plans};
+use axiscal::plot::plot_factor;
 use axiscal::report::render_text;
 use axiscal::report::rows_of;
 use axiscal::simulate::{
@@ -23,6 +24,8 @@ use axiscal::simulate::{
     paper_base_pose, perturb, simulate, to_csv,
 };
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
+use axiscal::study::{Factor, findings, levels, run_study, software_test, summarize};
+use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 #[derive(Parser)]
@@ -45,9 +48,36 @@ enum Command {
     Solve(SolveArgs),
     /// Simulate the paper's wrist experiment on the AID 810 of its Table 2, with a known truth.
     Simulate(SimulateArgs),
+    /// Seeded Monte Carlo: axis and DH errors of every estimator as noise, marker count, arc,
+    /// samples or bracket change; a CSV of every trial and PNG plots of the summaries.
+    Study(StudyArgs),
     /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
     /// for several marker sets side by side.
     Plan(PlanArgs),
+}
+
+#[derive(Args)]
+struct StudyArgs {
+    /// The factors to vary, one at a time, from the paper's experiment.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "noise,markers,arc,samples,bracket"
+    )]
+    factors: Vec<Factor>,
+    /// Trials per level of each factor.
+    #[arg(long, default_value_t = 100)]
+    trials: u64,
+    /// Seed of the first trial.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output folder.
+    #[arg(long, default_value = "captures/study")]
+    out: PathBuf,
+    /// Overwrite files in the folder that axiscal did not write.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args)]
@@ -256,6 +286,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => run_simulate(args),
         Command::Plan(args) => run_plan(args),
         Command::Demo(args) => run_demo_command(args),
+        Command::Study(args) => run_study_command(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -303,6 +334,7 @@ fn run_solve(args: SolveArgs) -> Result<()> {
             max_condition: args.max_condition,
             rigidity_sigmas: args.rigidity_sigmas,
             sigma_mm: args.sigma,
+            uncertainties: true,
         },
         dh: DhOptions {
             parallel_tol_deg: args.parallel_tol_deg,
@@ -564,6 +596,87 @@ fn run_demo_command(args: DemoArgs) -> Result<()> {
     print!("{}", output.text);
     println!();
     for file in &output.files {
+        println!("wrote {}", file.display());
+    }
+    Ok(())
+}
+
+fn csv_of<T: serde::Serialize>(rows: &[T]) -> Result<Vec<u8>> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        writer.serialize(row).context("cannot write a CSV row")?;
+    }
+    writer.into_inner().context("cannot finish the CSV")
+}
+
+fn run_study_command(args: StudyArgs) -> Result<()> {
+    if args.trials == 0 {
+        bail!("--trials must be at least 1");
+    }
+    let mut names: Vec<String> = [
+        "trials.csv",
+        "summary.csv",
+        "software_test.csv",
+        "findings.txt",
+    ]
+    .map(String::from)
+    .to_vec();
+    names.extend(args.factors.iter().map(|f| format!("{}.png", f.name())));
+    let mut out = OwnedFolder::open(&args.out, ".axiscal-study", &names, args.force)?;
+
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = cancel.clone();
+    ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed))
+        .context("cannot install the Ctrl-C handler")?;
+    let levels: usize = args
+        .factors
+        .iter()
+        .map(|f| levels(*f).map(|l| l.len()))
+        .sum::<Result<usize>>()?;
+    let bar = ProgressBar::new(levels as u64 * args.trials);
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} trials, {eta} left")
+            .context("progress style")?
+            .progress_chars("=> "),
+    );
+    bar.set_message("study");
+    let records = run_study(
+        &args.factors,
+        args.trials,
+        args.seed,
+        &|| bar.inc(1),
+        &cancel,
+    )?;
+    bar.finish_and_clear();
+    let Some(records) = records else {
+        eprintln!("cancelled: nothing was written");
+        std::process::exit(130);
+    };
+    let summary = summarize(&records);
+    let software = software_test(5, args.trials.max(100), args.seed);
+    let text = findings(&summary, &software);
+    out.write("trials.csv", &csv_of(&records)?)?;
+    out.write("summary.csv", &csv_of(&summary)?)?;
+    out.write("software_test.csv", &csv_of(&software)?)?;
+    out.write("findings.txt", text.as_bytes())?;
+    for factor in &args.factors {
+        let rows: Vec<_> = summary
+            .iter()
+            .filter(|r| r.factor == factor.name())
+            .cloned()
+            .collect();
+        let title = format!(
+            "Axis errors against {}: joints 3-6 of the paper's experiment, {} trials per level",
+            factor.description(),
+            args.trials
+        );
+        out.write(
+            &format!("{}.png", factor.name()),
+            &plot_factor(&rows, &title, factor.description())?,
+        )?;
+    }
+    print!("{text}");
+    for file in out.finish()? {
         println!("wrote {}", file.display());
     }
     Ok(())

@@ -52,3 +52,63 @@ pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<()> {
     }
     result
 }
+
+/// An output folder shared with the user: its files that a command wrote are listed in a
+/// manifest inside it, and only those are replaced without `--force`.
+pub struct OwnedFolder {
+    folder: PathBuf,
+    manifest: &'static str,
+    owned: std::collections::BTreeSet<String>,
+    force: bool,
+    written: Vec<PathBuf>,
+}
+
+impl OwnedFolder {
+    /// Opens `folder` for writing the files `names`, refusing (before anything is written)
+    /// if one of them exists and is not listed in `manifest`, unless `force`.
+    pub fn open(
+        folder: &Path,
+        manifest: &'static str,
+        names: &[String],
+        force: bool,
+    ) -> Result<Self> {
+        let owned: std::collections::BTreeSet<String> = fs::read_to_string(folder.join(manifest))
+            .map(|t| t.lines().map(str::to_string).collect())
+            .unwrap_or_default();
+        if !force {
+            if let Some(name) = names
+                .iter()
+                .find(|n| folder.join(n).exists() && !owned.contains(*n))
+            {
+                bail!(
+                    "{} exists and was not written by axiscal; pass --force to overwrite it, or --out to write elsewhere",
+                    folder.join(name).display()
+                );
+            }
+        }
+        Ok(OwnedFolder {
+            folder: folder.to_path_buf(),
+            manifest,
+            owned,
+            force,
+            written: Vec::new(),
+        })
+    }
+
+    /// Writes one file atomically and records it as ours.
+    pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        let path = self.folder.join(name);
+        let ours = self.owned.contains(name);
+        write_atomic(&path, bytes, self.force || ours)?;
+        self.owned.insert(name.to_string());
+        self.written.push(path);
+        Ok(())
+    }
+
+    /// Records the manifest; returns the files written.
+    pub fn finish(self) -> Result<Vec<PathBuf>> {
+        let manifest: String = self.owned.iter().map(|n| format!("{n}\n")).collect();
+        write_atomic(&self.folder.join(self.manifest), manifest.as_bytes(), true)?;
+        Ok(self.written)
+    }
+}

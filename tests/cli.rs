@@ -294,7 +294,7 @@ fn the_demo_writes_its_folder_and_only_overwrites_its_own_files() {
     let refused = axiscal(&["demo", "--out", foreign.to_str().expect("utf-8")]);
     assert!(!refused.status.success());
     assert!(
-        text(&refused.stderr).contains("not written by the demo"),
+        text(&refused.stderr).contains("not written by axiscal"),
         "{}",
         text(&refused.stderr)
     );
@@ -307,4 +307,63 @@ fn the_demo_writes_its_folder_and_only_overwrites_its_own_files() {
             .status
             .success()
     );
+}
+
+#[test]
+fn the_study_writes_its_tables_plots_and_findings() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out_dir = dir.path().join("study");
+    let out = axiscal(&[
+        "study",
+        "--factors",
+        "bracket,arc",
+        "--trials",
+        "3",
+        "--out",
+        out_dir.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("software test"));
+    for name in [
+        "trials.csv",
+        "summary.csv",
+        "software_test.csv",
+        "findings.txt",
+        "bracket.png",
+        "arc_deg.png",
+    ] {
+        assert!(out_dir.join(name).is_file(), "{name}");
+    }
+    let trials = std::fs::read_to_string(out_dir.join("trials.csv")).expect("trials");
+    // 2 factors (3 + 4 levels) x 3 trials x 3 estimators x 4 joints, plus the header.
+    assert_eq!(trials.lines().count(), 7 * 3 * 3 * 4 + 1);
+    assert!(trials.starts_with("factor,level,x,estimator,trial,joint,direction_error_deg"));
+}
+
+#[test]
+fn ctrl_c_stops_a_study_without_writing_anything() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out_dir = dir.path().join("study");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args([
+            "study",
+            "--trials",
+            "1000000",
+            "--out",
+            out_dir.to_str().expect("utf-8"),
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(sent.success());
+    let out = child.wait_with_output().expect("ends");
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("cancelled: nothing was written"));
+    assert!(!out_dir.exists() || std::fs::read_dir(&out_dir).expect("dir").next().is_none());
 }

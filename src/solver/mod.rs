@@ -31,6 +31,9 @@ pub struct SolveOptions {
     /// Per-sample camera noise per coordinate (mm) for the uncertainties; estimated from the
     /// maximum-likelihood residuals when `None`.
     pub sigma_mm: Option<f64>,
+    /// Whether the per-pose methods compute their (delta-method) covariances, a re-solve per
+    /// measured coordinate; Monte Carlo studies that only need the estimates turn this off.
+    pub uncertainties: bool,
 }
 
 impl Default for SolveOptions {
@@ -38,9 +41,10 @@ impl Default for SolveOptions {
         SolveOptions {
             max_polar_error: 0.01,
             min_rotation_deg: 1.0,
-            max_condition: 20.0,
+            max_condition: per_pose::FLAT_CONDITION,
             rigidity_sigmas: 8.0,
             sigma_mm: None,
+            uncertainties: true,
         }
     }
 }
@@ -150,6 +154,9 @@ pub fn solve(
             .map(|joint| {
                 let names = &measurements.marker_names;
                 let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
+                if !options.uncertainties {
+                    return Ok(estimate);
+                }
                 let sigma = match options.sigma_mm {
                     Some(sigma) => Some((sigma, false)),
                     None => solve_joint_ml(joint, names, options, &MlOptions::default())

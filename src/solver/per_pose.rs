@@ -14,6 +14,11 @@ use super::rotation::axis_angle;
 use super::{AxisEstimate, JointError, PoseFit, RejectedPose, SampleSummary, SolveOptions};
 use crate::measurements::{JointMeasurements, Measurements, Pose};
 
+/// Above this condition number a cloud is flat: the sign of det sum r'_j r_j^T is then noise,
+/// so the optimal rotation corrects it instead of refusing the pose as mirrored. Fixed, not
+/// `--max-condition`, which only says what the paper's method accepts.
+pub const FLAT_CONDITION: f64 = 20.0;
+
 /// How each pose's rotation from the reference is estimated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RotationEstimator {
@@ -373,7 +378,7 @@ pub fn solve_joint_per_pose(
                     qr,
                     centroid: c,
                     centred: r,
-                    flat: condition_number(&s) > options.max_condition,
+                    flat: condition_number(&s) > FLAT_CONDITION,
                 })
             }
         });
