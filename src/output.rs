@@ -75,16 +75,15 @@ impl OwnedFolder {
         let owned: std::collections::BTreeSet<String> = fs::read_to_string(folder.join(manifest))
             .map(|t| t.lines().map(str::to_string).collect())
             .unwrap_or_default();
-        if !force {
-            if let Some(name) = names
+        if !force
+            && let Some(name) = names
                 .iter()
                 .find(|n| folder.join(n).exists() && !owned.contains(*n))
-            {
-                bail!(
-                    "{} exists and was not written by axiscal; pass --force to overwrite it, or --out to write elsewhere",
-                    folder.join(name).display()
-                );
-            }
+        {
+            bail!(
+                "{} exists and was not written by axiscal; pass --force to overwrite it, or --out to write elsewhere",
+                folder.join(name).display()
+            );
         }
         Ok(OwnedFolder {
             folder: folder.to_path_buf(),

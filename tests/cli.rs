@@ -344,7 +344,7 @@ fn the_study_writes_its_tables_plots_and_findings() {
 fn ctrl_c_stops_a_study_without_writing_anything() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out_dir = dir.path().join("study");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+    let child = Command::new(env!("CARGO_BIN_EXE_axiscal"))
         .args([
             "study",
             "--trials",
