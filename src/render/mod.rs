@@ -1,0 +1,754 @@
+//! The renderer: one long-lived wgpu device with its pipelines, drawing a [`Scene`] offscreen
+//! into an RGBA image (4x MSAA, sRGB). On these machines it runs on Mesa's lavapipe.
+
+pub mod shapes;
+pub mod text;
+
+use std::collections::HashMap;
+
+use anyhow::{Context, Result, anyhow, bail};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Vec3};
+use wgpu::util::DeviceExt;
+
+use crate::scene::{Camera, Geometry, Primitive, Scene, Shading, TriangleMesh};
+use text::{Atlas, Quad};
+
+/// The WGSL of the two pipelines, validated by naga in the tests.
+pub const MESH_SHADER: &str = include_str!("../../shaders/mesh.wgsl");
+pub const OVERLAY_SHADER: &str = include_str!("../../shaders/overlay.wgsl");
+
+/// lavapipe offers 1 or 4 samples.
+pub const SAMPLES: u32 = 4;
+const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Text sizes in pixels at a 1080-pixel-high image; other sizes scale with the height.
+const LABEL_PX: f32 = 26.0;
+const LEGEND_PX: f32 = 24.0;
+const TITLE_PX: f32 = 30.0;
+
+/// An RGBA8 image, sRGB, rows top to bottom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+}
+
+impl Image {
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ]
+    }
+
+    /// The image as PNG bytes.
+    pub fn to_png(&self) -> Result<Vec<u8>> {
+        let image = image::RgbaImage::from_raw(self.width, self.height, self.rgba.clone())
+            .context("the image buffer has the wrong size")?;
+        let mut png = std::io::Cursor::new(Vec::new());
+        image
+            .write_to(&mut png, image::ImageFormat::Png)
+            .context("cannot encode the PNG")?;
+        Ok(png.into_inner())
+    }
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct InstanceData {
+    model: [[f32; 4]; 4],
+    normal: [[f32; 3]; 3],
+    colour: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct FrameUniform {
+    view_proj: [[f32; 4]; 4],
+    light: [f32; 4],
+    eye: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct OverlayVertex {
+    pixel: [f32; 2],
+    uv: [f32; 2],
+    colour: [f32; 4],
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+/// The device and everything built once: pipelines, unit meshes, the glyph atlas.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter: wgpu::AdapterInfo,
+    mesh_pipeline: wgpu::RenderPipeline,
+    overlay_pipeline: wgpu::RenderPipeline,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    screen_buffer: wgpu::Buffer,
+    overlay_bind_group: wgpu::BindGroup,
+    primitives: HashMap<Primitive, GpuMesh>,
+    atlas: Atlas,
+}
+
+fn upload_mesh(device: &wgpu::Device, mesh: &TriangleMesh) -> GpuMesh {
+    let vertices: Vec<MeshVertex> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(p, n)| MeshVertex {
+            position: *p,
+            normal: *n,
+        })
+        .collect();
+    GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh vertices"),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh indices"),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        count: mesh.indices.len() as u32,
+    }
+}
+
+impl Renderer {
+    /// Opens the first Vulkan adapter (on these machines: lavapipe) and builds the pipelines.
+    pub fn new() -> Result<Self> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+            .map_err(|e| {
+                anyhow!(
+                    "no GPU adapter ({e}); axiscal renders through Vulkan, on machines without a GPU through Mesa's \
+                     lavapipe: install it with `apt-get install mesa-vulkan-drivers libvulkan1`"
+                )
+            })?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("axiscal"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .context("cannot open the GPU device")?;
+
+        let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniform"),
+            size: std::mem::size_of::<FrameUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
+        });
+        let mesh_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(MESH_SHADER.into()),
+        });
+        let depth = Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        });
+        let multisample = wgpu::MultisampleState {
+            count: SAMPLES,
+            ..Default::default()
+        };
+        let instance_attributes = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
+        ];
+        let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh"),
+            bind_group_layouts: &[Some(&frame_layout)],
+            immediate_size: 0,
+        });
+        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("mesh"),
+            layout: Some(&mesh_layout),
+            vertex: wgpu::VertexState {
+                module: &mesh_module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &vertex_attributes,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<InstanceData>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &instance_attributes,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: depth,
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &mesh_module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOUR_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+
+        let atlas =
+            Atlas::new(crate::plot::FONT).map_err(|_| anyhow!("the bundled font does not load"))?;
+        let atlas_texture = device.create_texture_with_data(
+            &queue,
+            &wgpu::TextureDescriptor {
+                label: Some("glyph atlas"),
+                size: wgpu::Extent3d {
+                    width: atlas.width,
+                    height: atlas.height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::R8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            &atlas.pixels,
+        );
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("glyphs"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let screen_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("screen uniform"),
+            size: 16,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let overlay_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("overlay"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let atlas_view = atlas_texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let overlay_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("overlay"),
+            layout: &overlay_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: screen_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&atlas_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+            ],
+        });
+        let overlay_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("overlay.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(OVERLAY_SHADER.into()),
+        });
+        let overlay_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("overlay"),
+                bind_group_layouts: &[Some(&overlay_layout)],
+                immediate_size: 0,
+            });
+        let overlay_attributes =
+            wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32x4];
+        let overlay_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("overlay"),
+            layout: Some(&overlay_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &overlay_module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<OverlayVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &overlay_attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &overlay_module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOUR_FORMAT,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let primitives = [
+            Primitive::Cube,
+            Primitive::Cylinder,
+            Primitive::Sphere,
+            Primitive::Cone,
+        ]
+        .into_iter()
+        .map(|p| (p, upload_mesh(&device, &shapes::primitive_mesh(p))))
+        .collect();
+        Ok(Renderer {
+            adapter: adapter.get_info(),
+            device,
+            queue,
+            mesh_pipeline,
+            overlay_pipeline,
+            frame_buffer,
+            frame_bind_group,
+            screen_buffer,
+            overlay_bind_group,
+            primitives,
+            atlas,
+        })
+    }
+
+    /// The adapter in words, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)".
+    pub fn adapter(&self) -> String {
+        format!("{} ({:?})", self.adapter.name, self.adapter.backend)
+    }
+
+    /// Draws `scene` as seen by `camera` into a `width` x `height` image.
+    pub fn render(&self, scene: &Scene, camera: &Camera, width: u32, height: u32) -> Result<Image> {
+        let max = self.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            bail!("the image size must be 1 to {max} pixels a side, not {width} x {height}");
+        }
+        let radius = scene_radius(scene, camera);
+        let view_proj = camera.view_projection(width, height, radius);
+        let light =
+            (camera.eye - camera.target).normalize_or_zero() * 0.6 + Vec3::new(0.3, -0.4, 0.8);
+        self.queue.write_buffer(
+            &self.frame_buffer,
+            0,
+            bytemuck::bytes_of(&FrameUniform {
+                view_proj: view_proj.to_cols_array_2d(),
+                light: light.normalize().extend(0.0).to_array(),
+                eye: camera.eye.extend(1.0).to_array(),
+            }),
+        );
+        self.queue.write_buffer(
+            &self.screen_buffer,
+            0,
+            bytemuck::cast_slice(&[width as f32, height as f32, 0.0, 0.0]),
+        );
+
+        // Instances grouped by primitive; user meshes each on their own.
+        let mut grouped: HashMap<Primitive, Vec<InstanceData>> = HashMap::new();
+        let mut meshes: Vec<(GpuMesh, wgpu::Buffer)> = Vec::new();
+        for item in &scene.items {
+            let normal = Mat3::from_mat4(item.transform).inverse().transpose();
+            let data = InstanceData {
+                model: item.transform.to_cols_array_2d(),
+                normal: normal.to_cols_array_2d(),
+                colour: item
+                    .colour
+                    .extend(if item.shading == Shading::Lit {
+                        1.0
+                    } else {
+                        0.0
+                    })
+                    .to_array(),
+            };
+            match &item.geometry {
+                Geometry::Primitive(p) => grouped.entry(*p).or_default().push(data),
+                Geometry::Mesh(mesh) => {
+                    let instance =
+                        self.device
+                            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                                label: Some("mesh instance"),
+                                contents: bytemuck::bytes_of(&data),
+                                usage: wgpu::BufferUsages::VERTEX,
+                            });
+                    meshes.push((upload_mesh(&self.device, mesh), instance));
+                }
+            }
+        }
+        let instance_buffers: Vec<(Primitive, wgpu::Buffer, u32)> = grouped
+            .iter()
+            .map(|(p, data)| {
+                let buffer = self
+                    .device
+                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("instances"),
+                        contents: bytemuck::cast_slice(data),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    });
+                (*p, buffer, data.len() as u32)
+            })
+            .collect();
+        let overlay = overlay_vertices(scene, camera, width, height, radius, &self.atlas);
+        let overlay_buffer = (!overlay.is_empty()).then(|| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("overlay"),
+                    contents: bytemuck::cast_slice(&overlay),
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+        });
+
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let target = |label, samples, usage| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format: if label == "depth" {
+                    DEPTH_FORMAT
+                } else {
+                    COLOUR_FORMAT
+                },
+                usage,
+                view_formats: &[],
+            })
+        };
+        let msaa = target(
+            "msaa colour",
+            SAMPLES,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
+        let resolved = target(
+            "resolved colour",
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = target("depth", SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let msaa_view = msaa.create_view(&Default::default());
+        let resolved_view = resolved.create_view(&Default::default());
+        let depth_view = depth.create_view(&Default::default());
+        // The clear colour is linear; the sRGB target encodes it.
+        let b = scene.background;
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &msaa_view,
+                    depth_slice: None,
+                    resolve_target: Some(&resolved_view),
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: b.x as f64,
+                            g: b.y as f64,
+                            b: b.z as f64,
+                            a: b.w as f64,
+                        }),
+                        store: wgpu::StoreOp::Discard,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.mesh_pipeline);
+            pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            for (primitive, buffer, count) in &instance_buffers {
+                let mesh = &self.primitives[primitive];
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_vertex_buffer(1, buffer.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.count, 0, 0..*count);
+            }
+            for (mesh, instance) in &meshes {
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_vertex_buffer(1, instance.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.count, 0, 0..1);
+            }
+            if let Some(buffer) = &overlay_buffer {
+                pass.set_pipeline(&self.overlay_pipeline);
+                pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                pass.draw(0..overlay.len() as u32, 0..1);
+            }
+        }
+        // Read back: rows padded to the copy alignment, stripped after mapping.
+        let row = width * 4;
+        let padded =
+            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: (padded * height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &resolved,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            size,
+        );
+        self.queue.submit([encoder.finish()]);
+        let slice = readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| anyhow!("the GPU did not finish the frame: {e}"))?;
+        let mapped = slice
+            .get_mapped_range()
+            .map_err(|e| anyhow!("cannot read the frame back: {e}"))?;
+        let mut rgba = Vec::with_capacity((row * height) as usize);
+        for y in 0..height {
+            let start = (y * padded) as usize;
+            rgba.extend_from_slice(&mapped[start..start + row as usize]);
+        }
+        drop(mapped);
+        readback.unmap();
+        Ok(Image {
+            width,
+            height,
+            rgba,
+        })
+    }
+}
+
+/// The radius around the camera target that holds the whole scene (for clipping planes).
+pub fn scene_radius(scene: &Scene, camera: &Camera) -> f32 {
+    scene
+        .bounds(&crate::scene::Layer::ALL)
+        .map_or(1.0, |(lo, hi)| {
+            lo.distance(camera.target)
+                .max(hi.distance(camera.target))
+                .max((hi - lo).length() * 0.5)
+        })
+        .max(0.01)
+}
+
+fn push_quad(out: &mut Vec<OverlayVertex>, q: &Quad, colour: [f32; 4]) {
+    let v = |x: f32, y: f32, u: f32, w: f32| OverlayVertex {
+        pixel: [x, y],
+        uv: [u, w],
+        colour,
+    };
+    let (a, b) = (q.min, q.max);
+    let (ua, ub) = (q.uv_min, q.uv_max);
+    out.extend([
+        v(a[0], a[1], ua[0], ua[1]),
+        v(b[0], a[1], ub[0], ua[1]),
+        v(b[0], b[1], ub[0], ub[1]),
+        v(a[0], a[1], ua[0], ua[1]),
+        v(b[0], b[1], ub[0], ub[1]),
+        v(a[0], b[1], ua[0], ub[1]),
+    ]);
+}
+
+fn push_text(
+    out: &mut Vec<OverlayVertex>,
+    atlas: &Atlas,
+    text: &str,
+    origin: [f32; 2],
+    size: f32,
+    colour: [f32; 4],
+) {
+    for q in atlas.layout(text, origin, size) {
+        push_quad(out, &q, colour);
+    }
+}
+
+/// The overlay: labels at their projected anchors, the legend panel, the title.
+fn overlay_vertices(
+    scene: &Scene,
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    radius: f32,
+    atlas: &Atlas,
+) -> Vec<OverlayVertex> {
+    let scale = height as f32 / 1080.0;
+    let mut out = Vec::new();
+    let ink = [0.02, 0.02, 0.03, 1.0];
+    for label in &scene.labels {
+        if let Some((x, y)) = camera.project(label.anchor, width, height, radius) {
+            let size = LABEL_PX * scale;
+            let w = atlas.measure(&label.text, size);
+            let origin = [x + 8.0 * scale, y - size - 6.0 * scale];
+            let panel = atlas.solid(
+                [origin[0] - 4.0 * scale, origin[1] - 2.0 * scale],
+                [origin[0] + w + 4.0 * scale, origin[1] + size + 4.0 * scale],
+            );
+            push_quad(&mut out, &panel, [1.0, 1.0, 1.0, 0.75]);
+            push_text(
+                &mut out,
+                atlas,
+                &label.text,
+                origin,
+                size,
+                label.colour.extend(1.0).to_array(),
+            );
+        }
+    }
+    if !scene.legend.is_empty() {
+        let size = LEGEND_PX * scale;
+        let line = size * 1.45;
+        let swatch = size * 1.6;
+        let widest = scene
+            .legend
+            .iter()
+            .map(|e| atlas.measure(&e.text, size))
+            .fold(0.0, f32::max);
+        let (x0, y0) = (18.0 * scale, 18.0 * scale);
+        let panel = atlas.solid(
+            [x0, y0],
+            [
+                x0 + swatch + widest + 30.0 * scale,
+                y0 + line * scene.legend.len() as f32 + 14.0 * scale,
+            ],
+        );
+        push_quad(&mut out, &panel, [1.0, 1.0, 1.0, 0.85]);
+        for (i, entry) in scene.legend.iter().enumerate() {
+            let y = y0 + 7.0 * scale + line * i as f32;
+            let bar = atlas.solid(
+                [x0 + 10.0 * scale, y + size * 0.35],
+                [x0 + 10.0 * scale + swatch, y + size * 0.35 + 6.0 * scale],
+            );
+            push_quad(&mut out, &bar, entry.colour.extend(1.0).to_array());
+            push_text(
+                &mut out,
+                atlas,
+                &entry.text,
+                [x0 + swatch + 20.0 * scale, y],
+                size,
+                ink,
+            );
+        }
+    }
+    if let Some(title) = &scene.title {
+        let size = TITLE_PX * scale;
+        let w = atlas.measure(title, size);
+        push_text(
+            &mut out,
+            atlas,
+            title,
+            [
+                (width as f32 - w) * 0.5,
+                height as f32 - size - 16.0 * scale,
+            ],
+            size,
+            ink,
+        );
+    }
+    out
+}

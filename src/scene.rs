@@ -1,0 +1,257 @@
+//! What a figure shows, independent of how it is drawn: items in the world (metres, robot base
+//! frame, z up), labels anchored at world points, a legend, and the camera. The renderer draws
+//! a `Scene`; it never computes one. glam, f32.
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3, Vec4};
+
+/// Unit shapes the renderer keeps meshes of; an item scales and places one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Primitive {
+    /// The cube [-0.5, 0.5]^3.
+    Cube,
+    /// Radius 1, along z from -0.5 to 0.5, capped.
+    Cylinder,
+    /// Radius 1.
+    Sphere,
+    /// Base of radius 1 at z = 0, apex at z = 1.
+    Cone,
+}
+
+/// A triangle mesh of the user's (a URDF mesh file), with per-vertex normals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TriangleMesh {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub indices: Vec<u32>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Geometry {
+    Primitive(Primitive),
+    Mesh(Arc<TriangleMesh>),
+}
+
+/// What an item belongs to, so that it can be shown or hidden.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Layer {
+    Robot,
+    Nominal,
+    Calibrated,
+    Markers,
+    Cube,
+    Grid,
+    Labels,
+}
+
+impl Layer {
+    pub const ALL: [Layer; 7] = [
+        Layer::Robot,
+        Layer::Nominal,
+        Layer::Calibrated,
+        Layer::Markers,
+        Layer::Cube,
+        Layer::Grid,
+        Layer::Labels,
+    ];
+
+    /// The name used by `--show`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Layer::Robot => "robot",
+            Layer::Nominal => "nominal",
+            Layer::Calibrated => "calibrated",
+            Layer::Markers => "markers",
+            Layer::Cube => "cube",
+            Layer::Grid => "grid",
+            Layer::Labels => "labels",
+        }
+    }
+}
+
+/// How an item's colour is applied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shading {
+    /// Lit by the scene's lights: shows shape.
+    Lit,
+    /// The colour as it is: for lines and markers that must match a legend exactly.
+    Flat,
+}
+
+/// One thing drawn in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Item {
+    pub geometry: Geometry,
+    pub transform: Mat4,
+    /// Linear RGB.
+    pub colour: Vec3,
+    pub shading: Shading,
+    pub layer: Layer,
+}
+
+/// Text at a world point (drawn in screen space, offset a little up and right of it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Label {
+    pub anchor: Vec3,
+    pub text: String,
+    /// Linear RGB.
+    pub colour: Vec3,
+    pub layer: Layer,
+}
+
+/// A line of the legend: a swatch and its meaning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegendEntry {
+    pub colour: Vec3,
+    pub text: String,
+}
+
+/// A perspective camera looking from `eye` at `target`, z up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub fov_y_deg: f32,
+}
+
+impl Camera {
+    fn up(&self) -> Vec3 {
+        let forward = (self.target - self.eye).normalize_or_zero();
+        // Looking straight down or up: let +y be up on screen instead of z.
+        if forward.cross(Vec3::Z).length() < 1e-4 {
+            Vec3::Y
+        } else {
+            Vec3::Z
+        }
+    }
+
+    /// Clipping planes that hold everything within `radius` of the target.
+    fn planes(&self, radius: f32) -> (f32, f32) {
+        let distance = (self.eye - self.target).length();
+        let near = (distance - radius * 2.0).max(distance * 1e-3).max(1e-3);
+        (near, distance + radius * 4.0 + 1.0)
+    }
+
+    /// World to clip space for a target of `width` x `height`; `radius` bounds the scene.
+    pub fn view_projection(&self, width: u32, height: u32, radius: f32) -> Mat4 {
+        let (near, far) = self.planes(radius);
+        let projection = glam::camera::rh::proj::directx::perspective(
+            self.fov_y_deg.to_radians(),
+            width as f32 / height.max(1) as f32,
+            near,
+            far,
+        );
+        projection * glam::camera::rh::view::look_at_mat4(self.eye, self.target, self.up())
+    }
+
+    /// The pixel (x right, y down, centre of the top-left pixel at 0.5, 0.5) where a world point
+    /// lands, or `None` behind the camera.
+    pub fn project(&self, point: Vec3, width: u32, height: u32, radius: f32) -> Option<(f32, f32)> {
+        let clip = self.view_projection(width, height, radius) * point.extend(1.0);
+        if clip.w <= 0.0 {
+            return None;
+        }
+        let ndc = clip / clip.w;
+        Some((
+            (ndc.x + 1.0) * 0.5 * width as f32,
+            (1.0 - ndc.y) * 0.5 * height as f32,
+        ))
+    }
+}
+
+/// A whole figure.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Scene {
+    pub items: Vec<Item>,
+    pub labels: Vec<Label>,
+    pub legend: Vec<LegendEntry>,
+    pub title: Option<String>,
+    /// Linear RGBA; alpha 0 gives a transparent background.
+    pub background: Vec4,
+}
+
+impl Scene {
+    /// A scene with the default light grey background.
+    pub fn new() -> Self {
+        Scene {
+            background: Vec4::new(0.93, 0.94, 0.95, 1.0),
+            ..Default::default()
+        }
+    }
+
+    pub fn add(
+        &mut self,
+        geometry: Geometry,
+        transform: Mat4,
+        colour: Vec3,
+        shading: Shading,
+        layer: Layer,
+    ) {
+        self.items.push(Item {
+            geometry,
+            transform,
+            colour,
+            shading,
+            layer,
+        });
+    }
+
+    /// Only what is on the given layers.
+    pub fn filtered(&self, layers: &[Layer]) -> Scene {
+        Scene {
+            items: self
+                .items
+                .iter()
+                .filter(|i| layers.contains(&i.layer))
+                .cloned()
+                .collect(),
+            labels: if layers.contains(&Layer::Labels) {
+                self.labels
+                    .iter()
+                    .filter(|l| layers.contains(&l.layer) || l.layer == Layer::Labels)
+                    .cloned()
+                    .collect()
+            } else {
+                Vec::new()
+            },
+            ..self.clone()
+        }
+    }
+
+    /// The bounding box of the items on `layers` (corners of their transformed unit shapes).
+    pub fn bounds(&self, layers: &[Layer]) -> Option<(Vec3, Vec3)> {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for item in self.items.iter().filter(|i| layers.contains(&i.layer)) {
+            let corners: Vec<Vec3> = match &item.geometry {
+                Geometry::Mesh(mesh) => mesh.positions.iter().map(|p| Vec3::from(*p)).collect(),
+                Geometry::Primitive(_) => (0..8)
+                    .map(|i| {
+                        Vec3::new(
+                            if i & 1 == 0 { -1.0 } else { 1.0 },
+                            if i & 2 == 0 { -1.0 } else { 1.0 },
+                            if i & 4 == 0 { -1.0 } else { 1.0 },
+                        )
+                    })
+                    .collect(),
+            };
+            for c in corners {
+                let p = item.transform.transform_point3(c);
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        lo.is_finite().then_some((lo, hi))
+    }
+}
+
+/// The transform taking the unit cylinder or cone (along z) onto the segment `from` -> `to`
+/// with `radius`.
+pub fn along(from: Vec3, to: Vec3, radius: f32, centred: bool) -> Mat4 {
+    let axis = to - from;
+    let length = axis.length();
+    let rotation = glam::Quat::from_rotation_arc(Vec3::Z, axis / length.max(1e-12));
+    let origin = if centred { (from + to) * 0.5 } else { from };
+    Mat4::from_scale_rotation_translation(Vec3::new(radius, radius, length), rotation, origin)
+}
