@@ -9,6 +9,7 @@ pub mod demo;
 pub mod dh;
 pub mod error;
 pub mod export;
+pub mod figure;
 pub mod frame_fit;
 pub mod kinematics;
 pub mod markers;

@@ -11,14 +11,17 @@ use axiscal::demo::run_demo;
 use axiscal::dh::dh_from_axes;
 use axiscal::dh::{DhOptions, Line};
 use axiscal::export::calibrated_urdf_from_report;
+use axiscal::figure::{View, frame_camera};
 use axiscal::markers::load_marker_set;
 use axiscal::measurements::read_measurements;
 use axiscal::model::{AID810_URDF, load_urdf, parse_urdf};
 use axiscal::output::{OwnedFolder, refuse_overwrite, write_atomic};
 use axiscal::plan::{Experiment, plan, render_plans};
 use axiscal::plot::plot_factor;
+use axiscal::render::Renderer;
 use axiscal::report::render_text;
 use axiscal::report::rows_of;
+use axiscal::scene::{Camera as ViewCamera, Layer};
 use axiscal::simulate::{
     Camera, Disturbances, MountedUrdf, Protocol, Robot, aid810_nominal, aid810_table2,
     paper_base_pose, perturb, simulate, to_csv,
@@ -51,6 +54,9 @@ enum Command {
     /// Seeded Monte Carlo: axis and DH errors of every estimator as noise, marker count, arc,
     /// samples or bracket change; a CSV of every trial and PNG plots of the summaries.
     Study(StudyArgs),
+    /// Draw the robot with its nominal and calibrated axes, the marker cloud and the calibration
+    /// cube to a PNG (offscreen, wgpu).
+    Render(RenderArgs),
     /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
     /// for several marker sets side by side.
     Plan(PlanArgs),
@@ -78,6 +84,81 @@ struct StudyArgs {
     /// Overwrite files in the folder that axiscal did not write.
     #[arg(long)]
     force: bool,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// A report from `solve --model` (without one, the robot alone).
+    report: Option<PathBuf>,
+    /// Robot model (URDF); the bundled Motoman AID 810 by default.
+    #[arg(long, value_name = "FILE.urdf")]
+    model: Option<PathBuf>,
+    /// The measurements to draw; by default the file the report names.
+    #[arg(long, value_name = "MEASUREMENTS.csv")]
+    measurements: Option<PathBuf>,
+    /// Layers to draw.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "robot,nominal,calibrated,markers,cube,grid,labels"
+    )]
+    show: Vec<LayerName>,
+    /// Camera preset; framed automatically.
+    #[arg(long, value_enum, default_value = "iso")]
+    camera: View,
+    /// Camera position (m, robot base frame), overriding the preset's.
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", requires = "target")]
+    eye: Option<Vec<f32>>,
+    /// Point looked at (m, robot base frame).
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", requires = "eye")]
+    target: Option<Vec<f32>>,
+    /// Vertical field of view, degrees.
+    #[arg(long, default_value_t = 35.0)]
+    fov: f32,
+    #[arg(long, default_value_t = 1920)]
+    width: u32,
+    #[arg(long, default_value_t = 1080)]
+    height: u32,
+    /// Scale each calibrated axis' deviation from its nominal axis by this (the legend says so).
+    #[arg(long, default_value_t = 1.0)]
+    exaggerate: f64,
+    /// Joint angles to draw the robot at (deg, joint 1 first); by default the report's home.
+    #[arg(long, value_delimiter = ',', value_name = "DEG,...")]
+    q_deg: Option<Vec<f64>>,
+    /// A transparent background.
+    #[arg(long)]
+    transparent: bool,
+    /// Write the PNG here.
+    #[arg(short, long, value_name = "FIG.png")]
+    output: PathBuf,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum LayerName {
+    Robot,
+    Nominal,
+    Calibrated,
+    Markers,
+    Cube,
+    Grid,
+    Labels,
+}
+
+impl LayerName {
+    fn layer(self) -> Layer {
+        match self {
+            LayerName::Robot => Layer::Robot,
+            LayerName::Nominal => Layer::Nominal,
+            LayerName::Calibrated => Layer::Calibrated,
+            LayerName::Markers => Layer::Markers,
+            LayerName::Cube => Layer::Cube,
+            LayerName::Grid => Layer::Grid,
+            LayerName::Labels => Layer::Labels,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -287,6 +368,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => run_plan(args),
         Command::Demo(args) => run_demo_command(args),
         Command::Study(args) => run_study_command(args),
+        Command::Render(args) => run_render(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -679,5 +761,98 @@ fn run_study_command(args: StudyArgs) -> Result<()> {
     for file in out.finish()? {
         println!("wrote {}", file.display());
     }
+    Ok(())
+}
+
+fn run_render(args: RenderArgs) -> Result<()> {
+    refuse_overwrite([args.output.as_path()], args.force)?;
+    if !(args.exaggerate.is_finite() && args.exaggerate > 0.0) {
+        bail!(
+            "--exaggerate must be a positive number, not {}",
+            args.exaggerate
+        );
+    }
+    if !(args.fov > 1.0 && args.fov < 170.0) {
+        bail!("--fov must be between 1 and 170 degrees, not {}", args.fov);
+    }
+    let model = match &args.model {
+        Some(path) => load_urdf(path)?,
+        None => parse_urdf(
+            AID810_URDF,
+            std::path::Path::new("models/motoman_aid810.urdf"),
+        )?,
+    };
+    let report: Option<axiscal::report::Report> = args
+        .report
+        .as_ref()
+        .map(|path| -> Result<_> {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read the report {}", path.display()))?;
+            serde_json::from_str(&text).with_context(|| {
+                format!(
+                    "{} is not an axiscal report (write one with `axiscal solve -o`)",
+                    path.display()
+                )
+            })
+        })
+        .transpose()?;
+    let measurements_path = args.measurements.clone().or_else(|| {
+        report
+            .as_ref()
+            .map(|r| PathBuf::from(&r.measurements))
+            .filter(|p| p.exists())
+    });
+    let measurements = measurements_path
+        .as_deref()
+        .map(read_measurements)
+        .transpose()?;
+    let q_deg = args.q_deg.clone().unwrap_or_else(|| {
+        report
+            .as_ref()
+            .and_then(|r| r.nominal.as_ref().map(|n| n.home_deg.clone()))
+            .unwrap_or_default()
+    });
+    let cube = axiscal::figure::bundled_cube();
+    let (scene, warnings) = axiscal::figure::build(&axiscal::figure::FigureInputs {
+        model: &model,
+        report: report.as_ref(),
+        measurements: measurements.as_ref(),
+        cube: cube.as_ref(),
+        q_deg,
+        exaggerate: args.exaggerate,
+    });
+    for warning in &warnings {
+        eprintln!("warning: {warning}");
+    }
+    let layers: Vec<Layer> = args.show.iter().map(|l| l.layer()).collect();
+    let mut scene = scene.filtered(&layers);
+    if args.transparent {
+        scene.background.w = 0.0;
+    }
+    let camera = match (&args.eye, &args.target) {
+        (Some(eye), Some(target)) => {
+            let v = |x: &[f32], name: &str| -> Result<glam::Vec3> {
+                <[f32; 3]>::try_from(x)
+                    .map(glam::Vec3::from)
+                    .map_err(|_| anyhow::anyhow!("{name} takes three numbers"))
+            };
+            ViewCamera {
+                eye: v(eye, "--eye")?,
+                target: v(target, "--target")?,
+                fov_y_deg: args.fov,
+            }
+        }
+        _ => frame_camera(&scene, args.camera, &layers, args.fov),
+    };
+    let renderer = Renderer::new()?;
+    let image = renderer.render(&scene, &camera, args.width, args.height)?;
+    write_atomic(&args.output, &image.to_png()?, args.force)?;
+    println!(
+        "{} x {} figure written to {} ({})",
+        args.width,
+        args.height,
+        args.output.display(),
+        renderer.adapter()
+    );
     Ok(())
 }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 use glam::{Mat4, Vec3, Vec4};
 
 /// Unit shapes the renderer keeps meshes of; an item scales and places one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Primitive {
     /// The cube [-0.5, 0.5]^3.
     Cube,
@@ -169,6 +169,8 @@ pub struct Scene {
     pub title: Option<String>,
     /// Linear RGBA; alpha 0 gives a transparent background.
     pub background: Vec4,
+    /// The box a wrist close-up frames (the last calibrated axes), when there is one.
+    pub wrist: Option<(Vec3, Vec3)>,
 }
 
 impl Scene {

@@ -367,3 +367,55 @@ fn ctrl_c_stops_a_study_without_writing_anything() {
     assert!(text(&out.stderr).contains("cancelled: nothing was written"));
     assert!(!out_dir.exists() || std::fs::read_dir(&out_dir).expect("dir").next().is_none());
 }
+
+#[test]
+fn render_writes_a_png_and_explains_a_missing_gpu() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = dir.path().join("report.json");
+    let out = axiscal(&[
+        "solve",
+        bundled().to_str().expect("utf-8"),
+        "--model",
+        "models/motoman_aid810.urdf",
+        "-o",
+        report.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success());
+    let figure = dir.path().join("wrist.png");
+    let out = axiscal(&[
+        "render",
+        report.to_str().expect("utf-8"),
+        "--camera",
+        "wrist",
+        "--exaggerate",
+        "10",
+        "--width",
+        "640",
+        "--height",
+        "360",
+        "-o",
+        figure.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let png = image::open(&figure).expect("a PNG").to_rgba8();
+    assert_eq!(png.dimensions(), (640, 360));
+    // Refuses to overwrite, as every output does.
+    let again = axiscal(&["render", "-o", figure.to_str().expect("utf-8")]);
+    assert!(!again.status.success() && text(&again.stderr).contains("--force"));
+    // No Vulkan adapter: the error names the package to install.
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args([
+            "render",
+            "-o",
+            dir.path().join("none.png").to_str().expect("utf-8"),
+        ])
+        .env("WGPU_BACKEND", "gl")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("mesa-vulkan-drivers"),
+        "{}",
+        text(&out.stderr)
+    );
+}

@@ -104,3 +104,174 @@ fn projected_points_show_their_items_colour() {
         image.pixel(x as u32, y as u32)
     );
 }
+
+mod figures {
+    use super::*;
+    use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
+    use axiscal::figure::{
+        CALIBRATED, FigureInputs, NOMINAL, View, build, bundled_cube, frame_camera,
+    };
+    use axiscal::measurements::read_measurements;
+    use axiscal::model::load_urdf;
+    use axiscal::report::Report;
+    use std::path::Path;
+
+    struct Fixture {
+        model: axiscal::model::RobotModel,
+        report: Report,
+        measurements: axiscal::measurements::Measurements,
+        cube: urdf_rs::Robot,
+    }
+
+    fn fixture() -> &'static Fixture {
+        static FIXTURE: OnceLock<Fixture> = OnceLock::new();
+        FIXTURE.get_or_init(|| {
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            let model = load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
+            let measurements =
+                read_measurements(&root.join("tests/data/aid810_wrist.csv")).expect("data");
+            let report = calibrate(
+                &measurements,
+                Method::Ml,
+                Some(&model),
+                &CalibrationOptions::default(),
+            )
+            .expect("solves");
+            Fixture {
+                model,
+                report,
+                measurements,
+                cube: bundled_cube().expect("cube"),
+            }
+        })
+    }
+
+    fn figure(exaggerate: f64) -> Scene {
+        let f = fixture();
+        build(&FigureInputs {
+            model: &f.model,
+            report: Some(&f.report),
+            measurements: Some(&f.measurements),
+            cube: Some(&f.cube),
+            q_deg: f.report.nominal.as_ref().expect("nominal").home_deg.clone(),
+            exaggerate,
+        })
+        .0
+    }
+
+    const ALL: [Layer; 7] = Layer::ALL;
+
+    fn linear_to_srgb(c: Vec3) -> [u8; 3] {
+        [srgb(c.x), srgb(c.y), srgb(c.z)]
+    }
+
+    fn count(image: &Image, colour: [u8; 3]) -> usize {
+        (0..image.height)
+            .flat_map(|y| (0..image.width).map(move |x| (x, y)))
+            .filter(|&(x, y)| close(image.pixel(x, y), colour, 3))
+            .count()
+    }
+
+    #[test]
+    fn nominal_axes_land_where_the_camera_projects_them() {
+        let scene = figure(1.0).filtered(&[Layer::Nominal]);
+        let camera = frame_camera(&scene, View::Iso, &ALL, 35.0);
+        let (w, h) = (800, 600);
+        let image = render(&scene, &camera, w, h);
+        let radius = axiscal::render::scene_radius(&scene, &camera);
+        let f = fixture();
+        for (joint, line) in f
+            .model
+            .axes(&f.report.nominal.as_ref().expect("nominal").home_deg)
+        {
+            // A point on the shaft, 150 mm out from the joint origin.
+            let p = (line.point + line.direction * 150.0) * 1e-3;
+            let (x, y) = camera
+                .project(Vec3::new(p.x as f32, p.y as f32, p.z as f32), w, h, radius)
+                .expect("in view");
+            let pixel = image.pixel(x.round() as u32, y.round() as u32);
+            assert!(
+                close(pixel, linear_to_srgb(NOMINAL), 3),
+                "joint {joint}: {pixel:?} at ({x}, {y})"
+            );
+        }
+    }
+
+    #[test]
+    fn markers_and_cube_corner_are_drawn_where_they_are() {
+        let f = fixture();
+        let scene = figure(1.0).filtered(&[Layer::Markers, Layer::Cube]);
+        let camera = frame_camera(&scene, View::Iso, &ALL, 35.0);
+        let (w, h) = (800, 600);
+        let image = render(&scene, &camera, w, h);
+        let radius = axiscal::render::scene_radius(&scene, &camera);
+        let background = linear_to_srgb(scene.background.truncate());
+        let m = f
+            .report
+            .nominal
+            .as_ref()
+            .expect("nominal")
+            .base_to_measurement
+            .expect("frame");
+        let to_measurement =
+            glam::Mat4::from_cols_array_2d(&m.map(|row| row.map(|v| v as f32))).transpose();
+        let to_base = to_measurement.inverse();
+        // The cube corner at the measurement origin, and a marker of joint 4's reference pose.
+        let marker = f.measurements.joints[1].poses[0].markers[0]
+            .as_ref()
+            .expect("seen")
+            .position;
+        for point_mm in [
+            Vec3::ZERO,
+            Vec3::new(marker.x as f32, marker.y as f32, marker.z as f32),
+        ] {
+            let p = to_base.transform_point3(point_mm) * 1e-3;
+            let (x, y) = camera.project(p, w, h, radius).expect("in view");
+            let pixel = image.pixel(x.round() as u32, y.round() as u32);
+            assert!(
+                !close(pixel, background, 6),
+                "nothing drawn at {p} -> ({x}, {y}): {pixel:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn hiding_a_layer_removes_its_colour() {
+        let full = figure(10.0);
+        let camera = frame_camera(&full, View::Wrist, &ALL, 35.0);
+        let shown = render(&full, &camera, 640, 360);
+        let without = [
+            Layer::Robot,
+            Layer::Nominal,
+            Layer::Markers,
+            Layer::Cube,
+            Layer::Grid,
+        ];
+        let hidden = render(&full.filtered(&without), &camera, 640, 360);
+        let orange = linear_to_srgb(CALIBRATED);
+        let (with, without) = (count(&shown, orange), count(&hidden, orange));
+        assert!(with > 200, "calibrated axes visible: {with}");
+        // What is left of the colour is shading elsewhere that happens to match: a few pixels.
+        assert!(without * 20 < with, "{without} of {with} pixels remain");
+        assert_eq!((shown.width, shown.height), (640, 360));
+        // No pixel is left unwritten black.
+        assert_eq!(count(&shown, [0, 0, 0]), 0);
+    }
+
+    #[test]
+    fn the_same_inputs_give_the_same_image_and_transparency_works() {
+        let mut scene = figure(1.0);
+        let camera = frame_camera(&scene, View::Front, &ALL, 35.0);
+        let a = render(&scene, &camera, 320, 240);
+        let b = render(&scene, &camera, 320, 240);
+        let differing = a.rgba.iter().zip(&b.rgba).filter(|(x, y)| x != y).count();
+        assert_eq!(differing, 0, "two renders differ in {differing} bytes");
+        scene.background.w = 0.0;
+        let clear = render(&scene.filtered(&[Layer::Robot]), &camera, 320, 240);
+        assert_eq!(clear.pixel(0, 0)[3], 0, "transparent corner");
+        assert!(
+            clear.rgba.chunks(4).any(|p| p[3] == 255),
+            "the robot is opaque"
+        );
+    }
+}

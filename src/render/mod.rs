@@ -103,10 +103,10 @@ pub struct Renderer {
     adapter: wgpu::AdapterInfo,
     mesh_pipeline: wgpu::RenderPipeline,
     overlay_pipeline: wgpu::RenderPipeline,
-    frame_buffer: wgpu::Buffer,
-    frame_bind_group: wgpu::BindGroup,
-    screen_buffer: wgpu::Buffer,
-    overlay_bind_group: wgpu::BindGroup,
+    frame_layout: wgpu::BindGroupLayout,
+    overlay_layout: wgpu::BindGroupLayout,
+    atlas_view: wgpu::TextureView,
+    sampler: wgpu::Sampler,
     primitives: HashMap<Primitive, GpuMesh>,
     atlas: Atlas,
 }
@@ -166,20 +166,6 @@ impl Renderer {
                     min_binding_size: None,
                 },
                 count: None,
-            }],
-        });
-        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame uniform"),
-            size: std::mem::size_of::<FrameUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &frame_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_buffer.as_entire_binding(),
             }],
         });
         let mesh_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -274,12 +260,6 @@ impl Renderer {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let screen_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("screen uniform"),
-            size: 16,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         let overlay_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("overlay"),
             entries: &[
@@ -312,24 +292,6 @@ impl Renderer {
             ],
         });
         let atlas_view = atlas_texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let overlay_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("overlay"),
-            layout: &overlay_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: screen_buffer.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&atlas_view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&sampler),
-                },
-            ],
-        });
         let overlay_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("overlay.wgsl"),
             source: wgpu::ShaderSource::Wgsl(OVERLAY_SHADER.into()),
@@ -392,10 +354,10 @@ impl Renderer {
             queue,
             mesh_pipeline,
             overlay_pipeline,
-            frame_buffer,
-            frame_bind_group,
-            screen_buffer,
-            overlay_bind_group,
+            frame_layout,
+            overlay_layout,
+            atlas_view,
+            sampler,
             primitives,
             atlas,
         })
@@ -416,23 +378,56 @@ impl Renderer {
         let view_proj = camera.view_projection(width, height, radius);
         let light =
             (camera.eye - camera.target).normalize_or_zero() * 0.6 + Vec3::new(0.3, -0.4, 0.8);
-        self.queue.write_buffer(
-            &self.frame_buffer,
-            0,
-            bytemuck::bytes_of(&FrameUniform {
-                view_proj: view_proj.to_cols_array_2d(),
-                light: light.normalize().extend(0.0).to_array(),
-                eye: camera.eye.extend(1.0).to_array(),
-            }),
-        );
-        self.queue.write_buffer(
-            &self.screen_buffer,
-            0,
-            bytemuck::cast_slice(&[width as f32, height as f32, 0.0, 0.0]),
-        );
+        // Uniforms belong to this frame: renders on other threads share the device, not them.
+        let frame_buffer = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("frame uniform"),
+                contents: bytemuck::bytes_of(&FrameUniform {
+                    view_proj: view_proj.to_cols_array_2d(),
+                    light: light.normalize().extend(0.0).to_array(),
+                    eye: camera.eye.extend(1.0).to_array(),
+                }),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+        let frame_bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &self.frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
+        });
+        let screen_buffer = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("screen uniform"),
+                contents: bytemuck::cast_slice(&[width as f32, height as f32, 0.0, 0.0]),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+        let overlay_bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("overlay"),
+            layout: &self.overlay_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: screen_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&self.atlas_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        });
 
-        // Instances grouped by primitive; user meshes each on their own.
-        let mut grouped: HashMap<Primitive, Vec<InstanceData>> = HashMap::new();
+        // Instances grouped by primitive, in a fixed order so that the same scene always draws
+        // the same way (ties in depth go to the first drawn); user meshes each on their own.
+        let mut grouped: std::collections::BTreeMap<Primitive, Vec<InstanceData>> =
+            Default::default();
         let mut meshes: Vec<(GpuMesh, wgpu::Buffer)> = Vec::new();
         for item in &scene.items {
             let normal = Mat3::from_mat4(item.transform).inverse().transpose();
@@ -553,7 +548,7 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_pipeline(&self.mesh_pipeline);
-            pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            pass.set_bind_group(0, &frame_bind_group, &[]);
             for (primitive, buffer, count) in &instance_buffers {
                 let mesh = &self.primitives[primitive];
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -569,7 +564,7 @@ impl Renderer {
             }
             if let Some(buffer) = &overlay_buffer {
                 pass.set_pipeline(&self.overlay_pipeline);
-                pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+                pass.set_bind_group(0, &overlay_bind_group, &[]);
                 pass.set_vertex_buffer(0, buffer.slice(..));
                 pass.draw(0..overlay.len() as u32, 0..1);
             }
