@@ -45,6 +45,9 @@ pub fn run_demo(model: &RobotModel, folder: &Path, seed: u64, force: bool) -> Re
         "report_kabsch.json",
         "report_paper.json",
         "calibrated.urdf",
+        "arm.png",
+        "wrist.png",
+        "markers.png",
     ];
     let names: Vec<String> = names.iter().map(|n| n.to_string()).collect();
     let mut out = OwnedFolder::open(folder, MANIFEST, &names, force)?;
@@ -81,6 +84,7 @@ pub fn run_demo(model: &RobotModel, folder: &Path, seed: u64, force: bool) -> Re
         .map(|m| calibrate(&measurements, m, Some(model), &options).map(|r| (m, r)))
         .collect::<Result<_>>()?;
     let urdf = calibrated_urdf_from_report(model, &reports[0].1)?;
+    let figures = demo_figures(model, &reports[0].1, &measurements)?;
 
     // Write everything only once all of it has been computed.
     out.write("measurements.csv", csv.as_bytes())?;
@@ -90,6 +94,9 @@ pub fn run_demo(model: &RobotModel, folder: &Path, seed: u64, force: bool) -> Re
         out.write(name, json.as_bytes())?;
     }
     out.write("calibrated.urdf", urdf.as_bytes())?;
+    for (name, png) in &figures {
+        out.write(name, png)?;
+    }
     let files = out.finish()?;
 
     let truth = crate::dh::dh_from_axes(
@@ -159,4 +166,60 @@ fn comparison(reports: &[(Method, Report)], truth: &[DhRow]) -> String {
         }
     }
     out
+}
+
+/// The demo's figures, drawn offscreen: the whole arm with both axis sets, a wrist close-up with
+/// the deviations exaggerated ten times, and the marker arcs inside the calibration cube.
+pub fn demo_figures(
+    model: &RobotModel,
+    report: &Report,
+    measurements: &crate::measurements::Measurements,
+) -> Result<Vec<(&'static str, Vec<u8>)>> {
+    use crate::figure::{FigureInputs, View, build, bundled_cube, frame_camera};
+    use crate::scene::Layer;
+    let renderer = crate::render::Renderer::new()?;
+    let cube = bundled_cube();
+    let home = report
+        .nominal
+        .as_ref()
+        .map(|n| n.home_deg.clone())
+        .unwrap_or_default();
+    let scene_for = |exaggerate: f64| {
+        build(&FigureInputs {
+            model,
+            report: Some(report),
+            measurements: Some(measurements),
+            cube: cube.as_ref(),
+            q_deg: home.clone(),
+            exaggerate,
+        })
+        .0
+    };
+    let all = Layer::ALL;
+    let mut figures = Vec::new();
+    let mut arm = scene_for(1.0);
+    arm.title = Some("Motoman AID 810: nominal and calibrated joint axes".to_string());
+    let camera = frame_camera(&arm, View::Iso, &all, 35.0);
+    figures.push((
+        "arm.png",
+        renderer.render(&arm, &camera, 1600, 900)?.to_png()?,
+    ));
+    let mut wrist = scene_for(10.0);
+    wrist.title =
+        Some("The wrist: deviations from the nominal axes exaggerated ten times".to_string());
+    let camera = frame_camera(&wrist, View::Wrist, &all, 35.0);
+    figures.push((
+        "wrist.png",
+        renderer.render(&wrist, &camera, 1600, 900)?.to_png()?,
+    ));
+    let layers = [Layer::Markers, Layer::Cube, Layer::Calibrated];
+    let mut markers = scene_for(1.0).filtered(&layers);
+    markers.title =
+        Some("The T-bracket's markers, pose by pose, in the calibration cube".to_string());
+    let camera = frame_camera(&markers, View::Iso, &[Layer::Markers, Layer::Cube], 35.0);
+    figures.push((
+        "markers.png",
+        renderer.render(&markers, &camera, 1600, 900)?.to_png()?,
+    ));
+    Ok(figures)
 }

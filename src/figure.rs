@@ -13,9 +13,9 @@ use crate::report::Report;
 use crate::scene::{Camera, Geometry, Label, Layer, LegendEntry, Primitive, Scene, Shading, along};
 
 /// The figure's colours (linear RGB), the same in every figure and legend.
-pub const NOMINAL: Vec3 = Vec3::new(0.02, 0.45, 0.12);
+pub const NOMINAL: Vec3 = Vec3::new(0.3, 0.04, 0.55);
 pub const CALIBRATED: Vec3 = Vec3::new(0.95, 0.28, 0.02);
-const PERPENDICULAR: Vec3 = Vec3::new(0.25, 0.05, 0.35);
+const PERPENDICULAR: Vec3 = Vec3::new(0.08, 0.08, 0.09);
 const GRID: Vec3 = Vec3::new(0.55, 0.57, 0.6);
 const LINK_DEFAULT: Vec3 = Vec3::new(0.55, 0.55, 0.58);
 const LABEL_INK: Vec3 = Vec3::new(0.01, 0.01, 0.02);
@@ -276,12 +276,13 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
             anchor: centre + direction * (AXIS_LENGTH_M * 0.5 + 0.06),
             text: format!("J{joint}"),
             colour: LABEL_INK,
-            layer: Layer::Labels,
+            layer: Layer::Nominal,
         });
     }
     scene.legend.push(LegendEntry {
         colour: NOMINAL,
         text: format!("nominal axes ({})", model.urdf.name),
+        layer: Layer::Nominal,
     });
 
     let to_base = inputs.report.and_then(report_to_base);
@@ -359,6 +360,7 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
         scene.legend.push(LegendEntry {
             colour: CALIBRATED,
             text: format!("calibrated axes ({}){exaggeration}", report.method),
+            layer: Layer::Calibrated,
         });
         if let Some(m) = inputs.measurements {
             add_markers(&mut scene, m, &to_base);
@@ -447,6 +449,7 @@ fn add_markers(scene: &mut Scene, measurements: &Measurements, to_base: &Isometr
     scene.legend.push(LegendEntry {
         colour: pose_colour(0, 2),
         text: "markers, pose 0 (blue) to last (yellow)".to_string(),
+        layer: Layer::Markers,
     });
 }
 

@@ -90,21 +90,24 @@ pub struct Item {
     pub layer: Layer,
 }
 
-/// Text at a world point (drawn in screen space, offset a little up and right of it).
+/// Text at a world point (drawn in screen space, offset a little up and right of it), shown
+/// when both the labels and the layer of what it names are.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Label {
     pub anchor: Vec3,
     pub text: String,
     /// Linear RGB.
     pub colour: Vec3,
+    /// The layer of what the label names.
     pub layer: Layer,
 }
 
-/// A line of the legend: a swatch and its meaning.
+/// A line of the legend: a swatch and its meaning, shown with its layer.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LegendEntry {
     pub colour: Vec3,
     pub text: String,
+    pub layer: Layer,
 }
 
 /// A perspective camera looking from `eye` at `target`, z up.
@@ -211,12 +214,18 @@ impl Scene {
             labels: if layers.contains(&Layer::Labels) {
                 self.labels
                     .iter()
-                    .filter(|l| layers.contains(&l.layer) || l.layer == Layer::Labels)
+                    .filter(|l| layers.contains(&l.layer))
                     .cloned()
                     .collect()
             } else {
                 Vec::new()
             },
+            legend: self
+                .legend
+                .iter()
+                .filter(|e| layers.contains(&e.layer))
+                .cloned()
+                .collect(),
             ..self.clone()
         }
     }
