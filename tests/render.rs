@@ -66,6 +66,7 @@ fn test_scene() -> (Scene, Camera) {
     scene.legend.push(LegendEntry {
         colour: red,
         text: "markers".into(),
+        layer: Layer::Markers,
     });
     let camera = Camera {
         eye: Vec3::new(1.5, -2.0, 1.2),
