@@ -399,7 +399,7 @@ fn add_markers(scene: &mut Scene, measurements: &Measurements, to_base: &Isometr
         for (k, pose) in joint.poses.iter().enumerate() {
             for obs in pose.markers.iter().flatten() {
                 scene.add(
-                    Geometry::Primitive(Primitive::Sphere),
+                    Geometry::Primitive(Primitive::SmallSphere),
                     Mat4::from_scale_rotation_translation(
                         Vec3::splat(MARKER_RADIUS_M),
                         Quat::IDENTITY,

@@ -15,8 +15,21 @@ pub enum Primitive {
     Cylinder,
     /// Radius 1.
     Sphere,
+    /// Radius 1, coarsely tessellated: for spheres a few pixels across (markers), where the
+    /// fine one would cost triangles nobody sees.
+    SmallSphere,
     /// Base of radius 1 at z = 0, apex at z = 1.
     Cone,
+}
+
+impl Primitive {
+    pub const ALL: [Primitive; 5] = [
+        Primitive::Cube,
+        Primitive::Cylinder,
+        Primitive::Sphere,
+        Primitive::SmallSphere,
+        Primitive::Cone,
+    ];
 }
 
 /// A triangle mesh of the user's (a URDF mesh file), with per-vertex normals.

@@ -339,15 +339,10 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
-        let primitives = [
-            Primitive::Cube,
-            Primitive::Cylinder,
-            Primitive::Sphere,
-            Primitive::Cone,
-        ]
-        .into_iter()
-        .map(|p| (p, upload_mesh(&device, &shapes::primitive_mesh(p))))
-        .collect();
+        let primitives = Primitive::ALL
+            .into_iter()
+            .map(|p| (p, upload_mesh(&device, &shapes::primitive_mesh(p))))
+            .collect();
         Ok(Renderer {
             adapter: adapter.get_info(),
             device,

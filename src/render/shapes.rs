@@ -4,8 +4,8 @@ use std::f32::consts::TAU;
 
 use crate::scene::{Primitive, TriangleMesh};
 
-const SEGMENTS: u32 = 40;
-const RINGS: u32 = 20;
+const SEGMENTS: u32 = 24;
+const RINGS: u32 = 12;
 
 struct Builder {
     mesh: TriangleMesh,
@@ -47,6 +47,25 @@ impl Builder {
             } else {
                 self.triangle(centre, b, a);
             }
+        }
+    }
+}
+
+fn sphere(b: &mut Builder, segments: u32, rings: u32) {
+    for r in 0..=rings {
+        let phi = r as f32 / rings as f32 * std::f32::consts::PI;
+        for s in 0..=segments {
+            let t = s as f32 / segments as f32 * TAU;
+            let n = [phi.sin() * t.cos(), phi.sin() * t.sin(), phi.cos()];
+            b.vertex(n, n);
+        }
+    }
+    let row = segments + 1;
+    for r in 0..rings {
+        for s in 0..segments {
+            let (a, c) = (r * row + s, (r + 1) * row + s);
+            b.triangle(a, c, c + 1);
+            b.triangle(a, c + 1, a + 1);
         }
     }
 }
@@ -100,24 +119,8 @@ pub fn primitive_mesh(primitive: Primitive) -> TriangleMesh {
             b.disc(0.5, 1.0, 1.0);
             b.disc(-0.5, 1.0, -1.0);
         }
-        Primitive::Sphere => {
-            for r in 0..=RINGS {
-                let phi = r as f32 / RINGS as f32 * std::f32::consts::PI;
-                for s in 0..=SEGMENTS {
-                    let t = s as f32 / SEGMENTS as f32 * TAU;
-                    let n = [phi.sin() * t.cos(), phi.sin() * t.sin(), phi.cos()];
-                    b.vertex(n, n);
-                }
-            }
-            let row = SEGMENTS + 1;
-            for r in 0..RINGS {
-                for s in 0..SEGMENTS {
-                    let (a, c) = (r * row + s, (r + 1) * row + s);
-                    b.triangle(a, c, c + 1);
-                    b.triangle(a, c + 1, a + 1);
-                }
-            }
-        }
+        Primitive::Sphere => sphere(&mut b, SEGMENTS, RINGS),
+        Primitive::SmallSphere => sphere(&mut b, 10, 5),
         Primitive::Cone => {
             // Side normals tilt up by 45 degrees (radius 1, height 1).
             let k = std::f32::consts::FRAC_1_SQRT_2;

@@ -1,0 +1,65 @@
+//! The renderer on this machine's driver (lavapipe on the project's machines): one full-HD
+//! frame of the demo scene with 4x MSAA, rendered and read back.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
+use axiscal::figure::{FigureInputs, View, build, bundled_cube, frame_camera};
+use axiscal::measurements::read_measurements;
+use axiscal::model::load_urdf;
+use axiscal::render::Renderer;
+use axiscal::scene::Layer;
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn demo_frame(c: &mut Criterion) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
+    let measurements = read_measurements(&root.join("tests/data/aid810_wrist.csv")).expect("data");
+    let report = calibrate(
+        &measurements,
+        Method::Ml,
+        Some(&model),
+        &CalibrationOptions::default(),
+    )
+    .expect("solves");
+    let cube = bundled_cube();
+    let (mut scene, _) = build(&FigureInputs {
+        model: &model,
+        report: Some(&report),
+        measurements: Some(&measurements),
+        cube: cube.as_ref(),
+        q_deg: report.nominal.as_ref().expect("nominal").home_deg.clone(),
+        exaggerate: 1.0,
+    });
+    scene.title = Some("Motoman AID 810: nominal and calibrated joint axes".to_string());
+    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0);
+    let renderer = Renderer::new().expect("a Vulkan adapter");
+    let mut group = c.benchmark_group("render");
+    group.sample_size(20);
+    group.bench_function("demo_scene_1920x1080_msaa4_readback", |b| {
+        b.iter(|| {
+            renderer
+                .render(black_box(&scene), &camera, 1920, 1080)
+                .expect("renders")
+        })
+    });
+    group.bench_function("demo_scene_1920x1080_msaa4_readback_png", |b| {
+        b.iter(|| {
+            renderer
+                .render(black_box(&scene), &camera, 1920, 1080)
+                .expect("renders")
+                .to_png()
+                .expect("png")
+        })
+    });
+    group.finish();
+    println!(
+        "adapter: {}; {} items in the scene",
+        renderer.adapter(),
+        scene.items.len()
+    );
+}
+
+criterion_group!(benches, demo_frame);
+criterion_main!(benches);
