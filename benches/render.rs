@@ -29,6 +29,7 @@ fn demo_frame(c: &mut Criterion) {
         report: Some(&report),
         measurements: Some(&measurements),
         cube: cube.as_ref(),
+        meshes: None,
         q_deg: report.nominal.as_ref().expect("nominal").home_deg.clone(),
         exaggerate: 1.0,
     });

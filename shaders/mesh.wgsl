@@ -54,7 +54,9 @@ fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
     if in.colour.a < 0.5 {
         return vec4<f32>(in.colour.rgb, 1.0);
     }
-    let n = normalize(in.normal);
+    // A degenerate normal (a mesh without usable normals) must not turn the pixel NaN-black.
+    let length_n = length(in.normal);
+    let n = select(vec3<f32>(0.0, 0.0, 1.0), in.normal / length_n, length_n > 1e-8);
     let to_eye = normalize(frame.eye.xyz - in.world);
     // Two-sided: thin geometry seen from behind still shades.
     let facing = select(-n, n, dot(n, to_eye) >= 0.0);

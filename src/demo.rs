@@ -190,6 +190,7 @@ pub fn demo_figures(
             report: Some(report),
             measurements: Some(measurements),
             cube: cube.as_ref(),
+            meshes: None,
             q_deg: home.clone(),
             exaggerate,
         })

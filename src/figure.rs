@@ -8,6 +8,7 @@ use nalgebra::{Isometry3, Matrix4, Point3, Translation3, UnitQuaternion, Vector3
 
 use crate::dh::Line;
 use crate::measurements::Measurements;
+use crate::meshes::MeshLibrary;
 use crate::model::{RobotModel, pose_to_isometry};
 use crate::report::Report;
 use crate::scene::{Camera, Geometry, Label, Layer, LegendEntry, Primitive, Scene, Shading, along};
@@ -32,6 +33,8 @@ pub struct FigureInputs<'a> {
     pub measurements: Option<&'a Measurements>,
     /// The calibration cube's URDF (its link frame is the measurement frame).
     pub cube: Option<&'a urdf_rs::Robot>,
+    /// Where the robot's mesh files are; without it meshes are placeholders.
+    pub meshes: Option<&'a MeshLibrary>,
     /// Joint angles, degrees, joint 1 first.
     pub q_deg: Vec<f64>,
     /// Each calibrated axis' deviation from its nominal one is scaled by this.
@@ -86,6 +89,7 @@ pub fn add_visuals(
     scene: &mut Scene,
     robot: &urdf_rs::Robot,
     link_pose: &dyn Fn(&str) -> Option<Isometry3<f64>>,
+    meshes: Option<&MeshLibrary>,
     layer: Layer,
 ) -> Vec<String> {
     let mut warnings = Vec::new();
@@ -96,34 +100,29 @@ pub fn add_visuals(
         for visual in &link.visual {
             let placed = to_mat4(&(pose * pose_to_isometry(&visual.origin)));
             let colour = visual_colour(robot, visual);
-            let mut add = |primitive, local: Mat4| {
-                scene.add(
-                    Geometry::Primitive(primitive),
-                    placed * local,
-                    colour,
-                    Shading::Lit,
-                    layer,
-                )
+            let mut add = |geometry, local: Mat4| {
+                scene.add(geometry, placed * local, colour, Shading::Lit, layer)
             };
+            use Geometry::Primitive as P;
             match &visual.geometry {
                 urdf_rs::Geometry::Box { size } => add(
-                    Primitive::Cube,
+                    P(Primitive::Cube),
                     Mat4::from_scale(Vec3::new(size[0] as f32, size[1] as f32, size[2] as f32)),
                 ),
                 urdf_rs::Geometry::Cylinder { radius, length } => add(
-                    Primitive::Cylinder,
+                    P(Primitive::Cylinder),
                     Mat4::from_scale(Vec3::new(*radius as f32, *radius as f32, *length as f32)),
                 ),
                 urdf_rs::Geometry::Sphere { radius } => add(
-                    Primitive::Sphere,
+                    P(Primitive::Sphere),
                     Mat4::from_scale(Vec3::splat(*radius as f32)),
                 ),
                 urdf_rs::Geometry::Capsule { radius, length } => {
                     let (r, l) = (*radius as f32, *length as f32);
-                    add(Primitive::Cylinder, Mat4::from_scale(Vec3::new(r, r, l)));
+                    add(P(Primitive::Cylinder), Mat4::from_scale(Vec3::new(r, r, l)));
                     for end in [-0.5, 0.5] {
                         add(
-                            Primitive::Sphere,
+                            P(Primitive::Sphere),
                             Mat4::from_scale_rotation_translation(
                                 Vec3::splat(r),
                                 Quat::IDENTITY,
@@ -132,12 +131,23 @@ pub fn add_visuals(
                         );
                     }
                 }
-                urdf_rs::Geometry::Mesh { filename, .. } => {
-                    warnings.push(format!(
-                        "link '{}': mesh '{filename}' is not drawn yet; a placeholder box stands in",
-                        link.name
-                    ));
-                    add(Primitive::Cube, Mat4::from_scale(Vec3::splat(0.05)));
+                urdf_rs::Geometry::Mesh { filename, scale } => {
+                    let scale = scale.map_or(Vec3::ONE, |s| {
+                        Vec3::new(s[0] as f32, s[1] as f32, s[2] as f32)
+                    });
+                    let loaded = meshes
+                        .ok_or_else(|| "no mesh folder was given".to_string())
+                        .and_then(|library| library.mesh(filename));
+                    match loaded {
+                        Ok(mesh) => add(Geometry::Mesh(mesh), Mat4::from_scale(scale)),
+                        Err(why) => {
+                            warnings.push(format!(
+                                "link '{}': mesh '{filename}' not drawn ({why}); a 50 mm placeholder box stands in",
+                                link.name
+                            ));
+                            add(P(Primitive::Cube), Mat4::from_scale(Vec3::splat(0.05)));
+                        }
+                    }
                 }
             }
         }
@@ -233,6 +243,7 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
         &mut scene,
         &model.urdf,
         &|name| model.link_pose(name, q),
+        inputs.meshes,
         Layer::Robot,
     );
 
@@ -367,7 +378,13 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
         }
         if let Some(cube) = inputs.cube {
             let frame = to_base;
-            warnings.extend(add_visuals(&mut scene, cube, &|_| Some(frame), Layer::Cube));
+            warnings.extend(add_visuals(
+                &mut scene,
+                cube,
+                &|_| Some(frame),
+                None,
+                Layer::Cube,
+            ));
             let corner = mm_to_m(&frame.translation.vector);
             for (axis, colour) in [
                 (Vector3::x(), Vec3::new(0.8, 0.02, 0.02)),

@@ -14,6 +14,7 @@ pub mod frame_fit;
 pub mod kinematics;
 pub mod markers;
 pub mod measurements;
+pub mod meshes;
 pub mod model;
 pub mod montecarlo;
 pub mod output;

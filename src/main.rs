@@ -96,6 +96,10 @@ struct RenderArgs {
     /// The measurements to draw; by default the file the report names.
     #[arg(long, value_name = "MEASUREMENTS.csv")]
     measurements: Option<PathBuf>,
+    /// Where a ROS package of the model's meshes is (package://NAME/...); repeatable. The
+    /// folders of ROS_PACKAGE_PATH are searched after these.
+    #[arg(long, value_name = "NAME=DIR")]
+    package_path: Vec<String>,
     /// Layers to draw.
     #[arg(
         long,
@@ -812,12 +816,26 @@ fn run_render(args: RenderArgs) -> Result<()> {
             .and_then(|r| r.nominal.as_ref().map(|n| n.home_deg.clone()))
             .unwrap_or_default()
     });
+    let packages = args
+        .package_path
+        .iter()
+        .map(|p| match p.split_once('=') {
+            Some((name, dir)) if !name.is_empty() => Ok((name.to_string(), PathBuf::from(dir))),
+            _ => bail!("--package-path takes NAME=DIR, not '{p}'"),
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let library = axiscal::meshes::MeshLibrary::new(
+        &model.source,
+        &packages,
+        std::env::var("ROS_PACKAGE_PATH").ok().as_deref(),
+    );
     let cube = axiscal::figure::bundled_cube();
     let (scene, warnings) = axiscal::figure::build(&axiscal::figure::FigureInputs {
         model: &model,
         report: report.as_ref(),
         measurements: measurements.as_ref(),
         cube: cube.as_ref(),
+        meshes: Some(&library),
         q_deg,
         exaggerate: args.exaggerate,
     });

@@ -55,6 +55,7 @@ fn demo_scene(exaggerate: f64) -> Scene {
         report: Some(report),
         measurements: Some(measurements),
         cube: cube.as_ref(),
+        meshes: None,
         q_deg: report.nominal.as_ref().expect("nominal").home_deg.clone(),
         exaggerate,
     })
@@ -150,6 +151,7 @@ fn robot_alone_from_the_front() {
         report: None,
         measurements: None,
         cube: None,
+        meshes: None,
         q_deg: vec![0.0, 20.0, -30.0, 0.0, 45.0, 0.0],
         exaggerate: 1.0,
     });

@@ -154,6 +154,7 @@ mod figures {
             report: Some(&f.report),
             measurements: Some(&f.measurements),
             cube: Some(&f.cube),
+            meshes: None,
             q_deg: f.report.nominal.as_ref().expect("nominal").home_deg.clone(),
             exaggerate,
         })

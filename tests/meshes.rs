@@ -1,0 +1,186 @@
+//! URDF mesh visuals: STL, OBJ and COLLADA files found through relative, file:// and
+//! package:// names, drawn where they are; missing and broken files are warnings.
+
+use axiscal::figure::{FigureInputs, View, build, frame_camera};
+use axiscal::meshes::MeshLibrary;
+use axiscal::model::load_urdf;
+use axiscal::render::Renderer;
+use axiscal::scene::{Geometry, Layer};
+use glam::Vec3;
+
+/// A binary STL of the axis-aligned box [lo, hi], 12 triangles.
+fn stl_box(lo: [f32; 3], hi: [f32; 3]) -> Vec<u8> {
+    let corner = |i: usize| {
+        [
+            if i & 1 == 0 { lo[0] } else { hi[0] },
+            if i & 2 == 0 { lo[1] } else { hi[1] },
+            if i & 4 == 0 { lo[2] } else { hi[2] },
+        ]
+    };
+    let faces = [
+        [0, 2, 1],
+        [1, 2, 3],
+        [4, 5, 6],
+        [5, 7, 6],
+        [0, 1, 4],
+        [1, 5, 4],
+        [2, 6, 3],
+        [3, 6, 7],
+        [0, 4, 2],
+        [2, 4, 6],
+        [1, 3, 5],
+        [3, 7, 5],
+    ];
+    let mut out = vec![0u8; 80];
+    out.extend((faces.len() as u32).to_le_bytes());
+    for face in faces {
+        out.extend([0f32; 3].iter().flat_map(|v| v.to_le_bytes()));
+        for i in face {
+            out.extend(corner(i).iter().flat_map(|v| v.to_le_bytes()));
+        }
+        out.extend([0u8; 2]);
+    }
+    out
+}
+
+const OBJ: &str = "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+const DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries>
+    <geometry id="tri" name="tri">
+      <mesh>
+        <source id="tri-positions">
+          <float_array id="tri-positions-array" count="9">0 0 0 0.1 0 0 0 0.1 0</float_array>
+          <technique_common>
+            <accessor source="#tri-positions-array" count="3" stride="3">
+              <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+            </accessor>
+          </technique_common>
+        </source>
+        <vertices id="tri-vertices"><input semantic="POSITION" source="#tri-positions"/></vertices>
+        <triangles count="1"><input semantic="VERTEX" source="#tri-vertices" offset="0"/><p>0 1 2</p></triangles>
+      </mesh>
+    </geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="Scene"><node id="n"><instance_geometry url="#tri"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>
+"##;
+
+fn visual(name: &str, filename: &str, xyz: &str) -> String {
+    format!(
+        r#"<link name="{name}"><visual><origin xyz="{xyz}" rpy="0 0 0"/><geometry><mesh filename="{filename}"/></geometry>
+           <material name="m_{name}"><color rgba="0.9 0.1 0.1 1"/></material></visual></link>"#
+    )
+}
+
+#[test]
+fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let robot_dir = dir.path().join("robot");
+    let package = dir.path().join("ros/tool_pkg");
+    std::fs::create_dir_all(robot_dir.join("meshes")).expect("dir");
+    std::fs::create_dir_all(package.join("meshes")).expect("dir");
+    std::fs::write(
+        package.join("meshes/part.stl"),
+        stl_box([-0.1, -0.1, -0.1], [0.1, 0.1, 0.1]),
+    )
+    .expect("stl");
+    std::fs::write(robot_dir.join("meshes/tetra.obj"), OBJ).expect("obj");
+    let dae = dir.path().join("triangle.dae");
+    std::fs::write(&dae, DAE).expect("dae");
+    std::fs::write(
+        robot_dir.join("meshes/broken.stl"),
+        b"solid broken\nfacet normal\n",
+    )
+    .expect("broken");
+    let links = [
+        visual("base", "package://tool_pkg/meshes/part.stl", "0 0 0.5"),
+        visual("a", "meshes/tetra.obj", "0.5 0 0"),
+        visual("b", &format!("file://{}", dae.display()), "0 0.5 0"),
+        visual("c", "meshes/missing.stl", "0 0 0"),
+        visual("d", "meshes/broken.stl", "0 0 0"),
+        visual("e", "package://nowhere/x.stl", "0 0 0"),
+    ];
+    let joints: String = ["a", "b", "c", "d", "e"]
+        .iter()
+        .enumerate()
+        .map(|(i, child)| {
+            format!(
+                r#"<joint name="j{i}" type="revolute"><parent link="base"/><child link="{child}"/><axis xyz="0 0 1"/>
+                   <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+            )
+        })
+        .collect();
+    let urdf = robot_dir.join("robot.urdf");
+    std::fs::write(
+        &urdf,
+        format!("<robot name=\"meshy\">{}{joints}</robot>", links.join("")),
+    )
+    .expect("urdf");
+    let model = load_urdf(&urdf).expect("loads");
+    let ros_path = dir.path().join("ros");
+    let library = MeshLibrary::new(&urdf, &[], Some(ros_path.to_str().expect("utf-8")));
+    assert_eq!(
+        library
+            .resolve("package://tool_pkg/meshes/part.stl")
+            .expect("resolves"),
+        package.join("meshes/part.stl")
+    );
+    assert_eq!(
+        library.resolve("meshes/tetra.obj").expect("resolves"),
+        robot_dir.join("meshes/tetra.obj")
+    );
+    let explicit = MeshLibrary::new(&urdf, &[("tool_pkg".into(), package.clone())], None);
+    assert_eq!(
+        explicit
+            .resolve("package://tool_pkg/meshes/part.stl")
+            .expect("resolves"),
+        package.join("meshes/part.stl")
+    );
+
+    let (scene, warnings) = build(&FigureInputs {
+        model: &model,
+        report: None,
+        measurements: None,
+        cube: None,
+        meshes: Some(&library),
+        q_deg: vec![],
+        exaggerate: 1.0,
+    });
+    let meshes: Vec<usize> = scene
+        .items
+        .iter()
+        .filter_map(|i| match &i.geometry {
+            Geometry::Mesh(m) => Some(m.indices.len() / 3),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        meshes,
+        vec![12, 4, 1],
+        "STL box, OBJ tetrahedron, COLLADA triangle"
+    );
+    assert_eq!(warnings.len(), 3, "{warnings:#?}");
+    assert!(warnings[0].contains("missing.stl") && warnings[0].contains("does not exist"));
+    assert!(warnings[1].contains("broken.stl"));
+    assert!(warnings[2].contains("--package-path nowhere=DIR"));
+
+    // The STL box is drawn where it is.
+    let renderer = Renderer::new().expect("a Vulkan adapter");
+    let scene = scene.filtered(&[Layer::Robot]);
+    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0);
+    let image = renderer.render(&scene, &camera, 400, 300).expect("renders");
+    let radius = axiscal::render::scene_radius(&scene, &camera);
+    let (x, y) = camera
+        .project(Vec3::new(0.0, 0.0, 0.5), 400, 300, radius)
+        .expect("in view");
+    let p = image.pixel(x as u32, y as u32);
+    assert!(
+        p[0] > 100 && p[1] < 60 && p[2] < 60,
+        "red STL box at ({x}, {y}): {p:?}"
+    );
+}
