@@ -149,6 +149,13 @@ impl Camera {
         (near, distance + radius * 4.0 + 1.0)
     }
 
+    /// A unit vector to the right on screen.
+    pub fn right(&self) -> Vec3 {
+        (self.target - self.eye)
+            .cross(self.up())
+            .normalize_or_zero()
+    }
+
     /// World to clip space for a target of `width` x `height`; `radius` bounds the scene.
     pub fn view_projection(&self, width: u32, height: u32, radius: f32) -> Mat4 {
         let (near, far) = self.planes(radius);
@@ -187,6 +194,8 @@ pub struct Scene {
     pub background: Vec4,
     /// The box a wrist close-up frames (the last calibrated axes), when there is one.
     pub wrist: Option<(Vec3, Vec3)>,
+    /// Whether to draw a scale bar (true for length at the camera target).
+    pub scale_bar: bool,
 }
 
 impl Scene {
@@ -194,6 +203,7 @@ impl Scene {
     pub fn new() -> Self {
         Scene {
             background: Vec4::new(0.93, 0.94, 0.95, 1.0),
+            scale_bar: true,
             ..Default::default()
         }
     }

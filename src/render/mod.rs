@@ -658,6 +658,67 @@ fn push_text(
     }
 }
 
+/// A bar of a round length (true at the camera target, where perspective is least misleading)
+/// at the bottom right, about a tenth of the image wide.
+fn scale_bar(
+    out: &mut Vec<OverlayVertex>,
+    atlas: &Atlas,
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    radius: f32,
+    scale: f32,
+) {
+    let (Some(a), Some(b)) = (
+        camera.project(camera.target, width, height, radius),
+        camera.project(camera.target + camera.right(), width, height, radius),
+    ) else {
+        return;
+    };
+    let pixels_per_metre = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+    if !(pixels_per_metre.is_finite() && pixels_per_metre > 0.0) {
+        return;
+    }
+    let wanted = width as f32 * 0.1 / pixels_per_metre;
+    let Some(&metres) = [0.01f32, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0]
+        .iter()
+        .min_by(|x, y| ((*x / wanted).ln().abs()).total_cmp(&(*y / wanted).ln().abs()))
+    else {
+        return;
+    };
+    let length = metres * pixels_per_metre;
+    let ink = [0.02, 0.02, 0.03, 1.0];
+    let (x1, y) = (width as f32 - 30.0 * scale, height as f32 - 30.0 * scale);
+    let x0 = x1 - length;
+    push_quad(
+        out,
+        &atlas.solid([x0, y - 3.0 * scale], [x1, y + 3.0 * scale]),
+        ink,
+    );
+    for x in [x0, x1 - 3.0 * scale] {
+        push_quad(
+            out,
+            &atlas.solid([x, y - 10.0 * scale], [x + 3.0 * scale, y + 3.0 * scale]),
+            ink,
+        );
+    }
+    let text = if metres < 1.0 {
+        format!("{:.0} mm", metres * 1000.0)
+    } else {
+        format!("{metres:.0} m")
+    };
+    let size = LEGEND_PX * scale;
+    let w = atlas.measure(&text, size);
+    push_text(
+        out,
+        atlas,
+        &text,
+        [x0 + (length - w) * 0.5, y - size - 12.0 * scale],
+        size,
+        ink,
+    );
+}
+
 /// The overlay: labels at their projected anchors, the legend panel, the title.
 fn overlay_vertices(
     scene: &Scene,
@@ -724,6 +785,9 @@ fn overlay_vertices(
                 ink,
             );
         }
+    }
+    if scene.scale_bar {
+        scale_bar(&mut out, atlas, camera, width, height, radius, scale);
     }
     if let Some(title) = &scene.title {
         let size = TITLE_PX * scale;
