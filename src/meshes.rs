@@ -55,6 +55,17 @@ impl MeshLibrary {
                     }
                 }
             }
+            // Without ROS, descriptions are often shipped as a folder: the package may sit beside
+            // the URDF, or be the folder above a PACKAGE/urdf/robot.urdf layout.
+            let beside = self.urdf_folder.join(package);
+            if beside.is_dir() {
+                return Ok(beside.join(inside));
+            }
+            if let Some(above) = self.urdf_folder.parent()
+                && above.file_name().is_some_and(|n| n == package)
+            {
+                return Ok(above.join(inside));
+            }
             return Err(format!(
                 "package '{package}' is not known: pass --package-path {package}=DIR, or set ROS_PACKAGE_PATH"
             ));

@@ -134,6 +134,14 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
         library.resolve("meshes/tetra.obj").expect("resolves"),
         robot_dir.join("meshes/tetra.obj")
     );
+    // Without ROS a package may be a folder beside the URDF (pybullet's data ship this way).
+    let beside = MeshLibrary::new(&urdf, &[], None);
+    assert_eq!(
+        beside
+            .resolve("package://meshes/tetra.obj")
+            .expect("resolves"),
+        robot_dir.join("meshes/tetra.obj")
+    );
     let explicit = MeshLibrary::new(&urdf, &[("tool_pkg".into(), package.clone())], None);
     assert_eq!(
         explicit
