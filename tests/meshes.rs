@@ -192,3 +192,79 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
         "red STL box at ({x}, {y}): {p:?}"
     );
 }
+
+#[test]
+fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
+    // 300 links, each with its own STL, in a package folder: as large as published arms and
+    // hands get. Every mesh must load (no placeholder) and the frame must come back.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let package = dir.path().join("big_robot");
+    std::fs::create_dir_all(package.join("meshes")).expect("dir");
+    std::fs::create_dir_all(package.join("urdf")).expect("dir");
+    let mut links = String::new();
+    let mut joints = String::new();
+    for i in 0..300 {
+        std::fs::write(
+            package.join(format!("meshes/link_{i}.stl")),
+            stl_box([-0.01, -0.01, 0.0], [0.01, 0.01, 0.02]),
+        )
+        .expect("stl");
+        links.push_str(&visual(
+            &format!("l{i}"),
+            &format!("package://big_robot/meshes/link_{i}.stl"),
+            "0 0 0",
+        ));
+        if i > 0 {
+            joints.push_str(&format!(
+                r#"<joint name="j{i}" type="revolute"><parent link="l{}"/><child link="l{i}"/><origin xyz="0 0 0.02" rpy="0 0.01 0"/>
+                   <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+                i - 1
+            ));
+        }
+    }
+    let urdf = package.join("urdf/big.urdf");
+    std::fs::write(
+        &urdf,
+        format!("<robot name=\"big\">{links}{joints}</robot>"),
+    )
+    .expect("urdf");
+    let started = std::time::Instant::now();
+    let model = load_urdf(&urdf).expect("loads");
+    assert_eq!(model.chain.len(), 299);
+    let library = MeshLibrary::new(&urdf, &[], None);
+    let (scene, warnings) = build(&FigureInputs {
+        model: &model,
+        report: None,
+        measurements: None,
+        cube: None,
+        meshes: Some(&library),
+        q_deg: vec![],
+        exaggerate: 1.0,
+    });
+    assert!(
+        warnings.is_empty(),
+        "{} warnings, first {:?}",
+        warnings.len(),
+        warnings.first()
+    );
+    let meshes = scene
+        .items
+        .iter()
+        .filter(|i| matches!(i.geometry, Geometry::Mesh(_)))
+        .count();
+    assert_eq!(meshes, 300);
+    let renderer = Renderer::new().expect("a Vulkan adapter");
+    let scene = scene.filtered(&[Layer::Robot]);
+    let camera = frame_camera(&scene, View::Side, &Layer::ALL, 35.0);
+    let image = renderer.render(&scene, &camera, 320, 240).expect("renders");
+    assert!(
+        image
+            .rgba
+            .chunks(4)
+            .filter(|p| p[0] > 150 && p[1] < 80)
+            .count()
+            > 100,
+        "the links are drawn"
+    );
+    println!("300 mesh files loaded and drawn in {:?}", started.elapsed());
+}
