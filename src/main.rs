@@ -178,6 +178,34 @@ struct DemoArgs {
     force: bool,
 }
 
+/// The joint-by-joint protocol, as `plan` and `simulate` take it.
+#[derive(Args)]
+struct ProtocolArgs {
+    /// Joints to turn, one at a time.
+    #[arg(long, value_delimiter = ',', default_value = "3,4,5,6")]
+    joints: Vec<u32>,
+    /// Home configuration (deg, joint 1 first).
+    #[arg(long, value_delimiter = ',', default_value = "0,0,0,0,30,0")]
+    home_deg: Vec<f64>,
+    /// Steps per joint.
+    #[arg(long, default_value_t = 6)]
+    steps: usize,
+    /// Size of each step, degrees.
+    #[arg(long, default_value_t = 10.0)]
+    step_deg: f64,
+}
+
+impl ProtocolArgs {
+    fn protocol(&self) -> Protocol {
+        Protocol {
+            joints: self.joints.clone(),
+            home_deg: self.home_deg.clone(),
+            steps: self.steps,
+            step_deg: self.step_deg,
+        }
+    }
+}
+
 #[derive(Args)]
 struct PlanArgs {
     /// Robot model (URDF); the bundled Motoman AID 810 by default.
@@ -190,18 +218,8 @@ struct PlanArgs {
         default_value = "t-bracket,flat-plate,cube"
     )]
     markers: Vec<String>,
-    /// Joints to calibrate, one at a time.
-    #[arg(long, value_delimiter = ',', default_value = "3,4,5,6")]
-    joints: Vec<u32>,
-    /// Home configuration (deg, joint 1 first).
-    #[arg(long, value_delimiter = ',', default_value = "0,0,0,0,30,0")]
-    home_deg: Vec<f64>,
-    /// Steps per joint.
-    #[arg(long, default_value_t = 6)]
-    steps: usize,
-    /// Size of each step, degrees.
-    #[arg(long, default_value_t = 10.0)]
-    step_deg: f64,
+    #[command(flatten)]
+    protocol: ProtocolArgs,
     /// Camera noise per coordinate per sample, mm.
     #[arg(long, default_value_t = 0.3)]
     sigma: f64,
@@ -309,18 +327,8 @@ struct SimulateArgs {
     /// Marker set: a bundled name (t-bracket, flat-plate, cube) or a marker-set file.
     #[arg(long, default_value = "t-bracket")]
     markers: String,
-    /// Joints to turn, one at a time.
-    #[arg(long, value_delimiter = ',', default_value = "3,4,5,6")]
-    joints: Vec<u32>,
-    /// Home configuration (deg, joint 1 first).
-    #[arg(long, value_delimiter = ',', default_value = "0,0,0,0,30,0")]
-    home_deg: Vec<f64>,
-    /// Steps per joint.
-    #[arg(long, default_value_t = 6)]
-    steps: usize,
-    /// Size of each step, degrees.
-    #[arg(long, default_value_t = 10.0)]
-    step_deg: f64,
+    #[command(flatten)]
+    protocol: ProtocolArgs,
     /// Position of the robot base in the measurement frame, mm (default: the paper-like set-up
     /// of the README).
     #[arg(
@@ -458,7 +466,7 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
             args.sigma
         );
     }
-    if args.samples == 0 || args.steps == 0 {
+    if args.samples == 0 || args.protocol.steps == 0 {
         bail!("--samples and --steps must be at least 1");
     }
     for (name, p) in [
@@ -491,12 +499,7 @@ fn run_simulate(args: SimulateArgs) -> Result<()> {
         }
         _ => paper_base_pose(),
     };
-    let protocol = Protocol {
-        joints: args.joints,
-        home_deg: args.home_deg,
-        steps: args.steps,
-        step_deg: args.step_deg,
-    };
+    let protocol = args.protocol.protocol();
     let camera = Camera {
         sigma_mm: args.sigma,
         samples: args.samples,
@@ -639,7 +642,10 @@ fn run_plan(args: PlanArgs) -> Result<()> {
             args.sigma
         );
     }
-    if !(args.step_deg.is_finite() && args.step_deg != 0.0) || args.steps == 0 || args.samples == 0
+    let protocol = args.protocol.protocol();
+    if !(protocol.step_deg.is_finite() && protocol.step_deg != 0.0)
+        || protocol.steps == 0
+        || args.samples == 0
     {
         bail!("--steps, --step-deg and --samples must be non-zero");
     }
@@ -652,10 +658,10 @@ fn run_plan(args: PlanArgs) -> Result<()> {
         )?,
     };
     let experiment = Experiment {
-        joints: args.joints,
-        home_deg: args.home_deg,
-        steps: args.steps,
-        step_deg: args.step_deg,
+        joints: protocol.joints,
+        home_deg: protocol.home_deg,
+        steps: protocol.steps,
+        step_deg: protocol.step_deg,
         sigma_mm: args.sigma,
         samples: args.samples,
     };

@@ -4,7 +4,6 @@ use std::path::{Path, PathBuf};
 
 use axiscal::dh::{DhOptions, dh_from_axes};
 use axiscal::model::load_urdf;
-use axiscal::simulate::aid810_table2;
 use nalgebra::{Isometry3, Vector3};
 
 fn aid810() -> PathBuf {
@@ -53,17 +52,7 @@ fn the_aid810_urdf_gives_the_papers_table_1() {
 fn the_urdf_chain_matches_the_dh_chain_at_any_configuration() {
     // The simulator's robot has the URDF's theta offsets; with the nominal wrist the axes agree.
     let model = load_urdf(&aid810()).expect("loads");
-    let mut nominal = aid810_table2();
-    for (link, (a, b, alpha)) in nominal.links.iter_mut().zip([
-        (0.0, 785.0, 90.0),
-        (670.0, 0.0, 0.0),
-        (0.0, 0.0, 90.0),
-        (0.0, 950.0, 90.0),
-        (0.0, 90.0, 90.0),
-        (0.0, 0.0, 0.0),
-    ]) {
-        (link.a_mm, link.b_mm, link.alpha_deg) = (a, b, alpha);
-    }
+    let nominal = axiscal::simulate::aid810_nominal();
     for q in [
         [0.0; 6],
         [10.0, -20.0, 35.0, 50.0, -60.0, 70.0],
