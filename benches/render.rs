@@ -34,7 +34,7 @@ fn demo_frame(c: &mut Criterion) {
         exaggerate: 1.0,
     });
     scene.title = Some("Motoman AID 810: nominal and calibrated joint axes".to_string());
-    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0);
+    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0, 16.0 / 9.0);
     let renderer = Renderer::new().expect("a Vulkan adapter");
     let mut group = c.benchmark_group("render");
     group.sample_size(20);

@@ -200,7 +200,7 @@ pub fn demo_figures(
     let mut figures = Vec::new();
     let mut arm = scene_for(1.0);
     arm.title = Some("Motoman AID 810: nominal and calibrated joint axes".to_string());
-    let camera = frame_camera(&arm, View::Iso, &all, 35.0);
+    let camera = frame_camera(&arm, View::Iso, &all, 35.0, 16.0 / 9.0);
     figures.push((
         "arm.png",
         renderer.render(&arm, &camera, 1600, 900)?.to_png()?,
@@ -208,7 +208,7 @@ pub fn demo_figures(
     let mut wrist = scene_for(10.0);
     wrist.title =
         Some("The wrist: deviations from the nominal axes exaggerated ten times".to_string());
-    let camera = frame_camera(&wrist, View::Wrist, &all, 35.0);
+    let camera = frame_camera(&wrist, View::Wrist, &all, 35.0, 16.0 / 9.0);
     figures.push((
         "wrist.png",
         renderer.render(&wrist, &camera, 1600, 900)?.to_png()?,
@@ -217,7 +217,13 @@ pub fn demo_figures(
     let mut markers = scene_for(1.0).filtered(&layers);
     markers.title =
         Some("The T-bracket's markers, pose by pose, in the calibration cube".to_string());
-    let camera = frame_camera(&markers, View::Iso, &[Layer::Markers, Layer::Cube], 35.0);
+    let camera = frame_camera(
+        &markers,
+        View::Iso,
+        &[Layer::Markers, Layer::Cube],
+        35.0,
+        16.0 / 9.0,
+    );
     figures.push((
         "markers.png",
         renderer.render(&markers, &camera, 1600, 900)?.to_png()?,

@@ -481,8 +481,15 @@ pub enum View {
     Wrist,
 }
 
-/// A camera for `view` that frames what is on `layers` with a field of view of `fov_deg`.
-pub fn frame_camera(scene: &Scene, view: View, layers: &[Layer], fov_deg: f32) -> Camera {
+/// A camera for `view` that frames what is on `layers` with a field of view of `fov_deg`, for
+/// an image `aspect` (width / height) wide.
+pub fn frame_camera(
+    scene: &Scene,
+    view: View,
+    layers: &[Layer],
+    fov_deg: f32,
+    aspect: f32,
+) -> Camera {
     // The grid is a backdrop: it is drawn, never framed.
     let shown: Vec<Layer> = layers
         .iter()
@@ -504,12 +511,37 @@ pub fn frame_camera(scene: &Scene, view: View, layers: &[Layer], fov_deg: f32) -
         View::Top => Vec3::new(0.0, 0.0, 1.0),
     }
     .normalize();
-    let distance = radius / (fov_deg.to_radians() * 0.5).sin() * 1.05;
-    Camera {
-        eye: target + direction * distance,
+    // Start from the bounding sphere, then move in until the box's corners fill about 88% of
+    // the frame in its tighter direction (the sphere leaves boxes small).
+    let mut camera = Camera {
+        eye: target + direction * radius / (fov_deg.to_radians() * 0.5).sin(),
         target,
         fov_y_deg: fov_deg,
+    };
+    let (h, w) = (1000u32, (1000.0 * aspect.max(0.1)) as u32);
+    for _ in 0..4 {
+        let extent = (0..8)
+            .filter_map(|i| {
+                let corner = Vec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                );
+                camera.project(corner, w, h, radius * 2.0)
+            })
+            .map(|(x, y)| {
+                ((x / w as f32) * 2.0 - 1.0)
+                    .abs()
+                    .max(((y / h as f32) * 2.0 - 1.0).abs())
+            })
+            .fold(0.0f32, f32::max);
+        if !(extent.is_finite() && extent > 0.0) {
+            break;
+        }
+        let distance = (camera.eye - target).length() * (extent / 0.88).clamp(0.3, 3.0);
+        camera.eye = target + direction * distance.max(radius * 0.5);
     }
+    camera
 }
 
 /// The bundled calibration cube.

@@ -866,7 +866,13 @@ fn run_render(args: RenderArgs) -> Result<()> {
                 fov_y_deg: args.fov,
             }
         }
-        _ => frame_camera(&scene, args.camera, &layers, args.fov),
+        _ => frame_camera(
+            &scene,
+            args.camera,
+            &layers,
+            args.fov,
+            args.width as f32 / args.height as f32,
+        ),
     };
     let renderer = Renderer::new()?;
     let image = renderer.render(&scene, &camera, args.width, args.height)?;

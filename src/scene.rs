@@ -23,6 +23,16 @@ pub enum Primitive {
 }
 
 impl Primitive {
+    /// The box the unit shape fills (see each shape's definition).
+    pub fn extent(self) -> (Vec3, Vec3) {
+        match self {
+            Primitive::Cube => (Vec3::splat(-0.5), Vec3::splat(0.5)),
+            Primitive::Cylinder => (Vec3::new(-1.0, -1.0, -0.5), Vec3::new(1.0, 1.0, 0.5)),
+            Primitive::Sphere | Primitive::SmallSphere => (Vec3::splat(-1.0), Vec3::splat(1.0)),
+            Primitive::Cone => (Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 1.0)),
+        }
+    }
+
     pub const ALL: [Primitive; 5] = [
         Primitive::Cube,
         Primitive::Cylinder,
@@ -260,15 +270,18 @@ impl Scene {
         for item in self.items.iter().filter(|i| layers.contains(&i.layer)) {
             let corners: Vec<Vec3> = match &item.geometry {
                 Geometry::Mesh(mesh) => mesh.positions.iter().map(|p| Vec3::from(*p)).collect(),
-                Geometry::Primitive(_) => (0..8)
-                    .map(|i| {
-                        Vec3::new(
-                            if i & 1 == 0 { -1.0 } else { 1.0 },
-                            if i & 2 == 0 { -1.0 } else { 1.0 },
-                            if i & 4 == 0 { -1.0 } else { 1.0 },
-                        )
-                    })
-                    .collect(),
+                Geometry::Primitive(p) => {
+                    let (lo, hi) = p.extent();
+                    (0..8)
+                        .map(|i| {
+                            Vec3::new(
+                                if i & 1 == 0 { lo.x } else { hi.x },
+                                if i & 2 == 0 { lo.y } else { hi.y },
+                                if i & 4 == 0 { lo.z } else { hi.z },
+                            )
+                        })
+                        .collect()
+                }
             };
             for c in corners {
                 let p = item.transform.transform_point3(c);

@@ -120,7 +120,13 @@ fn check(name: &str, image: &Image, threshold: f32) {
 #[test]
 fn demo_arm() {
     let scene = demo_scene(1.0);
-    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0);
+    let camera = frame_camera(
+        &scene,
+        View::Iso,
+        &Layer::ALL,
+        35.0,
+        WIDTH as f32 / HEIGHT as f32,
+    );
     check(
         "arm",
         &renderer()
@@ -133,7 +139,13 @@ fn demo_arm() {
 #[test]
 fn demo_wrist_exaggerated() {
     let scene = demo_scene(10.0);
-    let camera = frame_camera(&scene, View::Wrist, &Layer::ALL, 35.0);
+    let camera = frame_camera(
+        &scene,
+        View::Wrist,
+        &Layer::ALL,
+        35.0,
+        WIDTH as f32 / HEIGHT as f32,
+    );
     check(
         "wrist",
         &renderer()
@@ -156,7 +168,13 @@ fn robot_alone_from_the_front() {
         exaggerate: 1.0,
     });
     assert!(warnings.is_empty(), "{warnings:?}");
-    let camera = frame_camera(&scene, View::Front, &Layer::ALL, 35.0);
+    let camera = frame_camera(
+        &scene,
+        View::Front,
+        &Layer::ALL,
+        35.0,
+        WIDTH as f32 / HEIGHT as f32,
+    );
     check(
         "robot_front",
         &renderer()
@@ -176,7 +194,13 @@ fn a_different_image_fails_the_comparison() {
         );
     };
     let scene = demo_scene(10.0);
-    let camera = frame_camera(&scene, View::Wrist, &Layer::ALL, 35.0);
+    let camera = frame_camera(
+        &scene,
+        View::Wrist,
+        &Layer::ALL,
+        35.0,
+        WIDTH as f32 / HEIGHT as f32,
+    );
     let image = renderer()
         .render(&scene, &camera, WIDTH, HEIGHT)
         .expect("renders");

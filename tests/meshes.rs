@@ -180,7 +180,7 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
     // The STL box is drawn where it is.
     let renderer = Renderer::new().expect("a Vulkan adapter");
     let scene = scene.filtered(&[Layer::Robot]);
-    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0);
+    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0, 4.0 / 3.0);
     let image = renderer.render(&scene, &camera, 400, 300).expect("renders");
     let radius = axiscal::render::scene_radius(&scene, &camera);
     let (x, y) = camera
@@ -255,7 +255,7 @@ fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
     assert_eq!(meshes, 300);
     let renderer = Renderer::new().expect("a Vulkan adapter");
     let scene = scene.filtered(&[Layer::Robot]);
-    let camera = frame_camera(&scene, View::Side, &Layer::ALL, 35.0);
+    let camera = frame_camera(&scene, View::Side, &Layer::ALL, 35.0, 4.0 / 3.0);
     let image = renderer.render(&scene, &camera, 320, 240).expect("renders");
     assert!(
         image

@@ -177,7 +177,7 @@ mod figures {
     #[test]
     fn nominal_axes_land_where_the_camera_projects_them() {
         let scene = figure(1.0).filtered(&[Layer::Nominal]);
-        let camera = frame_camera(&scene, View::Iso, &ALL, 35.0);
+        let camera = frame_camera(&scene, View::Iso, &ALL, 35.0, 4.0 / 3.0);
         let (w, h) = (800, 600);
         let image = render(&scene, &camera, w, h);
         let radius = axiscal::render::scene_radius(&scene, &camera);
@@ -203,7 +203,7 @@ mod figures {
     fn markers_and_cube_corner_are_drawn_where_they_are() {
         let f = fixture();
         let scene = figure(1.0).filtered(&[Layer::Markers, Layer::Cube]);
-        let camera = frame_camera(&scene, View::Iso, &ALL, 35.0);
+        let camera = frame_camera(&scene, View::Iso, &ALL, 35.0, 4.0 / 3.0);
         let (w, h) = (800, 600);
         let image = render(&scene, &camera, w, h);
         let radius = axiscal::render::scene_radius(&scene, &camera);
@@ -240,7 +240,7 @@ mod figures {
     #[test]
     fn hiding_a_layer_removes_its_colour() {
         let full = figure(10.0);
-        let camera = frame_camera(&full, View::Wrist, &ALL, 35.0);
+        let camera = frame_camera(&full, View::Wrist, &ALL, 35.0, 16.0 / 9.0);
         let shown = render(&full, &camera, 640, 360);
         let without = [
             Layer::Robot,
@@ -263,7 +263,7 @@ mod figures {
     #[test]
     fn the_same_inputs_give_the_same_image_and_transparency_works() {
         let mut scene = figure(1.0);
-        let camera = frame_camera(&scene, View::Front, &ALL, 35.0);
+        let camera = frame_camera(&scene, View::Front, &ALL, 35.0, 4.0 / 3.0);
         let a = render(&scene, &camera, 320, 240);
         let b = render(&scene, &camera, 320, 240);
         let differing = a.rgba.iter().zip(&b.rgba).filter(|(x, y)| x != y).count();
