@@ -90,6 +90,66 @@ struct OverlayVertex {
     colour: [f32; 4],
 }
 
+/// The textures and readback buffer of one image size.
+struct Targets {
+    width: u32,
+    height: u32,
+    resolved: wgpu::Texture,
+    msaa_view: wgpu::TextureView,
+    resolved_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    /// Bytes per row of the readback, padded to the copy alignment.
+    padded_row: u32,
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let target = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let msaa = target("msaa colour", COLOUR_FORMAT, SAMPLES, attachment);
+        let resolved = target(
+            "resolved colour",
+            COLOUR_FORMAT,
+            1,
+            attachment | wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth = target("depth", DEPTH_FORMAT, SAMPLES, attachment);
+        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        Targets {
+            width,
+            height,
+            msaa_view: msaa.create_view(&Default::default()),
+            resolved_view: resolved.create_view(&Default::default()),
+            depth_view: depth.create_view(&Default::default()),
+            resolved,
+            readback: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: (padded_row * height) as u64,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            }),
+            padded_row,
+        }
+    }
+}
+
 struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
@@ -109,6 +169,7 @@ pub struct Renderer {
     sampler: wgpu::Sampler,
     primitives: HashMap<Primitive, GpuMesh>,
     atlas: Atlas,
+    targets: std::sync::Mutex<Option<Targets>>,
 }
 
 fn upload_mesh(device: &wgpu::Device, mesh: &TriangleMesh) -> GpuMesh {
@@ -355,6 +416,7 @@ impl Renderer {
             sampler,
             primitives,
             atlas,
+            targets: std::sync::Mutex::new(None),
         })
     }
 
@@ -475,41 +537,29 @@ impl Renderer {
                 })
         });
 
+        // Render targets are kept between frames of one size; the lock also keeps two threads
+        // from writing one target at once.
+        let mut cached = self
+            .targets
+            .lock()
+            .map_err(|_| anyhow!("an earlier render failed midway"))?;
+        if cached
+            .as_ref()
+            .is_none_or(|t| t.width != width || t.height != height)
+        {
+            *cached = Some(Targets::new(&self.device, width, height));
+        }
+        let targets = cached.as_ref().expect("created above");
+        let (msaa_view, resolved_view, depth_view) = (
+            &targets.msaa_view,
+            &targets.resolved_view,
+            &targets.depth_view,
+        );
         let size = wgpu::Extent3d {
             width,
             height,
             depth_or_array_layers: 1,
         };
-        let target = |label, samples, usage| {
-            self.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format: if label == "depth" {
-                    DEPTH_FORMAT
-                } else {
-                    COLOUR_FORMAT
-                },
-                usage,
-                view_formats: &[],
-            })
-        };
-        let msaa = target(
-            "msaa colour",
-            SAMPLES,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        );
-        let resolved = target(
-            "resolved colour",
-            1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
-        let depth = target("depth", SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let msaa_view = msaa.create_view(&Default::default());
-        let resolved_view = resolved.create_view(&Default::default());
-        let depth_view = depth.create_view(&Default::default());
         // The clear colour is linear; the sRGB target encodes it.
         let b = scene.background;
         let mut encoder = self.device.create_command_encoder(&Default::default());
@@ -517,9 +567,9 @@ impl Renderer {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &msaa_view,
+                    view: msaa_view,
                     depth_slice: None,
-                    resolve_target: Some(&resolved_view),
+                    resolve_target: Some(resolved_view),
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
                             r: b.x as f64,
@@ -531,7 +581,7 @@ impl Renderer {
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
+                    view: depth_view,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
                         store: wgpu::StoreOp::Discard,
@@ -566,23 +616,17 @@ impl Renderer {
         }
         // Read back: rows padded to the copy alignment, stripped after mapping.
         let row = width * 4;
-        let padded =
-            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: (padded * height) as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let padded = targets.padded_row;
+        let readback = &targets.readback;
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &resolved,
+                texture: &targets.resolved,
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
+                buffer: readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(padded),
