@@ -82,6 +82,18 @@ struct Pair {
     note: Option<String>,
 }
 
+/// Where the common perpendicular of two non-parallel lines meets each of them.
+pub fn feet_of_common_perpendicular(a: &Line, b: &Line) -> (Vector3<f64>, Vector3<f64>) {
+    let w = a.point - b.point;
+    let c = a.direction.dot(&b.direction);
+    let (d, e) = (a.direction.dot(&w), b.direction.dot(&w));
+    let denominator = 1.0 - c * c;
+    (
+        a.point + a.direction * ((c * e - d) / denominator),
+        b.point + b.direction * ((e - c * d) / denominator),
+    )
+}
+
 /// The angle between two vectors, radians, accurate at small angles too (acos is not).
 pub fn angle_between(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     a.cross(b).norm().atan2(a.dot(b))
@@ -135,12 +147,7 @@ fn pair_geometry(
             )),
         };
     }
-    let w0 = first.point - second.point;
-    let b = zi.dot(&zn);
-    let (d, e) = (zi.dot(&w0), zn.dot(&w0));
-    let denominator = 1.0 - b * b;
-    let foot_on_first = first.point + zi * ((b * e - d) / denominator);
-    let foot_on_second = second.point + zn * ((e - b * d) / denominator);
+    let (foot_on_first, foot_on_second) = feet_of_common_perpendicular(first, second);
     let gap = foot_on_second - foot_on_first;
     let a = gap.norm();
     let n = normal / sin;

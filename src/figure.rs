@@ -6,7 +6,7 @@
 use glam::{Mat4, Quat, Vec3};
 use nalgebra::{Isometry3, Matrix4, Point3, Translation3, UnitQuaternion, Vector3};
 
-use crate::dh::Line;
+use crate::dh::{Line, feet_of_common_perpendicular};
 use crate::measurements::Measurements;
 use crate::meshes::MeshLibrary;
 use crate::model::{RobotModel, pose_to_isometry};
@@ -209,21 +209,6 @@ fn exaggerated(nominal: &Line, calibrated: &Line, anchor: &Vector3<f64>, k: f64)
     Line::new(from + (to - from) * k, direction)
 }
 
-/// The closest points of two lines, or `None` when they are parallel.
-fn closest_points(a: &Line, b: &Line) -> Option<(Vector3<f64>, Vector3<f64>)> {
-    let w = a.point - b.point;
-    let c = a.direction.dot(&b.direction);
-    let denominator = 1.0 - c * c;
-    if denominator < 1e-6 {
-        return None;
-    }
-    let (d, e) = (a.direction.dot(&w), b.direction.dot(&w));
-    Some((
-        a.point + a.direction * ((c * e - d) / denominator),
-        b.point + b.direction * ((e - c * d) / denominator),
-    ))
-}
-
 /// The colour of pose k of n: a blue-to-yellow ramp.
 pub fn pose_colour(k: usize, n: usize) -> Vec3 {
     let t = if n > 1 {
@@ -351,7 +336,8 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
         for pair in calibrated_lines.windows(2) {
             let ((j, a, _), (k, b, _)) = (&pair[0], &pair[1]);
             if *k == j + 1
-                && let Some((fa, fb)) = closest_points(a, b)
+                && a.direction.cross(&b.direction).norm() > 1e-3
+                && let (fa, fb) = feet_of_common_perpendicular(a, b)
                 && (fa - fb).norm() > 0.5
             {
                 scene.add(
