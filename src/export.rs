@@ -6,7 +6,7 @@
 //! line at the point nearest the nominal joint origin. Every later joint origin is re-expressed
 //! relative to its moved parent, so the world placement of what was not calibrated is kept.
 
-use nalgebra::{Isometry3, Matrix4, Point3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 
 use crate::dh::{Line, angle_between};
 use crate::model::{RobotModel, pose_to_isometry};
@@ -120,16 +120,11 @@ pub fn calibrated_urdf_from_report(model: &RobotModel, report: &Report) -> anyho
     let nominal = report.nominal.as_ref().ok_or_else(|| {
         anyhow::anyhow!("a calibrated URDF needs the nominal model: pass --model FILE.urdf")
     })?;
-    let matrix = nominal.base_to_measurement.ok_or_else(|| {
+    let base_to_measurement = nominal.base_to_measurement_isometry().ok_or_else(|| {
         anyhow::anyhow!(
             "a calibrated URDF needs the robot base placed in the measurement frame, which takes at least two non-parallel measured axes"
         )
     })?;
-    let h = Matrix4::from_fn(|i, j| matrix[i][j]);
-    let base_to_measurement = Isometry3::from_parts(
-        Translation3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
-        UnitQuaternion::from_matrix(&h.fixed_view::<3, 3>(0, 0).into_owned()),
-    );
     let measured: Vec<(u32, Line)> = report
         .axes
         .iter()

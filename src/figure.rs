@@ -4,7 +4,7 @@
 //! Data flow one way: report -> scene; the renderer only draws the result.
 
 use glam::{Mat4, Quat, Vec3};
-use nalgebra::{Isometry3, Matrix4, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 
 use crate::dh::{Line, feet_of_common_perpendicular};
 use crate::measurements::Measurements;
@@ -189,13 +189,13 @@ fn add_axis(
 }
 
 fn report_to_base(report: &Report) -> Option<Isometry3<f64>> {
-    let m = report.nominal.as_ref()?.base_to_measurement?;
-    let h = Matrix4::from_fn(|i, j| m[i][j]);
-    let to_measurement = Isometry3::from_parts(
-        Translation3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
-        UnitQuaternion::from_matrix(&h.fixed_view::<3, 3>(0, 0).into_owned()),
-    );
-    Some(to_measurement.inverse())
+    Some(
+        report
+            .nominal
+            .as_ref()?
+            .base_to_measurement_isometry()?
+            .inverse(),
+    )
 }
 
 /// The calibrated axis moved `k` times as far from the nominal one as it really is.

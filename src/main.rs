@@ -14,7 +14,7 @@ use axiscal::export::calibrated_urdf_from_report;
 use axiscal::figure::{View, frame_camera};
 use axiscal::markers::load_marker_set;
 use axiscal::measurements::read_measurements;
-use axiscal::model::{AID810_URDF, load_urdf, parse_urdf};
+use axiscal::model::{load_urdf, load_urdf_or_bundled};
 use axiscal::output::{OwnedFolder, refuse_overwrite, write_atomic};
 use axiscal::plan::{Experiment, plan, render_plans};
 use axiscal::plot::plot_factor;
@@ -106,7 +106,7 @@ struct RenderArgs {
         value_delimiter = ',',
         default_value = "robot,nominal,calibrated,markers,cube,grid,labels"
     )]
-    show: Vec<LayerName>,
+    show: Vec<Layer>,
     /// Camera preset; framed automatically.
     #[arg(long, value_enum, default_value = "iso")]
     camera: View,
@@ -138,31 +138,6 @@ struct RenderArgs {
     /// Overwrite an existing output file.
     #[arg(long)]
     force: bool,
-}
-
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum LayerName {
-    Robot,
-    Nominal,
-    Calibrated,
-    Markers,
-    Cube,
-    Grid,
-    Labels,
-}
-
-impl LayerName {
-    fn layer(self) -> Layer {
-        match self {
-            LayerName::Robot => Layer::Robot,
-            LayerName::Nominal => Layer::Nominal,
-            LayerName::Calibrated => Layer::Calibrated,
-            LayerName::Markers => Layer::Markers,
-            LayerName::Cube => Layer::Cube,
-            LayerName::Grid => Layer::Grid,
-            LayerName::Labels => Layer::Labels,
-        }
-    }
 }
 
 #[derive(Args)]
@@ -650,13 +625,7 @@ fn run_plan(args: PlanArgs) -> Result<()> {
         bail!("--steps, --step-deg and --samples must be non-zero");
     }
     refuse_overwrite(args.output.as_deref(), args.force)?;
-    let model = match &args.model {
-        Some(path) => load_urdf(path)?,
-        None => parse_urdf(
-            AID810_URDF,
-            std::path::Path::new("models/motoman_aid810.urdf"),
-        )?,
-    };
+    let model = load_urdf_or_bundled(args.model.as_deref())?;
     let experiment = Experiment {
         joints: protocol.joints,
         home_deg: protocol.home_deg,
@@ -680,10 +649,7 @@ fn run_plan(args: PlanArgs) -> Result<()> {
 }
 
 fn run_demo_command(args: DemoArgs) -> Result<()> {
-    let model = parse_urdf(
-        AID810_URDF,
-        std::path::Path::new("models/motoman_aid810.urdf"),
-    )?;
+    let model = load_urdf_or_bundled(None)?;
     let output = run_demo(&model, &args.out, args.seed, args.force)?;
     print!("{}", output.text);
     println!();
@@ -785,13 +751,7 @@ fn run_render(args: RenderArgs) -> Result<()> {
     if !(args.fov > 1.0 && args.fov < 170.0) {
         bail!("--fov must be between 1 and 170 degrees, not {}", args.fov);
     }
-    let model = match &args.model {
-        Some(path) => load_urdf(path)?,
-        None => parse_urdf(
-            AID810_URDF,
-            std::path::Path::new("models/motoman_aid810.urdf"),
-        )?,
-    };
+    let model = load_urdf_or_bundled(args.model.as_deref())?;
     let report: Option<axiscal::report::Report> = args
         .report
         .as_ref()
@@ -848,7 +808,7 @@ fn run_render(args: RenderArgs) -> Result<()> {
     for warning in &warnings {
         eprintln!("warning: {warning}");
     }
-    let layers: Vec<Layer> = args.show.iter().map(|l| l.layer()).collect();
+    let layers = args.show.clone();
     let mut scene = scene.filtered(&layers);
     if args.transparent {
         scene.background.w = 0.0;

@@ -47,6 +47,14 @@ pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {
     parse_urdf(&text, path)
 }
 
+/// The URDF at `path`, or the bundled Motoman AID 810 when there is none.
+pub fn load_urdf_or_bundled(path: Option<&Path>) -> Result<RobotModel, InputError> {
+    match path {
+        Some(path) => load_urdf(path),
+        None => parse_urdf(AID810_URDF, Path::new("models/motoman_aid810.urdf")),
+    }
+}
+
 /// Parses URDF text; `path` names it in errors.
 pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
     let urdf = urdf_rs::read_from_string(text).map_err(|e| {

@@ -143,6 +143,18 @@ pub struct NominalReport {
     pub base_fit_residuals: Vec<BaseFitResidual>,
 }
 
+impl NominalReport {
+    /// `base_to_measurement` as a rigid transform, when the report has one.
+    pub fn base_to_measurement_isometry(&self) -> Option<nalgebra::Isometry3<f64>> {
+        let m = self.base_to_measurement?;
+        let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
+        Some(nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
+            nalgebra::UnitQuaternion::from_matrix(&h.fixed_view::<3, 3>(0, 0).into_owned()),
+        ))
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BaseFitResidual {
     pub joint: u32,

@@ -56,8 +56,8 @@ pub enum Geometry {
     Mesh(Arc<TriangleMesh>),
 }
 
-/// What an item belongs to, so that it can be shown or hidden.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// What an item belongs to, so that it can be shown or hidden (`render --show`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum Layer {
     Robot,
     Nominal,
@@ -78,19 +78,6 @@ impl Layer {
         Layer::Grid,
         Layer::Labels,
     ];
-
-    /// The name used by `--show`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Layer::Robot => "robot",
-            Layer::Nominal => "nominal",
-            Layer::Calibrated => "calibrated",
-            Layer::Markers => "markers",
-            Layer::Cube => "cube",
-            Layer::Grid => "grid",
-            Layer::Labels => "labels",
-        }
-    }
 }
 
 /// How an item's colour is applied.
