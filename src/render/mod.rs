@@ -3,8 +3,10 @@
 
 pub mod shapes;
 pub mod text;
+pub mod window;
 
 use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, Result, anyhow, bail};
 use bytemuck::{Pod, Zeroable};
@@ -105,39 +107,28 @@ struct Targets {
 
 impl Targets {
     fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let target = |label, format, samples, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width,
-                    height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let msaa = target("msaa colour", COLOUR_FORMAT, SAMPLES, attachment);
-        let resolved = target(
-            "resolved colour",
-            COLOUR_FORMAT,
-            1,
-            attachment | wgpu::TextureUsages::COPY_SRC,
-        );
-        let depth = target("depth", DEPTH_FORMAT, SAMPLES, attachment);
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let resolved = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("resolved colour"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOUR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let (msaa_view, depth_view) = multisampled_views(device, COLOUR_FORMAT, width, height);
+        let padded_row = padded_row(width);
         Targets {
             width,
             height,
-            msaa_view: msaa.create_view(&Default::default()),
+            msaa_view,
             resolved_view: resolved.create_view(&Default::default()),
-            depth_view: depth.create_view(&Default::default()),
+            depth_view,
             resolved,
             readback: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("readback"),
@@ -156,20 +147,60 @@ struct GpuMesh {
     count: u32,
 }
 
-/// The device and everything built once: pipelines, unit meshes, the glyph atlas.
+/// The two pipelines for one colour format: offscreen images are `Rgba8UnormSrgb`, window
+/// surfaces are often `Bgra8UnormSrgb`. Built on first use of a format, then kept.
+struct Pipelines {
+    mesh: wgpu::RenderPipeline,
+    overlay: wgpu::RenderPipeline,
+}
+
+/// The device and everything built once: shaders, pipelines, unit meshes, the glyph atlas.
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
-    adapter: wgpu::AdapterInfo,
-    mesh_pipeline: wgpu::RenderPipeline,
-    overlay_pipeline: wgpu::RenderPipeline,
+    adapter: wgpu::Adapter,
+    mesh_module: wgpu::ShaderModule,
+    overlay_module: wgpu::ShaderModule,
+    mesh_pipeline_layout: wgpu::PipelineLayout,
+    overlay_pipeline_layout: wgpu::PipelineLayout,
     frame_layout: wgpu::BindGroupLayout,
     overlay_layout: wgpu::BindGroupLayout,
     atlas_view: wgpu::TextureView,
     sampler: wgpu::Sampler,
     primitives: HashMap<Primitive, GpuMesh>,
     atlas: Atlas,
-    targets: std::sync::Mutex<Option<Targets>>,
+    pipelines: Mutex<HashMap<wgpu::TextureFormat, Arc<Pipelines>>>,
+    targets: Mutex<Option<Targets>>,
+}
+
+/// The GPU buffers of one scene's items, built once by [`Renderer::prepare`] and drawn from
+/// any camera: a window redraws them on every mouse move without uploading anything again.
+pub struct DrawData {
+    /// Instances grouped by primitive, in a fixed order so that the same scene always draws
+    /// the same way (ties in depth go to the first drawn).
+    instances: Vec<(Primitive, wgpu::Buffer, u32)>,
+    /// User meshes, one upload per distinct mesh, each with its instance.
+    meshes: Vec<(Arc<GpuMesh>, wgpu::Buffer)>,
+}
+
+/// Where a frame is drawn: multisampled colour and depth of `width` x `height`, resolved into
+/// `resolve` (an offscreen texture or a window's surface texture) of `format`.
+pub struct FrameTarget<'a> {
+    pub format: wgpu::TextureFormat,
+    pub width: u32,
+    pub height: u32,
+    pub msaa: &'a wgpu::TextureView,
+    pub depth: &'a wgpu::TextureView,
+    pub resolve: &'a wgpu::TextureView,
+}
+
+/// A line of the text panel at the top right (the viewer's help and messages). Offscreen
+/// figures have none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PanelLine {
+    pub text: String,
+    /// Linear RGB.
+    pub colour: Vec3,
 }
 
 fn upload_mesh(device: &wgpu::Device, mesh: &TriangleMesh) -> GpuMesh {
@@ -202,13 +233,25 @@ impl Renderer {
     pub fn new() -> Result<Self> {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
-            .map_err(|e| {
-                anyhow!(
-                    "no GPU adapter ({e}); axiscal renders through Vulkan, on machines without a GPU through Mesa's \
-                     lavapipe: install it with `apt-get install mesa-vulkan-drivers libvulkan1`"
-                )
-            })?;
+        Self::open(&instance, None)
+    }
+
+    /// Opens an adapter of `instance` that can present to `surface` (a window's).
+    pub fn for_surface(instance: &wgpu::Instance, surface: &wgpu::Surface) -> Result<Self> {
+        Self::open(instance, Some(surface))
+    }
+
+    fn open(instance: &wgpu::Instance, surface: Option<&wgpu::Surface>) -> Result<Self> {
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            compatible_surface: surface,
+            ..Default::default()
+        }))
+        .map_err(|e| {
+            anyhow!(
+                "no GPU adapter ({e}); axiscal renders through Vulkan, on machines without a GPU through Mesa's \
+                 lavapipe: install it with `apt-get install mesa-vulkan-drivers libvulkan1`"
+            )
+        })?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("axiscal"),
             required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
@@ -233,65 +276,10 @@ impl Renderer {
             label: Some("mesh.wgsl"),
             source: wgpu::ShaderSource::Wgsl(MESH_SHADER.into()),
         });
-        let depth = Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        });
-        let multisample = wgpu::MultisampleState {
-            count: SAMPLES,
-            ..Default::default()
-        };
-        let instance_attributes = wgpu::vertex_attr_array![
-            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-            6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
-        ];
-        let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-        let mesh_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        let mesh_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("mesh"),
             bind_group_layouts: &[Some(&frame_layout)],
             immediate_size: 0,
-        });
-        let mesh_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("mesh"),
-            layout: Some(&mesh_layout),
-            vertex: wgpu::VertexState {
-                module: &mesh_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &vertex_attributes,
-                    }),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<InstanceData>() as u64,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &instance_attributes,
-                    }),
-                ],
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: depth,
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &mesh_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOUR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
         });
 
         let atlas =
@@ -363,74 +351,276 @@ impl Renderer {
                 bind_group_layouts: &[Some(&overlay_layout)],
                 immediate_size: 0,
             });
-        let overlay_attributes =
-            wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32x4];
-        let overlay_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("overlay"),
-            layout: Some(&overlay_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &overlay_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<OverlayVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &overlay_attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            }),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &overlay_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOUR_FORMAT,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
         let primitives = Primitive::ALL
             .into_iter()
             .map(|p| (p, upload_mesh(&device, &shapes::primitive_mesh(p))))
             .collect();
-        Ok(Renderer {
-            adapter: adapter.get_info(),
+        let renderer = Renderer {
+            adapter,
             device,
             queue,
-            mesh_pipeline,
-            overlay_pipeline,
+            mesh_module,
+            overlay_module,
+            mesh_pipeline_layout,
+            overlay_pipeline_layout,
             frame_layout,
             overlay_layout,
             atlas_view,
             sampler,
             primitives,
             atlas,
-            targets: std::sync::Mutex::new(None),
-        })
+            pipelines: Mutex::new(HashMap::new()),
+            targets: Mutex::new(None),
+        };
+        // Offscreen images are always of this format: build its pipelines now, not mid-frame.
+        renderer.pipelines(COLOUR_FORMAT)?;
+        Ok(renderer)
+    }
+
+    /// The pipelines drawing into `format`, built on first use.
+    fn pipelines(&self, format: wgpu::TextureFormat) -> Result<Arc<Pipelines>> {
+        let mut built = self
+            .pipelines
+            .lock()
+            .map_err(|_| anyhow!("an earlier pipeline build failed midway"))?;
+        if let Some(p) = built.get(&format) {
+            return Ok(p.clone());
+        }
+        let multisample = wgpu::MultisampleState {
+            count: SAMPLES,
+            ..Default::default()
+        };
+        let instance_attributes = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
+        ];
+        let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let mesh = self
+            .device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("mesh"),
+                layout: Some(&self.mesh_pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &self.mesh_module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &vertex_attributes,
+                        }),
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: std::mem::size_of::<InstanceData>() as u64,
+                            step_mode: wgpu::VertexStepMode::Instance,
+                            attributes: &instance_attributes,
+                        }),
+                    ],
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &self.mesh_module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+        let overlay_attributes =
+            wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32x4];
+        let overlay = self
+            .device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("overlay"),
+                layout: Some(&self.overlay_pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &self.overlay_module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<OverlayVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &overlay_attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::Always),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &self.overlay_module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+        let pipelines = Arc::new(Pipelines { mesh, overlay });
+        built.insert(format, pipelines.clone());
+        Ok(pipelines)
     }
 
     /// The adapter in words, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)".
     pub fn adapter(&self) -> String {
-        format!("{} ({:?})", self.adapter.name, self.adapter.backend)
+        let info = self.adapter.get_info();
+        format!("{} ({:?})", info.name, info.backend)
+    }
+
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// What `surface` offers on this renderer's adapter.
+    pub fn surface_capabilities(&self, surface: &wgpu::Surface) -> wgpu::SurfaceCapabilities {
+        surface.get_capabilities(&self.adapter)
+    }
+
+    /// The largest image side the device takes.
+    pub fn max_side(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
     }
 
     /// Draws `scene` as seen by `camera` into a `width` x `height` image.
     pub fn render(&self, scene: &Scene, camera: &Camera, width: u32, height: u32) -> Result<Image> {
-        let max = self.device.limits().max_texture_dimension_2d;
+        let max = self.max_side();
         if width == 0 || height == 0 || width > max || height > max {
             bail!("the image size must be 1 to {max} pixels a side, not {width} x {height}");
         }
+        let data = self.prepare(scene);
+        // Render targets are kept between frames of one size; the lock also keeps two threads
+        // from writing one target at once.
+        let mut cached = self
+            .targets
+            .lock()
+            .map_err(|_| anyhow!("an earlier render failed midway"))?;
+        if cached
+            .as_ref()
+            .is_none_or(|t| t.width != width || t.height != height)
+        {
+            *cached = Some(Targets::new(&self.device, width, height));
+        }
+        let targets = cached.as_ref().expect("created above");
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        self.draw(
+            &mut encoder,
+            &data,
+            scene,
+            camera,
+            &[],
+            &FrameTarget {
+                format: COLOUR_FORMAT,
+                width,
+                height,
+                msaa: &targets.msaa_view,
+                depth: &targets.depth_view,
+                resolve: &targets.resolved_view,
+            },
+        )?;
+        self.read_back(
+            encoder,
+            &targets.resolved,
+            &targets.readback,
+            targets.padded_row,
+        )
+    }
+
+    /// Uploads the items of `scene` once, to be drawn by [`Renderer::draw`] from any camera.
+    pub fn prepare(&self, scene: &Scene) -> DrawData {
+        let mut grouped: std::collections::BTreeMap<Primitive, Vec<InstanceData>> =
+            Default::default();
+        let mut uploaded: HashMap<*const TriangleMesh, Arc<GpuMesh>> = HashMap::new();
+        let mut meshes = Vec::new();
+        for item in &scene.items {
+            let normal = Mat3::from_mat4(item.transform).inverse().transpose();
+            let data = InstanceData {
+                model: item.transform.to_cols_array_2d(),
+                normal: normal.to_cols_array_2d(),
+                colour: item
+                    .colour
+                    .extend(if item.shading == Shading::Lit {
+                        1.0
+                    } else {
+                        0.0
+                    })
+                    .to_array(),
+            };
+            match &item.geometry {
+                Geometry::Primitive(p) => grouped.entry(*p).or_default().push(data),
+                Geometry::Mesh(mesh) => {
+                    let gpu = uploaded
+                        .entry(Arc::as_ptr(mesh))
+                        .or_insert_with(|| Arc::new(upload_mesh(&self.device, mesh)))
+                        .clone();
+                    let instance =
+                        self.device
+                            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                                label: Some("mesh instance"),
+                                contents: bytemuck::bytes_of(&data),
+                                usage: wgpu::BufferUsages::VERTEX,
+                            });
+                    meshes.push((gpu, instance));
+                }
+            }
+        }
+        let instances = grouped
+            .iter()
+            .map(|(p, data)| {
+                let buffer = self
+                    .device
+                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("instances"),
+                        contents: bytemuck::cast_slice(data),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    });
+                (*p, buffer, data.len() as u32)
+            })
+            .collect();
+        DrawData { instances, meshes }
+    }
+
+    /// Records one frame of `data` (prepared from `scene`, whose labels, legend and title are
+    /// drawn over it) seen by `camera`, with the text `panel` at the top right, into `target`.
+    pub fn draw(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        data: &DrawData,
+        scene: &Scene,
+        camera: &Camera,
+        panel: &[PanelLine],
+        target: &FrameTarget,
+    ) -> Result<()> {
+        let pipelines = self.pipelines(target.format)?;
+        let (width, height) = (target.width, target.height);
         let radius = scene_radius(scene, camera);
         let view_proj = camera.view_projection(width, height, radius);
         let light =
@@ -480,54 +670,8 @@ impl Renderer {
                 },
             ],
         });
-
-        // Instances grouped by primitive, in a fixed order so that the same scene always draws
-        // the same way (ties in depth go to the first drawn); user meshes each on their own.
-        let mut grouped: std::collections::BTreeMap<Primitive, Vec<InstanceData>> =
-            Default::default();
-        let mut meshes: Vec<(GpuMesh, wgpu::Buffer)> = Vec::new();
-        for item in &scene.items {
-            let normal = Mat3::from_mat4(item.transform).inverse().transpose();
-            let data = InstanceData {
-                model: item.transform.to_cols_array_2d(),
-                normal: normal.to_cols_array_2d(),
-                colour: item
-                    .colour
-                    .extend(if item.shading == Shading::Lit {
-                        1.0
-                    } else {
-                        0.0
-                    })
-                    .to_array(),
-            };
-            match &item.geometry {
-                Geometry::Primitive(p) => grouped.entry(*p).or_default().push(data),
-                Geometry::Mesh(mesh) => {
-                    let instance =
-                        self.device
-                            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                                label: Some("mesh instance"),
-                                contents: bytemuck::bytes_of(&data),
-                                usage: wgpu::BufferUsages::VERTEX,
-                            });
-                    meshes.push((upload_mesh(&self.device, mesh), instance));
-                }
-            }
-        }
-        let instance_buffers: Vec<(Primitive, wgpu::Buffer, u32)> = grouped
-            .iter()
-            .map(|(p, data)| {
-                let buffer = self
-                    .device
-                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("instances"),
-                        contents: bytemuck::cast_slice(data),
-                        usage: wgpu::BufferUsages::VERTEX,
-                    });
-                (*p, buffer, data.len() as u32)
-            })
-            .collect();
-        let overlay = overlay_vertices(scene, camera, width, height, radius, &self.atlas);
+        let mut overlay = overlay_vertices(scene, camera, width, height, radius, &self.atlas);
+        push_panel(&mut overlay, &self.atlas, panel, width, height);
         let overlay_buffer = (!overlay.is_empty()).then(|| {
             self.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -537,90 +681,77 @@ impl Renderer {
                 })
         });
 
-        // Render targets are kept between frames of one size; the lock also keeps two threads
-        // from writing one target at once.
-        let mut cached = self
-            .targets
-            .lock()
-            .map_err(|_| anyhow!("an earlier render failed midway"))?;
-        if cached
-            .as_ref()
-            .is_none_or(|t| t.width != width || t.height != height)
-        {
-            *cached = Some(Targets::new(&self.device, width, height));
-        }
-        let targets = cached.as_ref().expect("created above");
-        let (msaa_view, resolved_view, depth_view) = (
-            &targets.msaa_view,
-            &targets.resolved_view,
-            &targets.depth_view,
-        );
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
         // The clear colour is linear; the sRGB target encodes it.
         let b = scene.background;
-        let mut encoder = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: msaa_view,
-                    depth_slice: None,
-                    resolve_target: Some(resolved_view),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: b.x as f64,
-                            g: b.y as f64,
-                            b: b.z as f64,
-                            a: b.w as f64,
-                        }),
-                        store: wgpu::StoreOp::Discard,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target.msaa,
+                depth_slice: None,
+                resolve_target: Some(target.resolve),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: b.x as f64,
+                        g: b.y as f64,
+                        b: b.z as f64,
+                        a: b.w as f64,
                     }),
-                    stencil_ops: None,
+                    store: wgpu::StoreOp::Discard,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: target.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
                 }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.mesh_pipeline);
-            pass.set_bind_group(0, &frame_bind_group, &[]);
-            for (primitive, buffer, count) in &instance_buffers {
-                let mesh = &self.primitives[primitive];
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_vertex_buffer(1, buffer.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.count, 0, 0..*count);
-            }
-            for (mesh, instance) in &meshes {
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_vertex_buffer(1, instance.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.count, 0, 0..1);
-            }
-            if let Some(buffer) = &overlay_buffer {
-                pass.set_pipeline(&self.overlay_pipeline);
-                pass.set_bind_group(0, &overlay_bind_group, &[]);
-                pass.set_vertex_buffer(0, buffer.slice(..));
-                pass.draw(0..overlay.len() as u32, 0..1);
-            }
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipelines.mesh);
+        pass.set_bind_group(0, &frame_bind_group, &[]);
+        for (primitive, buffer, count) in &data.instances {
+            let mesh = &self.primitives[primitive];
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, buffer.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, 0..*count);
         }
-        // Read back: rows padded to the copy alignment, stripped after mapping.
-        let row = width * 4;
-        let padded = targets.padded_row;
-        let readback = &targets.readback;
+        for (mesh, instance) in &data.meshes {
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, instance.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, 0..1);
+        }
+        if let Some(buffer) = &overlay_buffer {
+            pass.set_pipeline(&pipelines.overlay);
+            pass.set_bind_group(0, &overlay_bind_group, &[]);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..overlay.len() as u32, 0..1);
+        }
+        Ok(())
+    }
+
+    /// Submits `encoder` with a copy of `texture` (RGBA8 or BGRA8) into `readback` (rows
+    /// `padded_row` bytes apart, the copy alignment) and returns the pixels as RGBA.
+    pub fn read_back(
+        &self,
+        mut encoder: wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+        readback: &wgpu::Buffer,
+        padded_row: u32,
+    ) -> Result<Image> {
+        let (width, height) = (texture.width(), texture.height());
+        let bgra = matches!(
+            texture.format(),
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        );
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &targets.resolved,
+                texture,
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
@@ -629,11 +760,15 @@ impl Renderer {
                 buffer: readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(padded),
+                    bytes_per_row: Some(padded_row),
                     rows_per_image: Some(height),
                 },
             },
-            size,
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
         );
         self.queue.submit([encoder.finish()]);
         let slice = readback.slice(..);
@@ -644,19 +779,58 @@ impl Renderer {
         let mapped = slice
             .get_mapped_range()
             .map_err(|e| anyhow!("cannot read the frame back: {e}"))?;
-        let mut rgba = Vec::with_capacity((row * height) as usize);
+        let row = (width * 4) as usize;
+        let mut rgba = Vec::with_capacity(row * height as usize);
         for y in 0..height {
-            let start = (y * padded) as usize;
-            rgba.extend_from_slice(&mapped[start..start + row as usize]);
+            let start = (y * padded_row) as usize;
+            rgba.extend_from_slice(&mapped[start..start + row]);
         }
         drop(mapped);
         readback.unmap();
+        if bgra {
+            for pixel in rgba.chunks_exact_mut(4) {
+                pixel.swap(0, 2);
+            }
+        }
         Ok(Image {
             width,
             height,
             rgba,
         })
     }
+}
+
+/// Bytes per row of a readback of `width` RGBA8 pixels, padded to the copy alignment.
+pub fn padded_row(width: u32) -> u32 {
+    (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
+/// The multisampled colour and depth textures of a frame.
+pub fn multisampled_views(
+    device: &wgpu::Device,
+    format: wgpu::TextureFormat,
+    width: u32,
+    height: u32,
+) -> (wgpu::TextureView, wgpu::TextureView) {
+    let target = |label, format| {
+        device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: SAMPLES,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default())
+    };
+    (target("msaa colour", format), target("depth", DEPTH_FORMAT))
 }
 
 /// The radius around the camera target that holds the whole scene (for clipping planes).
@@ -849,4 +1023,44 @@ fn overlay_vertices(
         );
     }
     out
+}
+
+/// The text panel at the top right: one line each, on a white backing.
+fn push_panel(
+    out: &mut Vec<OverlayVertex>,
+    atlas: &Atlas,
+    panel: &[PanelLine],
+    width: u32,
+    height: u32,
+) {
+    if panel.is_empty() {
+        return;
+    }
+    // Never below a readable size, even in a small window.
+    let scale = (height as f32 / 1080.0).max(0.6);
+    let size = LEGEND_PX * scale;
+    let line = size * 1.4;
+    let widest = panel
+        .iter()
+        .map(|l| atlas.measure(&l.text, size))
+        .fold(0.0, f32::max);
+    let pad = 12.0 * scale;
+    let x1 = width as f32 - 18.0 * scale;
+    let x0 = (x1 - widest - 2.0 * pad).max(0.0);
+    let y0 = 18.0 * scale;
+    let backing = atlas.solid(
+        [x0, y0],
+        [x1, y0 + line * panel.len() as f32 + 2.0 * pad],
+    );
+    push_quad(out, &backing, [1.0, 1.0, 1.0, 0.9]);
+    for (i, entry) in panel.iter().enumerate() {
+        push_text(
+            out,
+            atlas,
+            &entry.text,
+            [x0 + pad, y0 + pad + line * i as f32],
+            size,
+            entry.colour.extend(1.0).to_array(),
+        );
+    }
 }

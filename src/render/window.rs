@@ -1,0 +1,165 @@
+//! Drawing into a window: a wgpu surface configured for the window's size, with its own
+//! multisampled targets, resolved straight into the surface texture. Frames are the same
+//! [`Renderer::draw`] as offscreen images, so a window shows what `axiscal render` writes.
+
+use anyhow::{Result, anyhow, bail};
+
+use super::{DrawData, FrameTarget, Image, PanelLine, Renderer, multisampled_views, padded_row};
+use crate::scene::{Camera, Scene};
+
+/// A window's surface and the targets of its size.
+pub struct WindowSurface {
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    /// The sRGB format pipelines draw in (the surface's own, or its sRGB view).
+    view_format: wgpu::TextureFormat,
+    /// Whether frames can be copied out of the surface (for screenshots of the window).
+    copyable: bool,
+    msaa: wgpu::TextureView,
+    depth: wgpu::TextureView,
+}
+
+impl WindowSurface {
+    /// Configures `surface` for `width` x `height` on `renderer`'s device.
+    pub fn new(
+        renderer: &Renderer,
+        surface: wgpu::Surface<'static>,
+        width: u32,
+        height: u32,
+    ) -> Result<Self> {
+        let caps = renderer.surface_capabilities(&surface);
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .ok_or_else(|| anyhow!("the window's surface offers no colour format"))?;
+        let view_format = format.add_srgb_suffix();
+        let copyable = caps.usages.contains(wgpu::TextureUsages::COPY_SRC);
+        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        if copyable {
+            usage |= wgpu::TextureUsages::COPY_SRC;
+        }
+        // Fifo is always there; it paces presentation to the display without tearing.
+        let config = wgpu::SurfaceConfiguration {
+            usage,
+            format,
+            color_space: wgpu::SurfaceColorSpace::Auto,
+            width: width.max(1),
+            height: height.max(1),
+            present_mode: wgpu::PresentMode::Fifo,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: if view_format == format {
+                vec![]
+            } else {
+                vec![view_format]
+            },
+        };
+        surface.configure(renderer.device(), &config);
+        let (msaa, depth) =
+            multisampled_views(renderer.device(), view_format, config.width, config.height);
+        Ok(WindowSurface {
+            surface,
+            config,
+            view_format,
+            copyable,
+            msaa,
+            depth,
+        })
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.config.width, self.config.height)
+    }
+
+    /// Follows the window to a new size (a minimised window, 0 x 0, keeps the old one).
+    pub fn resize(&mut self, renderer: &Renderer, width: u32, height: u32) {
+        if width == 0 || height == 0 || (width, height) == self.size() {
+            return;
+        }
+        let max = renderer.max_side();
+        self.config.width = width.min(max);
+        self.config.height = height.min(max);
+        self.surface.configure(renderer.device(), &self.config);
+        (self.msaa, self.depth) = multisampled_views(
+            renderer.device(),
+            self.view_format,
+            self.config.width,
+            self.config.height,
+        );
+    }
+
+    /// Draws and presents one frame. With `capture`, also returns the frame as it was sent to
+    /// the window (`None` where the surface cannot be read back).
+    pub fn present(
+        &mut self,
+        renderer: &Renderer,
+        data: &DrawData,
+        scene: &Scene,
+        camera: &Camera,
+        panel: &[PanelLine],
+        capture: bool,
+    ) -> Result<Option<Image>> {
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface.configure(renderer.device(), &self.config);
+                match self.surface.get_current_texture() {
+                    wgpu::CurrentSurfaceTexture::Success(frame)
+                    | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
+                    _ => bail!("the window's surface cannot be drawn on after reconfiguring it"),
+                }
+            }
+            // Hidden or busy: nothing to show now; the next change redraws.
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(None);
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                bail!("the window's surface refused a frame (a wgpu validation error)")
+            }
+        };
+        let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(self.view_format),
+            ..Default::default()
+        });
+        let (width, height) = self.size();
+        let mut encoder = renderer.device().create_command_encoder(&Default::default());
+        renderer.draw(
+            &mut encoder,
+            data,
+            scene,
+            camera,
+            panel,
+            &FrameTarget {
+                format: self.view_format,
+                width,
+                height,
+                msaa: &self.msaa,
+                depth: &self.depth,
+                resolve: &view,
+            },
+        )?;
+        let image = if capture && self.copyable {
+            let padded = padded_row(width);
+            let readback = renderer.device().create_buffer(&wgpu::BufferDescriptor {
+                label: Some("window readback"),
+                size: (padded * height) as u64,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            Some(renderer.read_back(encoder, &frame.texture, &readback, padded)?)
+        } else {
+            renderer.queue().submit([encoder.finish()]);
+            None
+        };
+        renderer.queue().present(frame);
+        Ok(image)
+    }
+}
