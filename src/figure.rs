@@ -198,6 +198,45 @@ fn report_to_base(report: &Report) -> Option<Isometry3<f64>> {
     )
 }
 
+/// The measured axes (base frame, at the joint angles `home_deg` they were measured at) where
+/// they are at `q_deg`: each joint turns everything after it about its own axis, calibrated
+/// where measured and nominal elsewhere (the product of exponentials over the home axes).
+pub fn moved_axes(
+    model: &RobotModel,
+    home_deg: &[f64],
+    q_deg: &[f64],
+    measured: &[(u32, Line)],
+) -> Vec<(u32, Line)> {
+    let angle = |angles: &[f64], joint: u32| angles.get(joint as usize - 1).copied().unwrap_or(0.0);
+    let nominal_home = model.axes(home_deg);
+    let mut motion = Isometry3::<f64>::identity();
+    let mut moved: Vec<Option<Line>> = vec![None; measured.len()];
+    for (joint, nominal) in &nominal_home {
+        let home_line = match measured.iter().position(|(j, _)| j == joint) {
+            Some(i) => {
+                moved[i] = Some(Line::new(
+                    (motion * Point3::from(measured[i].1.point)).coords,
+                    motion.rotation * measured[i].1.direction,
+                ));
+                measured[i].1
+            }
+            None => *nominal,
+        };
+        let turn = (angle(q_deg, *joint) - angle(home_deg, *joint)).to_radians();
+        if turn != 0.0 {
+            let about = nalgebra::Translation3::from(home_line.point);
+            let rotation = UnitQuaternion::from_scaled_axis(home_line.direction * turn);
+            motion *= about * rotation * about.inverse();
+        }
+    }
+    // Axes of joints the model does not have stay where they were measured.
+    measured
+        .iter()
+        .zip(moved)
+        .map(|((joint, line), moved)| (*joint, moved.unwrap_or(*line)))
+        .collect()
+}
+
 /// The calibrated axis moved `k` times as far from the nominal one as it really is.
 fn exaggerated(nominal: &Line, calibrated: &Line, anchor: &Vector3<f64>, k: f64) -> Line {
     let rotation = UnitQuaternion::rotation_between(&nominal.direction, &calibrated.direction)
@@ -289,12 +328,24 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
         ));
     }
     if let (Some(report), Some(to_base)) = (inputs.report, to_base) {
+        let measured_home: Vec<(u32, Line)> = report
+            .axes
+            .iter()
+            .map(|axis| {
+                let line = Line::new(
+                    (to_base * Point3::from(Vector3::from(axis.point))).coords,
+                    to_base.rotation * Vector3::from(axis.direction),
+                );
+                (axis.joint, line)
+            })
+            .collect();
+        let home = report
+            .nominal
+            .as_ref()
+            .map_or(&[][..], |n| n.home_deg.as_slice());
+        let measured_now = moved_axes(model, home, q, &measured_home);
         let mut calibrated_lines = Vec::new();
-        for axis in &report.axes {
-            let measured = Line::new(
-                (to_base * Point3::from(Vector3::from(axis.point))).coords,
-                to_base.rotation * Vector3::from(axis.direction),
-            );
+        for (axis, (_, measured)) in report.axes.iter().zip(measured_now) {
             let line = match (
                 nominal_axes.iter().find(|(j, _)| *j == axis.joint),
                 joint_origin(axis.joint),
@@ -412,6 +463,7 @@ fn add_markers(scene: &mut Scene, measurements: &Measurements, to_base: &Isometr
                     Shading::Lit,
                     Layer::Markers,
                 );
+                scene.tag_last_with_pose(k);
             }
         }
         for marker in 0..measurements.marker_names.len() {
@@ -446,6 +498,7 @@ fn add_markers(scene: &mut Scene, measurements: &Measurements, to_base: &Isometr
                     Shading::Lit,
                     Layer::Markers,
                 );
+                scene.tag_last_with_pose(0);
             }
         }
     }

@@ -25,4 +25,5 @@ pub mod report;
 pub mod scene;
 pub mod simulate;
 pub mod solver;
+pub mod sources;
 pub mod study;

@@ -22,6 +22,7 @@ use axiscal::render::Renderer;
 use axiscal::report::render_text;
 use axiscal::report::rows_of;
 use axiscal::scene::{Camera as ViewCamera, Layer};
+use axiscal::sources::{SourcePaths, Sources, parse_packages};
 use axiscal::simulate::{
     Camera, Disturbances, MountedUrdf, Protocol, Robot, aid810_nominal, aid810_table2,
     paper_base_pose, perturb, simulate, to_csv,
@@ -86,9 +87,11 @@ struct StudyArgs {
     force: bool,
 }
 
+/// What a figure shows and from where: shared by `render` and `view`.
 #[derive(Args)]
-struct RenderArgs {
-    /// A report from `solve --model` (without one, the robot alone).
+struct SceneArgs {
+    /// A report from `solve --model`, or a folder `axiscal demo` wrote (without one, the robot
+    /// alone).
     report: Option<PathBuf>,
     /// Robot model (URDF); the bundled Motoman AID 810 by default.
     #[arg(long, value_name = "FILE.urdf")]
@@ -107,6 +110,9 @@ struct RenderArgs {
         default_value = "robot,nominal,calibrated,markers,cube,grid,labels"
     )]
     show: Vec<Layer>,
+    /// Only the markers of this measurement pose (0 first) of every joint.
+    #[arg(long, value_name = "K")]
+    pose: Option<usize>,
     /// Camera preset; framed automatically.
     #[arg(long, value_enum, default_value = "iso")]
     camera: View,
@@ -119,16 +125,64 @@ struct RenderArgs {
     /// Vertical field of view, degrees.
     #[arg(long, default_value_t = 35.0)]
     fov: f32,
-    #[arg(long, default_value_t = 1920)]
-    width: u32,
-    #[arg(long, default_value_t = 1080)]
-    height: u32,
     /// Scale each calibrated axis' deviation from its nominal axis by this (the legend says so).
     #[arg(long, default_value_t = 1.0)]
     exaggerate: f64,
     /// Joint angles to draw the robot at (deg, joint 1 first); by default the report's home.
+    /// Measured axes move with the joints; markers stay where they were measured.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...")]
     q_deg: Option<Vec<f64>>,
+}
+
+impl SceneArgs {
+    fn check(&self) -> Result<()> {
+        if !(self.exaggerate.is_finite() && self.exaggerate > 0.0) {
+            bail!(
+                "--exaggerate must be a positive number, not {}",
+                self.exaggerate
+            );
+        }
+        if !(self.fov > 1.0 && self.fov < 170.0) {
+            bail!("--fov must be between 1 and 170 degrees, not {}", self.fov);
+        }
+        Ok(())
+    }
+
+    fn paths(&self) -> Result<SourcePaths> {
+        Ok(SourcePaths {
+            report: self.report.clone(),
+            model: self.model.clone(),
+            measurements: self.measurements.clone(),
+            packages: parse_packages(&self.package_path)?,
+        })
+    }
+
+    /// The camera given by --eye and --target, if they are.
+    fn explicit_camera(&self) -> Result<Option<ViewCamera>> {
+        let (Some(eye), Some(target)) = (&self.eye, &self.target) else {
+            return Ok(None);
+        };
+        let v = |x: &[f32], name: &str| -> Result<glam::Vec3> {
+            <[f32; 3]>::try_from(x)
+                .map(glam::Vec3::from)
+                .map_err(|_| anyhow::anyhow!("{name} takes three numbers"))
+        };
+        Ok(Some(ViewCamera {
+            eye: v(eye, "--eye")?,
+            target: v(target, "--target")?,
+            fov_y_deg: self.fov,
+        }))
+    }
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[arg(long, default_value_t = 1920)]
+    width: u32,
+    #[arg(long, default_value_t = 1080)]
+    height: u32,
     /// A transparent background.
     #[arg(long)]
     transparent: bool,
@@ -136,6 +190,33 @@ struct RenderArgs {
     #[arg(short, long, value_name = "FIG.png")]
     output: PathBuf,
     /// Overwrite an existing output file.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    /// Window width, pixels.
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    /// Window height, pixels.
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Draw this many frames, then exit (for tests and timing; prints the frame rate).
+    #[arg(long, value_name = "N")]
+    frames: Option<u32>,
+    /// With --frames: write the last frame, as the window showed it, to this PNG.
+    #[arg(long, value_name = "FILE.png", requires = "frames")]
+    screenshot: Option<PathBuf>,
+    /// Play the key and mouse events of this file, one a frame, then exit.
+    #[arg(long, value_name = "EVENTS.txt", conflicts_with = "frames")]
+    script: Option<PathBuf>,
+    /// Where the screenshot key (S) writes its numbered PNGs.
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    screenshot_dir: PathBuf,
+    /// Overwrite existing screenshot files named by --screenshot or the script.
     #[arg(long)]
     force: bool,
 }
@@ -742,95 +823,28 @@ fn run_study_command(args: StudyArgs) -> Result<()> {
 
 fn run_render(args: RenderArgs) -> Result<()> {
     refuse_overwrite([args.output.as_path()], args.force)?;
-    if !(args.exaggerate.is_finite() && args.exaggerate > 0.0) {
-        bail!(
-            "--exaggerate must be a positive number, not {}",
-            args.exaggerate
-        );
-    }
-    if !(args.fov > 1.0 && args.fov < 170.0) {
-        bail!("--fov must be between 1 and 170 degrees, not {}", args.fov);
-    }
-    let model = load_urdf_or_bundled(args.model.as_deref())?;
-    let report: Option<axiscal::report::Report> = args
-        .report
-        .as_ref()
-        .map(|path| -> Result<_> {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read the report {}", path.display()))?;
-            serde_json::from_str(&text).with_context(|| {
-                format!(
-                    "{} is not an axiscal report (write one with `axiscal solve -o`)",
-                    path.display()
-                )
-            })
-        })
-        .transpose()?;
-    let measurements_path = args.measurements.clone().or_else(|| {
-        report
-            .as_ref()
-            .map(|r| PathBuf::from(&r.measurements))
-            .filter(|p| p.exists())
-    });
-    let measurements = measurements_path
-        .as_deref()
-        .map(read_measurements)
-        .transpose()?;
-    let q_deg = args.q_deg.clone().unwrap_or_else(|| {
-        report
-            .as_ref()
-            .and_then(|r| r.nominal.as_ref().map(|n| n.home_deg.clone()))
-            .unwrap_or_default()
-    });
-    let packages = args
-        .package_path
-        .iter()
-        .map(|p| match p.split_once('=') {
-            Some((name, dir)) if !name.is_empty() => Ok((name.to_string(), PathBuf::from(dir))),
-            _ => bail!("--package-path takes NAME=DIR, not '{p}'"),
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let library = axiscal::meshes::MeshLibrary::new(
-        &model.source,
-        &packages,
-        std::env::var("ROS_PACKAGE_PATH").ok().as_deref(),
-    );
-    let cube = axiscal::figure::bundled_cube();
-    let (scene, warnings) = axiscal::figure::build(&axiscal::figure::FigureInputs {
-        model: &model,
-        report: report.as_ref(),
-        measurements: measurements.as_ref(),
-        cube: cube.as_ref(),
-        meshes: Some(&library),
-        q_deg,
-        exaggerate: args.exaggerate,
-    });
+    let figure = &args.scene;
+    figure.check()?;
+    let sources = Sources::load(&figure.paths()?)?;
+    let q_deg = figure.q_deg.clone().unwrap_or_else(|| sources.home_deg());
+    let (scene, warnings) = sources.scene(&q_deg, figure.exaggerate);
     for warning in &warnings {
         eprintln!("warning: {warning}");
     }
-    let layers = args.show.clone();
-    let mut scene = scene.filtered(&layers);
+    let mut scene = scene.filtered(&figure.show);
+    if let Some(pose) = figure.pose {
+        scene = scene.only_pose(pose);
+    }
     if args.transparent {
         scene.background.w = 0.0;
     }
-    let camera = match (&args.eye, &args.target) {
-        (Some(eye), Some(target)) => {
-            let v = |x: &[f32], name: &str| -> Result<glam::Vec3> {
-                <[f32; 3]>::try_from(x)
-                    .map(glam::Vec3::from)
-                    .map_err(|_| anyhow::anyhow!("{name} takes three numbers"))
-            };
-            ViewCamera {
-                eye: v(eye, "--eye")?,
-                target: v(target, "--target")?,
-                fov_y_deg: args.fov,
-            }
-        }
-        _ => frame_camera(
+    let camera = match figure.explicit_camera()? {
+        Some(camera) => camera,
+        None => frame_camera(
             &scene,
-            args.camera,
-            &layers,
-            args.fov,
+            figure.camera,
+            &figure.show,
+            figure.fov,
             args.width as f32 / args.height as f32,
         ),
     };

@@ -98,6 +98,9 @@ pub struct Item {
     pub colour: Vec3,
     pub shading: Shading,
     pub layer: Layer,
+    /// The measurement pose (0 first) a marker item belongs to, so that one pose can be shown
+    /// alone; `None` for everything else.
+    pub pose: Option<usize>,
 }
 
 /// Text at a world point (drawn in screen space, offset a little up and right of it), shown
@@ -219,7 +222,37 @@ impl Scene {
             colour,
             shading,
             layer,
+            pose: None,
         });
+    }
+
+    /// Marks the item added last as belonging to measurement pose `pose`.
+    pub fn tag_last_with_pose(&mut self, pose: usize) {
+        if let Some(item) = self.items.last_mut() {
+            item.pose = Some(pose);
+        }
+    }
+
+    /// Only the pose-tagged items of `pose` (untagged items all stay).
+    pub fn only_pose(&self, pose: usize) -> Scene {
+        Scene {
+            items: self
+                .items
+                .iter()
+                .filter(|i| i.pose.is_none_or(|p| p == pose))
+                .cloned()
+                .collect(),
+            ..self.clone()
+        }
+    }
+
+    /// How many measurement poses the items are tagged with.
+    pub fn poses(&self) -> usize {
+        self.items
+            .iter()
+            .filter_map(|i| i.pose)
+            .max()
+            .map_or(0, |p| p + 1)
     }
 
     /// Only what is on the given layers.

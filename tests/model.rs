@@ -169,3 +169,32 @@ fn the_calibration_cube_is_21_inches_with_the_frame_on_its_edges() {
         );
     }
 }
+
+/// Axes measured at one configuration, moved by the product of exponentials, land where the
+/// model's own forward kinematics puts them: exact for the nominal axes, whatever the angles.
+#[test]
+fn measured_axes_follow_the_joints_like_the_forward_kinematics() {
+    let model = load_urdf(&aid810()).expect("the bundled model loads");
+    let home = [5.0, -20.0, 30.0, 10.0, -40.0, 15.0];
+    // Joints 3 to 6 "measured" (here: nominal), 1 and 2 taken from the model.
+    let measured: Vec<_> = model.axes(&home).into_iter().skip(2).collect();
+    for q in [
+        [5.0, -20.0, 30.0, 10.0, -40.0, 15.0],
+        [35.0, 10.0, -60.0, 90.0, 25.0, -170.0],
+        [-120.0, 45.0, 0.0, -30.0, 80.0, 5.0],
+    ] {
+        let moved = axiscal::figure::moved_axes(&model, &home, &q, &measured);
+        let truth = model.axes(&q);
+        for (joint, line) in &moved {
+            let (_, expected) = truth.iter().find(|(j, _)| j == joint).expect("joint");
+            assert!(
+                (line.direction - expected.direction).norm() < 1e-12,
+                "joint {joint} direction at {q:?}"
+            );
+            // The same line: the moved point lies on the model's axis.
+            let offset = line.point - expected.point;
+            let off_axis = offset - expected.direction * offset.dot(&expected.direction);
+            assert!(off_axis.norm() < 1e-9, "joint {joint} point at {q:?}");
+        }
+    }
+}
