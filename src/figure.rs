@@ -271,16 +271,21 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
         Layer::Robot,
     );
 
-    // The ground grid: 4 x 4 m in 0.25 m squares around the base.
+    // The ground grid: 4 x 4 m in 0.25 m squares around the base, each line a flat strip on
+    // the floor. (Thin cylinders across the whole image cost lavapipe half of a frame's time:
+    // hundreds of sliver triangles, each touching every screen tile along its length.)
     for i in -8..=8 {
         let v = i as f32 * 0.25;
-        for (from, to) in [
-            (Vec3::new(v, -2.0, 0.0), Vec3::new(v, 2.0, 0.0)),
-            (Vec3::new(-2.0, v, 0.0), Vec3::new(2.0, v, 0.0)),
+        for (centre, turn) in [
+            (
+                Vec3::new(v, 0.0, 0.0),
+                Quat::from_rotation_z(std::f32::consts::FRAC_PI_2),
+            ),
+            (Vec3::new(0.0, v, 0.0), Quat::IDENTITY),
         ] {
             scene.add(
-                Geometry::Primitive(Primitive::Cylinder),
-                along(from, to, 0.002, true),
+                Geometry::Primitive(Primitive::Cube),
+                Mat4::from_scale_rotation_translation(Vec3::new(4.0, 0.004, 1e-4), turn, centre),
                 GRID,
                 Shading::Flat,
                 Layer::Grid,
@@ -392,7 +397,7 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
                 && (fa - fb).norm() > 0.5
             {
                 scene.add(
-                    Geometry::Primitive(Primitive::Cylinder),
+                    Geometry::Primitive(Primitive::Rod),
                     along(mm_to_m(&fa), mm_to_m(&fb), 0.003, true),
                     PERPENDICULAR,
                     Shading::Flat,
@@ -474,7 +479,7 @@ fn add_markers(scene: &mut Scene, measurements: &Measurements, to_base: &Isometr
                 .collect();
             for w in track.windows(2) {
                 scene.add(
-                    Geometry::Primitive(Primitive::Cylinder),
+                    Geometry::Primitive(Primitive::Rod),
                     along(w[0], w[1], 0.0015, true),
                     Vec3::splat(0.3),
                     Shading::Flat,
@@ -492,7 +497,7 @@ fn add_markers(scene: &mut Scene, measurements: &Measurements, to_base: &Isometr
             let centroid = reference.iter().copied().sum::<Vec3>() / reference.len() as f32;
             for p in &reference {
                 scene.add(
-                    Geometry::Primitive(Primitive::Cylinder),
+                    Geometry::Primitive(Primitive::Rod),
                     along(centroid, *p, 0.003, true),
                     Vec3::splat(0.08),
                     Shading::Lit,

@@ -27,3 +27,4 @@ pub mod simulate;
 pub mod solver;
 pub mod sources;
 pub mod study;
+pub mod viewer;

@@ -22,12 +22,12 @@ use axiscal::render::Renderer;
 use axiscal::report::render_text;
 use axiscal::report::rows_of;
 use axiscal::scene::{Camera as ViewCamera, Layer};
-use axiscal::sources::{SourcePaths, Sources, parse_packages};
 use axiscal::simulate::{
     Camera, Disturbances, MountedUrdf, Protocol, Robot, aid810_nominal, aid810_table2,
     paper_base_pose, perturb, simulate, to_csv,
 };
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
+use axiscal::sources::{SourcePaths, Sources, parse_packages};
 use axiscal::study::{Factor, findings, levels, run_study, software_test, summarize};
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
@@ -58,6 +58,9 @@ enum Command {
     /// Draw the robot with its nominal and calibrated axes, the marker cloud and the calibration
     /// cube to a PNG (offscreen, wgpu).
     Render(RenderArgs),
+    /// A window on the same figure: orbit, pan and zoom, toggle layers, turn joints, take
+    /// screenshots; reloads when the files change. H in the window lists the keys.
+    View(ViewArgs),
     /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
     /// for several marker sets side by side.
     Plan(PlanArgs),
@@ -437,6 +440,7 @@ fn main() -> ExitCode {
         Command::Demo(args) => run_demo_command(args),
         Command::Study(args) => run_study_command(args),
         Command::Render(args) => run_render(args),
+        Command::View(args) => run_view(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -859,4 +863,53 @@ fn run_render(args: RenderArgs) -> Result<()> {
         renderer.adapter()
     );
     Ok(())
+}
+
+fn run_view(args: ViewArgs) -> Result<()> {
+    let figure = &args.scene;
+    figure.check()?;
+    if args.width == 0 || args.height == 0 {
+        bail!(
+            "the window must be at least 1 x 1 pixels, not {} x {}",
+            args.width,
+            args.height
+        );
+    }
+    if let Some(path) = &args.screenshot {
+        refuse_overwrite([path.as_path()], args.force)?;
+    }
+    if args.frames == Some(0) {
+        bail!("--frames must be at least 1");
+    }
+    let script = args
+        .script
+        .as_ref()
+        .map(|path| -> Result<_> {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read the script {}", path.display()))?;
+            Ok(axiscal::viewer::script::parse(&text, path)?)
+        })
+        .transpose()?;
+    if !args.screenshot_dir.is_dir() {
+        bail!(
+            "--screenshot-dir {} is not a folder",
+            args.screenshot_dir.display()
+        );
+    }
+    axiscal::viewer::run(axiscal::viewer::ViewOptions {
+        paths: figure.paths()?,
+        layers: figure.show.clone(),
+        pose: figure.pose,
+        view: figure.camera,
+        camera: figure.explicit_camera()?,
+        fov: figure.fov,
+        exaggerate: figure.exaggerate,
+        q_deg: figure.q_deg.clone(),
+        size: (args.width, args.height),
+        frames: args.frames,
+        screenshot: args.screenshot,
+        script,
+        screenshot_dir: args.screenshot_dir,
+        force: args.force,
+    })
 }

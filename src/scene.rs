@@ -20,6 +20,10 @@ pub enum Primitive {
     SmallSphere,
     /// Base of radius 1 at z = 0, apex at z = 1.
     Cone,
+    /// Radius 1, along z from -0.5 to 0.5, six sides, open: for lines a few pixels thick
+    /// (marker arcs, brackets, common perpendiculars), where a round cylinder's slivers cost
+    /// the rasteriser more than the whole robot.
+    Rod,
 }
 
 impl Primitive {
@@ -27,18 +31,21 @@ impl Primitive {
     pub fn extent(self) -> (Vec3, Vec3) {
         match self {
             Primitive::Cube => (Vec3::splat(-0.5), Vec3::splat(0.5)),
-            Primitive::Cylinder => (Vec3::new(-1.0, -1.0, -0.5), Vec3::new(1.0, 1.0, 0.5)),
+            Primitive::Cylinder | Primitive::Rod => {
+                (Vec3::new(-1.0, -1.0, -0.5), Vec3::new(1.0, 1.0, 0.5))
+            }
             Primitive::Sphere | Primitive::SmallSphere => (Vec3::splat(-1.0), Vec3::splat(1.0)),
             Primitive::Cone => (Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 1.0)),
         }
     }
 
-    pub const ALL: [Primitive; 5] = [
+    pub const ALL: [Primitive; 6] = [
         Primitive::Cube,
         Primitive::Cylinder,
         Primitive::Sphere,
         Primitive::SmallSphere,
         Primitive::Cone,
+        Primitive::Rod,
     ];
 }
 

@@ -150,7 +150,11 @@ struct GpuMesh {
 /// The two pipelines for one colour format: offscreen images are `Rgba8UnormSrgb`, window
 /// surfaces are often `Bgra8UnormSrgb`. Built on first use of a format, then kept.
 struct Pipelines {
+    /// Two-sided, for the user's meshes, whose winding cannot be trusted.
     mesh: wgpu::RenderPipeline,
+    /// Back faces culled, for the unit primitives (wound outward, counter-clockwise): half the
+    /// triangles never reach the rasteriser, which on lavapipe is most of a frame's time.
+    primitive: wgpu::RenderPipeline,
     overlay: wgpu::RenderPipeline,
 }
 
@@ -395,53 +399,56 @@ impl Renderer {
             6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
         ];
         let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-        let mesh = self
-            .device
-            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("mesh"),
-                layout: Some(&self.mesh_pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &self.mesh_module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[
-                        Some(wgpu::VertexBufferLayout {
-                            array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &vertex_attributes,
-                        }),
-                        Some(wgpu::VertexBufferLayout {
-                            array_stride: std::mem::size_of::<InstanceData>() as u64,
-                            step_mode: wgpu::VertexStepMode::Instance,
-                            attributes: &instance_attributes,
-                        }),
-                    ],
-                },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: wgpu::StencilState::default(),
-                    bias: wgpu::DepthBiasState::default(),
-                }),
-                multisample,
-                fragment: Some(wgpu::FragmentState {
-                    module: &self.mesh_module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
+        let mesh_pipeline = |cull_mode| {
+            self.device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some("mesh"),
+                    layout: Some(&self.mesh_pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &self.mesh_module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &[
+                            Some(wgpu::VertexBufferLayout {
+                                array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                                step_mode: wgpu::VertexStepMode::Vertex,
+                                attributes: &vertex_attributes,
+                            }),
+                            Some(wgpu::VertexBufferLayout {
+                                array_stride: std::mem::size_of::<InstanceData>() as u64,
+                                step_mode: wgpu::VertexStepMode::Instance,
+                                attributes: &instance_attributes,
+                            }),
+                        ],
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        cull_mode,
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(true),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: wgpu::StencilState::default(),
+                        bias: wgpu::DepthBiasState::default(),
+                    }),
+                    multisample,
+                    fragment: Some(wgpu::FragmentState {
+                        module: &self.mesh_module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+        };
+        let mesh = mesh_pipeline(None);
+        let primitive = mesh_pipeline(Some(wgpu::Face::Back));
         let overlay_attributes =
             wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32x4];
         let overlay = self
@@ -481,7 +488,11 @@ impl Renderer {
                 multiview_mask: None,
                 cache: None,
             });
-        let pipelines = Arc::new(Pipelines { mesh, overlay });
+        let pipelines = Arc::new(Pipelines {
+            mesh,
+            primitive,
+            overlay,
+        });
         built.insert(format, pipelines.clone());
         Ok(pipelines)
     }
@@ -711,7 +722,7 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&pipelines.mesh);
+        pass.set_pipeline(&pipelines.primitive);
         pass.set_bind_group(0, &frame_bind_group, &[]);
         for (primitive, buffer, count) in &data.instances {
             let mesh = &self.primitives[primitive];
@@ -720,6 +731,7 @@ impl Renderer {
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.count, 0, 0..*count);
         }
+        pass.set_pipeline(&pipelines.mesh);
         for (mesh, instance) in &data.meshes {
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, instance.slice(..));
@@ -1048,10 +1060,7 @@ fn push_panel(
     let x1 = width as f32 - 18.0 * scale;
     let x0 = (x1 - widest - 2.0 * pad).max(0.0);
     let y0 = 18.0 * scale;
-    let backing = atlas.solid(
-        [x0, y0],
-        [x1, y0 + line * panel.len() as f32 + 2.0 * pad],
-    );
+    let backing = atlas.solid([x0, y0], [x1, y0 + line * panel.len() as f32 + 2.0 * pad]);
     push_quad(out, &backing, [1.0, 1.0, 1.0, 0.9]);
     for (i, entry) in panel.iter().enumerate() {
         push_text(

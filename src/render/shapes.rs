@@ -70,6 +70,24 @@ fn sphere(b: &mut Builder, segments: u32, rings: u32) {
     }
 }
 
+/// The side of the unit cylinder, `segments` around.
+fn tube(b: &mut Builder, segments: u32) {
+    let first = b.mesh.positions.len() as u32;
+    for s in 0..segments {
+        let t = s as f32 / segments as f32 * TAU;
+        let (c, sn) = (t.cos(), t.sin());
+        b.vertex([c, sn, -0.5], [c, sn, 0.0]);
+        b.vertex([c, sn, 0.5], [c, sn, 0.0]);
+    }
+    for s in 0..segments {
+        let (a0, a1) = (first + 2 * s, first + 2 * s + 1);
+        let next = (s + 1) % segments;
+        let (b0, b1) = (first + 2 * next, first + 2 * next + 1);
+        b.triangle(a0, b0, b1);
+        b.triangle(a0, b1, a1);
+    }
+}
+
 /// The mesh of a unit primitive (see [`Primitive`] for their extents).
 pub fn primitive_mesh(primitive: Primitive) -> TriangleMesh {
     let mut b = Builder::new();
@@ -102,25 +120,13 @@ pub fn primitive_mesh(primitive: Primitive) -> TriangleMesh {
             }
         }
         Primitive::Cylinder => {
-            let first = b.mesh.positions.len() as u32;
-            for s in 0..SEGMENTS {
-                let t = s as f32 / SEGMENTS as f32 * TAU;
-                let (c, sn) = (t.cos(), t.sin());
-                b.vertex([c, sn, -0.5], [c, sn, 0.0]);
-                b.vertex([c, sn, 0.5], [c, sn, 0.0]);
-            }
-            for s in 0..SEGMENTS {
-                let (a0, a1) = (first + 2 * s, first + 2 * s + 1);
-                let next = (s + 1) % SEGMENTS;
-                let (b0, b1) = (first + 2 * next, first + 2 * next + 1);
-                b.triangle(a0, b0, b1);
-                b.triangle(a0, b1, a1);
-            }
+            tube(&mut b, SEGMENTS);
             b.disc(0.5, 1.0, 1.0);
             b.disc(-0.5, 1.0, -1.0);
         }
+        Primitive::Rod => tube(&mut b, 6),
         Primitive::Sphere => sphere(&mut b, SEGMENTS, RINGS),
-        Primitive::SmallSphere => sphere(&mut b, 10, 5),
+        Primitive::SmallSphere => sphere(&mut b, 8, 4),
         Primitive::Cone => {
             // Side normals tilt up by 45 degrees (radius 1, height 1).
             let k = std::f32::consts::FRAC_1_SQRT_2;

@@ -130,7 +130,9 @@ impl WindowSurface {
             ..Default::default()
         });
         let (width, height) = self.size();
-        let mut encoder = renderer.device().create_command_encoder(&Default::default());
+        let mut encoder = renderer
+            .device()
+            .create_command_encoder(&Default::default());
         renderer.draw(
             &mut encoder,
             data,
