@@ -1,5 +1,6 @@
 //! The renderer on this machine's driver (lavapipe on the project's machines): one full-HD
-//! frame of the demo scene with 4x MSAA, rendered and read back.
+//! frame of the demo scene with 4x MSAA, rendered and read back, and one of the viewer's
+//! default window size.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -42,6 +43,13 @@ fn demo_frame(c: &mut Criterion) {
         b.iter(|| {
             renderer
                 .render(black_box(&scene), &camera, 1920, 1080)
+                .expect("renders")
+        })
+    });
+    group.bench_function("demo_scene_1280x720_msaa4_readback", |b| {
+        b.iter(|| {
+            renderer
+                .render(black_box(&scene), &camera, 1280, 720)
                 .expect("renders")
         })
     });

@@ -41,14 +41,22 @@ impl WindowSurface {
         if copyable {
             usage |= wgpu::TextureUsages::COPY_SRC;
         }
-        // Fifo is always there; it paces presentation to the display without tearing.
+        // Mailbox where offered: no tearing, and a present never waits on the compositor. With
+        // Fifo, a Wayland compositor that stops sending frame callbacks (an idle or locked
+        // screen, a hidden window) blocks the present, and with it the whole event loop.
+        // Frames are drawn on demand, so nothing is lost by not pacing them to the display.
+        let present_mode = if caps.present_modes.contains(&wgpu::PresentMode::Mailbox) {
+            wgpu::PresentMode::Mailbox
+        } else {
+            wgpu::PresentMode::Fifo
+        };
         let config = wgpu::SurfaceConfiguration {
             usage,
             format,
             color_space: wgpu::SurfaceColorSpace::Auto,
             width: width.max(1),
             height: height.max(1),
-            present_mode: wgpu::PresentMode::Fifo,
+            present_mode,
             desired_maximum_frame_latency: 2,
             alpha_mode: caps
                 .alpha_modes
@@ -72,6 +80,11 @@ impl WindowSurface {
             msaa,
             depth,
         })
+    }
+
+    /// How frames reach the screen, e.g. "Mailbox".
+    pub fn present_mode(&self) -> wgpu::PresentMode {
+        self.config.present_mode
     }
 
     pub fn size(&self) -> (u32, u32) {

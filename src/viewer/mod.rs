@@ -120,6 +120,7 @@ struct App {
     waiting: u32,
     frames_drawn: u32,
     frame_ends: Vec<Instant>,
+    title: String,
 }
 
 impl App {
@@ -176,6 +177,7 @@ impl App {
             waiting: 0,
             frames_drawn: 0,
             frame_ends: Vec::new(),
+            title: String::new(),
         };
         app.rebuild();
         app.state.camera = match app.options.camera {
@@ -228,7 +230,8 @@ impl App {
         self.update_title();
     }
 
-    fn update_title(&self) {
+    /// Sets the title bar to the report and the state, when that changed (not on every drag).
+    fn update_title(&mut self) {
         if let Some(gpu) = &self.gpu {
             let name = self
                 .sources
@@ -239,11 +242,15 @@ impl App {
                     n.to_string_lossy().into_owned()
                 });
             let status = self.state.status();
-            gpu.window.set_title(&if status.is_empty() {
+            let title = if status.is_empty() {
                 format!("axiscal view: {name}")
             } else {
                 format!("axiscal view: {name} ({status})")
-            });
+            };
+            if title != self.title {
+                gpu.window.set_title(&title);
+                self.title = title;
+            }
         }
     }
 
@@ -383,11 +390,7 @@ impl App {
                 text: "reload failed (the last good files are shown):".into(),
                 colour: ALERT,
             });
-            for line in error.lines().take(4) {
-                let mut text: String = line.chars().take(90).collect();
-                if line.chars().count() > 90 {
-                    text.push_str("...");
-                }
+            for text in wrap(error, 80).into_iter().take(6) {
                 lines.push(PanelLine {
                     text,
                     colour: ALERT,
@@ -537,7 +540,10 @@ impl App {
         if let Some(error) = self.failure {
             return Err(error);
         }
-        if self.automated() && self.frame_ends.len() > 2 {
+        if !self.automated() {
+            // Frames come on demand here: their count shows what drew, a rate would not.
+            println!("drew {} frames", self.frames_drawn);
+        } else if self.frame_ends.len() > 2 {
             // From the end of the first frame: device start and first-use costs are not frames.
             let mut gaps: Vec<f64> = self
                 .frame_ends
@@ -581,6 +587,13 @@ impl App {
         let size = window.inner_size();
         let surface = WindowSurface::new(&renderer, surface, size.width, size.height)?;
         self.state.size = surface.size();
+        println!(
+            "{} x {} window on {}, {:?} presentation; press H for the keys",
+            self.state.size.0,
+            self.state.size.1,
+            renderer.adapter(),
+            surface.present_mode()
+        );
         self.gpu = Some(Gpu {
             surface,
             renderer,
@@ -590,6 +603,25 @@ impl App {
         self.request_redraw();
         Ok(())
     }
+}
+
+/// `text` broken into lines of at most about `width` characters, at spaces.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    for paragraph in text.lines() {
+        let mut line = String::new();
+        for word in paragraph.split_whitespace() {
+            if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+                lines.push(std::mem::take(&mut line));
+            }
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+        lines.push(line);
+    }
+    lines
 }
 
 /// `arg` as one word for a POSIX shell.

@@ -1,0 +1,445 @@
+//! `axiscal view` in a real window: on an X server (Xvfb) and on a Wayland compositor
+//! (weston's headless backend), each started by the test. The window's own frames are read
+//! back from its swapchain and compared with `axiscal render` for the same camera and size.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::mpsc;
+use std::time::Duration;
+
+/// The largest mean FLIP error allowed between a window's frame and `render`'s PNG. They are
+/// the same draw into a different surface format, so they agree to rounding.
+const SAME_PICTURE_FLIP: f32 = 0.005;
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A display server for one test, stopped when dropped.
+struct Display {
+    server: Child,
+    env: Vec<(&'static str, String)>,
+    _runtime: Option<tempfile::TempDir>,
+}
+
+impl Display {
+    /// Xvfb on a display number it picks itself.
+    fn x11() -> Display {
+        let mut server = Command::new("Xvfb")
+            .args([
+                "-displayfd",
+                "1",
+                "-screen",
+                "0",
+                "1920x1080x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("Xvfb runs (install it with `bash .ci/setup`, Debian's package xvfb)");
+        let mut line = String::new();
+        BufReader::new(server.stdout.take().expect("piped"))
+            .read_line(&mut line)
+            .expect("Xvfb names its display");
+        let number: u32 = line.trim().parse().expect("a display number");
+        Display {
+            server,
+            env: vec![("DISPLAY", format!(":{number}"))],
+            _runtime: None,
+        }
+    }
+
+    /// weston with its headless backend, in a runtime folder of its own.
+    fn wayland() -> Display {
+        let runtime = tempfile::tempdir().expect("temp dir");
+        let mut permissions = std::fs::metadata(runtime.path())
+            .expect("exists")
+            .permissions();
+        std::os::unix::fs::PermissionsExt::set_mode(&mut permissions, 0o700);
+        std::fs::set_permissions(runtime.path(), permissions).expect("chmod");
+        let server = Command::new("weston")
+            .args([
+                "--backend=headless-backend.so",
+                "--socket=axiscal-test",
+                "--width=1920",
+                "--height=1080",
+                "--idle-time=0",
+            ])
+            .env("XDG_RUNTIME_DIR", runtime.path())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("weston runs (install it with `bash .ci/setup`, Debian's package weston)");
+        let socket = runtime.path().join("axiscal-test");
+        for _ in 0..200 {
+            if socket.exists() {
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(25));
+        }
+        assert!(socket.exists(), "weston did not open its socket");
+        Display {
+            server,
+            env: vec![
+                ("WAYLAND_DISPLAY", "axiscal-test".to_string()),
+                ("XDG_RUNTIME_DIR", runtime.path().display().to_string()),
+            ],
+            _runtime: Some(runtime),
+        }
+    }
+
+    /// `axiscal` with this display and no other.
+    fn axiscal(&self) -> Command {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_axiscal"));
+        command
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("WAYLAND_SOCKET");
+        for (name, value) in &self.env {
+            command.env(name, value);
+        }
+        command
+    }
+}
+
+impl Drop for Display {
+    fn drop(&mut self) {
+        let _ = self.server.kill();
+        let _ = self.server.wait();
+    }
+}
+
+/// A report of the bundled measurements, solved against the bundled model.
+fn report(dir: &Path) -> PathBuf {
+    let report = dir.join("report.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["solve", "tests/data/aid810_wrist.csv", "--model"])
+        .arg("models/motoman_aid810.urdf")
+        .arg("-o")
+        .arg(&report)
+        .output()
+        .expect("solve runs");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    report
+}
+
+fn succeeded(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        out.status.code(),
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+    text(&out.stdout)
+}
+
+/// The arguments of the `axiscal render` line the viewer printed (after "axiscal render"),
+/// with the output redirected to `output`.
+fn render_arguments(stdout: &str, output: &Path) -> Vec<String> {
+    let line = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("the same figure: axiscal render "))
+        .unwrap_or_else(|| panic!("no render command in: {stdout}"));
+    let mut words: Vec<String> = line.split_whitespace().map(str::to_string).collect();
+    let o = words.iter().position(|w| w == "-o").expect("an -o");
+    words[o + 1] = output.display().to_string();
+    words
+}
+
+fn argument<'a>(words: &'a [String], flag: &str) -> &'a str {
+    let i = words
+        .iter()
+        .position(|w| w == flag)
+        .unwrap_or_else(|| panic!("no {flag}"));
+    &words[i + 1]
+}
+
+fn vec3(words: &[String], flag: &str) -> glam::Vec3 {
+    let v: Vec<f32> = argument(words, flag)
+        .split(',')
+        .map(|x| x.parse().expect("a number"))
+        .collect();
+    glam::Vec3::new(v[0], v[1], v[2])
+}
+
+fn rgb(image: &image::RgbaImage) -> Vec<u8> {
+    image.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+/// Mean FLIP error between two PNGs of one size.
+fn flip(a: &Path, b: &Path) -> f32 {
+    let a = image::open(a).expect("a PNG").to_rgba8();
+    let b = image::open(b).expect("a PNG").to_rgba8();
+    assert_eq!(a.dimensions(), b.dimensions());
+    let (w, h) = a.dimensions();
+    let error = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(&a)),
+        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(&b)),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    );
+    nv_flip::FlipPool::from_image(&error).mean()
+}
+
+/// How many pixels are close to `colour` (sRGB), within `tolerance` a channel.
+fn pixels_near(path: &Path, colour: [u8; 3], tolerance: u8) -> usize {
+    image::open(path)
+        .expect("a PNG")
+        .to_rgb8()
+        .pixels()
+        .filter(|p| (0..3).all(|c| p[c].abs_diff(colour[c]) <= tolerance))
+        .count()
+}
+
+/// The nominal axes' purple as the renderer writes it (linear 0.3, 0.04, 0.55, flat).
+const NOMINAL_SRGB: [u8; 3] = [149, 56, 196];
+
+fn window_matches_render(display: Display) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let frame = dir.path().join("window.png");
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--frames", "3", "--width", "640", "--height", "360"])
+        .arg("--screenshot")
+        .arg(&frame)
+        .output()
+        .expect("the viewer runs");
+    let stdout = succeeded(&out);
+    assert!(stdout.contains("640 x 360 window on"), "{stdout}");
+    assert!(stdout.contains("drew 3 frames at 640 x 360"), "{stdout}");
+    let png = image::open(&frame).expect("the window's frame").to_rgba8();
+    assert_eq!(png.dimensions(), (640, 360));
+    assert!(
+        pixels_near(&frame, NOMINAL_SRGB, 6) > 50,
+        "nominal axes drawn"
+    );
+
+    let rendered = dir.path().join("render.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("render")
+        .args(render_arguments(&stdout, &rendered))
+        .output()
+        .expect("render runs");
+    succeeded(&out);
+    let error = flip(&frame, &rendered);
+    assert!(
+        error <= SAME_PICTURE_FLIP,
+        "the window's frame and render's PNG differ: mean FLIP {error}"
+    );
+    // Nothing is overwritten without --force.
+    let again = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--frames", "1", "--screenshot"])
+        .arg(&frame)
+        .output()
+        .expect("runs");
+    assert_eq!(again.status.code(), Some(1));
+    assert!(
+        text(&again.stderr).contains("--force"),
+        "{}",
+        text(&again.stderr)
+    );
+}
+
+#[test]
+fn an_x11_window_shows_what_render_writes() {
+    window_matches_render(Display::x11());
+}
+
+#[test]
+fn a_wayland_window_shows_what_render_writes() {
+    window_matches_render(Display::wayland());
+}
+
+#[test]
+fn scripted_input_orbits_toggles_a_layer_and_screenshots() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    // First the starting view, for the camera it starts from.
+    let start = dir.path().join("start.png");
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--frames", "1", "--width", "800", "--height", "450"])
+        .arg("--screenshot")
+        .arg(&start)
+        .output()
+        .expect("runs");
+    let start_args = render_arguments(&succeeded(&out), &start);
+    let script = dir.path().join("orbit.txt");
+    std::fs::write(
+        &script,
+        "# three key presses and a drag: 30 degrees about z\n\
+         key right\nkey right\nkey right\n\
+         drag left -50 0\n\
+         key n          # hide the nominal axes\n\
+         wait 1\n\
+         screenshot orbited.png\n\
+         key s          # the screenshot key: render's PNG, numbered\n",
+    )
+    .expect("write");
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--width", "800", "--height", "450", "--script"])
+        .arg(&script)
+        .arg("--screenshot-dir")
+        .arg(dir.path())
+        .output()
+        .expect("runs");
+    let stdout = succeeded(&out);
+    let numbered = dir.path().join("axiscal-view-001.png");
+    assert!(stdout.contains(&format!("screenshot written to {}", numbered.display())));
+    let orbited = dir.path().join("orbited.png");
+    let words = render_arguments(&stdout, &orbited);
+    // The camera turned 30 degrees about the vertical through the target, no further.
+    let target = vec3(&words, "--target");
+    assert!((target - vec3(&start_args, "--target")).length() < 1e-5);
+    let (a, b) = (
+        vec3(&start_args, "--eye") - target,
+        vec3(&words, "--eye") - target,
+    );
+    let turn = (b.y.atan2(b.x) - a.y.atan2(a.x)).to_degrees();
+    assert!((turn - 30.0).abs() < 0.01, "turned {turn} degrees");
+    assert!((a.length() - b.length()).abs() < 1e-4 && (a.z - b.z).abs() < 1e-4);
+    assert!(!argument(&words, "--show").contains("nominal"));
+    // The nominal purple is gone from the window, there before.
+    assert!(pixels_near(&start, NOMINAL_SRGB, 6) > 50);
+    assert_eq!(pixels_near(&orbited, NOMINAL_SRGB, 6), 0);
+    let rendered = dir.path().join("render.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("render")
+        .args(render_arguments(&stdout, &rendered))
+        .output()
+        .expect("render runs");
+    succeeded(&out);
+    let error = flip(&orbited, &rendered);
+    assert!(error <= SAME_PICTURE_FLIP, "mean FLIP {error}");
+    let error = flip(&numbered, &rendered);
+    assert!(error <= SAME_PICTURE_FLIP, "mean FLIP {error}");
+    // A bad script is refused before any window opens, with its line.
+    std::fs::write(&script, "key right\ndrag left ten 0\n").expect("write");
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg("--script")
+        .arg(&script)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("orbit.txt:2:") && stderr.contains("'ten' is not a number"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_viewer_reloads_when_the_report_changes_and_survives_a_broken_one() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let good = std::fs::read_to_string(&report).expect("read");
+    let mut viewer = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--frames", "1000000", "--width", "320", "--height", "180"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let lines = |stream: Box<dyn std::io::Read + Send>, sender: mpsc::Sender<String>| {
+        std::thread::spawn(move || {
+            for line in BufReader::new(stream).lines().map_while(Result::ok) {
+                if sender.send(line).is_err() {
+                    break;
+                }
+            }
+        })
+    };
+    let (sender, received) = mpsc::channel();
+    lines(
+        Box::new(viewer.stdout.take().expect("piped")),
+        sender.clone(),
+    );
+    lines(Box::new(viewer.stderr.take().expect("piped")), sender);
+    let wait_for = |wanted: &str| {
+        loop {
+            match received.recv_timeout(Duration::from_secs(30)) {
+                Ok(line) if line.contains(wanted) => return,
+                Ok(_) => {}
+                Err(_) => panic!("the viewer never said '{wanted}'"),
+            }
+        }
+    };
+    wait_for("window on");
+    // Another method's report, written in place the way an editor would.
+    std::fs::write(
+        &report,
+        good.replace("\"method\": \"ml\"", "\"method\": \"kabsch\""),
+    )
+    .expect("write");
+    wait_for("reloaded");
+    std::fs::write(&report, "{ not json").expect("write");
+    wait_for("reload failed");
+    std::fs::write(&report, &good).expect("write");
+    wait_for("the files are right again");
+    assert!(
+        viewer.try_wait().expect("status").is_none(),
+        "still running"
+    );
+    let _ = viewer.kill();
+    let _ = viewer.wait();
+}
+
+#[test]
+fn without_a_display_the_viewer_says_what_to_do() {
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["view", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("no display")
+            && stderr.contains("xvfb-run")
+            && stderr.contains("axiscal render"),
+        "{stderr}"
+    );
+    // A display that is named but not there.
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["view", "--frames", "1"])
+        .env("DISPLAY", ":4242")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("cannot open the display") && stderr.contains(":4242"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

@@ -1,0 +1,273 @@
+//! The viewer's keys and mouse, without a window: each input's effect on the camera and the
+//! figure, checked against the geometry it promises; and the scripted-input format.
+
+use std::path::Path;
+
+use axiscal::figure::View;
+use axiscal::scene::{Camera, Layer};
+use axiscal::viewer::controls::{Button, Effect, Input, Key, ViewState};
+use axiscal::viewer::script::{Step, parse};
+use glam::Vec3;
+
+fn state() -> ViewState {
+    ViewState {
+        camera: Camera {
+            eye: Vec3::new(3.0, -4.0, 2.5),
+            target: Vec3::new(0.4, 0.1, 0.9),
+            fov_y_deg: 35.0,
+        },
+        size: (1280, 720),
+        layers: Layer::ALL.to_vec(),
+        pose: None,
+        poses: 3,
+        exaggerate: 1.0,
+        q_deg: vec![0.0, 0.0, 0.0, 0.0, 30.0, 0.0],
+        home_deg: vec![0.0, 0.0, 0.0, 0.0, 30.0, 0.0],
+        joint: 0,
+        help: false,
+    }
+}
+
+fn key(name: &str) -> Input {
+    Input::Key {
+        key: Key::from_name(name).expect("a known key"),
+        shift: false,
+    }
+}
+
+fn shifted(name: &str) -> Input {
+    Input::Key {
+        key: Key::from_name(name).expect("a known key"),
+        shift: true,
+    }
+}
+
+/// Azimuth about z and elevation of the eye seen from the target, degrees.
+fn angles(camera: &Camera) -> (f32, f32, f32) {
+    let d = camera.eye - camera.target;
+    (
+        d.y.atan2(d.x).to_degrees(),
+        (d.z / d.length()).asin().to_degrees(),
+        d.length(),
+    )
+}
+
+#[test]
+fn arrows_and_left_drags_orbit_about_the_target() {
+    let mut s = state();
+    let (az0, el0, d0) = angles(&s.camera);
+    for _ in 0..3 {
+        assert_eq!(s.apply(key("right")), Effect::Redraw);
+    }
+    // Dragging 50 px to the left turns the other way from dragging right: +15 degrees.
+    s.apply(Input::Drag {
+        button: Button::Left,
+        dx: -50.0,
+        dy: 0.0,
+    });
+    let (az, el, d) = angles(&s.camera);
+    assert!((az - az0 - 30.0).abs() < 1e-3, "azimuth {az0} -> {az}");
+    assert!((el - el0).abs() < 1e-3 && (d - d0).abs() < 1e-4);
+    assert_eq!(s.camera.target, state().camera.target);
+    s.apply(key("up"));
+    let (_, el, _) = angles(&s.camera);
+    assert!((el - el0 - 5.0).abs() < 1e-3);
+    // Never over the pole, where the azimuth would flip.
+    for _ in 0..40 {
+        s.apply(key("up"));
+    }
+    let (_, el, d) = angles(&s.camera);
+    assert!((el - 89.0).abs() < 1e-3 && (d - d0).abs() < 1e-4, "{el}");
+}
+
+#[test]
+fn a_pan_moves_the_target_with_the_cursor() {
+    let mut s = state();
+    let before = s.camera;
+    let (w, h) = s.size;
+    s.apply(Input::Drag {
+        button: Button::Right,
+        dx: 80.0,
+        dy: -30.0,
+    });
+    // The old target, seen by the moved camera, is where the cursor took it.
+    let (x, y) = s
+        .camera
+        .project(before.target, w, h, 5.0)
+        .expect("in front");
+    assert!(
+        (x - (w as f32 / 2.0 + 80.0)).abs() < 0.05,
+        "x {x}, wanted {}",
+        w as f32 / 2.0 + 80.0
+    );
+    assert!((y - (h as f32 / 2.0 - 30.0)).abs() < 0.05, "y {y}");
+    assert!(((s.camera.eye - s.camera.target) - (before.eye - before.target)).length() < 1e-5);
+    // Shift+arrow pans by 5% of the height; middle drags pan like right drags.
+    let mut t = state();
+    t.apply(shifted("left"));
+    let mut u = state();
+    u.apply(Input::Drag {
+        button: Button::Middle,
+        dx: 36.0,
+        dy: 0.0,
+    });
+    assert!((t.camera.target - u.camera.target).length() < 1e-5);
+}
+
+#[test]
+fn the_wheel_and_plus_minus_zoom_towards_the_target() {
+    let mut s = state();
+    let (_, _, d0) = angles(&s.camera);
+    s.apply(Input::Scroll { lines: 2.0 });
+    let (_, _, d) = angles(&s.camera);
+    assert!((d - d0 * 0.81).abs() < 1e-4);
+    s.apply(key("-"));
+    s.apply(key("-"));
+    let (_, _, d) = angles(&s.camera);
+    assert!((d - d0).abs() < 1e-4);
+    assert_eq!(s.camera.target, state().camera.target);
+}
+
+#[test]
+fn letters_toggle_layers_and_digits_pick_presets() {
+    let mut s = state();
+    assert_eq!(s.apply(key("n")), Effect::Refilter);
+    assert!(!s.layers.contains(&Layer::Nominal));
+    assert_eq!(s.apply(key("N")), Effect::Refilter);
+    assert!(s.layers.contains(&Layer::Nominal));
+    for (name, layer) in [
+        ("r", Layer::Robot),
+        ("c", Layer::Calibrated),
+        ("m", Layer::Markers),
+        ("b", Layer::Cube),
+        ("g", Layer::Grid),
+        ("l", Layer::Labels),
+    ] {
+        s.apply(key(name));
+        assert!(!s.layers.contains(&layer), "{name}");
+    }
+    assert!(s.layers == [Layer::Nominal]);
+    for (digit, view) in [
+        ("1", View::Iso),
+        ("2", View::Front),
+        ("3", View::Side),
+        ("4", View::Top),
+        ("5", View::Wrist),
+    ] {
+        assert_eq!(s.apply(key(digit)), Effect::Frame(view));
+    }
+}
+
+#[test]
+fn poses_cycle_through_one_at_a_time_and_back_to_all() {
+    let mut s = state();
+    let mut seen = Vec::new();
+    for _ in 0..4 {
+        assert_eq!(s.apply(key(".")), Effect::Refilter);
+        seen.push(s.pose);
+    }
+    assert_eq!(seen, [Some(0), Some(1), Some(2), None]);
+    s.apply(key(","));
+    assert_eq!(s.pose, Some(2));
+    let mut none = state();
+    none.poses = 0;
+    assert_eq!(none.apply(key(".")), Effect::None);
+}
+
+#[test]
+fn exaggeration_doubles_and_halves_between_one_and_ten_thousand() {
+    let mut s = state();
+    assert_eq!(s.apply(key("[")), Effect::None);
+    for _ in 0..20 {
+        s.apply(key("]"));
+    }
+    assert_eq!(s.exaggerate, 1e4);
+    assert_eq!(s.apply(key("]")), Effect::None);
+    s.exaggerate = 8.0;
+    assert_eq!(s.apply(key("[")), Effect::Rebuild);
+    assert_eq!(s.exaggerate, 4.0);
+}
+
+#[test]
+fn joints_are_selected_and_turned_and_go_home() {
+    let mut s = state();
+    assert_eq!(s.apply(shifted("j")), Effect::Redraw);
+    assert_eq!(s.joint, 5);
+    s.apply(key("j"));
+    s.apply(key("j"));
+    assert_eq!(s.joint, 1);
+    assert_eq!(s.apply(key("pageup")), Effect::Rebuild);
+    s.apply(shifted("pagedown"));
+    assert!((s.q_deg[1] - 4.5).abs() < 1e-12);
+    // Angles wrap at +-180.
+    s.q_deg[1] = 178.0;
+    s.apply(key("pageup"));
+    assert!((s.q_deg[1] + 177.0).abs() < 1e-12);
+    assert!(s.status().contains("J2 -177.0 deg"), "{}", s.status());
+    assert_eq!(s.apply(key("home")), Effect::Rebuild);
+    assert_eq!(s.q_deg, s.home_deg);
+    assert_eq!(s.apply(key("home")), Effect::None);
+}
+
+#[test]
+fn help_screenshot_and_quit_keys() {
+    let mut s = state();
+    assert_eq!(s.apply(key("h")), Effect::Redraw);
+    assert!(s.help);
+    assert_eq!(s.apply(key("f1")), Effect::Redraw);
+    assert!(!s.help);
+    assert_eq!(s.apply(key("s")), Effect::Screenshot);
+    assert_eq!(s.apply(key("f12")), Effect::Screenshot);
+    assert_eq!(s.apply(key("q")), Effect::Quit);
+    assert_eq!(s.apply(key("escape")), Effect::Quit);
+    assert_eq!(s.apply(key("z")), Effect::None);
+}
+
+#[test]
+fn scripts_parse_and_bad_lines_say_where() {
+    let path = Path::new("/scripts/orbit.txt");
+    let steps = parse(
+        "# orbit, hide the nominal axes, screenshot\n\
+         key right\n\
+         key j shift   # previous joint\n\
+         drag left -50 12.5\n\
+         scroll -1\n\
+         wait 2\n\
+         \n\
+         screenshot shot.png\n",
+        path,
+    )
+    .expect("a valid script");
+    assert_eq!(
+        steps,
+        [
+            Step::Input(key("right")),
+            Step::Input(shifted("j")),
+            Step::Input(Input::Drag {
+                button: Button::Left,
+                dx: -50.0,
+                dy: 12.5
+            }),
+            Step::Input(Input::Scroll { lines: -1.0 }),
+            Step::Wait(2),
+            Step::Screenshot("/scripts/shot.png".into()),
+        ]
+    );
+    for (text, line, says) in [
+        ("key right\nkey wat\n", 2, "'wat' is not a key"),
+        ("drag left 10\n", 1, "DY"),
+        ("drag sideways 1 2\n", 1, "not a mouse button"),
+        ("\n\nscroll lots\n", 3, "'lots' is not a number"),
+        ("teleport 1 2 3\n", 1, "not a script command"),
+        ("key a ctrl\n", 1, "only 'shift'"),
+        ("wait 1 2\n", 1, "one word too many"),
+        ("screenshot\n", 1, "needs a file"),
+    ] {
+        let error = parse(text, path).expect_err(text).to_string();
+        assert!(
+            error.starts_with(&format!("/scripts/orbit.txt:{line}: ")) && error.contains(says),
+            "{text:?} gave: {error}"
+        );
+        assert!(error.contains("hint:"), "{error}");
+    }
+}
