@@ -93,7 +93,12 @@ impl Display {
 
     /// `axiscal` with this display and no other.
     fn axiscal(&self) -> Command {
-        let mut command = Command::new(env!("CARGO_BIN_EXE_axiscal"));
+        self.command_on(env!("CARGO_BIN_EXE_axiscal"))
+    }
+
+    /// Any program with this display and no other.
+    fn command_on(&self, program: &str) -> Command {
+        let mut command = Command::new(program);
         command
             .current_dir(env!("CARGO_MANIFEST_DIR"))
             .env_remove("DISPLAY")
@@ -442,4 +447,100 @@ fn without_a_display_the_viewer_says_what_to_do() {
         "{stderr}"
     );
     assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// Real X11 input (xdotool through the XTEST extension, as a keyboard and mouse would give it):
+/// the keys reach the controls, and an idle window draws nothing.
+#[test]
+fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args([
+            "--frames",
+            "1",
+            "--width",
+            "640",
+            "--height",
+            "360",
+            "--screenshot",
+        ])
+        .arg(dir.path().join("start.png"))
+        .output()
+        .expect("runs");
+    let start = render_arguments(&succeeded(&out), &dir.path().join("x.png"));
+    let mut viewer = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--width", "640", "--height", "360", "--screenshot-dir"])
+        .arg(dir.path())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let mut stdout = BufReader::new(viewer.stdout.take().expect("piped"));
+    let mut line = String::new();
+    while !line.contains("window on") {
+        line.clear();
+        assert!(
+            stdout.read_line(&mut line).expect("reads") > 0,
+            "the viewer ended before opening its window"
+        );
+    }
+    let xdotool = |args: &[&str]| {
+        let out =
+            display.command_on("xdotool").args(args).output().expect(
+                "xdotool runs (install it with `bash .ci/setup`, Debian's package xdotool)",
+            );
+        assert!(
+            out.status.success(),
+            "xdotool {args:?}: {}",
+            text(&out.stderr)
+        );
+        text(&out.stdout)
+    };
+    let window = xdotool(&["search", "--sync", "--name", "axiscal view"]);
+    let window = window.lines().next().expect("the window").to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    // A second of nothing: no frame may be drawn for it.
+    std::thread::sleep(Duration::from_secs(1));
+    xdotool(&["key", "--delay", "150", "Right", "Right", "n"]);
+    // A 40-pixel drag to the right with the left button: 12 degrees back.
+    xdotool(&["mousemove", "--window", &window, "320", "180"]);
+    std::thread::sleep(Duration::from_millis(150));
+    xdotool(&["mousedown", "1"]);
+    xdotool(&["mousemove_relative", "--", "40", "0"]);
+    xdotool(&["mouseup", "1"]);
+    std::thread::sleep(Duration::from_millis(150));
+    xdotool(&["key", "--delay", "150", "s", "q"]);
+    let status = viewer.wait().expect("exits");
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut stdout, &mut rest).expect("reads");
+    assert!(status.success(), "{rest}");
+    let words = render_arguments(&rest, &dir.path().join("x.png"));
+    assert!(!argument(&words, "--show").contains("nominal"), "{rest}");
+    let target = vec3(&words, "--target");
+    let (a, b) = (
+        vec3(&start, "--eye") - target,
+        vec3(&words, "--eye") - target,
+    );
+    let turn = (b.y.atan2(b.x) - a.y.atan2(a.x)).to_degrees();
+    assert!((turn + 2.0).abs() < 0.01, "turned {turn} degrees: {rest}");
+    assert!(dir.path().join("axiscal-view-001.png").exists());
+    // The first frame or two, then one for each of Right, Right, n and the drag; moving the
+    // mouse without a button, s and q draw nothing.
+    let frames: u32 = rest
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("drew ")?
+                .strip_suffix(" frames")?
+                .parse()
+                .ok()
+        })
+        .unwrap_or_else(|| panic!("no frame count in {rest}"));
+    assert!((5..=6).contains(&frames), "drew {frames} frames");
 }
