@@ -277,3 +277,88 @@ mod figures {
         );
     }
 }
+
+/// Primitives are drawn with back faces culled, so every triangle must face outward: its
+/// winding (counter-clockwise seen from outside) agrees with its vertex normals and points
+/// away from the shape's centre.
+#[test]
+fn every_primitive_triangle_is_wound_outward() {
+    for primitive in Primitive::ALL {
+        let mesh = axiscal::render::shapes::primitive_mesh(primitive);
+        let (lo, hi) = primitive.extent();
+        let centre = (lo + hi) * 0.5;
+        let mut checked = 0;
+        for t in mesh.indices.chunks_exact(3) {
+            let p = |i: u32| Vec3::from(mesh.positions[i as usize]);
+            let n = |i: u32| Vec3::from(mesh.normals[i as usize]);
+            let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
+            let face = (b - a).cross(c - a);
+            if face.length() < 1e-7 {
+                continue; // a sphere's pole: nothing to rasterise
+            }
+            let centroid = (a + b + c) / 3.0;
+            assert!(
+                face.dot(n(t[0]) + n(t[1]) + n(t[2])) > 0.0,
+                "{primitive:?}: a triangle winds against its normals"
+            );
+            assert!(
+                face.dot(centroid - centre) > 0.0,
+                "{primitive:?}: a triangle faces inward"
+            );
+            checked += 1;
+        }
+        assert!(checked >= 12, "{primitive:?}: {checked} triangles");
+    }
+}
+
+/// `--pose K` and the viewer's pose keys: only pose K's markers (and its bracket) stay, with
+/// every arc and everything off the markers layer.
+#[test]
+fn one_pose_keeps_its_markers_and_everything_else() {
+    use axiscal::sources::{SourcePaths, Sources};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = axiscal::model::load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
+    let measurements =
+        axiscal::measurements::read_measurements(&root.join("tests/data/aid810_wrist.csv"))
+            .expect("data");
+    let report = axiscal::calibrate::calibrate(
+        &measurements,
+        axiscal::calibrate::Method::Kabsch,
+        Some(&model),
+        &Default::default(),
+    )
+    .expect("solves");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("report.json");
+    std::fs::write(&path, serde_json::to_string(&report).expect("json")).expect("write");
+    let sources = Sources::load(&SourcePaths {
+        report: Some(dir.path().to_path_buf()),
+        measurements: Some(root.join("tests/data/aid810_wrist.csv")),
+        ..Default::default()
+    })
+    .expect("loads a folder with a report.json");
+    let (scene, _) = sources.scene(&sources.home_deg(), 1.0);
+    let spheres = |s: &Scene| {
+        s.items
+            .iter()
+            .filter(|i| i.geometry == Geometry::Primitive(Primitive::SmallSphere))
+            .count()
+    };
+    // 4 joints x 7 poses x 5 markers; 6 steps per joint.
+    assert_eq!(scene.poses(), 7);
+    assert_eq!(spheres(&scene), 4 * 7 * 5);
+    let one = scene.only_pose(3);
+    assert_eq!(spheres(&one), 4 * 5);
+    assert!(one.items.iter().all(|i| i.pose.is_none_or(|p| p == 3)));
+    let untagged = |s: &Scene| s.items.iter().filter(|i| i.pose.is_none()).count();
+    assert_eq!(untagged(&one), untagged(&scene));
+    // The bracket belongs to the reference pose.
+    let brackets = |s: &Scene| {
+        s.items
+            .iter()
+            .filter(|i| i.pose == Some(0) && i.geometry == Geometry::Primitive(Primitive::Rod))
+            .count()
+    };
+    assert_eq!(brackets(&scene.only_pose(0)), 4 * 5);
+    assert_eq!(brackets(&one), 0);
+}

@@ -516,6 +516,9 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
     xdotool(&["mousemove_relative", "--", "40", "0"]);
     xdotool(&["mouseup", "1"]);
     std::thread::sleep(Duration::from_millis(150));
+    // The window made larger: the surface follows, and so does the screenshot key's size.
+    xdotool(&["windowsize", "--sync", &window, "800", "450"]);
+    std::thread::sleep(Duration::from_millis(300));
     xdotool(&["key", "--delay", "150", "s", "q"]);
     let status = viewer.wait().expect("exits");
     let mut rest = String::new();
@@ -530,9 +533,11 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
     );
     let turn = (b.y.atan2(b.x) - a.y.atan2(a.x)).to_degrees();
     assert!((turn + 2.0).abs() < 0.01, "turned {turn} degrees: {rest}");
-    assert!(dir.path().join("axiscal-view-001.png").exists());
-    // The first frame or two, then one for each of Right, Right, n and the drag; moving the
-    // mouse without a button, s and q draw nothing.
+    let screenshot = image::open(dir.path().join("axiscal-view-001.png")).expect("a PNG");
+    assert_eq!((screenshot.width(), screenshot.height()), (800, 450));
+    assert_eq!(argument(&words, "--width"), "800");
+    // The first frame or two, then one for each of Right, Right, n, the drag and the resize;
+    // moving the mouse without a button, s and q draw nothing.
     let frames: u32 = rest
         .lines()
         .find_map(|l| {
@@ -542,5 +547,5 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
                 .ok()
         })
         .unwrap_or_else(|| panic!("no frame count in {rest}"));
-    assert!((5..=6).contains(&frames), "drew {frames} frames");
+    assert!((6..=7).contains(&frames), "drew {frames} frames");
 }
