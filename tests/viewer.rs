@@ -201,6 +201,46 @@ fn pixels_near(path: &Path, colour: [u8; 3], tolerance: u8) -> usize {
         .count()
 }
 
+/// Draws `frames` frames of `report` at `size` on `display`, the last written to `png`;
+/// returns what the viewer printed.
+fn window_frame(
+    display: &Display,
+    report: &Path,
+    frames: u32,
+    (width, height): (u32, u32),
+    png: &Path,
+) -> String {
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(report)
+        .args(["--frames", &frames.to_string()])
+        .args([
+            "--width",
+            &width.to_string(),
+            "--height",
+            &height.to_string(),
+        ])
+        .arg("--screenshot")
+        .arg(png)
+        .output()
+        .expect("the viewer runs");
+    succeeded(&out)
+}
+
+/// Runs the `axiscal render` command the viewer printed, into `png`, and returns the mean
+/// FLIP error between `shown` (what the viewer wrote) and it.
+fn flip_against_render(stdout: &str, shown: &Path, png: &Path) -> f32 {
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("render")
+        .args(render_arguments(stdout, png))
+        .output()
+        .expect("render runs");
+    succeeded(&out);
+    flip(shown, png)
+}
+
 /// The nominal axes' purple as the renderer writes it (linear 0.3, 0.04, 0.55, flat).
 const NOMINAL_SRGB: [u8; 3] = [149, 56, 196];
 
@@ -208,16 +248,7 @@ fn window_matches_render(display: Display) {
     let dir = tempfile::tempdir().expect("temp dir");
     let report = report(dir.path());
     let frame = dir.path().join("window.png");
-    let out = display
-        .axiscal()
-        .arg("view")
-        .arg(&report)
-        .args(["--frames", "3", "--width", "640", "--height", "360"])
-        .arg("--screenshot")
-        .arg(&frame)
-        .output()
-        .expect("the viewer runs");
-    let stdout = succeeded(&out);
+    let stdout = window_frame(&display, &report, 3, (640, 360), &frame);
     assert!(stdout.contains("640 x 360 window on"), "{stdout}");
     assert!(stdout.contains("drew 3 frames at 640 x 360"), "{stdout}");
     let png = image::open(&frame).expect("the window's frame").to_rgba8();
@@ -227,15 +258,7 @@ fn window_matches_render(display: Display) {
         "nominal axes drawn"
     );
 
-    let rendered = dir.path().join("render.png");
-    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("render")
-        .args(render_arguments(&stdout, &rendered))
-        .output()
-        .expect("render runs");
-    succeeded(&out);
-    let error = flip(&frame, &rendered);
+    let error = flip_against_render(&stdout, &frame, &dir.path().join("render.png"));
     assert!(
         error <= SAME_PICTURE_FLIP,
         "the window's frame and render's PNG differ: mean FLIP {error}"
@@ -274,16 +297,10 @@ fn scripted_input_orbits_toggles_a_layer_and_screenshots() {
     let report = report(dir.path());
     // First the starting view, for the camera it starts from.
     let start = dir.path().join("start.png");
-    let out = display
-        .axiscal()
-        .arg("view")
-        .arg(&report)
-        .args(["--frames", "1", "--width", "800", "--height", "450"])
-        .arg("--screenshot")
-        .arg(&start)
-        .output()
-        .expect("runs");
-    let start_args = render_arguments(&succeeded(&out), &start);
+    let start_args = render_arguments(
+        &window_frame(&display, &report, 1, (800, 450), &start),
+        &start,
+    );
     let script = dir.path().join("orbit.txt");
     std::fs::write(
         &script,
@@ -326,14 +343,7 @@ fn scripted_input_orbits_toggles_a_layer_and_screenshots() {
     assert!(pixels_near(&start, NOMINAL_SRGB, 6) > 50);
     assert_eq!(pixels_near(&orbited, NOMINAL_SRGB, 6), 0);
     let rendered = dir.path().join("render.png");
-    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("render")
-        .args(render_arguments(&stdout, &rendered))
-        .output()
-        .expect("render runs");
-    succeeded(&out);
-    let error = flip(&orbited, &rendered);
+    let error = flip_against_render(&stdout, &orbited, &rendered);
     assert!(error <= SAME_PICTURE_FLIP, "mean FLIP {error}");
     let error = flip(&numbered, &rendered);
     assert!(error <= SAME_PICTURE_FLIP, "mean FLIP {error}");
@@ -456,23 +466,11 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
     let display = Display::x11();
     let dir = tempfile::tempdir().expect("temp dir");
     let report = report(dir.path());
-    let out = display
-        .axiscal()
-        .arg("view")
-        .arg(&report)
-        .args([
-            "--frames",
-            "1",
-            "--width",
-            "640",
-            "--height",
-            "360",
-            "--screenshot",
-        ])
-        .arg(dir.path().join("start.png"))
-        .output()
-        .expect("runs");
-    let start = render_arguments(&succeeded(&out), &dir.path().join("x.png"));
+    let first = dir.path().join("start.png");
+    let start = render_arguments(
+        &window_frame(&display, &report, 1, (640, 360), &first),
+        &first,
+    );
     let mut viewer = display
         .axiscal()
         .arg("view")
