@@ -7,6 +7,14 @@ use anyhow::{Result, anyhow, bail};
 use super::{DrawData, FrameTarget, Image, PanelLine, Renderer, multisampled_views, padded_row};
 use crate::scene::{Camera, Scene};
 
+/// What became of a frame.
+pub enum Presented {
+    /// On screen; with its pixels when a capture was asked for and the surface can be read.
+    Shown(Option<Image>),
+    /// Not drawn: the window is hidden or the compositor is busy. Draw again later.
+    Skipped,
+}
+
 /// A window's surface and the targets of its size.
 pub struct WindowSurface {
     surface: wgpu::Surface<'static>,
@@ -109,7 +117,7 @@ impl WindowSurface {
     }
 
     /// Draws and presents one frame. With `capture`, also returns the frame as it was sent to
-    /// the window (`None` where the surface cannot be read back).
+    /// the window (where the surface can be read back).
     pub fn present(
         &mut self,
         renderer: &Renderer,
@@ -118,7 +126,7 @@ impl WindowSurface {
         camera: &Camera,
         panel: &[PanelLine],
         capture: bool,
-    ) -> Result<Option<Image>> {
+    ) -> Result<Presented> {
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame)
             | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
@@ -132,7 +140,7 @@ impl WindowSurface {
             }
             // Hidden or busy: nothing to show now; the next change redraws.
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                return Ok(None);
+                return Ok(Presented::Skipped);
             }
             wgpu::CurrentSurfaceTexture::Validation => {
                 bail!("the window's surface refused a frame (a wgpu validation error)")
@@ -175,6 +183,6 @@ impl WindowSurface {
             None
         };
         renderer.queue().present(frame);
-        Ok(image)
+        Ok(Presented::Shown(image))
     }
 }

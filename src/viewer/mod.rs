@@ -20,7 +20,7 @@ use winit::window::{Window, WindowId};
 
 use crate::figure::{View, frame_camera};
 use crate::output::write_atomic;
-use crate::render::window::WindowSurface;
+use crate::render::window::{Presented, WindowSurface};
 use crate::render::{DrawData, Image, PanelLine, Renderer};
 use crate::scene::{Camera, Layer, Scene};
 use crate::sources::{SourcePaths, Sources, Stamp, stamp};
@@ -495,7 +495,7 @@ impl App {
         if let Some(path) = &capture {
             crate::output::refuse_overwrite([path.as_path()], self.options.force)?;
         }
-        let image = gpu.surface.present(
+        let presented = gpu.surface.present(
             &gpu.renderer,
             draw,
             &self.shown,
@@ -503,6 +503,16 @@ impl App {
             &panel,
             capture.is_some(),
         )?;
+        let Presented::Shown(image) = presented else {
+            // Nothing reached the window: a script's screenshot waits for the next frame.
+            if let (Some(path), false) = (capture, last_frame) {
+                self.steps.push_front(Step::Screenshot(path));
+            }
+            if self.automated() {
+                self.request_redraw();
+            }
+            return Ok(());
+        };
         self.frames_drawn += 1;
         self.frame_ends.push(Instant::now());
         if let Some(path) = capture {
@@ -543,7 +553,7 @@ impl App {
         if !self.automated() {
             // Frames come on demand here: their count shows what drew, a rate would not.
             println!("drew {} frames", self.frames_drawn);
-        } else if self.frame_ends.len() > 2 {
+        } else if self.frame_ends.len() >= 2 {
             // From the end of the first frame: device start and first-use costs are not frames.
             let mut gaps: Vec<f64> = self
                 .frame_ends
