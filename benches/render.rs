@@ -3,37 +3,17 @@
 //! default window size.
 
 use std::hint::black_box;
-use std::path::Path;
 
-use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
-use axiscal::figure::{FigureInputs, View, build, bundled_cube, frame_camera};
-use axiscal::measurements::read_measurements;
-use axiscal::model::load_urdf;
+use axiscal::figure::{View, frame_camera};
 use axiscal::render::Renderer;
 use axiscal::scene::Layer;
 use criterion::{Criterion, criterion_group, criterion_main};
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 fn demo_frame(c: &mut Criterion) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let model = load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
-    let measurements = read_measurements(&root.join("tests/data/aid810_wrist.csv")).expect("data");
-    let report = calibrate(
-        &measurements,
-        Method::Ml,
-        Some(&model),
-        &CalibrationOptions::default(),
-    )
-    .expect("solves");
-    let cube = bundled_cube();
-    let (mut scene, _) = build(&FigureInputs {
-        model: &model,
-        report: Some(&report),
-        measurements: Some(&measurements),
-        cube: cube.as_ref(),
-        meshes: None,
-        q_deg: report.nominal.as_ref().expect("nominal").home_deg.clone(),
-        exaggerate: 1.0,
-    });
+    let mut scene = common::demo().scene(1.0);
     scene.title = Some("Motoman AID 810: nominal and calibrated joint axes".to_string());
     let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0, 16.0 / 9.0);
     let renderer = Renderer::new().expect("a Vulkan adapter");

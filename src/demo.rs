@@ -179,11 +179,7 @@ pub fn demo_figures(
     use crate::scene::Layer;
     let renderer = crate::render::Renderer::new()?;
     let cube = bundled_cube();
-    let home = report
-        .nominal
-        .as_ref()
-        .map(|n| n.home_deg.clone())
-        .unwrap_or_default();
+    let home = report.home_deg().to_vec();
     let scene_for = |exaggerate: f64| {
         build(&FigureInputs {
             model,

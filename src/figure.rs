@@ -344,11 +344,7 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<String>) {
                 (axis.joint, line)
             })
             .collect();
-        let home = report
-            .nominal
-            .as_ref()
-            .map_or(&[][..], |n| n.home_deg.as_slice());
-        let measured_now = moved_axes(model, home, q, &measured_home);
+        let measured_now = moved_axes(model, report.home_deg(), q, &measured_home);
         let mut calibrated_lines = Vec::new();
         for (axis, (_, measured)) in report.axes.iter().zip(measured_now) {
             let line = match (

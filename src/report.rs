@@ -257,6 +257,13 @@ impl From<&AxisEstimate> for AxisReport {
     }
 }
 
+impl Report {
+    /// The joint angles (deg, joint 1 first) the axes were measured at; none without a model.
+    pub fn home_deg(&self) -> &[f64] {
+        self.nominal.as_ref().map_or(&[], |n| n.home_deg.as_slice())
+    }
+}
+
 impl ReportOptions {
     pub fn new(solve: &SolveOptions, dh: &crate::dh::DhOptions) -> Self {
         ReportOptions {

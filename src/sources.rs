@@ -109,12 +109,18 @@ impl Sources {
         })
     }
 
-    /// The joint angles the report was measured at (none without a report).
+    /// `angles` (deg, joint 1 first) as one angle per joint of the model: missing ones 0,
+    /// extra ones dropped.
+    pub fn per_joint(&self, angles: &[f64]) -> Vec<f64> {
+        (0..self.model.chain.len())
+            .map(|i| angles.get(i).copied().unwrap_or(0.0))
+            .collect()
+    }
+
+    /// The joint angles the report was measured at, one per joint of the model (all 0 without
+    /// a report).
     pub fn home_deg(&self) -> Vec<f64> {
-        self.report
-            .as_ref()
-            .and_then(|r| r.nominal.as_ref().map(|n| n.home_deg.clone()))
-            .unwrap_or_default()
+        self.per_joint(self.report.as_ref().map_or(&[], |r| r.home_deg()))
     }
 
     /// The whole figure at joint angles `q_deg` with deviations scaled by `exaggerate`, and

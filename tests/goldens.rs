@@ -9,12 +9,13 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
-use axiscal::figure::{FigureInputs, View, build, bundled_cube, frame_camera};
-use axiscal::measurements::read_measurements;
+mod common;
+
+use axiscal::figure::{FigureInputs, View, build, frame_camera};
 use axiscal::model::load_urdf;
 use axiscal::render::{Image, Renderer};
-use axiscal::scene::{Layer, Scene};
+use axiscal::scene::Layer;
+use common::demo;
 
 const WIDTH: u32 = 800;
 const HEIGHT: u32 = 450;
@@ -27,39 +28,6 @@ fn renderer() -> &'static Renderer {
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The demo's scene for an exaggeration factor.
-fn demo_scene(exaggerate: f64) -> Scene {
-    static INPUTS: OnceLock<(
-        axiscal::model::RobotModel,
-        axiscal::report::Report,
-        axiscal::measurements::Measurements,
-    )> = OnceLock::new();
-    let (model, report, measurements) = INPUTS.get_or_init(|| {
-        let model = load_urdf(&root().join("models/motoman_aid810.urdf")).expect("model");
-        let measurements =
-            read_measurements(&root().join("tests/data/aid810_wrist.csv")).expect("data");
-        let report = calibrate(
-            &measurements,
-            Method::Ml,
-            Some(&model),
-            &CalibrationOptions::default(),
-        )
-        .expect("solves");
-        (model, report, measurements)
-    });
-    let cube = bundled_cube();
-    build(&FigureInputs {
-        model,
-        report: Some(report),
-        measurements: Some(measurements),
-        cube: cube.as_ref(),
-        meshes: None,
-        q_deg: report.nominal.as_ref().expect("nominal").home_deg.clone(),
-        exaggerate,
-    })
-    .0
 }
 
 fn rgb(image: &Image) -> Vec<u8> {
@@ -119,7 +87,7 @@ fn check(name: &str, image: &Image, threshold: f32) {
 
 #[test]
 fn demo_arm() {
-    let scene = demo_scene(1.0);
+    let scene = demo().scene(1.0);
     let camera = frame_camera(
         &scene,
         View::Iso,
@@ -138,7 +106,7 @@ fn demo_arm() {
 
 #[test]
 fn demo_wrist_exaggerated() {
-    let scene = demo_scene(10.0);
+    let scene = demo().scene(10.0);
     let camera = frame_camera(
         &scene,
         View::Wrist,
@@ -193,7 +161,7 @@ fn a_different_image_fails_the_comparison() {
             "arm golden missing"
         );
     };
-    let scene = demo_scene(10.0);
+    let scene = demo().scene(10.0);
     let camera = frame_camera(
         &scene,
         View::Wrist,

@@ -2,6 +2,8 @@
 
 use std::sync::OnceLock;
 
+mod common;
+
 use axiscal::render::{Image, Renderer};
 use axiscal::scene::{Camera, Geometry, Layer, LegendEntry, Primitive, Scene, Shading, along};
 use glam::{Mat4, Vec3};
@@ -108,57 +110,11 @@ fn projected_points_show_their_items_colour() {
 
 mod figures {
     use super::*;
-    use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
-    use axiscal::figure::{
-        CALIBRATED, FigureInputs, NOMINAL, View, build, bundled_cube, frame_camera,
-    };
-    use axiscal::measurements::read_measurements;
-    use axiscal::model::load_urdf;
-    use axiscal::report::Report;
-    use std::path::Path;
-
-    struct Fixture {
-        model: axiscal::model::RobotModel,
-        report: Report,
-        measurements: axiscal::measurements::Measurements,
-        cube: urdf_rs::Robot,
-    }
-
-    fn fixture() -> &'static Fixture {
-        static FIXTURE: OnceLock<Fixture> = OnceLock::new();
-        FIXTURE.get_or_init(|| {
-            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-            let model = load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
-            let measurements =
-                read_measurements(&root.join("tests/data/aid810_wrist.csv")).expect("data");
-            let report = calibrate(
-                &measurements,
-                Method::Ml,
-                Some(&model),
-                &CalibrationOptions::default(),
-            )
-            .expect("solves");
-            Fixture {
-                model,
-                report,
-                measurements,
-                cube: bundled_cube().expect("cube"),
-            }
-        })
-    }
+    use crate::common::demo;
+    use axiscal::figure::{CALIBRATED, NOMINAL, View, frame_camera};
 
     fn figure(exaggerate: f64) -> Scene {
-        let f = fixture();
-        build(&FigureInputs {
-            model: &f.model,
-            report: Some(&f.report),
-            measurements: Some(&f.measurements),
-            cube: Some(&f.cube),
-            meshes: None,
-            q_deg: f.report.nominal.as_ref().expect("nominal").home_deg.clone(),
-            exaggerate,
-        })
-        .0
+        demo().scene(exaggerate)
     }
 
     const ALL: [Layer; 7] = Layer::ALL;
@@ -181,11 +137,8 @@ mod figures {
         let (w, h) = (800, 600);
         let image = render(&scene, &camera, w, h);
         let radius = axiscal::render::scene_radius(&scene, &camera);
-        let f = fixture();
-        for (joint, line) in f
-            .model
-            .axes(&f.report.nominal.as_ref().expect("nominal").home_deg)
-        {
+        let f = demo();
+        for (joint, line) in f.model.axes(f.report.home_deg()) {
             // A point on the shaft, 150 mm out from the joint origin.
             let p = (line.point + line.direction * 150.0) * 1e-3;
             let (x, y) = camera
@@ -201,7 +154,7 @@ mod figures {
 
     #[test]
     fn markers_and_cube_corner_are_drawn_where_they_are() {
-        let f = fixture();
+        let f = demo();
         let scene = figure(1.0).filtered(&[Layer::Markers, Layer::Cube]);
         let camera = frame_camera(&scene, View::Iso, &ALL, 35.0, 4.0 / 3.0);
         let (w, h) = (800, 600);

@@ -359,7 +359,7 @@ impl Renderer {
             .into_iter()
             .map(|p| (p, upload_mesh(&device, &shapes::primitive_mesh(p))))
             .collect();
-        let renderer = Renderer {
+        Ok(Renderer {
             adapter,
             device,
             queue,
@@ -375,10 +375,7 @@ impl Renderer {
             atlas,
             pipelines: Mutex::new(HashMap::new()),
             targets: Mutex::new(None),
-        };
-        // Offscreen images are always of this format: build its pipelines now, not mid-frame.
-        renderer.pipelines(COLOUR_FORMAT)?;
-        Ok(renderer)
+        })
     }
 
     /// The pipelines drawing into `format`, built on first use.

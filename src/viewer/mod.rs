@@ -125,8 +125,11 @@ struct App {
 
 impl App {
     fn new(options: ViewOptions, sources: Sources, display: OwnedDisplayHandle) -> Self {
-        let home = sources.home_deg();
-        let q_deg = options.q_deg.clone().unwrap_or_else(|| home.clone());
+        let home_deg = sources.home_deg();
+        let q_deg = options
+            .q_deg
+            .as_ref()
+            .map_or_else(|| home_deg.clone(), |q| sources.per_joint(q));
         let state = ViewState {
             camera: Camera {
                 eye: Vec3::ONE,
@@ -139,12 +142,8 @@ impl App {
             poses: 0,
             exaggerate: options.exaggerate,
             // Every joint of the model can be turned, measured or not.
-            q_deg: (0..sources.model.chain.len())
-                .map(|i| q_deg.get(i).copied().unwrap_or(0.0))
-                .collect(),
-            home_deg: (0..sources.model.chain.len())
-                .map(|i| home.get(i).copied().unwrap_or(0.0))
-                .collect(),
+            q_deg,
+            home_deg,
             joint: 0,
             help: false,
         };
@@ -430,10 +429,7 @@ impl App {
                         self.watched.push((file, s));
                     }
                 }
-                let home = self.sources.home_deg();
-                self.state.home_deg = (0..self.state.q_deg.len())
-                    .map(|i| home.get(i).copied().unwrap_or(0.0))
-                    .collect();
+                self.state.home_deg = self.sources.home_deg();
                 self.rebuild();
                 println!(
                     "reloaded{}",
