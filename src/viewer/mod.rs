@@ -429,7 +429,13 @@ impl App {
                         self.watched.push((file, s));
                     }
                 }
+                // A changed model may have other joints: keep the angles of those it still has.
                 self.state.home_deg = self.sources.home_deg();
+                self.state.q_deg = self.sources.per_joint(&self.state.q_deg);
+                self.state.joint = self
+                    .state
+                    .joint
+                    .min(self.state.q_deg.len().saturating_sub(1));
                 self.rebuild();
                 println!(
                     "reloaded{}",
