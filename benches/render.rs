@@ -4,9 +4,9 @@
 
 use std::hint::black_box;
 
-use axiscal::figure::{View, frame_camera};
+use axiscal::figure::framing::{View, frame_camera};
+use axiscal::figure::scene::Layer;
 use axiscal::render::Renderer;
-use axiscal::scene::Layer;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 #[path = "../tests/common/mod.rs"]

@@ -3,17 +3,14 @@
 use std::hint::black_box;
 use std::path::Path;
 
-use axiscal::measurements::{Measurements, parse_measurements};
-use axiscal::montecarlo::{Scenario, run_trials};
-use axiscal::simulate::{
-    Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, to_csv,
-};
+use axiscal::experiment::montecarlo::{Scenario, run_trials};
+use axiscal::experiment::paper;
+use axiscal::experiment::simulate::{Disturbances, Noise, Protocol, simulate, to_csv};
+use axiscal::io::measurements::{Measurements, parse_measurements};
 use axiscal::solver::checks::centred;
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::per_pose::fit_rotation;
-use axiscal::solver::{
-    Estimator, MlOptions, RotationEstimator, SolveOptions, solve, solve_per_pose,
-};
+use axiscal::solver::{Estimator, MlOptions, RotationEstimator, SolveOptions, solve};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Rotation3, Unit, Vector3};
 
@@ -35,14 +32,14 @@ fn six_joint_csv(samples: usize) -> String {
     let markers = twelve_markers();
     let protocol = Protocol {
         joints: vec![1, 2, 3, 4, 5, 6],
-        ..Protocol::paper_wrist()
+        ..paper::protocol()
     };
     let rows = simulate(
-        &aid810_table2(),
-        &paper_base_pose(),
+        &Scenario::paper().robot,
+        &paper::measurement_from_base(),
         &markers,
         &protocol,
-        &Camera {
+        &Noise {
             sigma_mm: 0.3,
             samples,
         },
@@ -120,15 +117,12 @@ fn whole_dataset(c: &mut Criterion) {
             parse_measurements(black_box(csv.as_bytes()), Path::new("bench.csv")).expect("valid")
         })
     });
+    let axes_only = SolveOptions {
+        uncertainties: false,
+        ..options
+    };
     group.bench_function("paper_axes_only", |b| {
-        b.iter(|| {
-            solve_per_pose(
-                black_box(&m),
-                RotationEstimator::LeastSquaresPolar,
-                &options,
-            )
-            .expect("solvable")
-        })
+        b.iter(|| solve(black_box(&m), paper, &axes_only).expect("solvable"))
     });
     group.bench_function("paper_with_uncertainty", |b| {
         b.iter(|| solve(black_box(&m), paper, &options).expect("solvable"))
@@ -148,7 +142,7 @@ fn maximum_likelihood(c: &mut Criterion) {
         markers: twelve_markers(),
         protocol: Protocol {
             joints: vec![1, 2, 3, 4, 5, 6],
-            ..Protocol::paper_wrist()
+            ..paper::protocol()
         },
         ..Scenario::paper()
     };

@@ -1,30 +1,45 @@
 //! axiscal: calibrates the joint axes of robot arms from 3D marker measurements.
 //!
-//! Data flow one way: [`measurements`] -> [`solver`] -> [`dh`] -> [`report`]. The numeric core
-//! (`measurements`, `solver`, `dh`, `kinematics`) uses nalgebra in f64 and knows nothing of
-//! files' presentation or of rendering.
+//! Data flows one way, and the modules are its stages:
+//!
+//! - [`io`]: measurements in (the measurement CSV, marker sets), files out atomically;
+//! - [`solver`]: the numeric core, marker measurements to joint axes with uncertainties;
+//! - [`robot`]: URDF models, the one forward kinematics, DH geometry, the base fit, URDF out;
+//! - [`calibration`]: the solve job and its report;
+//! - [`experiment`]: the paper's protocol, the simulator, Monte Carlo, study, plan and demo;
+//! - [`figure`]: the scene of a figure, built from a report (no GPU);
+//! - [`render`]: wgpu drawing a scene into pixels;
+//! - [`viewer`]: a window on the renderer.
+//!
+//! [`geometry`] is the line and rotation maths every stage shares. The numeric core (`io`,
+//! `solver`, `robot`, `calibration`, `experiment`) builds without the `render`, `viewer` and
+//! `plots` features, and knows nothing of rendering or of the command line.
 
-pub mod calibrate;
-pub mod demo;
-pub mod dh;
-pub mod error;
-pub mod export;
+pub mod assets;
+pub mod calibration;
+pub mod experiment;
+#[cfg(feature = "render")]
 pub mod figure;
-pub mod frame_fit;
-pub mod kinematics;
-pub mod markers;
-pub mod measurements;
-pub mod meshes;
-pub mod model;
-pub mod montecarlo;
-pub mod output;
-pub mod plan;
-pub mod plot;
+pub mod geometry;
+pub mod io;
+#[cfg(feature = "render")]
 pub mod render;
-pub mod report;
-pub mod scene;
-pub mod simulate;
+pub mod robot;
 pub mod solver;
-pub mod sources;
-pub mod study;
+#[cfg(feature = "viewer")]
 pub mod viewer;
+
+/// A closed set of named choices (estimators, layers, camera presets, study factors), so that
+/// reports, scripts and the command line spell them alike.
+pub trait Choice: Copy + 'static {
+    /// Every choice, in the order they are listed.
+    const ALL: &'static [Self];
+    /// The name it is written as.
+    fn name(self) -> &'static str;
+    /// What it is, in a line.
+    fn description(self) -> &'static str;
+    /// The choice of this name.
+    fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|c| c.name() == name)
+    }
+}

@@ -1,61 +1,35 @@
 //! Degenerate or corrupted data are caught with a clear message, not a silent bad answer.
 
-use std::path::Path;
+mod common;
 
-use axiscal::measurements::{Measurements, parse_measurements};
-use axiscal::simulate::{
-    Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, to_csv,
-};
-use axiscal::solver::{JointError, RotationEstimator, SolveOptions, solve_per_pose};
+use axiscal::experiment::paper;
+use axiscal::io::measurements::Measurements;
+use axiscal::solver::{Estimator, RotationEstimator, SolveError, SolveOptions, solve};
+use common::{markers, measure, protocol as one_joint_protocol};
 use nalgebra::Vector3;
 
-/// The paper's wrist protocol on the Table 2 robot with the given markers (flange frame, mm).
-fn measure(
-    markers: &[(String, Vector3<f64>)],
-    protocol: &Protocol,
-    sigma_mm: f64,
-    seed: u64,
-) -> Measurements {
-    let rows = simulate(
-        &aid810_table2(),
-        &paper_base_pose(),
-        markers,
-        protocol,
-        &Camera {
-            sigma_mm,
-            samples: 1,
-        },
-        &Disturbances::default(),
-        seed,
-    );
-    let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
-    parse_measurements(
-        to_csv(&rows, &names, "", None).as_bytes(),
-        Path::new("sim.csv"),
-    )
-    .expect("valid")
-}
-
-fn markers(points: &[[f64; 3]]) -> Vec<(String, Vector3<f64>)> {
-    points
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (format!("L{}", i + 1), Vector3::from(*p)))
-        .collect()
-}
-
 fn t_bracket() -> Vec<(String, Vector3<f64>)> {
-    axiscal::simulate::t_bracket()
+    paper::bracket()
 }
 
-fn one_joint(joint: u32) -> Protocol {
-    Protocol {
-        joints: vec![joint],
-        ..Protocol::paper_wrist()
-    }
+fn one_joint(joint: u32) -> axiscal::experiment::simulate::Protocol {
+    one_joint_protocol(&[joint])
 }
 
-fn solve_err(m: &Measurements) -> JointError {
+/// The per-pose estimates alone, as the paper makes them (no uncertainties).
+fn solve_per_pose(
+    m: &Measurements,
+    rotation: RotationEstimator,
+    options: &SolveOptions,
+) -> Result<Vec<axiscal::solver::AxisEstimate>, SolveError> {
+    let options = SolveOptions {
+        uncertainties: false,
+        ..*options
+    };
+    solve(m, Estimator::PerPose(rotation), &options)
+}
+
+fn solve_err(m: &Measurements) -> SolveError {
     solve_per_pose(
         m,
         RotationEstimator::LeastSquaresPolar,
@@ -74,7 +48,7 @@ fn three_markers_are_too_few() {
     );
     let e = solve_err(&m);
     assert_eq!(e.joint, 4);
-    assert!(e.message.contains("only 3 marker(s)"), "{e}");
+    assert!(e.problem.message().contains("only 3 marker(s)"), "{e}");
 }
 
 #[test]
@@ -91,32 +65,39 @@ fn a_flat_plate_is_refused_with_its_condition() {
         .collect();
     let m = measure(&markers(&plate), &one_joint(4), 0.3, 2);
     let e = solve_err(&m);
-    assert!(e.message.contains("nearly in one plane"), "{e}");
-    assert!(e.message.contains("condition"), "{e}");
-    assert!(e.hint.contains("--max-condition"));
+    assert!(e.problem.message().contains("nearly in one plane"), "{e}");
+    assert!(e.problem.message().contains("condition"), "{e}");
+    assert!(e.problem.hint().contains("max_condition"));
+    assert!(
+        !e.problem.hint().contains("--"),
+        "the library names no flag: {e}"
+    );
 }
 
 #[test]
 fn rotations_too_small_define_no_axis() {
-    let protocol = Protocol {
+    let protocol = axiscal::experiment::simulate::Protocol {
         joints: vec![5],
         steps: 3,
         step_deg: 0.2,
-        ..Protocol::paper_wrist()
+        ..paper::protocol()
     };
     let e = solve_err(&measure(&t_bracket(), &protocol, 0.0, 3));
-    assert!(e.message.contains("no pose could be used"), "{e}");
-    assert!(e.message.contains("below --min-rotation-deg"), "{e}");
+    assert!(e.problem.message().contains("no pose could be used"), "{e}");
+    assert!(
+        e.problem.message().contains("below min_rotation_deg"),
+        "{e}"
+    );
     // With some large steps, only the tiny ones are rejected.
     let options = SolveOptions {
         min_rotation_deg: 0.5,
         ..SolveOptions::default()
     };
-    let protocol = Protocol {
+    let protocol = axiscal::experiment::simulate::Protocol {
         joints: vec![5],
         steps: 6,
         step_deg: 0.3,
-        ..Protocol::paper_wrist()
+        ..paper::protocol()
     };
     let axes = solve_per_pose(
         &measure(&t_bracket(), &protocol, 0.0, 3),
@@ -159,8 +140,8 @@ fn a_corrupted_reference_pose_is_an_error_for_the_joint() {
         obs.position.x += 25.0; // the marker moved on the bracket after pose 0
     }
     let e = solve_err(&m);
-    assert!(e.message.contains("reference pose 0"), "{e}");
-    assert!(e.message.contains("L3"), "{e}");
+    assert!(e.problem.message().contains("reference pose 0"), "{e}");
+    assert!(e.problem.message().contains("L3"), "{e}");
 }
 
 #[test]
@@ -221,5 +202,5 @@ fn the_polar_error_threshold_is_applied() {
     };
     let e = solve_per_pose(&m, RotationEstimator::LeastSquaresPolar, &options)
         .expect_err("every pose fails the threshold");
-    assert!(e.message.contains("above --max-polar-error"), "{e}");
+    assert!(e.problem.message().contains("above max_polar_error"), "{e}");
 }

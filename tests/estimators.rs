@@ -1,7 +1,7 @@
 //! The estimators against the truth and against the Cramer-Rao bound, by seeded Monte Carlo
 //! on the paper's protocol (METHOD.md: T-bracket, 6 x 10 deg, sigma 0.3 mm, one sample).
 
-use axiscal::montecarlo::{Scenario, axis_errors, rms, run_trials};
+use axiscal::experiment::montecarlo::{Scenario, axis_errors, rms, run_trials};
 use axiscal::solver::{Estimator, MlOptions, RotationEstimator, SolveOptions};
 
 const TRIALS: u64 = 400;
@@ -30,7 +30,7 @@ fn study(scenario: &Scenario, estimator: Estimator, trials: u64) -> Vec<JointSum
                 .filter(|e| e.joint == *joint)
                 .collect();
             assert_eq!(errors.len() as u64, trials);
-            let reported = |f: fn(&axiscal::montecarlo::AxisError) -> Option<f64>| {
+            let reported = |f: fn(&axiscal::experiment::montecarlo::AxisError) -> Option<f64>| {
                 errors
                     .iter()
                     .map(|e| f(e))
@@ -134,7 +134,8 @@ fn reported_uncertainties_match_the_monte_carlo_spread() {
 
 #[test]
 fn reported_dh_standard_deviations_match_the_monte_carlo_spread() {
-    use axiscal::dh::{DhOptions, Line, UncertainLine, dh_with_std};
+    use axiscal::geometry::Line;
+    use axiscal::robot::dh::{DhOptions, UncertainLine, dh_with_std};
     let scenario = Scenario::paper();
     let options = SolveOptions::default();
     let trials = run_trials(

@@ -2,11 +2,11 @@
 
 use std::path::Path;
 
-use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
-use axiscal::dh::{Line, angle_between};
-use axiscal::export::calibrated_urdf_from_report;
-use axiscal::measurements::read_measurements;
-use axiscal::model::load_urdf;
+use axiscal::calibration::calibrated_urdf;
+use axiscal::calibration::{CalibrationOptions, Method, calibrate};
+use axiscal::geometry::{Line, angle_between};
+use axiscal::io::measurements::read_measurements;
+use axiscal::robot::load_urdf;
 use nalgebra::{Matrix4, Point3, Vector3};
 
 fn root(path: &str) -> std::path::PathBuf {
@@ -24,16 +24,16 @@ fn the_exported_model_puts_its_joints_on_the_measured_axes() {
         &CalibrationOptions::default(),
     )
     .expect("solves");
-    let text = calibrated_urdf_from_report(&model, &report).expect("exports");
+    let text = calibrated_urdf(&model, &report).expect("exports");
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("calibrated.urdf");
     std::fs::write(&path, &text).expect("write");
     let calibrated = load_urdf(&path).expect("urdf-rs reads the exported file back");
 
     let nominal = report.nominal.as_ref().expect("nominal section");
-    let m = nominal.base_to_measurement.expect("frame fitted");
+    let m = nominal.measurement_from_base.expect("frame fitted");
     let to_measurement = Matrix4::from_fn(|i, j| m[i][j]);
-    for (joint, line) in calibrated.axes(&nominal.home_deg) {
+    for (joint, line) in calibrated.chain.axes(&nominal.home_deg) {
         let point = to_measurement
             .transform_point(&Point3::from(line.point))
             .coords;
@@ -55,7 +55,7 @@ fn the_exported_model_puts_its_joints_on_the_measured_axes() {
             }
             None => {
                 // Joints 1 and 2 were not measured: they stay where the nominal model has them.
-                let (_, nominal_line) = model.axes(&nominal.home_deg)[joint as usize - 1];
+                let (_, nominal_line) = model.chain.axes(&nominal.home_deg)[joint as usize - 1];
                 assert!((line.direction - nominal_line.direction).norm() < 1e-12);
                 assert!((line.point - nominal_line.point).norm() < 1e-9);
             }
@@ -86,8 +86,8 @@ fn export_needs_a_model_and_two_axes() {
     let data = read_measurements(&root("tests/data/aid810_wrist.csv")).expect("reads");
     let without =
         calibrate(&data, Method::Ml, None, &CalibrationOptions::default()).expect("solves");
-    let e = calibrated_urdf_from_report(&model, &without).expect_err("no nominal section");
-    assert!(e.to_string().contains("--model"));
+    let e = calibrated_urdf(&model, &without).expect_err("no nominal section");
+    assert!(e.to_string().contains("nominal model"), "{e}");
     let mut one_axis = data.clone();
     one_axis.joints.truncate(1);
     let report = calibrate(
@@ -97,7 +97,6 @@ fn export_needs_a_model_and_two_axes() {
         &CalibrationOptions::default(),
     )
     .expect("solves");
-    let e =
-        calibrated_urdf_from_report(&model, &report).expect_err("one axis cannot place the base");
+    let e = calibrated_urdf(&model, &report).expect_err("one axis cannot place the base");
     assert!(e.to_string().contains("two non-parallel"), "{e}");
 }

@@ -6,29 +6,19 @@
 //! and look at every image before committing it. On a mismatch the actual image and FLIP's
 //! error map are written beside the golden as NAME.actual.png and NAME.diff.png.
 
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::PathBuf;
 
 mod common;
 
-use axiscal::figure::{FigureInputs, View, build, frame_camera};
-use axiscal::model::load_urdf;
-use axiscal::render::{Image, Renderer};
-use axiscal::scene::Layer;
-use common::demo;
+use axiscal::figure::framing::{View, frame_camera};
+use axiscal::figure::scene::Layer;
+use axiscal::figure::{FigureInputs, build};
+use axiscal::render::Image;
+use axiscal::robot::load_urdf;
+use common::{demo, renderer, repo};
 
 const WIDTH: u32 = 800;
 const HEIGHT: u32 = 450;
-
-fn renderer() -> &'static Renderer {
-    static RENDERER: OnceLock<Renderer> = OnceLock::new();
-    RENDERER
-        .get_or_init(|| Renderer::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)"))
-}
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn rgb(image: &Image) -> Vec<u8> {
     image
@@ -40,7 +30,7 @@ fn rgb(image: &Image) -> Vec<u8> {
 
 /// Compares `image` with captures/golden/NAME.png; `threshold` is the largest mean FLIP error.
 fn check(name: &str, image: &Image, threshold: f32) {
-    let folder = root().join("captures/golden");
+    let folder = repo("captures/golden");
     let golden: PathBuf = folder.join(format!("{name}.png"));
     if std::env::var_os("AXISCAL_REGENERATE_GOLDENS").is_some() {
         std::fs::write(&golden, image.to_png().expect("png")).expect("write the golden");
@@ -125,7 +115,7 @@ fn demo_wrist_exaggerated() {
 
 #[test]
 fn robot_alone_from_the_front() {
-    let model = load_urdf(&root().join("models/motoman_aid810.urdf")).expect("model");
+    let model = load_urdf(&repo("models/motoman_aid810.urdf")).expect("model");
     let (scene, warnings) = build(&FigureInputs {
         model: &model,
         report: None,
@@ -155,7 +145,7 @@ fn robot_alone_from_the_front() {
 #[test]
 fn a_different_image_fails_the_comparison() {
     // The comparison itself can fail: the wrist against the arm golden is far above threshold.
-    let Ok(reference) = image::open(root().join("captures/golden/arm.png")) else {
+    let Ok(reference) = image::open(repo("captures/golden/arm.png")) else {
         return assert!(
             std::env::var_os("AXISCAL_REGENERATE_GOLDENS").is_some(),
             "arm golden missing"

@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use axiscal::error::InputError;
-use axiscal::measurements::{Measurements, parse_measurements, read_measurements};
+use axiscal::io::InputError;
+use axiscal::io::measurements::{Measurements, parse_measurements, read_measurements};
 
 fn parse(text: &str) -> Result<Measurements, InputError> {
     parse_measurements(text.as_bytes(), Path::new("m.csv"))

@@ -1,11 +1,13 @@
 //! URDF mesh visuals: STL, OBJ and COLLADA files found through relative, file:// and
 //! package:// names, drawn where they are; missing and broken files are warnings.
 
-use axiscal::figure::{FigureInputs, View, build, frame_camera};
-use axiscal::meshes::MeshLibrary;
-use axiscal::model::load_urdf;
+use axiscal::figure::framing::{View, frame_camera};
+use axiscal::figure::meshes::MeshError;
+use axiscal::figure::meshes::MeshLibrary;
+use axiscal::figure::scene::{Geometry, Layer};
+use axiscal::figure::{FigureInputs, Warning, build};
 use axiscal::render::Renderer;
-use axiscal::scene::{Geometry, Layer};
+use axiscal::robot::load_urdf;
 use glam::Vec3;
 
 /// A binary STL of the axis-aligned box [lo, hi], 12 triangles.
@@ -173,9 +175,14 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
         "STL box, OBJ tetrahedron, COLLADA triangle"
     );
     assert_eq!(warnings.len(), 3, "{warnings:#?}");
-    assert!(warnings[0].contains("missing.stl") && warnings[0].contains("does not exist"));
-    assert!(warnings[1].contains("broken.stl"));
-    assert!(warnings[2].contains("--package-path nowhere=DIR"));
+    let text: Vec<String> = warnings.iter().map(Warning::to_string).collect();
+    assert!(text[0].contains("missing.stl") && text[0].contains("does not exist"));
+    assert!(text[1].contains("broken.stl"));
+    assert!(
+        matches!(&warnings[2], Warning::MeshNotDrawn { reason: MeshError::UnknownPackage { package }, .. } if package == "nowhere"),
+        "{:?}",
+        warnings[2]
+    );
 
     // The STL box is drawn where it is.
     let renderer = Renderer::new().expect("a Vulkan adapter");

@@ -1,6 +1,6 @@
 //! The maximum-likelihood fit: exact on exact data, robust to outliers, blind to missing markers.
 
-use axiscal::montecarlo::Scenario;
+use axiscal::experiment::montecarlo::Scenario;
 use axiscal::solver::{AxisEstimate, Estimator, MlOptions, RobustLoss, SolveOptions, solve};
 
 fn ml(robust: Option<RobustLoss>) -> Estimator {
@@ -8,7 +8,7 @@ fn ml(robust: Option<RobustLoss>) -> Estimator {
 }
 
 fn errors(scenario: &Scenario, axes: &[AxisEstimate]) -> Vec<(f64, f64)> {
-    axiscal::montecarlo::axis_errors(axes, &scenario.true_axes())
+    axiscal::experiment::montecarlo::axis_errors(axes, &scenario.true_axes())
         .iter()
         .map(|e| (e.direction_deg, e.point_mm))
         .collect()
@@ -17,7 +17,7 @@ fn errors(scenario: &Scenario, axes: &[AxisEstimate]) -> Vec<(f64, f64)> {
 #[test]
 fn noise_free_data_give_the_truth() {
     let mut scenario = Scenario::paper();
-    scenario.camera.sigma_mm = 0.0;
+    scenario.noise.sigma_mm = 0.0;
     let axes = solve(&scenario.measure(1), ml(None), &SolveOptions::default()).expect("solves");
     for (axis, (direction, point)) in axes.iter().zip(errors(&scenario, &axes)) {
         assert!(
@@ -78,7 +78,8 @@ fn a_robust_loss_flags_and_survives_an_outlier() {
                 .expect("joint 5")
                 .direction
         };
-        let moved = axiscal::dh::angle_between(&joint5(&axes), &joint5(&on_clean)).to_degrees();
+        let moved =
+            axiscal::geometry::angle_between(&joint5(&axes), &joint5(&on_clean)).to_degrees();
         let plain_moved = (plain - baseline).abs();
         assert!(moved < 0.1 * plain_moved, "{loss:?}: {moved} deg");
         assert!(direction_error(&axes) < plain, "{loss:?}");
@@ -99,7 +100,7 @@ fn a_robust_loss_flags_and_survives_an_outlier() {
 #[test]
 fn missing_markers_drop_out_of_the_fit() {
     let mut scenario = Scenario::paper();
-    scenario.camera.sigma_mm = 0.0;
+    scenario.noise.sigma_mm = 0.0;
     let mut m = scenario.measure(2);
     for joint in &mut m.joints {
         joint.poses[2].markers[0] = None;

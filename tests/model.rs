@@ -2,18 +2,27 @@
 
 use std::path::{Path, PathBuf};
 
-use axiscal::dh::{DhOptions, dh_from_axes};
-use axiscal::model::load_urdf;
+mod common;
+
+use axiscal::geometry::Line;
+use axiscal::robot::dh::{DhOptions, dh_from_axes};
+use axiscal::robot::{Chain, aid810, load_urdf};
+use common::repo;
 use nalgebra::{Isometry3, Vector3};
 
 fn aid810() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("models/motoman_aid810.urdf")
+    repo("models/motoman_aid810.urdf")
 }
 
 #[test]
 fn the_aid810_urdf_gives_the_papers_table_1() {
     let model = load_urdf(&aid810()).expect("the bundled model loads");
-    let names: Vec<&str> = model.chain.iter().map(|j| j.name.as_str()).collect();
+    let names: Vec<&str> = model
+        .chain
+        .joints()
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
     assert_eq!(
         names,
         [
@@ -21,7 +30,7 @@ fn the_aid810_urdf_gives_the_papers_table_1() {
         ]
     );
     let rows = dh_from_axes(
-        &model.axes(&[]),
+        &model.chain.axes(&[]),
         None,
         Some(Vector3::zeros()),
         &[],
@@ -52,14 +61,14 @@ fn the_aid810_urdf_gives_the_papers_table_1() {
 fn the_urdf_chain_matches_the_dh_chain_at_any_configuration() {
     // The simulator's robot has the URDF's theta offsets; with the nominal wrist the axes agree.
     let model = load_urdf(&aid810()).expect("loads");
-    let nominal = axiscal::simulate::aid810_nominal();
+    let nominal = Chain::from_dh(&aid810::nominal());
     for q in [
         [0.0; 6],
         [10.0, -20.0, 35.0, 50.0, -60.0, 70.0],
         [170.0, 90.0, -100.0, -45.0, 120.0, 5.0],
     ] {
-        let from_urdf = model.axes(&q);
-        let from_dh = nominal.axes(&Isometry3::identity(), &q);
+        let from_urdf = model.chain.axes(&q);
+        let from_dh = nominal.axes(&q);
         for ((j, u), (k, d)) in from_urdf.iter().zip(&from_dh) {
             assert_eq!(j, k);
             assert!(
@@ -103,7 +112,7 @@ fn bad_urdf_files_are_clear_errors() {
 
 #[test]
 fn the_base_frame_fit_recovers_a_known_transform() {
-    use axiscal::frame_fit::fit_base_to_measurement;
+    use axiscal::robot::fit_measurement_from_base;
     use nalgebra::{Translation3, UnitQuaternion};
     let model = load_urdf(&aid810()).expect("loads");
     let home = [0.0, 0.0, 0.0, 0.0, 30.0, 0.0];
@@ -112,11 +121,12 @@ fn the_base_frame_fit_recovers_a_known_transform() {
         UnitQuaternion::from_euler_angles(0.1, -0.2, 0.4),
     );
     let pairs: Vec<_> = model
+        .chain
         .axes(&home)
         .into_iter()
         .filter(|(j, _)| *j >= 3)
         .map(|(j, nominal)| {
-            let measured = axiscal::dh::Line::new(
+            let measured = Line::new(
                 (truth * nalgebra::Point3::from(nominal.point)).coords
                     + truth.rotation * nominal.direction * 37.0,
                 truth.rotation * nominal.direction,
@@ -124,25 +134,22 @@ fn the_base_frame_fit_recovers_a_known_transform() {
             (j, nominal, measured)
         })
         .collect();
-    let fit = fit_base_to_measurement(&pairs).expect("four wrist axes fix the frame");
-    let error = fit.base_to_measurement.inverse() * truth;
+    let fit = fit_measurement_from_base(&pairs).expect("four wrist axes fix the frame");
+    let error = fit.measurement_from_base.inverse() * truth;
     assert!(error.translation.vector.norm() < 1e-9, "{error}");
     assert!(error.rotation.angle() < 1e-12);
     for (_, angle, distance) in fit.residuals {
         assert!(angle < 1e-9 && distance < 1e-9);
     }
     assert!(
-        fit_base_to_measurement(&pairs[..1]).is_none(),
+        fit_measurement_from_base(&pairs[..1]).is_none(),
         "one axis cannot fix a frame"
     );
 }
 
 #[test]
 fn the_calibration_cube_is_21_inches_with_the_frame_on_its_edges() {
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("models/calibration_cube.urdf"),
-    )
-    .expect("bundled");
+    let text = std::fs::read_to_string(repo("models/calibration_cube.urdf")).expect("bundled");
     let cube = urdf_rs::read_from_string(&text).expect("urdf-rs reads it");
     assert_eq!(cube.links.len(), 1);
     assert_eq!(cube.links[0].name, "measurement_frame");
@@ -177,14 +184,14 @@ fn measured_axes_follow_the_joints_like_the_forward_kinematics() {
     let model = load_urdf(&aid810()).expect("the bundled model loads");
     let home = [5.0, -20.0, 30.0, 10.0, -40.0, 15.0];
     // Joints 3 to 6 "measured" (here: nominal), 1 and 2 taken from the model.
-    let measured: Vec<_> = model.axes(&home).into_iter().skip(2).collect();
+    let measured: Vec<_> = model.chain.axes(&home).into_iter().skip(2).collect();
     for q in [
         [5.0, -20.0, 30.0, 10.0, -40.0, 15.0],
         [35.0, 10.0, -60.0, 90.0, 25.0, -170.0],
         [-120.0, 45.0, 0.0, -30.0, 80.0, 5.0],
     ] {
-        let moved = axiscal::figure::moved_axes(&model, &home, &q, &measured);
-        let truth = model.axes(&q);
+        let moved = model.chain.moved_axes(&home, &q, &measured);
+        let truth = model.chain.axes(&q);
         for (joint, line) in &moved {
             let (_, expected) = truth.iter().find(|(j, _)| j == joint).expect("joint");
             assert!(

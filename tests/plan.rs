@@ -2,9 +2,10 @@
 
 use std::path::Path;
 
-use axiscal::markers::{BUNDLED, load_marker_set, parse_marker_set};
-use axiscal::model::{AID810_URDF, parse_urdf};
-use axiscal::plan::{Experiment, plan};
+use axiscal::assets::{AID810_URDF, MARKER_SETS as BUNDLED};
+use axiscal::experiment::plan::{Experiment, plan};
+use axiscal::io::markers::{load_marker_set, parse_marker_set};
+use axiscal::robot::parse_urdf;
 
 fn experiment() -> Experiment {
     Experiment {

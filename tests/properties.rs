@@ -1,10 +1,9 @@
 //! Property tests: noise-free data give the truth to ~1e-9, whatever the axis, cloud and angles.
 
-use std::path::Path;
-
-use axiscal::dh::{DhOptions, DhRow, Line, dh_from_axes};
-use axiscal::kinematics::{DhChain, DhLink};
-use axiscal::measurements::{JointMeasurements, MarkerObservation, Pose};
+use axiscal::geometry::Line;
+use axiscal::io::measurements::{JointMeasurements, MarkerObservation, Pose};
+use axiscal::robot::Chain;
+use axiscal::robot::dh::{DhLink, DhOptions, DhRow, DhTable, dh_from_axes};
 use axiscal::solver::RotationEstimator;
 use axiscal::solver::SolveOptions;
 use axiscal::solver::checks::{centroid, cloud_singular_values, condition_number};
@@ -110,7 +109,7 @@ proptest! {
         base_angle in -3.0..3.0f64,
         base_shift in vector(2000.0),
     ) {
-        let chain = DhChain {
+        let table = DhTable {
             links: links
                 .iter()
                 .map(|&(a_mm, b_mm, alpha_deg, theta_offset_deg)| DhLink { a_mm, b_mm, alpha_deg, theta_offset_deg })
@@ -120,11 +119,16 @@ proptest! {
             Translation3::from(base_shift),
             UnitQuaternion::from_axis_angle(&Unit::new_normalize(base_axis), base_angle),
         );
-        let rows = dh_from_axes(&chain.axes(&base, &q), None, None, &[], &DhOptions::default());
-        let n = chain.links.len();
+        let axes: Vec<(u32, Line)> = Chain::from_dh(&table)
+            .axes(&q)
+            .into_iter()
+            .map(|(j, l)| (j, l.transformed(&base)))
+            .collect();
+        let rows = dh_from_axes(&axes, None, None, &[], &DhOptions::default());
+        let n = table.links.len();
         // Rows 1..n-1 have a next axis; the last joint has none.
         prop_assert_eq!(rows.len(), n - 1);
-        for (row, link) in rows.iter().zip(&chain.links) {
+        for (row, link) in rows.iter().zip(&table.links) {
             let a = row.a_mm.expect("a defined");
             let alpha = row.alpha_deg.expect("alpha defined");
             prop_assert!((a - link.a_mm).abs() < 1e-9, "joint {}: a {a} vs {}", row.joint, link.a_mm);
@@ -143,8 +147,8 @@ proptest! {
 #[test]
 fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
     // a = 0 at joint 2: X is +-(z2 x z3); only the nominal can say which.
-    for alpha in [-120.0, -60.0, 60.0, 120.0] {
-        let chain = DhChain {
+    for alpha in [-120.0f64, -60.0, 60.0, 120.0] {
+        let table = DhTable {
             links: vec![
                 DhLink {
                     a_mm: 100.0,
@@ -166,7 +170,7 @@ fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
                 },
             ],
         };
-        let axes = chain.axes(&Isometry3::identity(), &[10.0, -30.0, 0.0]);
+        let axes = Chain::from_dh(&table).axes(&[10.0, -30.0, 0.0]);
         let nominal = vec![DhRow {
             joint: 2,
             a_mm: Some(0.0),
@@ -234,30 +238,34 @@ fn parallel_neighbours_have_no_b_but_hayati_beta() {
 
 #[test]
 fn noise_free_simulation_recovers_the_papers_table_2() {
-    use axiscal::simulate::{
-        Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
-    };
-    let robot = aid810_table2();
-    let markers = t_bracket();
-    let rows = simulate(
-        &robot,
-        &paper_base_pose(),
-        &markers,
-        &Protocol::paper_wrist(),
-        &Camera {
+    use axiscal::experiment::montecarlo::Scenario;
+    use axiscal::experiment::simulate::{Noise, simulate, to_csv};
+    let scenario = Scenario {
+        noise: Noise {
             sigma_mm: 0.0,
             samples: 1,
         },
-        &Disturbances::default(),
+        ..Scenario::paper()
+    };
+    let rows = simulate(
+        &scenario.robot,
+        &scenario.measurement_from_base,
+        &scenario.markers,
+        &scenario.protocol,
+        &scenario.noise,
+        &scenario.disturbances,
         7,
     );
-    let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
+    let names: Vec<String> = scenario.markers.iter().map(|(n, _)| n.clone()).collect();
     let csv = to_csv(&rows, &names, "noise-free", None);
-    let data = axiscal::measurements::parse_measurements(csv.as_bytes(), Path::new("sim.csv"))
-        .expect("simulated data parse");
-    let report = axiscal::calibrate::calibrate(
+    let data = axiscal::io::measurements::parse_measurements(
+        csv.as_bytes(),
+        std::path::Path::new("sim.csv"),
+    )
+    .expect("simulated data parse");
+    let report = axiscal::calibration::calibrate(
         &data,
-        axiscal::calibrate::Method::Paper,
+        axiscal::calibration::Method::Paper,
         None,
         &Default::default(),
     )
@@ -277,7 +285,7 @@ fn noise_free_simulation_recovers_the_papers_table_2() {
     );
     assert!(close(row(4).a_mm, 5.9) && close(row(4).b_mm, 962.1) && close(row(4).alpha_deg, 93.7));
     assert!(close(row(5).a_mm, 9.3) && close(row(5).b_mm, 97.3) && close(row(5).alpha_deg, 93.2));
-    let truth = robot.axes(&paper_base_pose(), &Protocol::paper_wrist().home_deg);
+    let truth = scenario.true_axes();
     for axis in &report.axes {
         let (_, line) = truth
             .iter()

@@ -4,8 +4,10 @@ use std::sync::OnceLock;
 
 mod common;
 
+use axiscal::figure::scene::{
+    Camera, Geometry, Layer, LegendEntry, Primitive, Scene, Shading, along,
+};
 use axiscal::render::{Image, Renderer};
-use axiscal::scene::{Camera, Geometry, Layer, LegendEntry, Primitive, Scene, Shading, along};
 use glam::{Mat4, Vec3};
 
 /// One device per test process, shared by every test (they may run in parallel).
@@ -111,7 +113,8 @@ fn projected_points_show_their_items_colour() {
 mod figures {
     use super::*;
     use crate::common::demo;
-    use axiscal::figure::{CALIBRATED, NOMINAL, View, frame_camera};
+    use axiscal::figure::framing::{View, frame_camera};
+    use axiscal::figure::style::{CALIBRATED, NOMINAL};
 
     fn figure(exaggerate: f64) -> Scene {
         demo().scene(exaggerate)
@@ -138,7 +141,7 @@ mod figures {
         let image = render(&scene, &camera, w, h);
         let radius = axiscal::render::scene_radius(&scene, &camera);
         let f = demo();
-        for (joint, line) in f.model.axes(f.report.home_deg()) {
+        for (joint, line) in f.model.chain.axes(f.report.home_deg()) {
             // A point on the shaft, 150 mm out from the joint origin.
             let p = (line.point + line.direction * 150.0) * 1e-3;
             let (x, y) = camera
@@ -166,7 +169,7 @@ mod figures {
             .nominal
             .as_ref()
             .expect("nominal")
-            .base_to_measurement
+            .measurement_from_base
             .expect("frame");
         let to_measurement =
             glam::Mat4::from_cols_array_2d(&m.map(|row| row.map(|v| v as f32))).transpose();
@@ -268,15 +271,15 @@ fn every_primitive_triangle_is_wound_outward() {
 /// every arc and everything off the markers layer.
 #[test]
 fn one_pose_keeps_its_markers_and_everything_else() {
-    use axiscal::sources::{SourcePaths, Sources};
+    use axiscal::figure::sources::{SourcePaths, Sources};
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let model = axiscal::model::load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
+    let model = axiscal::robot::load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
     let measurements =
-        axiscal::measurements::read_measurements(&root.join("tests/data/aid810_wrist.csv"))
+        axiscal::io::measurements::read_measurements(&root.join("tests/data/aid810_wrist.csv"))
             .expect("data");
-    let report = axiscal::calibrate::calibrate(
+    let report = axiscal::calibration::calibrate(
         &measurements,
-        axiscal::calibrate::Method::Kabsch,
+        axiscal::calibration::Method::Kabsch,
         Some(&model),
         &Default::default(),
     )

@@ -1,47 +1,49 @@
 //! The simulator: the same experiment through a URDF or a DH chain, disturbances, DH errors.
 
-use std::path::Path;
+mod common;
 
-use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
-use axiscal::dh::{DhOptions, dh_from_axes};
-use axiscal::model::load_urdf;
-use axiscal::montecarlo::measurements_from_rows;
-use axiscal::simulate::{
-    Camera, Disturbances, MountedUrdf, Protocol, aid810_nominal, paper_base_pose, perturb,
-    simulate, t_bracket,
+use axiscal::calibration::{CalibrationOptions, Method, calibrate};
+use axiscal::experiment::paper;
+use axiscal::experiment::simulate::{
+    Disturbances, MountedRobot, Noise, measurements_from_rows, perturb, simulate,
 };
+use axiscal::robot::dh::{DhOptions, DhTable, dh_from_axes};
+use axiscal::robot::{Chain, aid810, load_urdf};
+use common::{protocol, repo};
 
-fn exact() -> Camera {
-    Camera {
+fn exact() -> Noise {
+    Noise {
         sigma_mm: 0.0,
         samples: 1,
     }
 }
 
+fn dh_robot(table: &DhTable) -> MountedRobot {
+    MountedRobot::new(Chain::from_dh(table), "flange", "a DH robot".to_string())
+        .expect("a DH robot has a flange")
+}
+
 #[test]
 fn the_urdf_and_the_dh_chain_simulate_the_same_experiment() {
-    let model =
-        load_urdf(&Path::new(env!("CARGO_MANIFEST_DIR")).join("models/motoman_aid810.urdf"))
-            .expect("loads");
-    let urdf = MountedUrdf::new(&model, "tool0").expect("tool0 exists");
-    let protocol = Protocol {
-        joints: vec![1, 2, 3, 4, 5, 6],
-        ..Protocol::paper_wrist()
-    };
+    let model = load_urdf(&repo("models/motoman_aid810.urdf")).expect("loads");
+    let urdf = MountedRobot::new(model.chain.clone(), "tool0", "the URDF".to_string())
+        .expect("tool0 exists");
+    let protocol = protocol(&[1, 2, 3, 4, 5, 6]);
     let none = Disturbances::default();
+    let base = paper::measurement_from_base();
     let from_urdf = simulate(
         &urdf,
-        &paper_base_pose(),
-        &t_bracket(),
+        &base,
+        &paper::bracket(),
         &protocol,
         &exact(),
         &none,
         1,
     );
     let from_dh = simulate(
-        &aid810_nominal(),
-        &paper_base_pose(),
-        &t_bracket(),
+        &dh_robot(&aid810::nominal()),
+        &base,
+        &paper::bracket(),
         &protocol,
         &exact(),
         &none,
@@ -53,14 +55,14 @@ fn the_urdf_and_the_dh_chain_simulate_the_same_experiment() {
         let (u, d) = (u.position.expect("seen"), d.position.expect("seen"));
         assert!((u - d).norm() < 1e-9, "{u} vs {d}");
     }
-    assert!(MountedUrdf::new(&model, "no_such_link").is_err());
+    assert!(MountedRobot::new(model.chain, "no_such_link", "the URDF".to_string()).is_err());
 }
 
 #[test]
 fn occlusions_leave_markers_out_and_outliers_are_displaced() {
-    let robot = aid810_nominal();
-    let protocol = Protocol::paper_wrist();
-    let camera = Camera {
+    let robot = dh_robot(&aid810::nominal());
+    let protocol = paper::protocol();
+    let noise = Noise {
         sigma_mm: 0.0,
         samples: 20,
     };
@@ -69,21 +71,22 @@ fn occlusions_leave_markers_out_and_outliers_are_displaced() {
         outlier_rate: 0.05,
         outlier_mm: 20.0,
     };
+    let base = paper::measurement_from_base();
     let rows = simulate(
         &robot,
-        &paper_base_pose(),
-        &t_bracket(),
+        &base,
+        &paper::bracket(),
         &protocol,
-        &camera,
+        &noise,
         &disturbed,
         3,
     );
     let clean = simulate(
         &robot,
-        &paper_base_pose(),
-        &t_bracket(),
+        &base,
+        &paper::bracket(),
         &protocol,
-        &camera,
+        &noise,
         &Disturbances::default(),
         3,
     );
@@ -106,36 +109,61 @@ fn occlusions_leave_markers_out_and_outliers_are_displaced() {
     assert!(displaced.iter().all(|d| (d - 20.0).abs() < 1e-9));
 }
 
+/// Simulated rows average like the CSV reader averages them, spread included.
+#[test]
+fn simulated_samples_average_with_their_spread() {
+    let noise = Noise {
+        sigma_mm: 0.3,
+        samples: 50,
+    };
+    let rows = simulate(
+        &dh_robot(&aid810::table2()),
+        &paper::measurement_from_base(),
+        &paper::bracket(),
+        &protocol(&[4]),
+        &noise,
+        &Disturbances::default(),
+        5,
+    );
+    let data = measurements_from_rows(&rows, &paper::bracket());
+    let observation = data.joints[0].poses[0].markers[0].as_ref().expect("seen");
+    assert_eq!(observation.samples, 50);
+    // The RMS distance of 3D Gaussian samples from their mean: sigma sqrt(3 (n - 1) / n).
+    let expected = 0.3 * (3.0f64 * 49.0 / 50.0).sqrt();
+    assert!(
+        (observation.spread_mm - expected).abs() < 0.1,
+        "spread {} vs {expected}",
+        observation.spread_mm
+    );
+}
+
 #[test]
 fn random_dh_errors_are_seeded_and_recovered_from_noise_free_data() {
-    let nominal = aid810_nominal();
+    let nominal = aid810::nominal();
     let a = perturb(&nominal, 1.0, 0.5, 7);
     assert_eq!(a, perturb(&nominal, 1.0, 0.5, 7));
     assert_ne!(a, perturb(&nominal, 1.0, 0.5, 8));
-    let protocol = Protocol {
-        joints: vec![1, 2, 3, 4, 5, 6],
-        ..Protocol::paper_wrist()
-    };
+    let protocol = protocol(&[1, 2, 3, 4, 5, 6]);
+    let base = paper::measurement_from_base();
     let rows = simulate(
-        &a,
-        &paper_base_pose(),
-        &t_bracket(),
+        &dh_robot(&a),
+        &base,
+        &paper::bracket(),
         &protocol,
         &exact(),
         &Disturbances::default(),
         1,
     );
-    let data = measurements_from_rows(&rows, &t_bracket());
+    let data = measurements_from_rows(&rows, &paper::bracket());
     let report =
         calibrate(&data, Method::Ml, None, &CalibrationOptions::default()).expect("solves");
     // The truth: the perturbed chain's own line geometry (b of parallel-ish pairs is convention).
-    let truth = dh_from_axes(
-        &a.axes(&paper_base_pose(), &protocol.home_deg),
-        None,
-        None,
-        &[],
-        &DhOptions::default(),
-    );
+    let true_axes: Vec<_> = Chain::from_dh(&a)
+        .axes(&protocol.home_deg)
+        .into_iter()
+        .map(|(j, l)| (j, l.transformed(&base)))
+        .collect();
+    let truth = dh_from_axes(&true_axes, None, None, &[], &DhOptions::default());
     for row in &report.dh {
         let t = truth.iter().find(|t| t.joint == row.joint).expect("row");
         for (got, want) in [

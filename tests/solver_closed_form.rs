@@ -324,7 +324,7 @@ fn mean_direction_is_the_normalised_mean() {
 
 #[test]
 fn cloud_condition_separates_a_bent_bracket_from_a_flat_plate() {
-    let bent: Vec<Vector3<f64>> = axiscal::simulate::t_bracket()
+    let bent: Vec<Vector3<f64>> = axiscal::experiment::paper::bracket()
         .into_iter()
         .map(|(_, p)| p)
         .collect();

@@ -1,58 +1,34 @@
 //! Seeded Monte Carlo of the paper's method on its own protocol: the errors are what the
 //! maths says they are, and they scale with the camera noise.
 
-use std::path::Path;
-
-use axiscal::measurements::parse_measurements;
-use axiscal::simulate::{
-    Camera, Disturbances, Protocol, aid810_table2, paper_base_pose, simulate, t_bracket, to_csv,
-};
-use axiscal::solver::{RotationEstimator, SolveOptions, solve_per_pose};
+use axiscal::experiment::montecarlo::{Scenario, axis_errors};
+use axiscal::experiment::simulate::Noise;
+use axiscal::solver::{Estimator, RotationEstimator, SolveOptions, solve};
 
 /// RMS direction error (deg) and RMS distance of the estimated point from the true axis (mm),
 /// per joint 3..6, over `trials` seeds.
 fn paper_errors(sigma_mm: f64, trials: u64) -> Vec<(f64, f64)> {
-    let robot = aid810_table2();
-    let base = paper_base_pose();
-    let protocol = Protocol::paper_wrist();
-    let truth = robot.axes(&base, &protocol.home_deg);
-    let markers = t_bracket();
-    let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
+    let scenario = Scenario {
+        noise: Noise {
+            sigma_mm,
+            samples: 1,
+        },
+        ..Scenario::paper()
+    };
+    let truth = scenario.true_axes();
     // Single samples: at sigma 0.3 some poses exceed the paper's 1% polar threshold; keep all.
     let options = SolveOptions {
         max_polar_error: 1.0,
+        uncertainties: false,
         ..SolveOptions::default()
     };
-    let mut sums = vec![(0.0, 0.0); protocol.joints.len()];
+    let paper = Estimator::PerPose(RotationEstimator::LeastSquaresPolar);
+    let mut sums = vec![(0.0, 0.0); scenario.protocol.joints.len()];
     for seed in 0..trials {
-        let rows = simulate(
-            &robot,
-            &base,
-            &markers,
-            &protocol,
-            &Camera {
-                sigma_mm,
-                samples: 1,
-            },
-            &Disturbances::default(),
-            1000 + seed,
-        );
-        let m = parse_measurements(
-            to_csv(&rows, &names, "", None).as_bytes(),
-            Path::new("mc.csv"),
-        )
-        .expect("valid");
-        let axes =
-            solve_per_pose(&m, RotationEstimator::LeastSquaresPolar, &options).expect("solvable");
-        for (sum, axis) in sums.iter_mut().zip(&axes) {
-            let (_, line) = truth
-                .iter()
-                .find(|(j, _)| *j == axis.joint)
-                .expect("true axis");
-            let angle = axiscal::dh::angle_between(&axis.direction, &line.direction).to_degrees();
-            let offset = (axis.point - line.nearest_point(&axis.point)).norm();
-            sum.0 += angle * angle;
-            sum.1 += offset * offset;
+        let axes = solve(&scenario.measure(1000 + seed), paper, &options).expect("solvable");
+        for (sum, error) in sums.iter_mut().zip(axis_errors(&axes, &truth)) {
+            sum.0 += error.direction_deg * error.direction_deg;
+            sum.1 += error.point_mm * error.point_mm;
         }
     }
     sums.iter()

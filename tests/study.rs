@@ -2,9 +2,10 @@
 
 use std::sync::atomic::AtomicBool;
 
-use axiscal::plot::{HEIGHT, WIDTH, estimator_colour, plot_factor};
+use axiscal::experiment::plots::{HEIGHT, WIDTH, plot_factor};
+use axiscal::experiment::study::{Factor, bracket_with_depth, run_study, software_test, summarize};
+use axiscal::solver::Method;
 use axiscal::solver::checks::{centred, cloud_singular_values, condition_number};
-use axiscal::study::{Factor, bracket_with_depth, run_study, software_test, summarize};
 
 #[test]
 fn the_papers_software_test_measured() {
@@ -100,9 +101,13 @@ fn study_plots_draw_every_estimator() {
     assert_eq!(image.dimensions(), (WIDTH, HEIGHT));
     let white = image.pixels().filter(|p| p.0 == [255, 255, 255]).count();
     assert!(white > (WIDTH * HEIGHT) as usize / 2, "mostly background");
-    for estimator in ["paper", "kabsch", "ml"] {
-        let c = estimator_colour(estimator);
-        let count = image.pixels().filter(|p| p.0 == [c.0, c.1, c.2]).count();
-        assert!(count > 500, "{estimator}: {count} pixels of its colour");
+    for method in Method::ALL {
+        let c = method.colour();
+        let count = image.pixels().filter(|p| p.0 == c).count();
+        assert!(
+            count > 500,
+            "{}: {count} pixels of its colour",
+            method.name()
+        );
     }
 }

@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use axiscal::figure::View;
-use axiscal::scene::{Camera, Layer};
+use axiscal::figure::framing::View;
+use axiscal::figure::scene::{Camera, Layer};
 use axiscal::viewer::controls::{Button, Effect, Input, Key, ViewState};
 use axiscal::viewer::script::{Step, parse};
 use glam::Vec3;

@@ -2,7 +2,7 @@
 
 use std::f32::consts::TAU;
 
-use crate::scene::{Primitive, TriangleMesh};
+use crate::figure::scene::{Primitive, TriangleMesh};
 
 const SEGMENTS: u32 = 24;
 const RINGS: u32 = 12;

@@ -171,3 +171,9 @@ impl Atlas {
         quads
     }
 }
+
+impl crate::figure::overlay::TextMetrics for Atlas {
+    fn width(&self, text: &str, size: f32) -> f32 {
+        self.measure(text, size)
+    }
+}

@@ -2,10 +2,16 @@
 //! multisampled targets, resolved straight into the surface texture. Frames are the same
 //! [`Renderer::draw`] as offscreen images, so a window shows what `axiscal render` writes.
 
-use anyhow::{Result, anyhow, bail};
+use super::targets::{multisampled_views, read_back, readback_buffer};
+use super::{DrawData, FrameTarget, Image, RenderError, Renderer};
+use crate::figure::overlay::PanelLine;
+use crate::figure::scene::{Camera, Scene};
 
-use super::{DrawData, FrameTarget, Image, PanelLine, Renderer, multisampled_views, padded_row};
-use crate::scene::{Camera, Scene};
+fn surface_error(message: &str) -> RenderError {
+    RenderError::Surface {
+        message: message.to_string(),
+    }
+}
 
 /// What became of a frame.
 pub enum Presented {
@@ -34,7 +40,7 @@ impl WindowSurface {
         surface: wgpu::Surface<'static>,
         width: u32,
         height: u32,
-    ) -> Result<Self> {
+    ) -> Result<Self, RenderError> {
         let caps = renderer.surface_capabilities(&surface);
         let format = caps
             .formats
@@ -42,7 +48,7 @@ impl WindowSurface {
             .copied()
             .find(|f| f.is_srgb())
             .or_else(|| caps.formats.first().copied())
-            .ok_or_else(|| anyhow!("the window's surface offers no colour format"))?;
+            .ok_or_else(|| surface_error("it offers no colour format"))?;
         let view_format = format.add_srgb_suffix();
         let copyable = caps.usages.contains(wgpu::TextureUsages::COPY_SRC);
         let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
@@ -126,7 +132,7 @@ impl WindowSurface {
         camera: &Camera,
         panel: &[PanelLine],
         capture: bool,
-    ) -> Result<Presented> {
+    ) -> Result<Presented, RenderError> {
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame)
             | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
@@ -135,7 +141,11 @@ impl WindowSurface {
                 match self.surface.get_current_texture() {
                     wgpu::CurrentSurfaceTexture::Success(frame)
                     | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
-                    _ => bail!("the window's surface cannot be drawn on after reconfiguring it"),
+                    _ => {
+                        return Err(surface_error(
+                            "it cannot be drawn on after reconfiguring it",
+                        ));
+                    }
                 }
             }
             // Hidden or busy: nothing to show now; the next change redraws.
@@ -143,7 +153,9 @@ impl WindowSurface {
                 return Ok(Presented::Skipped);
             }
             wgpu::CurrentSurfaceTexture::Validation => {
-                bail!("the window's surface refused a frame (a wgpu validation error)")
+                return Err(surface_error(
+                    "it refused a frame (a wgpu validation error)",
+                ));
             }
         };
         let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
@@ -170,14 +182,14 @@ impl WindowSurface {
             },
         )?;
         let image = if capture && self.copyable {
-            let padded = padded_row(width);
-            let readback = renderer.device().create_buffer(&wgpu::BufferDescriptor {
-                label: Some("window readback"),
-                size: (padded * height) as u64,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
-            Some(renderer.read_back(encoder, &frame.texture, &readback, padded)?)
+            let readback = readback_buffer(renderer.device(), width, height);
+            Some(read_back(
+                renderer.device(),
+                renderer.queue(),
+                encoder,
+                &frame.texture,
+                &readback,
+            )?)
         } else {
             renderer.queue().submit([encoder.finish()]);
             None

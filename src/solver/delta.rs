@@ -8,10 +8,11 @@
 
 use nalgebra::{Matrix4, Vector3, Vector4};
 
-use super::ml::{AxisCovariance, normal_basis};
+use super::ml::AxisCovariance;
 use super::per_pose::{RotationEstimator, solve_joint_per_pose};
 use super::{AxisEstimate, SolveOptions};
-use crate::measurements::JointMeasurements;
+use crate::geometry::normal_basis;
+use crate::io::measurements::JointMeasurements;
 
 /// Coordinate step of the central differences, mm: far below any noise, far above rounding.
 const STEP_MM: f64 = 1e-5;

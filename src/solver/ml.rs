@@ -11,6 +11,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 
 use super::checks::median_in_place;
+use crate::geometry::{normal_basis, rotation_about};
 
 /// One averaged marker position: marker `marker` seen in pose `pose` (indices into the fit's
 /// markers and poses; pose 0 is the reference, at angle 0).
@@ -97,23 +98,6 @@ pub struct MlFit {
     pub dof: usize,
     pub covariance: AxisCovariance,
     pub iterations: usize,
-}
-
-/// Rodrigues: the rotation by `angle` about the unit vector `e`.
-pub fn rotation_about(e: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (sin, cos) = angle.sin_cos();
-    Matrix3::identity() * cos + e.cross_matrix() * sin + e * e.transpose() * (1.0 - cos)
-}
-
-/// Two unit vectors completing `e` to a right-handed orthonormal basis.
-pub fn normal_basis(e: &Vector3<f64>) -> [Vector3<f64>; 2] {
-    let helper = if e.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let w1 = e.cross(&helper).normalize();
-    [w1, e.cross(&w1)]
 }
 
 /// The current estimate.

@@ -1,7 +1,9 @@
 //! The numeric core: marker measurements in, joint axes out (nalgebra, f64, no GPU types).
 
 pub mod checks;
-pub mod delta;
+mod delta;
+mod error;
+mod estimator;
 pub mod lsq;
 pub mod ml;
 pub mod per_pose;
@@ -10,10 +12,13 @@ pub mod rotation;
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use error::{JointProblem, SolveError};
+pub use estimator::Method;
 pub use ml::{AxisCovariance, MlOptions, RobustLoss};
-pub use per_pose::{RotationEstimator, solve_per_pose};
+pub use per_pose::RotationEstimator;
 
-use crate::measurements::{JointMeasurements, Measurements};
+use crate::geometry::rotation_about;
+use crate::io::measurements::{JointMeasurements, Measurements, Pose};
 
 /// Acceptance thresholds of the solver (the defaults are the paper's where it gives one), and
 /// the noise level when it is known.
@@ -146,7 +151,7 @@ pub fn solve(
     measurements: &Measurements,
     estimator: Estimator,
     options: &SolveOptions,
-) -> Result<Vec<AxisEstimate>, JointError> {
+) -> Result<Vec<AxisEstimate>, SolveError> {
     match estimator {
         Estimator::PerPose(rotation) => measurements
             .joints
@@ -193,10 +198,10 @@ pub fn solve_joint_ml(
     marker_names: &[String],
     options: &SolveOptions,
     ml: &MlOptions,
-) -> Result<AxisEstimate, JointError> {
+) -> Result<AxisEstimate, SolveError> {
     let start =
         per_pose::solve_joint_per_pose(joint, marker_names, RotationEstimator::Kabsch, options)?;
-    let used: Vec<&crate::measurements::Pose> = std::iter::once(&joint.poses[0])
+    let used: Vec<&Pose> = std::iter::once(&joint.poses[0])
         .chain(
             start
                 .poses
@@ -233,10 +238,16 @@ pub fn solve_joint_ml(
         point: start.point,
         angles,
     };
-    let fit = ml::fit_axis(&observations, seen_twice.len(), &initial, ml, options.sigma_mm).ok_or_else(|| JointError {
+    let fit = ml::fit_axis(
+        &observations,
+        seen_twice.len(),
+        &initial,
+        ml,
+        options.sigma_mm,
+    )
+    .ok_or(SolveError {
         joint: joint.joint,
-        message: "the maximum-likelihood fit has no unique solution (too few observations for its unknowns)".to_string(),
-        hint: "measure more poses or more markers, or use --method kabsch".to_string(),
+        problem: JointProblem::Underdetermined,
     })?;
 
     let mut poses = Vec::with_capacity(start.poses.len());
@@ -253,7 +264,7 @@ pub fn solve_joint_ml(
             polar_error: None,
             rms_residual_mm: (sum_sq / in_pose.len().max(1) as f64).sqrt(),
             markers: in_pose.len(),
-            rotation: ml::rotation_about(&fit.direction, fit.angles[k]),
+            rotation: rotation_about(&fit.direction, fit.angles[k]),
             axis: fit.direction,
             ..per_pose_fit.clone()
         });
@@ -283,13 +294,4 @@ pub fn solve_joint_ml(
         outliers,
         ..start
     })
-}
-
-/// A joint that cannot be calibrated from its data.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("joint {joint}: {message}\n  hint: {hint}")]
-pub struct JointError {
-    pub joint: u32,
-    pub message: String,
-    pub hint: String,
 }

@@ -8,11 +8,13 @@ use std::collections::HashMap;
 use nalgebra::{Matrix3, Vector3};
 
 use super::checks::{centred, cloud_singular_values, condition_number, rigidity_check};
+use super::error::{JointProblem, SolveError, rigidity_reason};
 use super::lsq::ThinQr;
 use super::polar::polar_decomposition;
 use super::rotation::axis_angle;
-use super::{AxisEstimate, JointError, PoseFit, RejectedPose, SampleSummary, SolveOptions};
-use crate::measurements::{JointMeasurements, Measurements, Pose};
+use super::{AxisEstimate, PoseFit, RejectedPose, SampleSummary, SolveOptions};
+use crate::geometry::proper_rotation;
+use crate::io::measurements::{JointMeasurements, Pose};
 
 /// Above this condition number a cloud is flat: the sign of det sum r'_j r_j^T is then noise,
 /// so the optimal rotation corrects it instead of refusing the pose as mirrored. Fixed, not
@@ -195,44 +197,11 @@ pub fn kabsch_rotation(
     if determinant < 0.0 && !flat {
         return Err(RotationFailure::Reflection { determinant });
     }
-    let svd = h.svd(true, true);
-    let (u, v_t) = svd.u.zip(svd.v_t).ok_or(RotationFailure::Singular)?;
-    if svd.singular_values.iter().filter(|s| **s > 0.0).count() < 2 {
-        return Err(RotationFailure::Singular);
-    }
-    let mut correction = Matrix3::identity();
-    if (u * v_t).determinant() < 0.0 {
-        correction[(2, 2)] = -1.0;
-    }
-    Ok(u * correction * v_t)
+    proper_rotation(&h).ok_or(RotationFailure::Singular)
 }
 
-/// Solves every joint in the file with a per-pose estimator.
-pub fn solve_per_pose(
-    measurements: &Measurements,
-    estimator: RotationEstimator,
-    options: &SolveOptions,
-) -> Result<Vec<AxisEstimate>, JointError> {
-    measurements
-        .joints
-        .iter()
-        .map(|joint| solve_joint_per_pose(joint, &measurements.marker_names, estimator, options))
-        .collect()
-}
-
-fn joint_error(joint: u32, message: String, hint: &str) -> JointError {
-    JointError {
-        joint,
-        message,
-        hint: hint.to_string(),
-    }
-}
-
-fn marker_list(names: &[String], ids: &[usize]) -> String {
-    ids.iter()
-        .map(|&id| names[id].as_str())
-        .collect::<Vec<_>>()
-        .join(", ")
+fn marker_list(names: &[String], ids: &[usize]) -> Vec<String> {
+    ids.iter().map(|&id| names[id].clone()).collect()
 }
 
 /// The centroid of the markers `ids` of a pose, and their positions relative to it.
@@ -264,45 +233,34 @@ pub fn solve_joint_per_pose(
     marker_names: &[String],
     estimator: RotationEstimator,
     options: &SolveOptions,
-) -> Result<AxisEstimate, JointError> {
+) -> Result<AxisEstimate, SolveError> {
     let j = joint.joint;
+    let fail = |problem| SolveError { joint: j, problem };
     let min_markers = estimator.min_markers();
     let reference = &joint.poses[0];
     let reference_ids: Vec<usize> = reference.seen().collect();
     if reference_ids.len() < min_markers {
-        return Err(joint_error(
-            j,
-            format!(
-                "only {} marker(s) in the reference pose 0; this method needs at least {min_markers} markers not in one {}",
-                reference_ids.len(),
-                if min_markers == 4 { "plane" } else { "line" }
-            ),
-            "mount more markers on the bracket, or check that pose 0 of this joint saw them all",
-        ));
+        return Err(fail(JointProblem::TooFewMarkers {
+            found: reference_ids.len(),
+            needed: min_markers,
+        }));
     }
     let position = |pose: &Pose, id: usize| pose.markers[id].as_ref().map(|o| o.position);
     let (_, reference_cloud) = centred_markers(reference, &reference_ids);
     let singular_values = cloud_singular_values(&reference_cloud);
     let condition = condition_number(&singular_values);
     if estimator.conditioning(&singular_values) > options.max_condition {
-        let message = match estimator {
-            RotationEstimator::LeastSquaresPolar => format!(
-                "the markers are nearly in one plane (or on one line): the centred marker cloud has condition {condition:.1} \
-                 (singular values {:.2}, {:.2}, {:.3} mm), above --max-condition {}; least squares for Q amplifies noise \
-                 in the thin direction by about this factor (the failure of the paper's flat 12-LED plate)",
-                singular_values[0], singular_values[1], singular_values[2], options.max_condition
-            ),
-            RotationEstimator::Kabsch => format!(
-                "the markers are nearly on one line: the centred marker cloud has singular values {:.2}, {:.3}, {:.3} mm \
-                 (ratio of the two largest above --max-condition {}); a rotation about that line is not observable",
-                singular_values[0], singular_values[1], singular_values[2], options.max_condition
-            ),
-        };
-        return Err(joint_error(
-            j,
-            message,
-            "use a bracket with depth, like the paper's bent T-bracket, or raise --max-condition if you accept the noise",
-        ));
+        return Err(fail(match estimator {
+            RotationEstimator::LeastSquaresPolar => JointProblem::FlatCloud {
+                condition,
+                singular_values,
+                max_condition: options.max_condition,
+            },
+            RotationEstimator::Kabsch => JointProblem::LineCloud {
+                singular_values,
+                max_condition: options.max_condition,
+            },
+        }));
     }
 
     // Rigid-body check over all poses, restricted to the reference markers.
@@ -320,20 +278,15 @@ pub fn solve_joint_per_pose(
             .iter()
             .map(|&i| reference_ids[i])
             .collect();
-        let what = format!(
-            "distances from marker(s) {} differ from the other poses by up to {:.3} mm (noise level {:.3} mm): \
-             a swapped, moved or misidentified marker",
-            marker_list(marker_names, &ids),
-            violation.largest_change_mm,
-            rigidity.noise_mm
-        );
+        let markers = marker_list(marker_names, &ids);
         if violation.pose_index == 0 && joint.poses.len() > 2 {
-            return Err(joint_error(
-                j,
-                format!("in the reference pose 0, {what}"),
-                "check the marker labels of pose 0 against the other poses; the bracket must not move on the flange",
-            ));
+            return Err(fail(JointProblem::ReferenceNotRigid {
+                markers,
+                largest_change_mm: violation.largest_change_mm,
+                noise_mm: rigidity.noise_mm,
+            }));
         }
+        let what = rigidity_reason(&markers, violation.largest_change_mm, rigidity.noise_mm);
         let index = violation.pose_index.max(1);
         if !bad_pose[index] {
             bad_pose[index] = true;
@@ -384,7 +337,7 @@ pub fn solve_joint_per_pose(
         });
         let Some(subset) = entry.as_ref() else {
             rejected.push(reject(format!(
-                "the {} markers in common with the reference are too close to a {} (conditioning above --max-condition {})",
+                "the {} markers in common with the reference are too close to a {} (conditioning above max_condition {})",
                 common.len(),
                 if min_markers == 4 { "plane" } else { "line" },
                 options.max_condition
@@ -415,7 +368,7 @@ pub fn solve_joint_per_pose(
             }
             Err(RotationFailure::NoRotation) => {
                 rejected.push(reject(format!(
-                    "no measurable rotation from the reference (below --min-rotation-deg {})",
+                    "no measurable rotation from the reference (below min_rotation_deg {})",
                     options.min_rotation_deg
                 )));
                 continue;
@@ -423,7 +376,7 @@ pub fn solve_joint_per_pose(
         };
         if let Some(error) = fit.polar_error.filter(|e| *e > options.max_polar_error) {
             rejected.push(reject(format!(
-                "polar error {error:.2e} (largest entry of E = U - I) above --max-polar-error {}",
+                "polar error {error:.2e} (largest entry of E = U - I) above max_polar_error {}",
                 options.max_polar_error
             )));
             continue;
@@ -431,7 +384,7 @@ pub fn solve_joint_per_pose(
         let angle_deg = fit.angle.to_degrees();
         if angle_deg < options.min_rotation_deg {
             rejected.push(reject(format!(
-                "rotation of {angle_deg:.3} deg from the reference is below --min-rotation-deg {}: too small to define an axis",
+                "rotation of {angle_deg:.3} deg from the reference is below min_rotation_deg {}: too small to define an axis",
                 options.min_rotation_deg
             )));
             continue;
@@ -455,38 +408,20 @@ pub fn solve_joint_per_pose(
     }
     rejected.sort_by_key(|r| r.pose);
     if fits.is_empty() {
-        let reasons: Vec<String> = rejected
-            .iter()
-            .map(|r| format!("pose {}: {}", r.pose, r.reason))
-            .collect();
-        return Err(joint_error(
-            j,
-            format!("no pose could be used:\n    {}", reasons.join("\n    ")),
-            "see the reasons above; each joint needs pose 0 and at least one pose turned from it",
-        ));
+        return Err(fail(JointProblem::NoUsablePose { rejected }));
     }
     orient_by_command(&mut fits);
 
     let directions: Vec<Vector3<f64>> = fits.iter().map(|f| f.axis).collect();
-    let direction = mean_direction(&directions).ok_or_else(|| {
-        joint_error(
-            j,
-            "the per-pose axis directions cancel out".to_string(),
-            "check the angle_deg column: poses commanded in both directions must be signed",
-        )
-    })?;
+    let direction =
+        mean_direction(&directions).ok_or_else(|| fail(JointProblem::DirectionsCancel))?;
     let rotations: Vec<Matrix3<f64>> = fits.iter().map(|f| f.rotation).collect();
     let rhs: Vec<Vector3<f64>> = fits
         .iter()
         .map(|f| axis_point_rhs(&f.rotation, &f.reference_centroid, &f.centroid, &direction))
         .collect();
-    let point = axis_point(&rotations, &rhs, &direction).ok_or_else(|| {
-        joint_error(
-            j,
-            "the axis point system is singular".to_string(),
-            "the poses must turn about the axis by a measurable angle",
-        )
-    })?;
+    let point = axis_point(&rotations, &rhs, &direction)
+        .ok_or_else(|| fail(JointProblem::SingularAxisPoint))?;
 
     Ok(AxisEstimate {
         joint: j,

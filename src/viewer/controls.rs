@@ -5,8 +5,8 @@
 
 use glam::Vec3;
 
-use crate::figure::View;
-use crate::scene::{Camera, Layer};
+use crate::figure::framing::View;
+use crate::figure::scene::{Camera, Layer};
 
 /// The keys the viewer knows, by the names scripts use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -190,7 +190,7 @@ impl ViewState {
                 let sign = if key == Key::PageUp { 1.0 } else { -1.0 };
                 match self.q_deg.get_mut(self.joint) {
                     Some(q) => {
-                        *q = crate::dh::wrap_deg(*q + sign * step);
+                        *q = crate::geometry::wrap_deg(*q + sign * step);
                         Effect::Rebuild
                     }
                     None => Effect::None,

@@ -12,7 +12,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::InputError;
+use crate::io::InputError;
 
 use super::controls::{Button, Input, Key};
 

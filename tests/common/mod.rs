@@ -1,58 +1,129 @@
-//! The demo's figure, shared by the tests that draw it and by the render benchmark: the
-//! bundled AID 810, the bundled measurements and their ml calibration, computed once a process.
+//! Helpers the behaviour tests share. Each test binary includes this module and uses a part
+//! of it, so parts unused by one binary are not dead code.
+#![allow(dead_code)]
 
-use std::path::Path;
-use std::sync::OnceLock;
+use std::path::{Path, PathBuf};
 
-use axiscal::calibrate::{CalibrationOptions, Method, calibrate};
-use axiscal::figure::{FigureInputs, build, bundled_cube};
-use axiscal::measurements::{Measurements, read_measurements};
-use axiscal::model::{RobotModel, load_urdf};
-use axiscal::report::Report;
-use axiscal::scene::Scene;
+use axiscal::experiment::montecarlo::Scenario;
+use axiscal::experiment::paper;
+use axiscal::experiment::simulate::{Noise, Protocol};
+use axiscal::io::measurements::Measurements;
+use nalgebra::Vector3;
 
-pub struct Demo {
-    pub model: RobotModel,
-    pub report: Report,
-    pub measurements: Measurements,
-    pub cube: urdf_rs::Robot,
+/// A file of the repository, by its path from the root.
+pub fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
-pub fn demo() -> &'static Demo {
-    static DEMO: OnceLock<Demo> = OnceLock::new();
-    DEMO.get_or_init(|| {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let model = load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
-        let measurements =
-            read_measurements(&root.join("tests/data/aid810_wrist.csv")).expect("data");
-        let report = calibrate(
-            &measurements,
-            Method::Ml,
-            Some(&model),
-            &CalibrationOptions::default(),
-        )
-        .expect("solves");
-        Demo {
-            model,
-            report,
-            measurements,
-            cube: bundled_cube().expect("the bundled cube"),
-        }
-    })
+/// The bundled measurements of the paper's experiment.
+pub fn bundled_csv() -> PathBuf {
+    repo("tests/data/aid810_wrist.csv")
 }
 
-impl Demo {
-    /// The whole figure at the measured configuration, deviations scaled by `exaggerate`.
-    pub fn scene(&self, exaggerate: f64) -> Scene {
-        build(&FigureInputs {
-            model: &self.model,
-            report: Some(&self.report),
-            measurements: Some(&self.measurements),
-            cube: Some(&self.cube),
-            meshes: None,
-            q_deg: self.report.home_deg().to_vec(),
-            exaggerate,
+/// Markers named L1, L2, ... at `points` (flange frame, mm).
+pub fn markers(points: &[[f64; 3]]) -> Vec<(String, Vector3<f64>)> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (format!("L{}", i + 1), Vector3::from(*p)))
+        .collect()
+}
+
+/// The paper's protocol on `joints` only.
+pub fn protocol(joints: &[u32]) -> Protocol {
+    Protocol {
+        joints: joints.to_vec(),
+        ..paper::protocol()
+    }
+}
+
+/// The paper's experiment with other markers, protocol and noise (one sample per pose),
+/// measured for `seed`.
+pub fn measure(
+    markers: &[(String, Vector3<f64>)],
+    protocol: &Protocol,
+    sigma_mm: f64,
+    seed: u64,
+) -> Measurements {
+    Scenario {
+        markers: markers.to_vec(),
+        protocol: protocol.clone(),
+        noise: Noise {
+            sigma_mm,
+            samples: 1,
+        },
+        ..Scenario::paper()
+    }
+    .measure(seed)
+}
+
+#[cfg(feature = "render")]
+#[allow(unused_imports)]
+pub use figures::*;
+
+#[cfg(feature = "render")]
+mod figures {
+    use std::sync::OnceLock;
+
+    use axiscal::calibration::report::Report;
+    use axiscal::calibration::{CalibrationOptions, Method, calibrate};
+    use axiscal::figure::scene::Scene;
+    use axiscal::figure::{FigureInputs, build, bundled_cube};
+    use axiscal::io::measurements::{Measurements, read_measurements};
+    use axiscal::render::Renderer;
+    use axiscal::robot::{RobotModel, load_urdf};
+
+    /// One device per test process, shared by every test (they may run in parallel).
+    pub fn renderer() -> &'static Renderer {
+        static RENDERER: OnceLock<Renderer> = OnceLock::new();
+        RENDERER.get_or_init(|| {
+            Renderer::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)")
         })
-        .0
+    }
+
+    /// The demo's figure: the bundled AID 810, the bundled measurements and their ml
+    /// calibration, computed once a process.
+    pub struct Demo {
+        pub model: RobotModel,
+        pub report: Report,
+        pub measurements: Measurements,
+        pub cube: urdf_rs::Robot,
+    }
+
+    pub fn demo() -> &'static Demo {
+        static DEMO: OnceLock<Demo> = OnceLock::new();
+        DEMO.get_or_init(|| {
+            let model = load_urdf(&super::repo("models/motoman_aid810.urdf")).expect("model");
+            let measurements = read_measurements(&super::bundled_csv()).expect("data");
+            let report = calibrate(
+                &measurements,
+                Method::Ml,
+                Some(&model),
+                &CalibrationOptions::default(),
+            )
+            .expect("solves");
+            Demo {
+                model,
+                report,
+                measurements,
+                cube: bundled_cube().expect("the bundled cube"),
+            }
+        })
+    }
+
+    impl Demo {
+        /// The whole figure at the measured configuration, deviations scaled by `exaggerate`.
+        pub fn scene(&self, exaggerate: f64) -> Scene {
+            build(&FigureInputs {
+                model: &self.model,
+                report: Some(&self.report),
+                measurements: Some(&self.measurements),
+                cube: Some(&self.cube),
+                meshes: None,
+                q_deg: self.report.home_deg().to_vec(),
+                exaggerate,
+            })
+            .0
+        }
     }
 }

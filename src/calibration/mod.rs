@@ -1,0 +1,212 @@
+//! The calibration job: measurements -> axes -> DH table -> report, and the calibrated URDF
+//! from a report. The report ([`report`]) is the JSON contract other tools read; [`text`] is
+//! the table people read.
+
+pub mod report;
+pub mod text;
+
+use nalgebra::Vector3;
+
+use crate::geometry::Line;
+use crate::io::measurements::Measurements;
+use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
+use crate::robot::{
+    RobotError, RobotModel, calibrated_robot, calibrated_urdf_text, fit_measurement_from_base,
+};
+use crate::solver::{MlOptions, SolveError, SolveOptions, solve};
+use report::{
+    AxisReport, BaseFitResidual, DhReport, NominalReport, Report, ReportOptions, dh_difference,
+    rows_of,
+};
+
+pub use crate::solver::Method;
+
+/// Why a calibration or its URDF could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CalibrationError {
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    #[error("a calibrated URDF needs the nominal model the report was solved with")]
+    NoNominalModel,
+    #[error(
+        "a calibrated URDF needs the robot base placed in the measurement frame, which takes at least two non-parallel measured axes"
+    )]
+    NoBaseFit,
+}
+
+/// Everything `solve` needs besides the data.
+#[derive(Debug, Clone, Default)]
+pub struct CalibrationOptions {
+    pub solve: SolveOptions,
+    pub dh: DhOptions,
+    pub ml: MlOptions,
+    /// Joint angles (degrees, joint 1 first) of the home configuration; empty to read them
+    /// from the reference poses.
+    pub home_deg: Vec<f64>,
+}
+
+/// The configuration the measured axes were taken in: `given` when not empty, else each
+/// measured joint's commanded angle in its reference pose (the protocol turns one joint from
+/// home while the others stay there), else 0.
+pub fn home_configuration(
+    measurements: &Measurements,
+    model: Option<&RobotModel>,
+    given: &[f64],
+) -> Vec<f64> {
+    if !given.is_empty() {
+        return given.to_vec();
+    }
+    let joints = model.map_or(0, |m| m.chain.len()).max(
+        measurements
+            .joints
+            .iter()
+            .map(|j| j.joint as usize)
+            .max()
+            .unwrap_or(0),
+    );
+    let mut home = vec![0.0; joints];
+    for joint in &measurements.joints {
+        if let (Some(angle), Some(slot)) = (
+            joint.poses[0].commanded_deg,
+            home.get_mut((joint.joint as usize).wrapping_sub(1)),
+        ) {
+            *slot = angle;
+        }
+    }
+    home
+}
+
+/// Calibrates every joint in `measurements` and builds the report; with a `model`, its
+/// nominal DH table and the robot base fitted into the measurement frame come with it.
+///
+/// ```
+/// use std::path::Path;
+/// use axiscal::calibration::{CalibrationOptions, Method, calibrate};
+/// use axiscal::io::measurements::read_measurements;
+///
+/// let data = read_measurements(Path::new("tests/data/aid810_wrist.csv")).unwrap();
+/// let report = calibrate(&data, Method::Kabsch, None, &CalibrationOptions::default()).unwrap();
+/// let joints: Vec<u32> = report.axes.iter().map(|a| a.joint).collect();
+/// assert_eq!(joints, [3, 4, 5, 6]);
+/// // The paper's Table 2 gives alpha4 = 93.7 degrees.
+/// let alpha4 = report.dh.iter().find(|r| r.joint == 4).unwrap().alpha_deg.unwrap();
+/// assert!((alpha4 - 93.7).abs() < 0.2);
+/// ```
+pub fn calibrate(
+    measurements: &Measurements,
+    method: Method,
+    model: Option<&RobotModel>,
+    options: &CalibrationOptions,
+) -> Result<Report, CalibrationError> {
+    let axes = solve(measurements, method.estimator(options.ml), &options.solve)?;
+    let home_deg = home_configuration(measurements, model, &options.home_deg);
+    let nominal_rows = model.map(|m| {
+        dh_from_axes(
+            &m.chain.axes(&home_deg),
+            None,
+            Some(Vector3::zeros()),
+            &[],
+            &options.dh,
+        )
+    });
+    let lines: Vec<_> = axes
+        .iter()
+        .map(|a| (a.joint, Line::new(a.point, a.direction)))
+        .collect();
+    let uncertain: Option<Vec<UncertainLine>> = axes
+        .iter()
+        .zip(&lines)
+        .map(|(a, (joint, line))| {
+            a.uncertainty.map(|u| UncertainLine {
+                joint: *joint,
+                line: *line,
+                basis: u.covariance.basis,
+                covariance: u.covariance.covariance,
+            })
+        })
+        .collect();
+    let dh: Vec<DhReport> = match uncertain {
+        Some(axes) => dh_with_std(&axes, nominal_rows.as_deref(), None, &options.dh)
+            .iter()
+            .map(|(row, std)| DhReport::from(row).with_std(std))
+            .collect(),
+        None => dh_from_axes(&lines, nominal_rows.as_deref(), None, &[], &options.dh)
+            .iter()
+            .map(DhReport::from)
+            .collect(),
+    };
+    let nominal = model.zip(nominal_rows).map(|(m, rows)| {
+        let nominal_dh: Vec<DhReport> = rows.iter().map(DhReport::from).collect();
+        let nominal_axes = m.chain.axes(&home_deg);
+        let pairs: Vec<(u32, Line, Line)> = lines
+            .iter()
+            .filter_map(|(joint, measured)| {
+                let (_, nominal) = nominal_axes.iter().find(|(j, _)| j == joint)?;
+                Some((*joint, *nominal, *measured))
+            })
+            .collect();
+        let fit = fit_measurement_from_base(&pairs);
+        NominalReport {
+            model: m.source.display().to_string(),
+            home_deg: home_deg.clone(),
+            difference: dh_difference(&dh, &nominal_dh),
+            dh: nominal_dh,
+            measurement_from_base: fit
+                .as_ref()
+                .map(|f| rows_of(&f.measurement_from_base.to_homogeneous())),
+            base_fit_residuals: fit
+                .map(|f| {
+                    f.residuals
+                        .iter()
+                        .map(|&(joint, angle_deg, distance_mm)| BaseFitResidual {
+                            joint,
+                            angle_deg,
+                            distance_mm,
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+        }
+    });
+    Ok(Report {
+        method: method.name().to_string(),
+        axiscal_version: env!("CARGO_PKG_VERSION").to_string(),
+        measurements: measurements.source.display().to_string(),
+        options: ReportOptions::new(&options.solve, &options.dh),
+        axes: axes.iter().map(AxisReport::from).collect(),
+        dh,
+        nominal,
+    })
+}
+
+/// The calibrated URDF for a report made with a nominal `model`: its axes, home
+/// configuration and `measurement_from_base`.
+pub fn calibrated_urdf(model: &RobotModel, report: &Report) -> Result<String, CalibrationError> {
+    let nominal = report
+        .nominal
+        .as_ref()
+        .ok_or(CalibrationError::NoNominalModel)?;
+    let measurement_from_base = nominal
+        .measurement_from_base_isometry()
+        .ok_or(CalibrationError::NoBaseFit)?;
+    let measured: Vec<(u32, Line)> = report
+        .axes
+        .iter()
+        .map(|a| (a.joint, Line::new(a.point.into(), a.direction.into())))
+        .collect();
+    let robot = calibrated_robot(model, &nominal.home_deg, &measurement_from_base, &measured)?;
+    let joints: Vec<String> = measured.iter().map(|(j, _)| j.to_string()).collect();
+    Ok(calibrated_urdf_text(
+        &robot,
+        &format!(
+            "Calibrated by axiscal {} (method {}) from {}: joints {} placed on their measured axes, in the base frame of {}.",
+            report.axiscal_version,
+            report.method,
+            report.measurements,
+            joints.join(", "),
+            nominal.model
+        ),
+    )?)
+}

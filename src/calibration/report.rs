@@ -1,0 +1,301 @@
+//! The calibration report: the JSON contract other tools read, and the table people read.
+//!
+//! Field names here are a contract: add fields freely, never rename these.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::wrap_deg;
+use crate::robot::dh::{DhOptions, DhRow, DhStd};
+use crate::solver::{AxisEstimate, SolveOptions};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    pub method: String,
+    pub axiscal_version: String,
+    /// The measurement file this report was computed from.
+    pub measurements: String,
+    pub options: ReportOptions,
+    pub axes: Vec<AxisReport>,
+    pub dh: Vec<DhReport>,
+    /// The nominal table from `--model`, when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nominal: Option<NominalReport>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReportOptions {
+    pub max_polar_error: f64,
+    pub min_rotation_deg: f64,
+    pub max_condition: f64,
+    pub rigidity_sigmas: f64,
+    pub parallel_tol_deg: f64,
+    pub intersect_tol_mm: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisReport {
+    pub joint: u32,
+    pub direction: [f64; 3],
+    pub point: [f64; 3],
+    pub poses: Vec<PoseReport>,
+    pub rejected_poses: Vec<RejectedReport>,
+    pub reference_markers: usize,
+    /// Condition number of the centred reference marker cloud.
+    pub marker_cloud_condition: f64,
+    pub marker_cloud_singular_values_mm: [f64; 3],
+    /// Robust noise level of inter-marker distances across poses.
+    pub distance_noise_mm: f64,
+    pub samples: SamplesReport,
+    /// Expected RMS angle between this direction and the true one (sqrt of the trace of the
+    /// direction's covariance), degrees; null where the method gives no covariance.
+    pub direction_std_deg: Option<f64>,
+    /// Expected RMS miss of `point` in the plane normal to the axis, mm.
+    pub point_std_mm: Option<f64>,
+    /// Per-sample noise per coordinate behind those figures, mm, and whether it was estimated
+    /// from the residuals (else given with --sigma).
+    pub sigma_mm: Option<f64>,
+    pub sigma_estimated: Option<bool>,
+    /// The 4 x 4 covariance (row-major): direction tilt (rad) along `covariance_basis[0]` and
+    /// `[1]`, then the point's shift (mm) along them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covariance: Option<[[f64; 4]; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covariance_basis: Option<[[f64; 3]; 2]>,
+    /// With --robust: observations more than 5 standard deviations off the fit, with the
+    /// weight the loss gave them.
+    #[serde(default)]
+    pub outliers: Vec<OutlierReport>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OutlierReport {
+    pub pose: u32,
+    pub marker: String,
+    pub residual_mm: f64,
+    pub weight: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseReport {
+    pub pose: u32,
+    pub angle_deg: f64,
+    pub commanded_deg: Option<f64>,
+    /// Largest entry of E = U - I (the paper's method; null for the others).
+    pub polar_error: Option<f64>,
+    pub rms_residual_mm: f64,
+    pub markers: usize,
+    /// This pose's own axis estimate e_k (before averaging).
+    pub direction: [f64; 3],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RejectedReport {
+    pub pose: u32,
+    pub reason: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SamplesReport {
+    /// Fewest and most samples averaged into one marker position.
+    pub min_per_marker: usize,
+    pub max_per_marker: usize,
+    /// RMS over markers of the samples' spread about their mean.
+    pub rms_spread_mm: f64,
+    pub missing: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DhReport {
+    pub joint: u32,
+    pub a_mm: Option<f64>,
+    pub b_mm: Option<f64>,
+    pub alpha_deg: Option<f64>,
+    #[serde(default)]
+    pub beta_deg: Option<f64>,
+    /// One standard deviation of each parameter, propagated to first order from the axes'
+    /// covariances (present where the method gives them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_std_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b_std_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_std_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta_std_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NominalReport {
+    pub model: String,
+    pub dh: Vec<DhReport>,
+    /// Calibrated minus nominal, for every parameter both define.
+    pub difference: Vec<DhReport>,
+    /// The joint angles (deg) at which the axes were measured and the model evaluated.
+    pub home_deg: Vec<f64>,
+    /// The rigid transform (4 x 4, row-major, mm) taking robot-base coordinates to the
+    /// measurement frame that best fits the nominal axes to the measured ones; null with fewer
+    /// than two non-parallel measured axes. Named `base_to_measurement` in the JSON.
+    #[serde(rename = "base_to_measurement")]
+    pub measurement_from_base: Option<[[f64; 4]; 4]>,
+    /// How far each measured axis is from its nominal one after that transform.
+    pub base_fit_residuals: Vec<BaseFitResidual>,
+}
+
+impl NominalReport {
+    /// `measurement_from_base` as a rigid transform, when the report has one.
+    pub fn measurement_from_base_isometry(&self) -> Option<nalgebra::Isometry3<f64>> {
+        let m = self.measurement_from_base?;
+        let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
+        Some(nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
+            nalgebra::UnitQuaternion::from_matrix(&h.fixed_view::<3, 3>(0, 0).into_owned()),
+        ))
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BaseFitResidual {
+    pub joint: u32,
+    pub angle_deg: f64,
+    pub distance_mm: f64,
+}
+
+fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// A 4 x 4 matrix as rows, the report's row-major layout.
+pub fn rows_of(m: &nalgebra::Matrix4<f64>) -> [[f64; 4]; 4] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
+
+impl From<&DhRow> for DhReport {
+    fn from(row: &DhRow) -> Self {
+        DhReport {
+            joint: row.joint,
+            a_mm: row.a_mm,
+            b_mm: row.b_mm,
+            alpha_deg: row.alpha_deg,
+            beta_deg: row.beta_deg,
+            a_std_mm: None,
+            b_std_mm: None,
+            alpha_std_deg: None,
+            beta_std_deg: None,
+            notes: row.notes.clone(),
+        }
+    }
+}
+
+impl DhReport {
+    /// Attaches standard deviations.
+    pub fn with_std(mut self, std: &DhStd) -> Self {
+        self.a_std_mm = std.a_mm;
+        self.b_std_mm = std.b_mm;
+        self.alpha_std_deg = std.alpha_deg;
+        self.beta_std_deg = std.beta_deg;
+        self
+    }
+}
+
+impl From<&AxisEstimate> for AxisReport {
+    fn from(axis: &AxisEstimate) -> Self {
+        let u = axis.uncertainty.as_ref();
+        AxisReport {
+            joint: axis.joint,
+            direction: xyz(&axis.direction),
+            point: xyz(&axis.point),
+            poses: axis
+                .poses
+                .iter()
+                .map(|p| PoseReport {
+                    pose: p.pose,
+                    angle_deg: p.angle_deg,
+                    commanded_deg: p.commanded_deg,
+                    polar_error: p.polar_error,
+                    rms_residual_mm: p.rms_residual_mm,
+                    markers: p.markers,
+                    direction: xyz(&p.axis),
+                })
+                .collect(),
+            rejected_poses: axis
+                .rejected
+                .iter()
+                .map(|r| RejectedReport {
+                    pose: r.pose,
+                    reason: r.reason.clone(),
+                })
+                .collect(),
+            reference_markers: axis.reference_markers,
+            marker_cloud_condition: axis.condition,
+            marker_cloud_singular_values_mm: axis.singular_values,
+            distance_noise_mm: axis.distance_noise_mm,
+            samples: SamplesReport {
+                min_per_marker: axis.samples.min_samples,
+                max_per_marker: axis.samples.max_samples,
+                rms_spread_mm: axis.samples.rms_spread_mm,
+                missing: axis.samples.missing_samples,
+            },
+            direction_std_deg: u.map(|u| u.covariance.direction_std_deg()),
+            point_std_mm: u.map(|u| u.covariance.point_std_mm()),
+            sigma_mm: u.map(|u| u.sigma_mm),
+            sigma_estimated: u.map(|u| u.sigma_estimated),
+            covariance: u.map(|u| rows_of(&u.covariance.covariance)),
+            covariance_basis: u.map(|u| u.covariance.basis.map(|b| xyz(&b))),
+            outliers: axis
+                .outliers
+                .iter()
+                .map(|o| OutlierReport {
+                    pose: o.pose,
+                    marker: o.marker.clone(),
+                    residual_mm: o.residual_mm,
+                    weight: o.weight,
+                })
+                .collect(),
+        }
+    }
+}
+
+impl Report {
+    /// The joint angles (deg, joint 1 first) the axes were measured at; none without a model.
+    pub fn home_deg(&self) -> &[f64] {
+        self.nominal.as_ref().map_or(&[], |n| n.home_deg.as_slice())
+    }
+}
+
+impl ReportOptions {
+    pub fn new(solve: &SolveOptions, dh: &DhOptions) -> Self {
+        ReportOptions {
+            max_polar_error: solve.max_polar_error,
+            min_rotation_deg: solve.min_rotation_deg,
+            max_condition: solve.max_condition,
+            rigidity_sigmas: solve.rigidity_sigmas,
+            parallel_tol_deg: dh.parallel_tol_deg,
+            intersect_tol_mm: dh.intersect_tol_mm,
+        }
+    }
+}
+
+/// Calibrated minus nominal, joint by joint; angles wrapped into (-180, 180].
+pub fn dh_difference(calibrated: &[DhReport], nominal: &[DhReport]) -> Vec<DhReport> {
+    let diff = |c: Option<f64>, n: Option<f64>| c.zip(n).map(|(c, n)| c - n);
+    calibrated
+        .iter()
+        .filter_map(|c| {
+            let n = nominal.iter().find(|n| n.joint == c.joint)?;
+            Some(DhReport {
+                joint: c.joint,
+                a_mm: diff(c.a_mm, n.a_mm),
+                b_mm: diff(c.b_mm, n.b_mm),
+                alpha_deg: diff(c.alpha_deg, n.alpha_deg).map(wrap_deg),
+                beta_deg: diff(c.beta_deg, n.beta_deg.or(c.beta_deg.map(|_| 0.0))),
+                a_std_mm: c.a_std_mm,
+                b_std_mm: c.b_std_mm,
+                alpha_std_deg: c.alpha_std_deg,
+                beta_std_deg: c.beta_std_deg,
+                notes: Vec::new(),
+            })
+        })
+        .collect()
+}

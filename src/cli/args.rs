@@ -1,0 +1,143 @@
+//! What several commands take alike: the protocol, the figure's sources and camera, and the
+//! value parsers that check every number where it enters (finite, in its range).
+
+use std::path::PathBuf;
+
+use axiscal::Choice;
+use axiscal::experiment::paper;
+use axiscal::experiment::simulate::Protocol;
+use clap::Args;
+use clap::builder::{PossibleValue, TypedValueParser};
+
+/// A parser for a library [`Choice`] (estimators, layers, presets, factors), listing its
+/// names and descriptions in the help.
+pub fn choice<T: Choice + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    let values = T::ALL
+        .iter()
+        .map(|c| PossibleValue::new(c.name()).help(c.description()));
+    clap::builder::PossibleValuesParser::new(values)
+        .map(|name| T::from_name(&name).expect("clap accepted one of the names"))
+}
+
+fn number(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("{text} is not a finite number"))
+    }
+}
+
+/// A finite number.
+pub fn finite(text: &str) -> Result<f64, String> {
+    number(text)
+}
+
+/// A number above zero.
+pub fn positive(text: &str) -> Result<f64, String> {
+    match number(text)? {
+        v if v > 0.0 => Ok(v),
+        v => Err(format!("it must be above 0, not {v}")),
+    }
+}
+
+/// Zero or more.
+pub fn non_negative(text: &str) -> Result<f64, String> {
+    match number(text)? {
+        v if v >= 0.0 => Ok(v),
+        v => Err(format!("it must be 0 or more, not {v}")),
+    }
+}
+
+/// A probability in [0, 1).
+pub fn probability(text: &str) -> Result<f64, String> {
+    match number(text)? {
+        v if (0.0..1.0).contains(&v) => Ok(v),
+        v => Err(format!("it is a probability in [0, 1), not {v}")),
+    }
+}
+
+/// A non-zero step.
+pub fn non_zero(text: &str) -> Result<f64, String> {
+    match number(text)? {
+        v if v != 0.0 => Ok(v),
+        _ => Err("it must not be 0".to_string()),
+    }
+}
+
+/// A count of at least 1.
+pub fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(0) => Err("it must be at least 1".to_string()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("'{text}' is not a whole number")),
+    }
+}
+
+/// A vertical field of view in degrees, between 1 and 170.
+pub fn field_of_view(text: &str) -> Result<f32, String> {
+    match number(text)? {
+        v if v > 1.0 && v < 170.0 => Ok(v as f32),
+        v => Err(format!("it must be between 1 and 170 degrees, not {v}")),
+    }
+}
+
+/// Three comma-separated numbers.
+pub fn triple(text: &str) -> Result<[f64; 3], String> {
+    let values: Vec<f64> = text.split(',').map(number).collect::<Result<_, _>>()?;
+    <[f64; 3]>::try_from(values).map_err(|v| format!("it takes three numbers, not {}", v.len()))
+}
+
+/// Three comma-separated numbers in single precision (camera positions: the renderer's own
+/// precision, so that a printed camera reads back to the same one).
+pub fn triple_f32(text: &str) -> Result<[f32; 3], String> {
+    let values: Vec<f32> = text
+        .split(',')
+        .map(|t| match t.trim().parse::<f32>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(v) => Err(format!("{v} is not a finite number")),
+            Err(_) => Err(format!("'{t}' is not a number")),
+        })
+        .collect::<Result<_, _>>()?;
+    <[f32; 3]>::try_from(values).map_err(|v| format!("it takes three numbers, not {}", v.len()))
+}
+
+/// A ROS package folder, NAME=DIR.
+pub fn package(text: &str) -> Result<(String, PathBuf), String> {
+    match text.split_once('=') {
+        Some((name, dir)) if !name.is_empty() => Ok((name.to_string(), PathBuf::from(dir))),
+        _ => Err(format!("it takes NAME=DIR, not '{text}'")),
+    }
+}
+
+/// The joint-by-joint protocol, as `plan` and `simulate` take it; the paper's by default.
+#[derive(Args)]
+pub struct ProtocolArgs {
+    /// Joints to turn, one at a time.
+    #[arg(long, value_delimiter = ',', default_values_t = paper::JOINTS)]
+    pub joints: Vec<u32>,
+    /// Home configuration (deg, joint 1 first).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = finite,
+          default_values_t = paper::HOME_DEG)]
+    pub home_deg: Vec<f64>,
+    /// Steps per joint.
+    #[arg(long, default_value_t = paper::STEPS, value_parser = at_least_one)]
+    pub steps: usize,
+    /// Size of each step, degrees.
+    #[arg(long, default_value_t = paper::STEP_DEG, allow_hyphen_values = true, value_parser = non_zero)]
+    pub step_deg: f64,
+}
+
+impl ProtocolArgs {
+    pub fn protocol(&self) -> Protocol {
+        Protocol {
+            joints: self.joints.clone(),
+            home_deg: self.home_deg.clone(),
+            steps: self.steps,
+            step_deg: self.step_deg,
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! `axiscal demo`: the paper's experiment simulated, solved by every estimator, set beside the
+//! paper's tables, with its data, reports, calibrated URDF and figures in a folder.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use axiscal::experiment::demo::{FILES, MANIFEST};
+use axiscal::io::output::OwnedFolder;
+use axiscal::robot::load_urdf_or_bundled;
+use clap::Args;
+
+#[derive(Args)]
+pub struct DemoArgs {
+    /// Output folder.
+    #[arg(long, default_value = "captures/demo")]
+    out: PathBuf,
+    /// Random seed of the simulated camera noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Overwrite files in the folder that the demo did not write.
+    #[arg(long)]
+    force: bool,
+}
+
+pub fn run(args: DemoArgs) -> Result<ExitCode> {
+    let model = load_urdf_or_bundled(None)?;
+    let mut names: Vec<String> = FILES.map(String::from).to_vec();
+    #[cfg(feature = "render")]
+    names.extend(axiscal::figure::demo::FIGURES.map(String::from));
+    let mut out = OwnedFolder::open(&args.out, MANIFEST, &names, args.force)?;
+    let demo = axiscal::experiment::demo::run(&model, &args.out, args.seed)?;
+    #[cfg(feature = "render")]
+    let figures = {
+        let renderer = axiscal::render::Renderer::new()?;
+        let (width, height) = axiscal::figure::demo::SIZE;
+        axiscal::figure::demo::figures(&model, &demo.reports[0].1, &demo.measurements)
+            .into_iter()
+            .map(|f| {
+                let png = renderer
+                    .render(&f.scene, &f.camera, width, height)?
+                    .to_png()?;
+                Ok((f.name, png))
+            })
+            .collect::<Result<Vec<_>>>()?
+    };
+    // Write everything only once all of it has been computed.
+    for (name, bytes) in &demo.files {
+        out.write(name, bytes)?;
+    }
+    #[cfg(feature = "render")]
+    for (name, png) in &figures {
+        out.write(name, png)?;
+    }
+    let files = out.finish()?;
+    print!("{}", demo.text);
+    println!();
+    for file in &files {
+        println!("wrote {}", file.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,157 @@
+//! The `axiscal` command line: argument structs and their checks, one module per command.
+//! The library knows nothing of it; this is the only place flags are named.
+
+mod args;
+mod demo;
+mod plan;
+#[cfg(feature = "render")]
+mod render;
+mod simulate;
+mod solve;
+mod study;
+#[cfg(feature = "viewer")]
+mod view;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "axiscal",
+    version,
+    about = "Calibrates the joint axes of robot arms from 3D marker measurements"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Every command takes negative numbers as values, so that a bad one is told what range it
+/// has instead of being taken for a flag.
+#[derive(Subcommand)]
+enum Command {
+    /// The paper's experiment simulated on its Table 2 robot, solved by every estimator and set
+    /// beside the paper's tables; writes the data, reports and calibrated URDF to a folder.
+    #[command(allow_negative_numbers = true)]
+    Demo(demo::DemoArgs),
+    /// Calibrate joint axes from a measurement CSV and print the DH table.
+    #[command(allow_negative_numbers = true)]
+    Solve(solve::SolveArgs),
+    /// Simulate the paper's wrist experiment on the AID 810 of its Table 2, with a known truth.
+    #[command(allow_negative_numbers = true)]
+    Simulate(simulate::SimulateArgs),
+    /// Seeded Monte Carlo: axis and DH errors of every estimator as noise, marker count, arc,
+    /// samples or bracket change; a CSV of every trial and PNG plots of the summaries.
+    #[command(allow_negative_numbers = true)]
+    Study(study::StudyArgs),
+    /// Draw the robot with its nominal and calibrated axes, the marker cloud and the calibration
+    /// cube to a PNG (offscreen, wgpu).
+    #[cfg(feature = "render")]
+    #[command(allow_negative_numbers = true)]
+    Render(render::RenderArgs),
+    /// A window on the same figure: orbit, pan and zoom, toggle layers, turn joints, take
+    /// screenshots; reloads when the files change. H in the window lists the keys.
+    #[cfg(feature = "viewer")]
+    #[command(allow_negative_numbers = true)]
+    View(view::ViewArgs),
+    /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
+    /// for several marker sets side by side.
+    #[command(allow_negative_numbers = true)]
+    Plan(plan::PlanArgs),
+}
+
+/// Exit codes: bad input (usage errors included) is 1; an interrupted run 130.
+const BAD_INPUT: u8 = 1;
+pub const INTERRUPTED: u8 = 130;
+
+/// Parses the command line and runs the command.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // --help and --version print and succeed; every other parse error is bad input.
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(BAD_INPUT)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let result = match cli.command {
+        Command::Solve(args) => solve::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Plan(args) => plan::run(args),
+        Command::Demo(args) => demo::run(args),
+        Command::Study(args) => study::run(args),
+        #[cfg(feature = "render")]
+        Command::Render(args) => render::run(args),
+        #[cfg(feature = "viewer")]
+        Command::View(args) => view::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            if let Some(hint) = flag_hint(&error) {
+                eprintln!("  hint: {hint}");
+            }
+            ExitCode::from(BAD_INPUT)
+        }
+    }
+}
+
+/// Which flag to try, for the library's errors that have one.
+fn flag_hint(error: &anyhow::Error) -> Option<String> {
+    use axiscal::calibration::CalibrationError;
+    use axiscal::io::OutputError;
+    use axiscal::solver::{JointProblem, SolveError};
+    let solve = error.downcast_ref::<SolveError>().or_else(|| {
+        match error.downcast_ref::<CalibrationError>() {
+            Some(CalibrationError::Solve(e)) => Some(e),
+            _ => None,
+        }
+    });
+    if let Some(e) = solve {
+        return match e.problem {
+            JointProblem::FlatCloud { .. } | JointProblem::LineCloud { .. } => {
+                Some("--max-condition sets the max_condition limit".to_string())
+            }
+            JointProblem::Underdetermined => Some("--method kabsch solves per pose".to_string()),
+            JointProblem::NoUsablePose { .. } => Some(
+                "the limits named above are --max-polar-error, --min-rotation-deg and --max-condition"
+                    .to_string(),
+            ),
+            _ => None,
+        };
+    }
+    match error.downcast_ref::<OutputError>() {
+        Some(OutputError::Exists { .. }) => Some("pass --force to overwrite it".to_string()),
+        Some(OutputError::NotOurs { .. }) => {
+            Some("pass --force to overwrite it, or --out to write elsewhere".to_string())
+        }
+        _ => match error.downcast_ref::<CalibrationError>() {
+            Some(CalibrationError::NoNominalModel) => {
+                Some("pass the nominal model with --model FILE.urdf".to_string())
+            }
+            _ => None,
+        },
+    }
+}
+
+/// A figure warning as printed, with the flag that fixes it where there is one.
+#[cfg(feature = "render")]
+pub fn print_warning(warning: &axiscal::figure::Warning) {
+    use axiscal::figure::Warning;
+    use axiscal::figure::meshes::MeshError;
+    eprintln!("warning: {warning}");
+    match warning {
+        Warning::MeshNotDrawn {
+            reason: MeshError::UnknownPackage { package },
+            ..
+        } => eprintln!("  hint: pass --package-path {package}=DIR"),
+        Warning::NoBaseFit { .. } => eprintln!("  hint: solve it with --model FILE.urdf"),
+        _ => {}
+    }
+}

@@ -1,0 +1,68 @@
+//! `axiscal plan`: the Cramer-Rao bounds of an experiment before anything is measured.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use axiscal::experiment::paper;
+use axiscal::experiment::plan::{Experiment, plan, render_plans};
+use axiscal::io::markers::load_marker_set;
+use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::robot::load_urdf_or_bundled;
+use clap::Args;
+
+use super::args::{ProtocolArgs, at_least_one, positive};
+
+#[derive(Args)]
+pub struct PlanArgs {
+    /// Robot model (URDF); the bundled Motoman AID 810 by default.
+    #[arg(long, value_name = "FILE.urdf")]
+    model: Option<PathBuf>,
+    /// Marker sets to compare: bundled names (t-bracket, flat-plate, cube) or marker-set files.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "t-bracket,flat-plate,cube"
+    )]
+    markers: Vec<String>,
+    #[command(flatten)]
+    protocol: ProtocolArgs,
+    /// Camera noise per coordinate per sample, mm.
+    #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = positive)]
+    sigma: f64,
+    /// Samples averaged per marker per pose.
+    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
+    samples: usize,
+    /// Also write the bounds as JSON.
+    #[arg(short, long, value_name = "PLAN.json")]
+    output: Option<PathBuf>,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    force: bool,
+}
+
+pub fn run(args: PlanArgs) -> Result<ExitCode> {
+    refuse_overwrite(args.output.as_deref(), args.force)?;
+    let protocol = args.protocol.protocol();
+    let model = load_urdf_or_bundled(args.model.as_deref())?;
+    let experiment = Experiment {
+        joints: protocol.joints,
+        home_deg: protocol.home_deg,
+        steps: protocol.steps,
+        step_deg: protocol.step_deg,
+        sigma_mm: args.sigma,
+        samples: args.samples,
+    };
+    let plans = args
+        .markers
+        .iter()
+        .map(|name| Ok(plan(&model, &load_marker_set(name)?, &experiment)?))
+        .collect::<Result<Vec<_>>>()?;
+    print!("{}", render_plans(&plans, &experiment));
+    if let Some(path) = &args.output {
+        let json = serde_json::to_string_pretty(&plans).context("cannot encode the plan")?;
+        write_atomic(path, json.as_bytes(), args.force)?;
+        println!("\nplan written to {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,143 @@
+//! `axiscal render`: a figure to a PNG, offscreen; and the figure options `view` shares.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use axiscal::figure::framing::{View, frame_camera};
+use axiscal::figure::scene::{Camera, Layer};
+use axiscal::figure::sources::{SourcePaths, Sources};
+use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::render::Renderer;
+use clap::Args;
+
+use super::args::{choice, field_of_view, finite, package, positive, triple_f32};
+use super::print_warning;
+
+/// What a figure shows and from where: shared by `render` and `view`.
+#[derive(Args)]
+pub struct SceneArgs {
+    /// A report from `solve --model`, or a folder `axiscal demo` wrote (without one, the robot
+    /// alone).
+    pub report: Option<PathBuf>,
+    /// Robot model (URDF); the bundled Motoman AID 810 by default.
+    #[arg(long, value_name = "FILE.urdf")]
+    pub model: Option<PathBuf>,
+    /// The measurements to draw; by default the file the report names.
+    #[arg(long, value_name = "MEASUREMENTS.csv")]
+    pub measurements: Option<PathBuf>,
+    /// Where a ROS package of the model's meshes is (package://NAME/...); repeatable. The
+    /// folders of ROS_PACKAGE_PATH are searched after these.
+    #[arg(long, value_name = "NAME=DIR", value_parser = package)]
+    pub package_path: Vec<(String, PathBuf)>,
+    /// Layers to draw.
+    #[arg(
+        long,
+        value_parser = choice::<Layer>(),
+        value_delimiter = ',',
+        default_value = "robot,nominal,calibrated,markers,cube,grid,labels"
+    )]
+    pub show: Vec<Layer>,
+    /// Only the markers of this measurement pose (0 first) of every joint.
+    #[arg(long, value_name = "K")]
+    pub pose: Option<usize>,
+    /// Camera preset; framed automatically.
+    #[arg(long, value_parser = choice::<View>(), default_value = "iso")]
+    pub camera: View,
+    /// Camera position (m, robot base frame), overriding the preset's.
+    #[arg(long, value_name = "X,Y,Z", requires = "target", allow_hyphen_values = true,
+          value_parser = triple_f32)]
+    pub eye: Option<[f32; 3]>,
+    /// Point looked at (m, robot base frame).
+    #[arg(long, value_name = "X,Y,Z", requires = "eye", allow_hyphen_values = true,
+          value_parser = triple_f32)]
+    pub target: Option<[f32; 3]>,
+    /// Vertical field of view, degrees.
+    #[arg(long, default_value_t = 35.0, value_parser = field_of_view)]
+    pub fov: f32,
+    /// Scale each calibrated axis' deviation from its nominal axis by this (the legend says so).
+    #[arg(long, default_value_t = 1.0, value_parser = positive)]
+    pub exaggerate: f64,
+    /// Joint angles to draw the robot at (deg, joint 1 first); by default the report's home.
+    /// Measured axes move with the joints; markers stay where they were measured.
+    #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
+          value_parser = finite)]
+    pub q_deg: Option<Vec<f64>>,
+}
+
+impl SceneArgs {
+    pub fn paths(&self) -> SourcePaths {
+        SourcePaths {
+            report: self.report.clone(),
+            model: self.model.clone(),
+            measurements: self.measurements.clone(),
+            packages: self.package_path.clone(),
+        }
+    }
+
+    /// The camera given by --eye and --target, if they are.
+    pub fn explicit_camera(&self) -> Option<Camera> {
+        Some(Camera {
+            eye: glam::Vec3::from(self.eye?),
+            target: glam::Vec3::from(self.target?),
+            fov_y_deg: self.fov,
+        })
+    }
+}
+
+#[derive(Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    scene: SceneArgs,
+    #[arg(long, default_value_t = 1920)]
+    width: u32,
+    #[arg(long, default_value_t = 1080)]
+    height: u32,
+    /// A transparent background.
+    #[arg(long)]
+    transparent: bool,
+    /// Write the PNG here.
+    #[arg(short, long, value_name = "FIG.png")]
+    output: PathBuf,
+    /// Overwrite an existing output file.
+    #[arg(long)]
+    force: bool,
+}
+
+pub fn run(args: RenderArgs) -> Result<ExitCode> {
+    refuse_overwrite([args.output.as_path()], args.force)?;
+    let figure = &args.scene;
+    let sources = Sources::load(&figure.paths())?;
+    let q_deg = figure.q_deg.clone().unwrap_or_else(|| sources.home_deg());
+    let (scene, warnings) = sources.scene(&q_deg, figure.exaggerate);
+    for warning in &warnings {
+        print_warning(warning);
+    }
+    let mut scene = scene.filtered(&figure.show);
+    if let Some(pose) = figure.pose {
+        scene = scene.only_pose(pose);
+    }
+    if args.transparent {
+        scene.background.w = 0.0;
+    }
+    let camera = figure.explicit_camera().unwrap_or_else(|| {
+        frame_camera(
+            &scene,
+            figure.camera,
+            &figure.show,
+            figure.fov,
+            args.width as f32 / args.height as f32,
+        )
+    });
+    let renderer = Renderer::new()?;
+    let image = renderer.render(&scene, &camera, args.width, args.height)?;
+    write_atomic(&args.output, &image.to_png()?, args.force)?;
+    println!(
+        "{} x {} figure written to {} ({})",
+        args.width,
+        args.height,
+        args.output.display(),
+        renderer.adapter()
+    );
+    Ok(ExitCode::SUCCESS)
+}

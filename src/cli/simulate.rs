@@ -1,0 +1,202 @@
+//! `axiscal simulate`: the protocol on a DH or URDF robot, measured by a noisy camera, with
+//! the truth beside it.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use axiscal::experiment::paper;
+use axiscal::experiment::simulate::{
+    Disturbances, MountedRobot, Noise, model_truth, perturb, simulate, table_truth, to_csv, truth,
+};
+use axiscal::io::markers::load_marker_set;
+use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::robot::{Chain, aid810, load_urdf};
+use clap::Args;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
+use super::args::{ProtocolArgs, at_least_one, finite, non_negative, probability, triple};
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum SimulatedRobot {
+    /// The AID 810 whose wrist is the paper's Table 2 (the calibrated values).
+    Table2,
+    /// The nominal AID 810 of the paper's Table 1.
+    Nominal,
+    /// The nominal AID 810 with random DH errors (see --dh-seed, --dh-error-mm, --dh-error-deg).
+    Random,
+}
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// Write the measurement CSV here.
+    #[arg(short, long, value_name = "MEASUREMENTS.csv")]
+    output: PathBuf,
+    /// Also write the truth as JSON: the true axes (measurement frame) and DH table.
+    #[arg(long, value_name = "TRUTH.json")]
+    truth: Option<PathBuf>,
+    /// The robot, as DH parameters.
+    #[arg(long, value_enum, default_value = "table2")]
+    robot: SimulatedRobot,
+    /// Simulate this URDF robot exactly instead (the markers go on their set's frame link).
+    #[arg(long, value_name = "FILE.urdf", conflicts_with = "robot")]
+    model: Option<PathBuf>,
+    /// Seed of the random DH errors of --robot random.
+    #[arg(long, default_value_t = 1)]
+    dh_seed: u64,
+    /// Standard deviation of the random errors of a and b, mm.
+    #[arg(long, default_value_t = 1.0, value_parser = non_negative)]
+    dh_error_mm: f64,
+    /// Standard deviation of the random errors of alpha, degrees.
+    #[arg(long, default_value_t = 0.5, value_parser = non_negative)]
+    dh_error_deg: f64,
+    /// Marker set: a bundled name (t-bracket, flat-plate, cube) or a marker-set file.
+    #[arg(long, default_value = paper::BRACKET)]
+    markers: String,
+    #[command(flatten)]
+    protocol: ProtocolArgs,
+    /// Position of the robot base in the measurement frame, mm (default: the paper-like set-up
+    /// of the README).
+    #[arg(long, value_name = "X,Y,Z", requires = "base_rpy_deg", allow_hyphen_values = true,
+          value_parser = triple)]
+    base_xyz: Option<[f64; 3]>,
+    /// Orientation of the robot base in the measurement frame: roll, pitch, yaw in degrees.
+    #[arg(long, value_name = "R,P,Y", requires = "base_xyz", allow_hyphen_values = true,
+          value_parser = triple)]
+    base_rpy_deg: Option<[f64; 3]>,
+    /// Random seed: the same seed gives the same file.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Camera noise per coordinate (mm); the paper's camera: 0.3.
+    #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = non_negative)]
+    sigma: f64,
+    /// Samples per marker per pose; the paper averaged 50.
+    #[arg(long, default_value_t = paper::SAMPLES, value_parser = at_least_one)]
+    samples: usize,
+    /// Probability that a sample is not seen (written with empty coordinates).
+    #[arg(long, default_value_t = 0.0, value_parser = probability)]
+    occlusion: f64,
+    /// Probability that a sample is an outlier.
+    #[arg(long, default_value_t = 0.0, value_parser = probability)]
+    outliers: f64,
+    /// How far an outlier is displaced, mm.
+    #[arg(long, default_value_t = 20.0, value_parser = finite)]
+    outlier_mm: f64,
+    /// Decimals written per coordinate.
+    #[arg(long, default_value_t = 4)]
+    decimals: usize,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+pub fn run(args: SimulateArgs) -> Result<ExitCode> {
+    refuse_overwrite(
+        std::iter::once(&args.output)
+            .chain(&args.truth)
+            .map(PathBuf::as_path),
+        args.force,
+    )?;
+    let markers = load_marker_set(&args.markers)?;
+    let measurement_from_base = match (args.base_xyz, args.base_rpy_deg) {
+        (Some([x, y, z]), Some([r, p, yaw])) => Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(r.to_radians(), p.to_radians(), yaw.to_radians()),
+        ),
+        _ => paper::measurement_from_base(),
+    };
+    let protocol = args.protocol.protocol();
+    let (robot, truth_dh) = match &args.model {
+        Some(path) => {
+            let model = load_urdf(path)?;
+            let dh = model_truth(&model, &protocol.home_deg);
+            let described = model.source.display().to_string();
+            (
+                MountedRobot::new(model.chain, &markers.frame, described)?,
+                dh,
+            )
+        }
+        None => {
+            let (table, described) = match args.robot {
+                SimulatedRobot::Table2 => (
+                    aid810::table2(),
+                    "the Motoman AID 810 of the paper's Table 2".to_string(),
+                ),
+                SimulatedRobot::Nominal => (
+                    aid810::nominal(),
+                    "the nominal Motoman AID 810 (Table 1)".to_string(),
+                ),
+                SimulatedRobot::Random => (
+                    perturb(
+                        &aid810::nominal(),
+                        args.dh_error_mm,
+                        args.dh_error_deg,
+                        args.dh_seed,
+                    ),
+                    format!(
+                        "the Motoman AID 810 with random DH errors (seed {}, {} mm, {} deg)",
+                        args.dh_seed, args.dh_error_mm, args.dh_error_deg
+                    ),
+                ),
+            };
+            let dh = table_truth(&table);
+            (
+                MountedRobot::new(Chain::from_dh(&table), &markers.frame, described)?,
+                dh,
+            )
+        }
+    };
+    let available = robot.chain.len();
+    if let Some(j) = protocol
+        .joints
+        .iter()
+        .find(|&&j| j == 0 || j as usize > available)
+    {
+        anyhow::bail!("joint {j} does not exist: the robot has joints 1 to {available}");
+    }
+    let noise = Noise {
+        sigma_mm: args.sigma,
+        samples: args.samples,
+    };
+    let disturbances = Disturbances {
+        occlusion: args.occlusion,
+        outlier_rate: args.outliers,
+        outlier_mm: args.outlier_mm,
+    };
+    let rows = simulate(
+        &robot,
+        &measurement_from_base,
+        &markers.markers,
+        &protocol,
+        &noise,
+        &disturbances,
+        args.seed,
+    );
+    let names: Vec<String> = markers.markers.iter().map(|(n, _)| n.clone()).collect();
+    let comment = format!(
+        "Simulated by axiscal {}: the paper's joint-by-joint protocol on {}.\n\
+         {} with {} LEDs, joints {:?} turned {} x {} deg from home {:?} deg, sigma {} mm, {} samples, seed {}.\n\
+         Millimetres in the measurement frame (the calibration cube's edges).",
+        env!("CARGO_PKG_VERSION"),
+        robot.described,
+        markers.name,
+        markers.markers.len(),
+        protocol.joints,
+        protocol.steps,
+        protocol.step_deg,
+        protocol.home_deg,
+        args.sigma,
+        args.samples,
+        args.seed
+    );
+    let csv = to_csv(&rows, &names, &comment, Some(args.decimals));
+    write_atomic(&args.output, csv.as_bytes(), args.force)?;
+    println!("{} rows written to {}", rows.len(), args.output.display());
+    if let Some(path) = &args.truth {
+        let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
+        let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
+        write_atomic(path, json.as_bytes(), args.force)?;
+        println!("truth written to {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

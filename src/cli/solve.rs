@@ -1,0 +1,125 @@
+//! `axiscal solve`: measurements in, the report and the calibrated URDF out.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use axiscal::calibration::text::report_text;
+use axiscal::calibration::{CalibrationOptions, Method, calibrate, calibrated_urdf};
+use axiscal::io::measurements::read_measurements;
+use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::robot::dh::DhOptions;
+use axiscal::robot::load_urdf;
+use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
+use clap::Args;
+
+use super::args::{choice, finite, non_negative, positive};
+
+#[derive(Args)]
+pub struct SolveArgs {
+    /// Measurement CSV: columns joint,pose,marker,x,y,z (mm), optional sample,angle_deg.
+    measurements: PathBuf,
+    /// Estimator.
+    #[arg(long, value_parser = choice::<Method>(), default_value = "ml")]
+    method: Method,
+    /// Robust loss for --method ml: down-weights and reports outlying observations.
+    #[arg(long, value_enum)]
+    robust: Option<Robust>,
+    /// Camera noise per coordinate per sample (mm) for the uncertainties; estimated from the
+    /// residuals when not given.
+    #[arg(long, value_name = "MM", value_parser = positive)]
+    sigma: Option<f64>,
+    /// Nominal robot (URDF): print its DH table beside the calibrated one, with differences.
+    #[arg(long, value_name = "FILE.urdf")]
+    model: Option<PathBuf>,
+    /// Home configuration (deg, comma-separated, joint 1 first) at which the axes were measured;
+    /// by default each joint's angle_deg in its pose 0, others 0.
+    #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
+          value_parser = finite)]
+    home_deg: Vec<f64>,
+    /// Write the JSON report here.
+    #[arg(short, long, value_name = "REPORT.json")]
+    output: Option<PathBuf>,
+    /// Write the calibrated robot here: the --model URDF with every calibrated joint on its
+    /// measured axis (needs --model).
+    #[arg(long, value_name = "OUT.urdf")]
+    export_urdf: Option<PathBuf>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+    /// Reject a pose whose polar error (largest entry of E = U - I) exceeds this.
+    #[arg(long, default_value_t = SolveOptions::default().max_polar_error, value_parser = non_negative)]
+    max_polar_error: f64,
+    /// Reject a pose turned less than this from the reference (degrees).
+    #[arg(long, default_value_t = SolveOptions::default().min_rotation_deg, value_parser = non_negative)]
+    min_rotation_deg: f64,
+    /// Refuse marker clouds whose condition number exceeds this (near-planar markers).
+    #[arg(long, default_value_t = SolveOptions::default().max_condition, value_parser = non_negative)]
+    max_condition: f64,
+    /// Flag inter-marker distances that change by more than this many noise deviations.
+    #[arg(long, default_value_t = SolveOptions::default().rigidity_sigmas, value_parser = non_negative)]
+    rigidity_sigmas: f64,
+    /// Neighbouring axes within this many degrees of parallel get Hayati's beta instead of b.
+    #[arg(long, default_value_t = DhOptions::default().parallel_tol_deg, value_parser = non_negative)]
+    parallel_tol_deg: f64,
+    /// Neighbouring axes closer than this (mm) count as intersecting.
+    #[arg(long, default_value_t = DhOptions::default().intersect_tol_mm, value_parser = non_negative)]
+    intersect_tol_mm: f64,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Robust {
+    Huber,
+    Cauchy,
+}
+
+pub fn run(args: SolveArgs) -> Result<ExitCode> {
+    refuse_overwrite(
+        args.output
+            .iter()
+            .chain(&args.export_urdf)
+            .map(PathBuf::as_path),
+        args.force,
+    )?;
+    if args.export_urdf.is_some() && args.model.is_none() {
+        bail!("--export-urdf needs the nominal model: pass --model FILE.urdf");
+    }
+    let measurements = read_measurements(&args.measurements)?;
+    let model = args.model.as_deref().map(load_urdf).transpose()?;
+    let options = CalibrationOptions {
+        solve: SolveOptions {
+            max_polar_error: args.max_polar_error,
+            min_rotation_deg: args.min_rotation_deg,
+            max_condition: args.max_condition,
+            rigidity_sigmas: args.rigidity_sigmas,
+            sigma_mm: args.sigma,
+            uncertainties: true,
+        },
+        dh: DhOptions {
+            parallel_tol_deg: args.parallel_tol_deg,
+            intersect_tol_mm: args.intersect_tol_mm,
+        },
+        ml: MlOptions {
+            robust: args.robust.map(|r| match r {
+                Robust::Huber => RobustLoss::Huber,
+                Robust::Cauchy => RobustLoss::Cauchy,
+            }),
+        },
+        home_deg: args.home_deg,
+    };
+    let report = calibrate(&measurements, args.method, model.as_ref(), &options)?;
+    print!("{}", report_text(&report));
+    if let Some(path) = &args.output {
+        let json = serde_json::to_string_pretty(&report).context("cannot encode the report")?;
+        write_atomic(path, json.as_bytes(), args.force)?;
+        println!("\nreport written to {}", path.display());
+    }
+    if let (Some(path), Some(model)) = (&args.export_urdf, &model) {
+        let text = calibrated_urdf(model, &report)?;
+        write_atomic(path, text.as_bytes(), args.force)?;
+        // Read it back as any URDF consumer would.
+        load_urdf(path).context("the calibrated URDF does not read back")?;
+        println!("calibrated URDF written to {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,165 @@
+//! Seeded Monte Carlo of an estimator on simulated data with a known truth, in parallel.
+
+use nalgebra::{Isometry3, Vector3};
+use rayon::prelude::*;
+
+use super::paper;
+use super::simulate::{
+    Disturbances, MountedRobot, Noise, Protocol, measurements_from_rows, simulate,
+};
+use crate::geometry::{Line, angle_between};
+use crate::io::measurements::Measurements;
+use crate::robot::{Chain, aid810};
+use crate::solver::ml::{AxisCovariance, cramer_rao_bound};
+use crate::solver::{AxisEstimate, Estimator, SolveError, SolveOptions, solve};
+
+/// A simulated experiment: robot, where it stands, the bracket, the protocol and the camera.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub robot: MountedRobot,
+    pub measurement_from_base: Isometry3<f64>,
+    pub markers: Vec<(String, Vector3<f64>)>,
+    pub protocol: Protocol,
+    pub noise: Noise,
+    pub disturbances: Disturbances,
+}
+
+impl Scenario {
+    /// The paper's experiment as METHOD.md simulates it: the Table 2 wrist, the T-bracket,
+    /// 6 x 10 degrees per joint, 0.3 mm noise, one sample per pose.
+    pub fn paper() -> Self {
+        Scenario {
+            robot: MountedRobot::new(
+                Chain::from_dh(&aid810::table2()),
+                "flange",
+                "the Motoman AID 810 of the paper's Table 2".to_string(),
+            )
+            .expect("a DH robot has a flange"),
+            measurement_from_base: paper::measurement_from_base(),
+            markers: paper::bracket(),
+            protocol: paper::protocol(),
+            noise: paper::noise(paper::MONTE_CARLO_SAMPLES),
+            disturbances: Disturbances::default(),
+        }
+    }
+
+    /// The true axes (measurement frame) of the measured joints, at home.
+    pub fn true_axes(&self) -> Vec<(u32, Line)> {
+        self.robot
+            .chain
+            .axes(&self.protocol.home_deg)
+            .into_iter()
+            .filter(|(j, _)| self.protocol.joints.contains(j))
+            .map(|(j, line)| (j, line.transformed(&self.measurement_from_base)))
+            .collect()
+    }
+
+    /// Measurements for one seed, straight from the simulator (no CSV round trip).
+    pub fn measure(&self, seed: u64) -> Measurements {
+        let rows = simulate(
+            &self.robot,
+            &self.measurement_from_base,
+            &self.markers,
+            &self.protocol,
+            &self.noise,
+            &self.disturbances,
+            seed,
+        );
+        measurements_from_rows(&rows, &self.markers)
+    }
+
+    /// The Cramer-Rao bound of every measured axis, per joint.
+    pub fn cramer_rao(&self) -> Vec<(u32, AxisCovariance)> {
+        let exact = Scenario {
+            noise: Noise {
+                sigma_mm: 0.0,
+                samples: 1,
+            },
+            disturbances: Disturbances::default(),
+            ..self.clone()
+        }
+        .measure(0);
+        let angles: Vec<f64> = (0..=self.protocol.steps)
+            .map(|k| (k as f64 * self.protocol.step_deg).to_radians())
+            .collect();
+        self.true_axes()
+            .iter()
+            .filter_map(|(joint, line)| {
+                let data = exact.joints.iter().find(|j| j.joint == *joint)?;
+                let reference: Vec<Vector3<f64>> = data.poses[0]
+                    .markers
+                    .iter()
+                    .flatten()
+                    .map(|o| o.position)
+                    .collect();
+                let point = line.nearest_point(&Vector3::zeros());
+                cramer_rao_bound(
+                    &line.direction,
+                    &point,
+                    &angles,
+                    &reference,
+                    self.noise.samples as f64,
+                    self.noise.sigma_mm,
+                )
+                .map(|bound| (*joint, bound))
+            })
+            .collect()
+    }
+}
+
+/// How one estimate missed its true axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisError {
+    pub joint: u32,
+    /// Angle between estimated and true direction, degrees.
+    pub direction_deg: f64,
+    /// Distance of the estimated point from the true axis, mm.
+    pub point_mm: f64,
+    /// What the estimator said it expected (where it gives uncertainties).
+    pub direction_std_deg: Option<f64>,
+    pub point_std_mm: Option<f64>,
+}
+
+/// The errors of one estimate against the truth.
+pub fn axis_errors(estimates: &[AxisEstimate], truth: &[(u32, Line)]) -> Vec<AxisError> {
+    estimates
+        .iter()
+        .filter_map(|axis| {
+            let (_, line) = truth.iter().find(|(j, _)| *j == axis.joint)?;
+            Some(AxisError {
+                joint: axis.joint,
+                direction_deg: angle_between(&axis.direction, &line.direction).to_degrees(),
+                point_mm: (axis.point - line.nearest_point(&axis.point)).norm(),
+                direction_std_deg: axis.uncertainty.map(|u| u.covariance.direction_std_deg()),
+                point_std_mm: axis.uncertainty.map(|u| u.covariance.point_std_mm()),
+            })
+        })
+        .collect()
+}
+
+/// Runs `trials` seeded trials (seeds `first_seed..`) in parallel; each trial's estimates in
+/// seed order. A trial whose solve fails gives its error.
+pub fn run_trials(
+    scenario: &Scenario,
+    estimator: Estimator,
+    options: &SolveOptions,
+    trials: u64,
+    first_seed: u64,
+) -> Vec<Result<Vec<AxisEstimate>, SolveError>> {
+    (first_seed..first_seed + trials)
+        .into_par_iter()
+        .map(|seed| solve(&scenario.measure(seed), estimator, options))
+        .collect()
+}
+
+/// Root mean square of some values.
+pub fn rms(values: impl IntoIterator<Item = f64>) -> f64 {
+    let (sum, count) = values
+        .into_iter()
+        .fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
+    if count == 0 {
+        0.0
+    } else {
+        (sum / count as f64).sqrt()
+    }
+}

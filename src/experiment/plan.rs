@@ -1,0 +1,201 @@
+//! Experiment planning: the Cramer-Rao bound of every axis and DH parameter of a proposed
+//! experiment, before anything is measured, to choose the bracket and the arc.
+
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
+
+use super::ExperimentError;
+use crate::calibration::text::cell;
+use crate::geometry::Line;
+use crate::io::markers::MarkerSet;
+use crate::robot::RobotModel;
+use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
+use crate::solver::ml::cramer_rao_bound;
+
+/// A proposed experiment: one joint at a time turned from home while the camera looks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Experiment {
+    pub joints: Vec<u32>,
+    pub home_deg: Vec<f64>,
+    pub steps: usize,
+    pub step_deg: f64,
+    /// Camera noise per coordinate per sample, mm.
+    pub sigma_mm: f64,
+    /// Samples averaged per marker per pose.
+    pub samples: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxisBound {
+    pub joint: u32,
+    /// The bound on the RMS direction error, degrees.
+    pub direction_std_deg: f64,
+    /// The bound on the RMS miss of the axis point nearest the base origin, mm.
+    pub point_std_mm: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DhBound {
+    pub joint: u32,
+    pub a_std_mm: Option<f64>,
+    pub b_std_mm: Option<f64>,
+    pub alpha_std_deg: Option<f64>,
+    pub beta_std_deg: Option<f64>,
+}
+
+/// The bounds for one marker set.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Plan {
+    pub marker_set: String,
+    pub markers: usize,
+    pub axes: Vec<AxisBound>,
+    pub dh: Vec<DhBound>,
+}
+
+/// The Cramer-Rao bounds of `experiment` with `markers` on `model`.
+pub fn plan(
+    model: &RobotModel,
+    markers: &MarkerSet,
+    experiment: &Experiment,
+) -> Result<Plan, ExperimentError> {
+    let home = &experiment.home_deg;
+    let mount = |q: &[f64]| {
+        model
+            .chain
+            .link_pose(&markers.frame, q)
+            .ok_or_else(|| ExperimentError::NoMount {
+                link: markers.frame.clone(),
+                robot: format!(
+                    "{} (the link the marker set '{}' is mounted on)",
+                    model.source.display(),
+                    markers.name
+                ),
+            })
+    };
+    let at_home = mount(home)?;
+    let reference: Vec<Vector3<f64>> = markers
+        .markers
+        .iter()
+        .map(|(_, p)| (at_home * Point3::from(*p)).coords)
+        .collect();
+    let axes = model.chain.axes(home);
+    let angles: Vec<f64> = (0..=experiment.steps)
+        .map(|k| (k as f64 * experiment.step_deg).to_radians())
+        .collect();
+    let mut lines = Vec::new();
+    let mut bounds = Vec::new();
+    for &joint in &experiment.joints {
+        let Some((_, axis)) = axes.iter().find(|(j, _)| *j == joint) else {
+            return Err(ExperimentError::NoJoint {
+                joint,
+                robot: model.source.display().to_string(),
+                joints: axes.len(),
+            });
+        };
+        let mut turned = home.clone();
+        turned.resize(axes.len().max(turned.len()), 0.0);
+        turned[joint as usize - 1] += experiment.step_deg;
+        if (mount(&turned)?.translation.vector - at_home.translation.vector).norm() < 1e-9
+            && (mount(&turned)?.rotation.angle_to(&at_home.rotation)) < 1e-12
+        {
+            return Err(ExperimentError::MountDoesNotMove {
+                link: markers.frame.clone(),
+                joint,
+            });
+        }
+        let point = axis.nearest_point(&Vector3::zeros());
+        let bound = cramer_rao_bound(
+            &axis.direction,
+            &point,
+            &angles,
+            &reference,
+            experiment.samples as f64,
+            experiment.sigma_mm,
+        )
+        .ok_or_else(|| ExperimentError::Unobservable {
+            joint,
+            markers: markers.name.clone(),
+        })?;
+        bounds.push(AxisBound {
+            joint,
+            direction_std_deg: bound.direction_std_deg(),
+            point_std_mm: bound.point_std_mm(),
+        });
+        lines.push(UncertainLine {
+            joint,
+            line: Line::new(point, axis.direction),
+            basis: bound.basis,
+            covariance: bound.covariance,
+        });
+    }
+    let options = DhOptions::default();
+    let nominal = dh_from_axes(&axes, None, Some(Vector3::zeros()), &[], &options);
+    let dh = dh_with_std(&lines, Some(&nominal), None, &options)
+        .into_iter()
+        .map(|(row, std)| DhBound {
+            joint: row.joint,
+            a_std_mm: std.a_mm,
+            b_std_mm: std.b_mm,
+            alpha_std_deg: std.alpha_deg,
+            beta_std_deg: std.beta_deg,
+        })
+        .collect();
+    Ok(Plan {
+        marker_set: markers.name.clone(),
+        markers: markers.markers.len(),
+        axes: bounds,
+        dh,
+    })
+}
+
+/// The plans side by side: one column per marker set.
+pub fn render_plans(plans: &[Plan], experiment: &Experiment) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Cramer-Rao bounds (1 sigma; no unbiased estimator does better): joints {:?} turned {} x {} deg from home {:?} deg, \
+         noise {} mm per coordinate, {} sample(s) per pose",
+        experiment.joints,
+        experiment.steps,
+        experiment.step_deg,
+        experiment.home_deg,
+        experiment.sigma_mm,
+        experiment.samples
+    );
+    let header: String = plans
+        .iter()
+        .map(|p| format!(" | {:>22}", format!("{} ({})", p.marker_set, p.markers)))
+        .collect();
+    let _ = writeln!(out, "\naxis: direction deg, point mm\n  {:>12}{header}", "");
+    for (i, axis) in plans[0].axes.iter().enumerate() {
+        let cells: String = plans
+            .iter()
+            .map(|p| {
+                let b = &p.axes[i];
+                format!(" | {:>10.4} {:>11.3}", b.direction_std_deg, b.point_std_mm)
+            })
+            .collect();
+        let _ = writeln!(out, "  joint {:>6}{cells}", axis.joint);
+    }
+    let _ = writeln!(
+        out,
+        "\nDH parameters: a mm, b mm, alpha deg (* = not determined)"
+    );
+    for (i, row) in plans[0].dh.iter().enumerate() {
+        let cells: String = plans
+            .iter()
+            .map(|p| {
+                let r = &p.dh[i];
+                format!(
+                    " | {:>6} {:>7} {:>7}",
+                    cell(r.a_std_mm, 3),
+                    cell(r.b_std_mm, 3),
+                    cell(r.alpha_std_deg, 3)
+                )
+            })
+            .collect();
+        let _ = writeln!(out, "  joint {:>6}{cells}", row.joint);
+    }
+    out
+}

@@ -1,0 +1,149 @@
+//! The scene of a calibration figure, built from its inputs: the robot (URDF at a joint
+//! configuration), the nominal and calibrated axes of a report, the marker cloud of its
+//! measurements and the calibration cube. Everything lands in the robot base frame, metres,
+//! glam f32. Data flow one way: report -> scene; the renderer only draws the result.
+//!
+//! One builder per layer: [`robot`] (visuals), [`axes`] (nominal and calibrated), [`markers`],
+//! [`frame`] (grid and cube); [`framing`] places the camera, [`overlay`] lays out the text.
+
+pub mod axes;
+pub mod demo;
+pub mod frame;
+pub mod framing;
+pub mod markers;
+pub mod meshes;
+pub mod overlay;
+pub mod robot;
+pub mod scene;
+pub mod sources;
+pub mod style;
+
+use std::path::PathBuf;
+
+use glam::{Mat4, Quat, Vec3};
+use nalgebra::{Isometry3, Vector3};
+
+use crate::assets::CALIBRATION_CUBE_URDF;
+use crate::calibration::report::Report;
+use crate::io::InputError;
+use crate::io::measurements::Measurements;
+use crate::robot::RobotModel;
+use meshes::{MeshError, MeshLibrary};
+use scene::{Layer, Scene};
+
+/// Why a figure's files could not be loaded.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FigureError {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error("cannot read the report {}: {message}", path.display())]
+    ReportUnreadable { path: PathBuf, message: String },
+    #[error("{} is not an axiscal report ({message}); `axiscal solve -o` writes one", path.display())]
+    NotAReport { path: PathBuf, message: String },
+    #[error(
+        "{} is a folder without a report.json: name a report from `axiscal solve -o`, or a folder `axiscal demo` wrote",
+        path.display()
+    )]
+    FolderWithoutReport { path: PathBuf },
+}
+
+/// Something a figure could not draw; it is drawn without it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Warning {
+    #[error(
+        "link '{link}': mesh '{filename}' not drawn ({reason}); a 50 mm placeholder box stands in"
+    )]
+    MeshNotDrawn {
+        link: String,
+        filename: String,
+        reason: MeshError,
+    },
+    #[error(
+        "the report of {measurements} has no base_to_measurement (it was solved without the nominal model): its axes and markers are not drawn"
+    )]
+    NoBaseFit { measurements: String },
+}
+
+/// What a figure is made of.
+pub struct FigureInputs<'a> {
+    pub model: &'a RobotModel,
+    pub report: Option<&'a Report>,
+    pub measurements: Option<&'a Measurements>,
+    /// The calibration cube's URDF (its link frame is the measurement frame).
+    pub cube: Option<&'a urdf_rs::Robot>,
+    /// Where the robot's mesh files are; without it meshes are placeholders.
+    pub meshes: Option<&'a MeshLibrary>,
+    /// Joint angles, degrees, joint 1 first.
+    pub q_deg: Vec<f64>,
+    /// Each calibrated axis' deviation from its nominal one is scaled by this.
+    pub exaggerate: f64,
+}
+
+/// Millimetres (f64) to metres (f32), the scene's unit.
+fn mm_to_m(v: &Vector3<f64>) -> Vec3 {
+    Vec3::new(v.x as f32, v.y as f32, v.z as f32) * 1e-3
+}
+
+/// A rigid transform in millimetres as a scene transform in metres.
+fn to_mat4(pose: &Isometry3<f64>) -> Mat4 {
+    let t = mm_to_m(&pose.translation.vector);
+    let q = pose.rotation;
+    Mat4::from_rotation_translation(
+        Quat::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
+        t,
+    )
+}
+
+/// The whole figure; warnings say what could not be drawn.
+pub fn build(inputs: &FigureInputs) -> (Scene, Vec<Warning>) {
+    let mut scene = Scene::new();
+    let model = inputs.model;
+    let q = &inputs.q_deg;
+    let poses = model.chain.poses(q);
+    let mut warnings = robot::add_visuals(
+        &mut scene,
+        &model.urdf,
+        &|name| poses.get(name),
+        inputs.meshes,
+        Layer::Robot,
+    );
+    frame::add_grid(&mut scene);
+    let nominal_axes = model.chain.axes(q);
+    axes::add_nominal(&mut scene, model, &nominal_axes);
+
+    let Some(report) = inputs.report else {
+        return (scene, warnings);
+    };
+    let Some(measurement_from_base) = report
+        .nominal
+        .as_ref()
+        .and_then(|n| n.measurement_from_base_isometry())
+    else {
+        warnings.push(Warning::NoBaseFit {
+            measurements: report.measurements.clone(),
+        });
+        return (scene, warnings);
+    };
+    let base_from_measurement = measurement_from_base.inverse();
+    axes::add_calibrated(
+        &mut scene,
+        model,
+        report,
+        &base_from_measurement,
+        &nominal_axes,
+        q,
+        inputs.exaggerate,
+    );
+    if let Some(m) = inputs.measurements {
+        markers::add_markers(&mut scene, m, &base_from_measurement);
+    }
+    if let Some(cube) = inputs.cube {
+        warnings.extend(frame::add_cube(&mut scene, cube, &base_from_measurement));
+    }
+    (scene, warnings)
+}
+
+/// The bundled calibration cube.
+pub fn bundled_cube() -> Option<urdf_rs::Robot> {
+    urdf_rs::read_from_string(CALIBRATION_CUBE_URDF).ok()
+}

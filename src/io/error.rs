@@ -1,0 +1,65 @@
+//! The errors of the input and output layer. An input error always says where (the file, the
+//! line and column as a text editor shows them) and what to do; an output error says which
+//! file and why it was not written.
+
+use std::path::{Path, PathBuf};
+
+/// A problem in an input file, located as precisely as the format allows.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}{}{}: {message}{}",
+    path.display(),
+    line.map(|l| format!(":{l}")).unwrap_or_default(),
+    column.as_ref().map(|c| format!(", column '{c}'")).unwrap_or_default(),
+    if hint.is_empty() { String::new() } else { format!("\n  hint: {hint}") })]
+pub struct InputError {
+    pub path: PathBuf,
+    /// 1-based line number, when the problem has one.
+    pub line: Option<u64>,
+    /// The column (by header name) at fault, when there is one.
+    pub column: Option<String>,
+    /// What was wrong.
+    pub message: String,
+    /// What the user can do about it.
+    pub hint: String,
+}
+
+impl InputError {
+    pub fn new(path: &Path, message: impl Into<String>, hint: impl Into<String>) -> Self {
+        InputError {
+            path: path.to_path_buf(),
+            line: None,
+            column: None,
+            message: message.into(),
+            hint: hint.into(),
+        }
+    }
+
+    pub fn at_line(mut self, line: u64) -> Self {
+        self.line = Some(line);
+        self
+    }
+
+    pub fn in_column(mut self, column: impl Into<String>) -> Self {
+        self.column = Some(column.into());
+        self
+    }
+}
+
+/// Why an output file was not written. Nothing is ever half-written: see [`super::output`].
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The file is there and replacing it was not allowed.
+    #[error("{} already exists", path.display())]
+    Exists { path: PathBuf },
+    /// The file is in an output folder but was not written there by axiscal.
+    #[error("{} exists and was not written by axiscal", path.display())]
+    NotOurs { path: PathBuf },
+    #[error("{} is not a file path", path.display())]
+    NotAFile { path: PathBuf },
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io {
+        action: &'static str,
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}

@@ -1,0 +1,121 @@
+//! Marker measurements: every marker's averaged position in every pose of every joint, as the
+//! solver takes them. They come from the long-format CSV ([`csv`]) or straight from the
+//! simulator; both average samples with the one [`SampleMean`].
+
+mod csv;
+
+use std::path::PathBuf;
+
+use nalgebra::Vector3;
+
+pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
+
+/// The averaged position of one marker in one pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarkerObservation {
+    /// Mean of the samples, mm.
+    pub position: Vector3<f64>,
+    /// How many samples were averaged.
+    pub samples: usize,
+    /// RMS distance of the samples from their mean, mm (0 for a single sample).
+    pub spread_mm: f64,
+}
+
+/// The running mean and spread of one marker's samples in one pose (Welford: one pass, no
+/// loss of precision to large coordinates).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleMean {
+    count: usize,
+    mean: Vector3<f64>,
+    sum_sq_dev: f64,
+}
+
+impl Default for SampleMean {
+    fn default() -> Self {
+        SampleMean {
+            count: 0,
+            mean: Vector3::zeros(),
+            sum_sq_dev: 0.0,
+        }
+    }
+}
+
+impl SampleMean {
+    pub fn add(&mut self, p: &Vector3<f64>) {
+        self.count += 1;
+        let delta = p - self.mean;
+        self.mean += delta / self.count as f64;
+        self.sum_sq_dev += delta.dot(&(p - self.mean));
+    }
+
+    /// The observation, or `None` before any sample.
+    pub fn observation(&self) -> Option<MarkerObservation> {
+        (self.count > 0).then(|| MarkerObservation {
+            position: self.mean,
+            samples: self.count,
+            spread_mm: (self.sum_sq_dev / self.count as f64).sqrt(),
+        })
+    }
+}
+
+/// One pose of one joint: every marker seen in it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pose {
+    pub pose: u32,
+    /// Commanded angle of the moving joint in this pose, degrees.
+    pub commanded_deg: Option<f64>,
+    /// Indexed by marker id (see [`Measurements::marker_names`]); `None` where the marker was not seen.
+    pub markers: Vec<Option<MarkerObservation>>,
+    /// Rows whose coordinates were empty or NaN: occluded samples, left out.
+    pub missing_samples: usize,
+    /// The first line of the file that belongs to this pose (0 for data not read from a file).
+    pub first_line: u64,
+}
+
+impl Pose {
+    /// Marker ids seen in this pose.
+    pub fn seen(&self) -> impl Iterator<Item = usize> + '_ {
+        self.markers
+            .iter()
+            .enumerate()
+            .filter_map(|(id, obs)| obs.as_ref().map(|_| id))
+    }
+}
+
+/// All poses of one joint, sorted by pose number; `poses[0]` is pose 0, the reference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointMeasurements {
+    pub joint: u32,
+    pub poses: Vec<Pose>,
+}
+
+/// A whole measurement file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurements {
+    pub source: PathBuf,
+    /// Marker names in order of first appearance; a marker id indexes this.
+    pub marker_names: Vec<String>,
+    /// Sorted by joint number.
+    pub joints: Vec<JointMeasurements>,
+    /// Data rows read (comments and blank lines excluded).
+    pub rows: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sample_mean_has_the_population_spread() {
+        let mut mean = SampleMean::default();
+        assert!(mean.observation().is_none());
+        for x in [1.0, 2.0, 3.0, 6.0] {
+            mean.add(&Vector3::new(x, 0.0, 1e6));
+        }
+        let o = mean.observation().expect("samples");
+        assert_eq!(o.samples, 4);
+        assert!((o.position - Vector3::new(3.0, 0.0, 1e6)).norm() < 1e-9);
+        // Deviations -2, -1, 0, 3: mean square 14 / 4.
+        assert!((o.spread_mm - (14.0f64 / 4.0).sqrt()).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,225 @@
+//! The two pipelines of every frame, for each colour format drawn into: the lit mesh pass and
+//! the text overlay. Shaders and layouts are made once with the renderer; pipelines on first
+//! use of a format (offscreen images are `Rgba8UnormSrgb`, window surfaces often
+//! `Bgra8UnormSrgb`), then kept.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use super::mesh_pass::{InstanceData, MeshVertex};
+use super::overlay_pass::OverlayVertex;
+use super::targets::DEPTH_FORMAT;
+use super::{RenderError, SAMPLES};
+
+/// The WGSL of the two pipelines, validated by naga in the tests.
+pub const MESH_SHADER: &str = include_str!("../../shaders/mesh.wgsl");
+pub const OVERLAY_SHADER: &str = include_str!("../../shaders/overlay.wgsl");
+
+/// The pipelines drawing into one colour format.
+pub(super) struct Pipelines {
+    /// Two-sided, for the user's meshes, whose winding cannot be trusted.
+    pub mesh: wgpu::RenderPipeline,
+    /// Back faces culled, for the unit primitives (wound outward, counter-clockwise): half the
+    /// triangles never reach the rasteriser, which on lavapipe is most of a frame's time.
+    pub primitive: wgpu::RenderPipeline,
+    pub overlay: wgpu::RenderPipeline,
+}
+
+/// Shader modules, bind group layouts, and the pipelines built so far.
+pub(super) struct PipelineCache {
+    mesh_module: wgpu::ShaderModule,
+    overlay_module: wgpu::ShaderModule,
+    /// The mesh pass binds the frame's uniforms.
+    pub frame_bind_layout: wgpu::BindGroupLayout,
+    /// The overlay binds the screen size, the glyph atlas and its sampler.
+    pub overlay_bind_layout: wgpu::BindGroupLayout,
+    mesh_layout: wgpu::PipelineLayout,
+    overlay_layout: wgpu::PipelineLayout,
+    built: Mutex<HashMap<wgpu::TextureFormat, Arc<Pipelines>>>,
+}
+
+impl PipelineCache {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let frame_bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let overlay_bind_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("overlay"),
+                entries: &[
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 0,
+                        visibility: wgpu::ShaderStages::VERTEX,
+                        ty: wgpu::BindingType::Buffer {
+                            ty: wgpu::BufferBindingType::Uniform,
+                            has_dynamic_offset: false,
+                            min_binding_size: None,
+                        },
+                        count: None,
+                    },
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 1,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: wgpu::TextureViewDimension::D2,
+                            multisampled: false,
+                        },
+                        count: None,
+                    },
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 2,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    },
+                ],
+            });
+        let module = |label, source: &'static str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
+        };
+        let layout = |label, bind: &wgpu::BindGroupLayout| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(bind)],
+                immediate_size: 0,
+            })
+        };
+        PipelineCache {
+            mesh_module: module("mesh.wgsl", MESH_SHADER),
+            overlay_module: module("overlay.wgsl", OVERLAY_SHADER),
+            mesh_layout: layout("mesh", &frame_bind_layout),
+            overlay_layout: layout("overlay", &overlay_bind_layout),
+            frame_bind_layout,
+            overlay_bind_layout,
+            built: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The pipelines drawing into `format`, built on first use.
+    pub fn get(
+        &self,
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+    ) -> Result<Arc<Pipelines>, RenderError> {
+        let mut built = self.built.lock().map_err(|_| RenderError::Poisoned)?;
+        if let Some(p) = built.get(&format) {
+            return Ok(p.clone());
+        }
+        let multisample = wgpu::MultisampleState {
+            count: SAMPLES,
+            ..Default::default()
+        };
+        let instance_attributes = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
+        ];
+        let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let mesh_pipeline = |cull_mode| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("mesh"),
+                layout: Some(&self.mesh_layout),
+                vertex: wgpu::VertexState {
+                    module: &self.mesh_module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &vertex_attributes,
+                        }),
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: std::mem::size_of::<InstanceData>() as u64,
+                            step_mode: wgpu::VertexStepMode::Instance,
+                            attributes: &instance_attributes,
+                        }),
+                    ],
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample,
+                fragment: Some(wgpu::FragmentState {
+                    module: &self.mesh_module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let mesh = mesh_pipeline(None);
+        let primitive = mesh_pipeline(Some(wgpu::Face::Back));
+        let overlay_attributes =
+            wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32x4];
+        let overlay = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("overlay"),
+            layout: Some(&self.overlay_layout),
+            vertex: wgpu::VertexState {
+                module: &self.overlay_module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<OverlayVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &overlay_attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            }),
+            multisample,
+            fragment: Some(wgpu::FragmentState {
+                module: &self.overlay_module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let pipelines = Arc::new(Pipelines {
+            mesh,
+            primitive,
+            overlay,
+        });
+        built.insert(format, pipelines.clone());
+        Ok(pipelines)
+    }
+}

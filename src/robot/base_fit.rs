@@ -1,0 +1,117 @@
+//! The rigid transform from the robot base to the measurement frame that best fits the
+//! nominal joint axes onto the measured ones: a line-to-line least squares.
+//!
+//! Per axis the residual is the tilt between the directions, scaled by [`TILT_SCALE_MM`] so
+//! that angles and distances weigh alike, and the distance of the measured axis point from the
+//! mapped nominal axis. Two non-parallel axes fix all six degrees of freedom.
+
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+use crate::geometry::{Line, angle_between, proper_rotation};
+
+/// A tilt of 1 mrad weighs like a miss of this many mm (1 m lever).
+pub const TILT_SCALE_MM: f64 = 1000.0;
+
+/// The fitted transform and how well each axis fits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameFit {
+    /// Maps robot-base coordinates to measurement coordinates (mm).
+    pub measurement_from_base: Isometry3<f64>,
+    /// Per joint: angle between the mapped nominal and measured directions (deg) and distance
+    /// of the measured axis point from the mapped nominal axis (mm).
+    pub residuals: Vec<(u32, f64, f64)>,
+}
+
+fn residuals(transform: &Isometry3<f64>, pairs: &[(Line, Line)]) -> DVector<f64> {
+    let mut r = DVector::zeros(6 * pairs.len());
+    for (i, (nominal, measured)) in pairs.iter().enumerate() {
+        let d = transform.rotation * nominal.direction;
+        let p = transform * nalgebra::Point3::from(nominal.point);
+        let tilt = (d - measured.direction) * TILT_SCALE_MM;
+        let offset = measured.point - p.coords;
+        let miss = offset - d * offset.dot(&d);
+        r.fixed_rows_mut::<3>(6 * i).copy_from(&tilt);
+        r.fixed_rows_mut::<3>(6 * i + 3).copy_from(&miss);
+    }
+    r
+}
+
+/// A first guess: the rotation that best aligns the directions (Kabsch on unit vectors), then
+/// the translation that best puts the measured points on the rotated nominal lines.
+fn initial_guess(pairs: &[(Line, Line)]) -> Option<Isometry3<f64>> {
+    let h: Matrix3<f64> = pairs
+        .iter()
+        .map(|(n, m)| m.direction * n.direction.transpose())
+        .sum();
+    let rotation = UnitQuaternion::from_matrix(&proper_rotation(&h)?);
+    let mut normal = Matrix3::zeros();
+    let mut rhs = Vector3::zeros();
+    for (n, m) in pairs {
+        let d = rotation * n.direction;
+        let projector = Matrix3::identity() - d * d.transpose();
+        normal += projector;
+        rhs += projector * (m.point - rotation * n.point);
+    }
+    let t = normal.try_inverse()? * rhs;
+    Some(Isometry3::from_parts(Translation3::from(t), rotation))
+}
+
+/// Fits the transform; `None` with fewer than two axes or when they are all parallel.
+pub fn fit_measurement_from_base(pairs: &[(u32, Line, Line)]) -> Option<FrameFit> {
+    let lines: Vec<(Line, Line)> = pairs.iter().map(|(_, n, m)| (*n, *m)).collect();
+    if lines.len() < 2 {
+        return None;
+    }
+    let mut transform = initial_guess(&lines)?;
+    // Gauss-Newton on a small rotation vector and translation, numeric Jacobian.
+    let perturb = |t: &Isometry3<f64>, delta: &[f64; 6]| {
+        let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(delta[0], delta[1], delta[2]));
+        Isometry3::from_parts(
+            Translation3::from(t.translation.vector + Vector3::new(delta[3], delta[4], delta[5])),
+            rotation * t.rotation,
+        )
+    };
+    for _ in 0..50 {
+        let r0 = residuals(&transform, &lines);
+        let mut jacobian = DMatrix::zeros(r0.len(), 6);
+        for k in 0..6 {
+            let h = if k < 3 { 1e-7 } else { 1e-4 };
+            let mut plus = [0.0; 6];
+            plus[k] = h;
+            let mut minus = [0.0; 6];
+            minus[k] = -h;
+            let column = (residuals(&perturb(&transform, &plus), &lines)
+                - residuals(&perturb(&transform, &minus), &lines))
+                / (2.0 * h);
+            jacobian.set_column(k, &column);
+        }
+        let normal = jacobian.transpose() * &jacobian;
+        let step = normal.cholesky()?.solve(&(-jacobian.transpose() * &r0));
+        let delta: [f64; 6] = std::array::from_fn(|i| step[i]);
+        let next = perturb(&transform, &delta);
+        let better = residuals(&next, &lines).norm_squared() <= r0.norm_squared();
+        if better {
+            transform = next;
+        }
+        if !better || step.norm() < 1e-12 {
+            break;
+        }
+    }
+    let residuals = pairs
+        .iter()
+        .map(|(joint, nominal, measured)| {
+            let d = transform.rotation * nominal.direction;
+            let p = transform * nalgebra::Point3::from(nominal.point);
+            let mapped = Line::new(p.coords, d);
+            (
+                *joint,
+                angle_between(&d, &measured.direction).to_degrees(),
+                (measured.point - mapped.nearest_point(&measured.point)).norm(),
+            )
+        })
+        .collect();
+    Some(FrameFit {
+        measurement_from_base: transform,
+        residuals,
+    })
+}

@@ -1,0 +1,369 @@
+//! The one forward kinematics: a robot's tree of links built once, from a URDF or a DH table,
+//! and where every link and every joint axis is at a configuration. Millimetres, f64.
+//!
+//! A link's pose is its parent's pose, then its joint's fixed origin, then the joint's
+//! rotation about its axis. The movable joints of the serial chain from the root to the tip
+//! (the joints a calibration measures) are numbered from 1; a configuration gives their angles
+//! in that order. Joints off that chain (a gripper's fingers, another branch) stay at zero.
+
+use std::collections::HashMap;
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::geometry::Line;
+use crate::robot::dh::DhTable;
+
+/// One movable joint of the serial chain, numbered from 1 at the base.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainJoint {
+    pub number: u32,
+    pub name: String,
+    /// The joint frame in the frame of the previous chain joint's child link (mm), with every
+    /// fixed joint between the two folded in.
+    pub origin: Isometry3<f64>,
+    /// Unit axis in the joint frame.
+    pub axis: Unit<Vector3<f64>>,
+}
+
+/// How a link hangs from its parent.
+#[derive(Debug, Clone, PartialEq)]
+struct ParentJoint {
+    link: usize,
+    /// The joint frame in the parent link's frame.
+    origin: Isometry3<f64>,
+    /// The axis it turns about and which chain angle turns it: `None` for a fixed joint (and
+    /// for prismatic joints, held at zero); a revolute joint off the chain has an axis but no
+    /// angle.
+    motion: Option<(Unit<Vector3<f64>>, Option<usize>)>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Link {
+    name: String,
+    parent: Option<ParentJoint>,
+}
+
+/// A robot's kinematics, built once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    /// Parents before children; `links[0]` is the root.
+    links: Vec<Link>,
+    by_name: HashMap<String, usize>,
+    joints: Vec<ChainJoint>,
+}
+
+/// Every link's pose in the base frame at one configuration (mm).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkPoses<'a> {
+    chain: &'a Chain,
+    poses: Vec<Isometry3<f64>>,
+}
+
+impl LinkPoses<'_> {
+    /// The pose of link `name`; `None` for a link the robot does not have.
+    pub fn get(&self, name: &str) -> Option<Isometry3<f64>> {
+        self.chain.by_name.get(name).map(|&i| self.poses[i])
+    }
+}
+
+/// A link as a description gives it, before the tree is ordered.
+pub(crate) struct TreeLink<'a> {
+    pub name: &'a str,
+    /// The joint it hangs from; `None` for the root.
+    pub parent: Option<TreeJoint<'a>>,
+}
+
+/// A joint as a description gives it.
+pub(crate) struct TreeJoint<'a> {
+    pub parent: &'a str,
+    pub origin: Isometry3<f64>,
+    /// The axis of a revolute joint; `None` for a fixed one.
+    pub axis: Option<Unit<Vector3<f64>>>,
+}
+
+/// The angle (deg) of chain joint `index` (0 first) in `q_deg`; missing ones are 0.
+fn angle(q_deg: &[f64], index: usize) -> f64 {
+    q_deg.get(index).copied().unwrap_or(0.0)
+}
+
+impl Chain {
+    /// Orders `tree` from `root` and numbers the revolute joints along `serial`: the path from
+    /// the root to the tip as (child link, joint name) pairs.
+    pub(crate) fn from_tree(tree: &[TreeLink], root: &str, serial: &[(&str, &str)]) -> Chain {
+        let mut children: HashMap<&str, Vec<&TreeLink>> = HashMap::new();
+        for link in tree {
+            if let Some(joint) = &link.parent {
+                children.entry(joint.parent).or_default().push(link);
+            }
+        }
+        let mut links = vec![Link {
+            name: root.to_string(),
+            parent: None,
+        }];
+        let mut by_name = HashMap::from([(root.to_string(), 0)]);
+        // Breadth-first, so that every parent comes before its children; the tree was checked
+        // to have one root and one parent per link.
+        let mut next = 0;
+        while next < links.len() {
+            let name = links[next].name.clone();
+            for child in children
+                .get(name.as_str())
+                .map(Vec::as_slice)
+                .unwrap_or_default()
+            {
+                let joint = child.parent.as_ref().expect("children have a parent");
+                by_name.insert(child.name.to_string(), links.len());
+                links.push(Link {
+                    name: child.name.to_string(),
+                    parent: Some(ParentJoint {
+                        link: next,
+                        origin: joint.origin,
+                        motion: joint.axis.map(|a| (a, None)),
+                    }),
+                });
+            }
+            next += 1;
+        }
+        let mut joints = Vec::with_capacity(serial.len());
+        let mut pending = Isometry3::identity();
+        for &(child_name, joint_name) in serial {
+            let child = by_name[child_name];
+            let parent = links[child]
+                .parent
+                .as_mut()
+                .expect("a chain link has a parent");
+            let origin = pending * parent.origin;
+            match &mut parent.motion {
+                Some((axis, slot)) => {
+                    *slot = Some(joints.len());
+                    joints.push(ChainJoint {
+                        number: joints.len() as u32 + 1,
+                        name: joint_name.to_string(),
+                        origin,
+                        axis: *axis,
+                    });
+                    pending = Isometry3::identity();
+                }
+                None => pending = origin,
+            }
+        }
+        Chain {
+            links,
+            by_name,
+            joints,
+        }
+    }
+
+    /// A DH robot: links `base`, `link_1` .. `link_n` and `flange` (alias `tool0`), joint i
+    /// turning about z of DH frame i.
+    pub fn from_dh(table: &DhTable) -> Chain {
+        let mut tree = vec![TreeLink {
+            name: "base",
+            parent: None,
+        }];
+        let names: Vec<String> = (1..=table.links.len())
+            .map(|i| format!("link_{i}"))
+            .chain(["flange".to_string()])
+            .collect();
+        let joint_names: Vec<String> = (1..=table.links.len())
+            .map(|i| format!("joint_{i}"))
+            .collect();
+        // Joint i + 1 sits where link i's fixed part Rz(theta_offset) Tz(b) Tx(a) Rx(alpha)
+        // ends; joint 1 at the base.
+        let mut parent = "base";
+        let mut origin = Isometry3::identity();
+        for (i, name) in names.iter().enumerate() {
+            let axis = (i < table.links.len()).then(Vector3::z_axis);
+            tree.push(TreeLink {
+                name,
+                parent: Some(TreeJoint {
+                    parent,
+                    origin,
+                    axis,
+                }),
+            });
+            if let Some(link) = table.links.get(i) {
+                origin = link.transform(0.0);
+            }
+            parent = name;
+        }
+        let serial: Vec<(&str, &str)> = names
+            .iter()
+            .zip(&joint_names)
+            .map(|(l, j)| (l.as_str(), j.as_str()))
+            .collect();
+        let mut chain = Chain::from_tree(&tree, "base", &serial);
+        chain
+            .by_name
+            .insert("tool0".to_string(), chain.links.len() - 1);
+        chain
+    }
+
+    /// The movable joints of the serial chain, numbered from 1.
+    pub fn joints(&self) -> &[ChainJoint] {
+        &self.joints
+    }
+
+    /// How many movable joints the chain has.
+    pub fn len(&self) -> usize {
+        self.joints.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.joints.is_empty()
+    }
+
+    /// Whether the robot has a link of this name.
+    pub fn has_link(&self, name: &str) -> bool {
+        self.by_name.contains_key(name)
+    }
+
+    /// The frame of each chain joint in the base frame at `q_deg` (angles by joint number,
+    /// missing ones 0), before its own rotation: its axis is `frame.rotation * axis` through
+    /// `frame.translation`.
+    pub fn joint_frames(&self, q_deg: &[f64]) -> Vec<Isometry3<f64>> {
+        let mut frame = Isometry3::identity();
+        self.joints
+            .iter()
+            .enumerate()
+            .map(|(i, joint)| {
+                frame *= joint.origin;
+                let at = frame;
+                frame *= UnitQuaternion::from_axis_angle(&joint.axis, angle(q_deg, i).to_radians());
+                at
+            })
+            .collect()
+    }
+
+    /// Every link's pose in the base frame at `q_deg`.
+    pub fn poses(&self, q_deg: &[f64]) -> LinkPoses<'_> {
+        let mut poses: Vec<Isometry3<f64>> = Vec::with_capacity(self.links.len());
+        for link in &self.links {
+            let pose = match &link.parent {
+                None => Isometry3::identity(),
+                Some(parent) => {
+                    let at = poses[parent.link] * parent.origin;
+                    match parent.motion {
+                        Some((axis, Some(index))) => {
+                            at * UnitQuaternion::from_axis_angle(
+                                &axis,
+                                angle(q_deg, index).to_radians(),
+                            )
+                        }
+                        _ => at,
+                    }
+                }
+            };
+            poses.push(pose);
+        }
+        LinkPoses { chain: self, poses }
+    }
+
+    /// The pose of link `name` in the base frame at `q_deg`; `None` for an unknown link.
+    pub fn link_pose(&self, name: &str, q_deg: &[f64]) -> Option<Isometry3<f64>> {
+        self.has_link(name).then(|| self.poses(q_deg).get(name))?
+    }
+
+    /// The chain joints' axes (mm) in the base frame at `q_deg`.
+    pub fn axes(&self, q_deg: &[f64]) -> Vec<(u32, Line)> {
+        self.joint_frames(q_deg)
+            .iter()
+            .zip(&self.joints)
+            .map(|(frame, joint)| {
+                (
+                    joint.number,
+                    Line::new(frame.translation.vector, frame.rotation * *joint.axis),
+                )
+            })
+            .collect()
+    }
+
+    /// Measured axes (base frame, at the configuration `home_deg` they were measured in) where
+    /// they are at `q_deg`: each joint turns everything after it about its own axis, measured
+    /// where it was and nominal elsewhere (the product of exponentials over the home axes).
+    /// Axes of joints the chain does not have stay where they were measured.
+    pub fn moved_axes(
+        &self,
+        home_deg: &[f64],
+        q_deg: &[f64],
+        measured: &[(u32, Line)],
+    ) -> Vec<(u32, Line)> {
+        let mut motion = Isometry3::<f64>::identity();
+        let mut moved: Vec<Option<Line>> = vec![None; measured.len()];
+        for (index, (joint, nominal)) in self.axes(home_deg).iter().enumerate() {
+            let home_line = match measured.iter().position(|(j, _)| j == joint) {
+                Some(i) => {
+                    moved[i] = Some(measured[i].1.transformed(&motion));
+                    measured[i].1
+                }
+                None => *nominal,
+            };
+            let turn = (angle(q_deg, index) - angle(home_deg, index)).to_radians();
+            if turn != 0.0 {
+                let about = Translation3::from(home_line.point);
+                let rotation = UnitQuaternion::from_scaled_axis(home_line.direction * turn);
+                motion *= about * rotation * about.inverse();
+            }
+        }
+        measured
+            .iter()
+            .zip(moved)
+            .map(|((joint, line), moved)| (*joint, moved.unwrap_or(*line)))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::dh::DhLink;
+
+    fn two_link_planar() -> Chain {
+        let link = |a_mm| DhLink {
+            a_mm,
+            b_mm: 0.0,
+            alpha_deg: 0.0,
+            theta_offset_deg: 0.0,
+        };
+        Chain::from_dh(&DhTable {
+            links: vec![link(100.0), link(50.0)],
+        })
+    }
+
+    #[test]
+    fn a_planar_arm_reaches_where_trigonometry_says() {
+        let chain = two_link_planar();
+        let flange = chain.link_pose("flange", &[30.0, 60.0]).expect("flange");
+        let (t1, t12) = (30f64.to_radians(), 90f64.to_radians());
+        let expected = Vector3::new(
+            100.0 * t1.cos() + 50.0 * t12.cos(),
+            100.0 * t1.sin() + 50.0 * t12.sin(),
+            0.0,
+        );
+        assert!((flange.translation.vector - expected).norm() < 1e-12);
+        assert_eq!(chain.link_pose("tool0", &[30.0, 60.0]), Some(flange));
+        assert_eq!(chain.link_pose("elbow", &[]), None);
+    }
+
+    #[test]
+    fn axes_sit_at_the_joint_frames() {
+        let chain = two_link_planar();
+        let axes = chain.axes(&[90.0, 0.0]);
+        assert_eq!(axes[0].0, 1);
+        assert!(axes[0].1.point.norm() < 1e-12);
+        assert!((axes[1].1.point - Vector3::new(0.0, 100.0, 0.0)).norm() < 1e-12);
+        assert!((axes[1].1.direction - Vector3::z()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn moved_nominal_axes_are_the_axes_at_the_new_configuration() {
+        let chain = two_link_planar();
+        let home = [10.0, 20.0];
+        let q = [-35.0, 50.0];
+        let moved = chain.moved_axes(&home, &q, &chain.axes(&home));
+        for ((_, a), (_, b)) in moved.iter().zip(chain.axes(&q)) {
+            assert!((a.direction - b.direction).norm() < 1e-12);
+            assert!((a.nearest_point(&b.point) - b.point).norm() < 1e-9);
+        }
+    }
+}

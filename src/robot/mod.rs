@@ -1,0 +1,37 @@
+//! The robot: nominal models from URDF, the one forward kinematics for URDF and DH robots,
+//! Denavit-Hartenberg geometry from measured axes, the fit of the robot base into the
+//! measurement frame, and the calibrated URDF out.
+
+pub mod aid810;
+mod base_fit;
+mod chain;
+pub mod dh;
+mod export;
+mod urdf;
+
+pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_measurement_from_base};
+pub use chain::{Chain, ChainJoint, LinkPoses};
+pub use export::{calibrated_robot, calibrated_urdf_text};
+pub use urdf::{RobotModel, load_urdf, load_urdf_or_bundled, parse_urdf, pose_to_isometry};
+
+use crate::io::InputError;
+
+/// Why a robot could not be read, placed or written.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RobotError {
+    /// The description itself is wrong.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error("{model} has no link '{link}'")]
+    UnknownLink { link: String, model: String },
+    #[error(
+        "joint {joint}: the measured axis points {angle_deg:.1} deg away from the nominal one; \
+         a calibration moves an axis by a few degrees, so the data or the joint numbering is wrong \
+         (check the sign of angle_deg and that joint numbers count the model's revolute joints from the base)"
+    )]
+    Reversed { joint: u32, angle_deg: f64 },
+    #[error("joint {joint} of the measurements is not a revolute joint of the model")]
+    UnknownJoint { joint: u32 },
+    #[error("cannot write the calibrated URDF: {message}")]
+    Write { message: String },
+}

@@ -1,0 +1,196 @@
+//! Nominal robot models from URDF files (urdf-rs): the description as read, and its
+//! kinematics as a [`Chain`].
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::assets::{AID810_PATH, AID810_URDF};
+use crate::io::InputError;
+use crate::robot::chain::{Chain, TreeJoint, TreeLink};
+
+/// URDF lengths are metres; axiscal works in millimetres.
+const MM_PER_M: f64 = 1000.0;
+
+/// A robot description read from URDF, with its kinematics.
+#[derive(Debug, Clone)]
+pub struct RobotModel {
+    pub source: PathBuf,
+    pub urdf: urdf_rs::Robot,
+    /// Root link to tip along the longest chain of revolute joints.
+    pub chain: Chain,
+}
+
+/// Reads a URDF file and finds its serial chain of revolute joints.
+pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        InputError::new(
+            path,
+            format!("cannot read the URDF file: {e}"),
+            "check the path; the file must be UTF-8 XML",
+        )
+    })?;
+    parse_urdf(&text, path)
+}
+
+/// The URDF at `path`, or the bundled Motoman AID 810 when there is none.
+pub fn load_urdf_or_bundled(path: Option<&Path>) -> Result<RobotModel, InputError> {
+    match path {
+        Some(path) => load_urdf(path),
+        None => parse_urdf(AID810_URDF, Path::new(AID810_PATH)),
+    }
+}
+
+/// Parses URDF text; `path` names it in errors.
+pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
+    let urdf = urdf_rs::read_from_string(text).map_err(|e| {
+        InputError::new(
+            path,
+            format!("not a valid URDF: {e}"),
+            "the file must be a URDF <robot> with <link> and <joint> elements",
+        )
+    })?;
+    let chain = kinematics(&urdf, path)?;
+    Ok(RobotModel {
+        source: path.to_path_buf(),
+        urdf,
+        chain,
+    })
+}
+
+/// A URDF origin (metres, roll-pitch-yaw) as a transform in millimetres.
+pub fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = *pose.xyz;
+    let [roll, pitch, yaw] = *pose.rpy;
+    Isometry3::from_parts(
+        Translation3::new(x * MM_PER_M, y * MM_PER_M, z * MM_PER_M),
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_euler_angles(roll, pitch, yaw)),
+    )
+}
+
+fn is_revolute(joint: &urdf_rs::Joint) -> bool {
+    matches!(
+        joint.joint_type,
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous
+    )
+}
+
+fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
+    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    let mut has_parent: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+    let declared: std::collections::HashSet<&str> =
+        urdf.links.iter().map(|l| l.name.as_str()).collect();
+    for joint in &urdf.joints {
+        if let Some(link) = [&joint.parent.link, &joint.child.link]
+            .into_iter()
+            .find(|l| !declared.contains(l.as_str()))
+        {
+            return Err(InputError::new(
+                path,
+                format!(
+                    "joint '{}' names link '{link}', which the URDF does not declare",
+                    joint.name
+                ),
+                "declare every link a joint connects with a <link name=\"...\"> element",
+            ));
+        }
+        children
+            .entry(joint.parent.link.as_str())
+            .or_default()
+            .push(joint);
+        if let Some(other) = has_parent.insert(joint.child.link.as_str(), joint) {
+            return Err(InputError::new(
+                path,
+                format!(
+                    "link '{}' is the child of both joint '{}' and joint '{}'",
+                    joint.child.link, other.name, joint.name
+                ),
+                "a URDF must be a tree: give every link at most one parent joint",
+            ));
+        }
+    }
+    let roots: Vec<&str> = urdf
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|name| !has_parent.contains_key(name))
+        .collect();
+    let [root] = roots.as_slice() else {
+        return Err(InputError::new(
+            path,
+            format!(
+                "the URDF has {} root links ({}); expected one",
+                roots.len(),
+                roots.join(", ")
+            ),
+            "connect every link to the base through joints",
+        ));
+    };
+    // Depth-first: the path from the root with the most revolute joints wins.
+    fn longest<'a>(
+        link: &str,
+        children: &HashMap<&str, Vec<&'a urdf_rs::Joint>>,
+        depth: usize,
+    ) -> Vec<&'a urdf_rs::Joint> {
+        if depth > 10_000 {
+            return Vec::new();
+        }
+        let mut best: Vec<&urdf_rs::Joint> = Vec::new();
+        let mut best_count = 0;
+        for joint in children.get(link).map(Vec::as_slice).unwrap_or_default() {
+            let mut path = vec![*joint];
+            path.extend(longest(&joint.child.link, children, depth + 1));
+            let count = path.iter().filter(|j| is_revolute(j)).count();
+            if count > best_count {
+                best_count = count;
+                best = path;
+            }
+        }
+        best
+    }
+    let path_joints = longest(root, &children, 0);
+    if !path_joints.iter().any(|j| is_revolute(j)) {
+        return Err(InputError::new(
+            path,
+            "the URDF has no revolute joint",
+            "axiscal calibrates revolute joints: the model needs at least one",
+        ));
+    }
+    let mut tree = Vec::with_capacity(urdf.links.len());
+    for link in &urdf.links {
+        let parent = match has_parent.get(link.name.as_str()) {
+            None => None,
+            Some(&joint) => {
+                let axis = match Vector3::from(*joint.axis.xyz).try_normalize(1e-12) {
+                    Some(axis) if is_revolute(joint) => Some(Unit::new_normalize(axis)),
+                    None if is_revolute(joint)
+                        && path_joints.iter().any(|p| std::ptr::eq(*p, joint)) =>
+                    {
+                        return Err(InputError::new(
+                            path,
+                            format!("joint '{}' has a zero axis", joint.name),
+                            "give the joint a non-zero <axis xyz=\"...\"/>",
+                        ));
+                    }
+                    // Off the chain a revolute joint stays at zero: its axis does not matter.
+                    _ => None,
+                };
+                Some(TreeJoint {
+                    parent: joint.parent.link.as_str(),
+                    origin: pose_to_isometry(&joint.origin),
+                    axis,
+                })
+            }
+        };
+        tree.push(TreeLink {
+            name: &link.name,
+            parent,
+        });
+    }
+    let serial: Vec<(&str, &str)> = path_joints
+        .iter()
+        .map(|j| (j.child.link.as_str(), j.name.as_str()))
+        .collect();
+    Ok(Chain::from_tree(&tree, root, &serial))
+}

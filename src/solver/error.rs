@@ -1,0 +1,128 @@
+//! Why a joint cannot be calibrated from its data. The messages say what is wrong in the
+//! data and what to measure instead; the command line adds which of its options to try.
+
+use super::RejectedPose;
+
+/// A joint that cannot be calibrated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("joint {joint}: {}\n  hint: {}", problem.message(), problem.hint())]
+pub struct SolveError {
+    pub joint: u32,
+    pub problem: JointProblem,
+}
+
+/// What is wrong with a joint's data.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JointProblem {
+    /// Fewer markers in the reference pose than the method needs.
+    TooFewMarkers { found: usize, needed: usize },
+    /// The paper's method: the markers are nearly in one plane (or on one line).
+    FlatCloud {
+        condition: f64,
+        singular_values: [f64; 3],
+        max_condition: f64,
+    },
+    /// The optimal rotation: the markers are nearly on one line.
+    LineCloud {
+        singular_values: [f64; 3],
+        max_condition: f64,
+    },
+    /// The reference pose disagrees with the others on inter-marker distances.
+    ReferenceNotRigid {
+        markers: Vec<String>,
+        largest_change_mm: f64,
+        noise_mm: f64,
+    },
+    /// Every pose was rejected.
+    NoUsablePose { rejected: Vec<RejectedPose> },
+    /// The per-pose directions sum to zero.
+    DirectionsCancel,
+    /// The stacked system for the axis point is singular.
+    SingularAxisPoint,
+    /// The maximum-likelihood fit has more unknowns than the data determine.
+    Underdetermined,
+}
+
+impl JointProblem {
+    /// What is wrong.
+    pub fn message(&self) -> String {
+        match self {
+            JointProblem::TooFewMarkers { found, needed } => format!(
+                "only {found} marker(s) in the reference pose 0; this method needs at least {needed} markers not in one {}",
+                if *needed == 4 { "plane" } else { "line" }
+            ),
+            JointProblem::FlatCloud {
+                condition,
+                singular_values: s,
+                max_condition,
+            } => format!(
+                "the markers are nearly in one plane (or on one line): the centred marker cloud has condition {condition:.1} \
+                 (singular values {:.2}, {:.2}, {:.3} mm), above max_condition {max_condition}; least squares for Q amplifies \
+                 noise in the thin direction by about this factor (the failure of the paper's flat 12-LED plate)",
+                s[0], s[1], s[2]
+            ),
+            JointProblem::LineCloud {
+                singular_values: s,
+                max_condition,
+            } => format!(
+                "the markers are nearly on one line: the centred marker cloud has singular values {:.2}, {:.3}, {:.3} mm \
+                 (ratio of the two largest above max_condition {max_condition}); a rotation about that line is not observable",
+                s[0], s[1], s[2]
+            ),
+            JointProblem::ReferenceNotRigid {
+                markers,
+                largest_change_mm,
+                noise_mm,
+            } => format!(
+                "in the reference pose 0, {}",
+                rigidity_reason(markers, *largest_change_mm, *noise_mm)
+            ),
+            JointProblem::NoUsablePose { rejected } => {
+                let reasons: Vec<String> = rejected
+                    .iter()
+                    .map(|r| format!("pose {}: {}", r.pose, r.reason))
+                    .collect();
+                format!("no pose could be used:\n    {}", reasons.join("\n    "))
+            }
+            JointProblem::DirectionsCancel => "the per-pose axis directions cancel out".to_string(),
+            JointProblem::SingularAxisPoint => "the axis point system is singular".to_string(),
+            JointProblem::Underdetermined => "the maximum-likelihood fit has no unique solution (too few observations for its unknowns)".to_string(),
+        }
+    }
+
+    /// What to do about it.
+    pub fn hint(&self) -> &'static str {
+        match self {
+            JointProblem::TooFewMarkers { .. } => {
+                "mount more markers on the bracket, or check that pose 0 of this joint saw them all"
+            }
+            JointProblem::FlatCloud { .. } | JointProblem::LineCloud { .. } => {
+                "use a bracket with depth, like the paper's bent T-bracket, or raise the max_condition limit if you accept the noise"
+            }
+            JointProblem::ReferenceNotRigid { .. } => {
+                "check the marker labels of pose 0 against the other poses; the bracket must not move on the flange"
+            }
+            JointProblem::NoUsablePose { .. } => {
+                "see the reasons above; each joint needs pose 0 and at least one pose turned from it"
+            }
+            JointProblem::DirectionsCancel => {
+                "check the angle_deg column: poses commanded in both directions must be signed"
+            }
+            JointProblem::SingularAxisPoint => {
+                "the poses must turn about the axis by a measurable angle"
+            }
+            JointProblem::Underdetermined => {
+                "measure more poses or more markers, or use a per-pose estimator (kabsch)"
+            }
+        }
+    }
+}
+
+/// Why distances between markers show a swapped or moved marker.
+pub(crate) fn rigidity_reason(markers: &[String], largest_change_mm: f64, noise_mm: f64) -> String {
+    format!(
+        "distances from marker(s) {} differ from the other poses by up to {largest_change_mm:.3} mm (noise level {noise_mm:.3} mm): \
+         a swapped, moved or misidentified marker",
+        markers.join(", ")
+    )
+}
