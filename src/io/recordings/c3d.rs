@@ -1,0 +1,1979 @@
+//! Reader of C3D motion-capture files ("The C3D File Format User Guide", c3d.org): the
+//! labelled 3D points of every frame, in millimetres. Analog data, events and everything
+//! else the file holds are skipped.
+//!
+//! Depends on `std` and `thiserror` only, and never panics: every offset, count and size
+//! read from the file is checked against the file's length and against [`Limits`] before
+//! anything is allocated or indexed. The parameter walk only moves forward, so it ends on
+//! any input.
+//!
+//! Where files differ from one another or from the guide, the reader decides as follows.
+//! - **Processor** (byte 4 of the parameter section: 84 Intel, 85 DEC, 86 SGI/MIPS): the byte
+//!   order of every word, the header's included, and the float format (IEEE, or VAX F on
+//!   DEC: the 16-bit halves swapped and the value a quarter of the IEEE reading).
+//! - **Storage**: POINT:SCALE (the header's scale where the parameter is missing) > 0 means
+//!   16-bit integer coordinates times the scale; < 0 means 32-bit float coordinates, used as
+//!   stored (the scale is not applied). Analog samples, skipped, are stored the same way.
+//! - **Invalid points** are NaN in all three coordinates. A point is invalid where its fourth
+//!   word (residual and camera mask) is negative as a signed 16-bit word. In float storage
+//!   that word is a float which the guide says to convert to a signed 16-bit integer: a
+//!   negative value is invalid, and so is 32768 to 65535, the word with its sign bit set
+//!   (Capture0002.c3d marks its gaps with 65535.0 and zero coordinates; ezc3d and the `c3d`
+//!   Python package read those as valid points at the origin). Larger values are no 16-bit
+//!   word at all and are taken as valid, as ezc3d does. A point with non-finite coordinates
+//!   is invalid. An all-zero point with a non-negative residual is valid, as in ezc3d.
+//! - **Frames**, in this order where present: TRIAL:ACTUAL_START_FIELD and
+//!   TRIAL:ACTUAL_END_FIELD (two 16-bit words each, low word first: the first and the last
+//!   frame number); POINT:FRAMES stored as a float (the frame count); POINT:LONG_FRAMES (the
+//!   frame count); the header's first and last frame numbers. A header last frame of 65535,
+//!   the ceiling of its 16-bit word, with none of those parameters, means as many frames as
+//!   the data section holds, less whole frames of zero bytes in its last block (the padding
+//!   of a block-structured file). The first frame number is the TRIAL start, else the header's.
+//! - **Frame layout**: the header and the parameters both give the number of points
+//!   (POINT:USED, header word 2) and the analog values per frame (ANALOG:USED times the
+//!   header's samples per frame, the header's word 3, ANALOG:USED times ANALOG:RATE /
+//!   POINT:RATE rounded down and up). Where they disagree the reader takes the first
+//!   combination, parameters first, whose data section ends in the file's last 512-byte
+//!   block; else the first combination if the file holds its data (more may follow them);
+//!   else the file is truncated. evart.c3d needs this: its parameters say 1000 Hz analog at
+//!   60 Hz (16.67 samples a frame) where the header, and the file's length, say 17 (ezc3d
+//!   takes 16 and reads its frames after the first out of the analog data).
+//! - **Labels**: POINT:LABELS, then LABELS2, LABELS3 ... (files of more than 255 points),
+//!   the first POINT:USED of them, trimmed of trailing spaces and NULs. A missing or empty
+//!   label becomes `point_N`, N counting points from 1.
+//! - **Units**: POINT:UNITS "mm", "cm" or "m" (any case, or spelled out) is converted to
+//!   mm; a file without POINT:UNITS (basketball.c3d) is taken to be in mm.
+//! - **Rate**: POINT:RATE, else the header's rate. **Data start**: the header's word 9, else
+//!   POINT:DATA_START.
+
+/// Bytes in one block, the unit in which a C3D file addresses its sections.
+const BLOCK_BYTES: usize = 512;
+
+/// The header's check byte (byte 2 of every C3D file).
+const C3D_KEY: u8 = 0x50;
+
+/// A recording as read: frames of labelled 3D points, millimetres. (`==` compares points as
+/// IEEE does: NaN, an invalid point, equals nothing.)
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// What was read, in words, e.g. "C3D, Intel byte order, floating-point storage".
+    pub format: String,
+    /// Frames per second.
+    pub rate_hz: f64,
+    /// The number of the first frame (C3D frames are numbered; usually 1).
+    pub first_frame: u64,
+    /// One label per point (marker), in file order.
+    pub labels: Vec<String>,
+    /// POINT:UNITS as the file writes it, trimmed; `None` where the file has none (read as
+    /// mm). The points are in mm whatever this says.
+    pub units_in_file: Option<String>,
+    /// Frame-major: points[frame * labels.len() + marker], mm; NaN in all three where the
+    /// point is missing or invalid.
+    pub points: Vec<[f64; 3]>,
+}
+
+impl Recording {
+    /// The number of frames; a recording without points has none.
+    pub fn frames(&self) -> usize {
+        self.points
+            .len()
+            .checked_div(self.labels.len())
+            .unwrap_or(0)
+    }
+}
+
+/// Bounds on what a file may ask the reader to allocate. The file's length bounds it too:
+/// every point read takes at least 8 bytes of file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    /// Points (markers) in one frame; default 10,000, far above any marker set.
+    pub max_points: usize,
+    /// Frames; default 10^8, a day at 1 kHz.
+    pub max_frames: u64,
+    /// Points in all frames together; default 10^8, 2.4 GB as `[f64; 3]`.
+    pub max_total_points: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            max_points: 10_000,
+            max_frames: 100_000_000,
+            max_total_points: 100_000_000,
+        }
+    }
+}
+
+/// Why a file could not be read: what was wrong, where, and what to do.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum C3dError {
+    /// The bytes at `offset` break the format.
+    #[error("byte {offset}: {problem}; {hint}")]
+    Malformed {
+        offset: u64,
+        problem: String,
+        hint: &'static str,
+    },
+    /// A parameter the reader needs has a value it cannot use.
+    #[error("byte {offset}, parameter {group}:{name}: {problem}; {hint}")]
+    Parameter {
+        offset: u64,
+        group: String,
+        name: String,
+        problem: String,
+        hint: &'static str,
+    },
+    /// The file ends before what it describes.
+    #[error(
+        "byte {offset}: {what} would end at byte {needed}, but the file ends at byte {file_len}; \
+         the file is truncated (an interrupted copy or export?) or its counts are wrong"
+    )]
+    Truncated {
+        offset: u64,
+        what: String,
+        needed: u64,
+        file_len: u64,
+    },
+    /// The file asks for more than [`Limits`] allows.
+    #[error(
+        "the file holds {requested} {what}, more than the limit of {limit} (Limits::{field}); \
+         if the file is genuine, read it with a larger limit"
+    )]
+    OverLimit {
+        what: &'static str,
+        requested: u64,
+        limit: u64,
+        field: &'static str,
+    },
+}
+
+impl C3dError {
+    fn malformed(offset: usize, problem: impl Into<String>, hint: &'static str) -> Self {
+        Self::Malformed {
+            offset: offset as u64,
+            problem: problem.into(),
+            hint,
+        }
+    }
+
+    fn truncated(offset: usize, what: impl Into<String>, needed: u128, file_len: usize) -> Self {
+        Self::Truncated {
+            offset: offset as u64,
+            what: what.into(),
+            needed: u64::try_from(needed).unwrap_or(u64::MAX),
+            file_len: file_len as u64,
+        }
+    }
+}
+
+/// Reads a C3D file from bytes. `limits` bounds what the file may ask us to allocate.
+pub fn read_c3d(bytes: &[u8], limits: &Limits) -> Result<Recording, C3dError> {
+    let (processor, header) = read_header(bytes)?;
+    let parameters = Parameters::parse(bytes, &header, processor);
+    let storage = point_storage(&header, &parameters)?;
+    let rate_hz = point_rate(&header, &parameters)?;
+    let (units_in_file, mm_per_unit) = point_units(&parameters)?;
+    let span = frame_span(&header, &parameters)?;
+    if let Some(frames) = span.frames {
+        check_limit("frames", frames, limits.max_frames, "max_frames")?;
+    }
+    let layout = frame_layout(bytes, &header, &parameters, storage, rate_hz, &span)?;
+    check_limit(
+        "frames",
+        layout.frames as u64,
+        limits.max_frames,
+        "max_frames",
+    )?;
+    check_limit(
+        "points per frame",
+        layout.points as u64,
+        limits.max_points as u64,
+        "max_points",
+    )?;
+    let total_points = (layout.frames as u64).saturating_mul(layout.points as u64);
+    check_limit(
+        "points",
+        total_points,
+        limits.max_total_points,
+        "max_total_points",
+    )?;
+    let labels = point_labels(&parameters, layout.points)?;
+    let points = decode_points(bytes, &layout, processor, mm_per_unit);
+    Ok(Recording {
+        format: format!(
+            "C3D, {}, {}",
+            processor.description(),
+            storage.description()
+        ),
+        rate_hz,
+        first_frame: span.first_frame,
+        labels,
+        units_in_file,
+        points,
+    })
+}
+
+fn check_limit(
+    what: &'static str,
+    requested: u64,
+    limit: u64,
+    field: &'static str,
+) -> Result<(), C3dError> {
+    if requested > limit {
+        return Err(C3dError::OverLimit {
+            what,
+            requested,
+            limit,
+            field,
+        });
+    }
+    Ok(())
+}
+
+/// The machine that wrote the file: the byte order of its words and its float format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Processor {
+    Intel,
+    Dec,
+    Mips,
+}
+
+impl Processor {
+    fn from_code(code: u8) -> Option<Self> {
+        match code {
+            84 => Some(Self::Intel),
+            85 => Some(Self::Dec),
+            86 => Some(Self::Mips),
+            _ => None,
+        }
+    }
+
+    fn description(self) -> &'static str {
+        match self {
+            Self::Intel => "Intel byte order",
+            Self::Dec => "DEC byte order and VAX floating point",
+            Self::Mips => "SGI/MIPS big-endian byte order",
+        }
+    }
+
+    fn word(self, bytes: [u8; 2]) -> u16 {
+        match self {
+            Self::Intel | Self::Dec => u16::from_le_bytes(bytes),
+            Self::Mips => u16::from_be_bytes(bytes),
+        }
+    }
+
+    fn float(self, bytes: [u8; 4]) -> f64 {
+        match self {
+            Self::Intel => f64::from(f32::from_le_bytes(bytes)),
+            Self::Mips => f64::from(f32::from_be_bytes(bytes)),
+            Self::Dec => vax_float(bytes),
+        }
+    }
+}
+
+/// A VAX F float: two little-endian 16-bit words, the first holding the sign, the 8-bit
+/// exponent (bias 128) and the top of the fraction, which has a hidden leading 0.1.
+/// Converted through f64 so that every VAX value, the largest too, comes out exact (the
+/// IEEE reading divided by 4 would overflow at the top exponent and lose bits at the
+/// bottom). Exponent 0 is zero, or with the sign set VAX's "reserved operand": NaN.
+fn vax_float(bytes: [u8; 4]) -> f64 {
+    let [b0, b1, b2, b3] = bytes;
+    let bits =
+        (u32::from(u16::from_le_bytes([b0, b1])) << 16) | u32::from(u16::from_le_bytes([b2, b3]));
+    let negative = bits >> 31 != 0;
+    let exponent = u64::from((bits >> 23) & 0xff);
+    let fraction = u64::from(bits & 0x7f_ffff);
+    if exponent == 0 {
+        return if negative { f64::NAN } else { 0.0 };
+    }
+    // 0.1f x 2^(e-128) = 1.f x 2^(e-129): an f64 exponent field of e - 129 + 1023.
+    let magnitude = f64::from_bits(((exponent + 1023 - 129) << 52) | (fraction << 29));
+    if negative { -magnitude } else { magnitude }
+}
+
+/// `N` bytes at `offset`, or `None` past the end.
+fn array_at<const N: usize>(bytes: &[u8], offset: usize) -> Option<[u8; N]> {
+    bytes.get(offset..)?.first_chunk::<N>().copied()
+}
+
+/// Text as C3D stores it: one byte per character (read as Latin-1), padded with spaces.
+fn padded_text(bytes: &[u8]) -> String {
+    let text: String = bytes.iter().map(|&byte| char::from(byte)).collect();
+    text.trim_end_matches([' ', '\0']).to_owned()
+}
+
+/// The words of the header block that locate and describe the 3D data.
+struct Header {
+    parameter_block: usize,
+    points: u16,
+    analog_values_per_frame: u16,
+    first_frame: u16,
+    last_frame: u16,
+    scale: f64,
+    data_block: u16,
+    analog_samples_per_frame: u16,
+    rate: f64,
+    /// Where the parameter section begins, and how long it says it is.
+    parameter_start: usize,
+    parameter_blocks: usize,
+}
+
+/// Bytes of the header that the reader uses: words 1 to 12.
+const HEADER_BYTES_USED: usize = 24;
+
+fn read_header(bytes: &[u8]) -> Result<(Processor, Header), C3dError> {
+    let Some([parameter_block, key]) = array_at::<2>(bytes, 0) else {
+        return Err(C3dError::truncated(
+            0,
+            "the header",
+            HEADER_BYTES_USED as u128,
+            bytes.len(),
+        ));
+    };
+    if key != C3D_KEY {
+        return Err(C3dError::malformed(
+            1,
+            format!("the header's check byte is {key:#04x}, not 0x50"),
+            "this is not a C3D file",
+        ));
+    }
+    if parameter_block < 2 {
+        return Err(C3dError::malformed(
+            0,
+            format!("the header says the parameter section starts at block {parameter_block}"),
+            "a C3D file's parameters start at block 2 or later (block 1 is the header): the file is damaged",
+        ));
+    }
+    let parameter_start = (usize::from(parameter_block) - 1) * BLOCK_BYTES;
+    let Some([_, _, parameter_blocks, processor_code]) = array_at::<4>(bytes, parameter_start)
+    else {
+        return Err(C3dError::truncated(
+            0,
+            format!(
+                "the parameter section's first word (block {parameter_block}, says the header)"
+            ),
+            parameter_start as u128 + 4,
+            bytes.len(),
+        ));
+    };
+    let Some(processor) = Processor::from_code(processor_code) else {
+        return Err(C3dError::malformed(
+            parameter_start + 3,
+            format!("the processor type is {processor_code}"),
+            "C3D knows 84 (Intel), 85 (DEC) and 86 (SGI/MIPS): the file is damaged or not C3D",
+        ));
+    };
+    // Indexed from 0: `word(1)` is the guide's word 2.
+    let word = |index: usize| array_at::<2>(bytes, 2 * index).map_or(0, |w| processor.word(w));
+    let float =
+        |index: usize| array_at::<4>(bytes, 2 * index).map_or(f64::NAN, |w| processor.float(w));
+    let header = Header {
+        parameter_block: usize::from(parameter_block),
+        points: word(1),
+        analog_values_per_frame: word(2),
+        first_frame: word(3),
+        last_frame: word(4),
+        scale: float(6),
+        data_block: word(8),
+        analog_samples_per_frame: word(9),
+        rate: float(10),
+        parameter_start,
+        parameter_blocks: usize::from(parameter_blocks),
+    };
+    Ok((processor, header))
+}
+
+/// A parameter's record: found by group and name, decoded only where the reader needs it,
+/// so a parameter the reader does not use never makes it fail.
+struct Parameter<'a> {
+    group: String,
+    name: String,
+    /// Where its record starts.
+    offset: usize,
+    /// From its type byte to the end of its record.
+    body: &'a [u8],
+    processor: Processor,
+}
+
+/// A parameter's element type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Char,
+    Byte,
+    Word,
+    Float,
+}
+
+impl Kind {
+    fn bytes(self) -> usize {
+        match self {
+            Self::Char | Self::Byte => 1,
+            Self::Word => 2,
+            Self::Float => 4,
+        }
+    }
+}
+
+/// A parameter's decoded array: its dimensions and raw data, checked to lie in its record.
+struct Value<'a> {
+    kind: Kind,
+    dims: &'a [u8],
+    data: &'a [u8],
+    processor: Processor,
+}
+
+impl Value<'_> {
+    fn len(&self) -> usize {
+        self.data.len() / self.kind.bytes()
+    }
+
+    fn number(&self, index: usize) -> Option<f64> {
+        match self.kind {
+            Kind::Char => None,
+            Kind::Byte => self.data.get(index).map(|&b| f64::from(b)),
+            Kind::Word => array_at::<2>(self.data, 2 * index)
+                .map(|w| f64::from(self.processor.word(w) as i16)),
+            Kind::Float => array_at::<4>(self.data, 4 * index).map(|w| self.processor.float(w)),
+        }
+    }
+
+    /// A count or a number of blocks: 16-bit words read unsigned (POINT:USED may exceed
+    /// 32767), floats only where they hold a whole non-negative number.
+    fn count(&self, index: usize) -> Option<u64> {
+        match self.kind {
+            Kind::Char => None,
+            Kind::Byte => self.data.get(index).map(|&b| u64::from(b)),
+            Kind::Word => {
+                array_at::<2>(self.data, 2 * index).map(|w| u64::from(self.processor.word(w)))
+            }
+            Kind::Float => self.number(index).and_then(whole_count),
+        }
+    }
+
+    /// A 32-bit number stored as two 16-bit words, low word first.
+    fn long_word(&self) -> Option<u64> {
+        if self.kind != Kind::Word {
+            return None;
+        }
+        Some(self.count(0)? | (self.count(1)? << 16))
+    }
+
+    /// The strings of a char array: the first dimension is their length.
+    fn texts(&self) -> Vec<String> {
+        match self.dims.first() {
+            Some(&width) if width > 0 => self
+                .data
+                .chunks(usize::from(width))
+                .map(padded_text)
+                .collect(),
+            _ => vec![padded_text(self.data)],
+        }
+    }
+}
+
+/// A float holding a count, where it holds a whole non-negative number.
+fn whole_count(value: f64) -> Option<u64> {
+    (value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value < u64::MAX as f64)
+        .then_some(value as u64)
+}
+
+impl<'a> Parameter<'a> {
+    fn error(&self, problem: impl Into<String>, hint: &'static str) -> C3dError {
+        C3dError::Parameter {
+            offset: self.offset as u64,
+            group: self.group.clone(),
+            name: self.name.clone(),
+            problem: problem.into(),
+            hint,
+        }
+    }
+
+    fn value(&self) -> Result<Value<'a>, C3dError> {
+        const DAMAGED: &str =
+            "the parameter section is damaged; re-export the file from the capture software";
+        let [kind, dim_count] = array_at::<2>(self.body, 0)
+            .ok_or_else(|| self.error("its record ends before its type", DAMAGED))?;
+        let kind = match kind as i8 {
+            -1 => Kind::Char,
+            1 => Kind::Byte,
+            2 => Kind::Word,
+            4 => Kind::Float,
+            other => {
+                return Err(self.error(
+                    format!("its type is {other}, not -1 (char), 1 (byte), 2 (int16) or 4 (float)"),
+                    DAMAGED,
+                ));
+            }
+        };
+        let data_start = 2 + usize::from(dim_count);
+        let dims = self
+            .body
+            .get(2..data_start)
+            .ok_or_else(|| self.error("its record ends inside its dimensions", DAMAGED))?;
+        let data_len = dims
+            .iter()
+            .try_fold(kind.bytes(), |len, &dim| len.checked_mul(usize::from(dim)))
+            .filter(|&len| len <= self.body.len() - data_start)
+            .ok_or_else(|| {
+                self.error(
+                    format!("its dimensions {dims:?} run past the end of its record"),
+                    DAMAGED,
+                )
+            })?;
+        let data = self
+            .body
+            .get(data_start..data_start + data_len)
+            .unwrap_or_default();
+        Ok(Value {
+            kind,
+            dims,
+            data,
+            processor: self.processor,
+        })
+    }
+
+    fn numeric_value(&self) -> Result<Value<'a>, C3dError> {
+        let value = self.value()?;
+        if value.kind == Kind::Char || value.len() == 0 {
+            return Err(self.error(
+                "it holds no number",
+                "the parameter section is damaged or was written by a non-conforming program",
+            ));
+        }
+        Ok(value)
+    }
+
+    fn first_number(&self) -> Result<f64, C3dError> {
+        // A numeric value holds at least one number.
+        Ok(self.numeric_value()?.number(0).unwrap_or(f64::NAN))
+    }
+
+    fn first_count(&self) -> Result<u64, C3dError> {
+        let value = self.numeric_value()?;
+        value.count(0).ok_or_else(|| {
+            let shown = value.number(0).unwrap_or(f64::NAN);
+            self.error(
+                format!("it holds {shown}, not a count"),
+                "the parameter section is damaged",
+            )
+        })
+    }
+
+    fn texts(&self) -> Result<Vec<String>, C3dError> {
+        let value = self.value()?;
+        if value.kind != Kind::Char {
+            return Err(self.error(
+                "it holds numbers, not text",
+                "the parameter section is damaged or was written by a non-conforming program",
+            ));
+        }
+        Ok(value.texts())
+    }
+
+    /// A 32-bit number stored as two 16-bit words, low word first (TRIAL's fields).
+    fn long_word(&self) -> Result<u64, C3dError> {
+        self.value()?.long_word().ok_or_else(|| {
+            self.error(
+                "it does not hold two 16-bit words",
+                "the parameter section is damaged or was written by a non-conforming program",
+            )
+        })
+    }
+}
+
+/// The parameter section, as records found by group and name.
+struct Parameters<'a> {
+    list: Vec<Parameter<'a>>,
+}
+
+impl<'a> Parameters<'a> {
+    /// Walks the records from the section's start. The walk ends at a record with an empty
+    /// name, at a record whose offset to the next is zero or negative (it cannot go back),
+    /// or at the end of the section: the header's block count, stretched to the start of
+    /// the 3D data where that lies further (writers have been seen to count short), and
+    /// never past the file. A next-record offset past that end (sgi_int.c3d has one on its
+    /// last record) also ends it.
+    fn parse(bytes: &'a [u8], header: &Header, processor: Processor) -> Self {
+        let counted_end = header.parameter_start + header.parameter_blocks * BLOCK_BYTES;
+        let data_start = usize::from(header.data_block).saturating_sub(1) * BLOCK_BYTES;
+        let section_end = counted_end.max(data_start).min(bytes.len());
+        let section = bytes.get(..section_end).unwrap_or_default();
+        let mut groups: Vec<(u8, String)> = Vec::new();
+        let mut records: Vec<(u8, Parameter<'a>)> = Vec::new();
+        let mut position = header.parameter_start + 4;
+        while let Some([name_len, id]) = array_at::<2>(section, position) {
+            // A negative length marks a locked record; the length is its magnitude.
+            let name_end = position + 2 + usize::from((name_len as i8).unsigned_abs());
+            if name_end == position + 2 {
+                break;
+            }
+            let (Some(name), Some(to_next)) = (
+                section.get(position + 2..name_end),
+                array_at::<2>(section, name_end),
+            ) else {
+                break;
+            };
+            let to_next = processor.word(to_next) as i16;
+            let next = (to_next > 0).then(|| name_end + to_next.unsigned_abs() as usize);
+            let body_start = name_end + 2;
+            let body_end = next
+                .unwrap_or(section.len())
+                .clamp(body_start.min(section.len()), section.len());
+            let body = section.get(body_start..body_end).unwrap_or_default();
+            let name = padded_text(name).to_ascii_uppercase();
+            match id as i8 {
+                group if group < 0 => groups.push((group.unsigned_abs(), name)),
+                group if group > 0 => records.push((
+                    group.unsigned_abs(),
+                    Parameter {
+                        group: String::new(),
+                        name,
+                        offset: position,
+                        body,
+                        processor,
+                    },
+                )),
+                _ => {}
+            }
+            match next {
+                Some(next) => position = next,
+                None => break,
+            }
+        }
+        let list = records
+            .into_iter()
+            .map(|(group_id, mut parameter)| {
+                parameter.group = groups
+                    .iter()
+                    .find(|(id, _)| *id == group_id)
+                    .map_or_else(|| format!("(group {group_id})"), |(_, name)| name.clone());
+                parameter
+            })
+            .collect();
+        Self { list }
+    }
+
+    fn get(&self, group: &str, name: &str) -> Option<&Parameter<'a>> {
+        self.list
+            .iter()
+            .find(|p| p.group == group && p.name == name)
+    }
+}
+
+/// How the coordinates are stored.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Storage {
+    /// 16-bit integers times the scale.
+    Integer { scale: f64 },
+    /// 32-bit floats, as stored.
+    Float,
+}
+
+impl Storage {
+    fn description(self) -> &'static str {
+        match self {
+            Self::Integer { .. } => "integer storage",
+            Self::Float => "floating-point storage",
+        }
+    }
+
+    /// Bytes of one stored word: a coordinate, a residual or an analog sample.
+    fn word_bytes(self) -> usize {
+        match self {
+            Self::Integer { .. } => 2,
+            Self::Float => 4,
+        }
+    }
+}
+
+fn point_storage(header: &Header, parameters: &Parameters) -> Result<Storage, C3dError> {
+    let scale = match parameters.get("POINT", "SCALE") {
+        Some(parameter) => parameter.first_number()?,
+        None => header.scale,
+    };
+    if scale > 0.0 && scale.is_finite() {
+        Ok(Storage::Integer { scale })
+    } else if scale < 0.0 {
+        Ok(Storage::Float)
+    } else {
+        Err(C3dError::malformed(
+            12,
+            format!("the point scale is {scale} (POINT:SCALE, else header word 7)"),
+            "its sign says how points are stored (> 0 integers, < 0 floats): the file is damaged",
+        ))
+    }
+}
+
+fn point_rate(header: &Header, parameters: &Parameters) -> Result<f64, C3dError> {
+    let from_parameter = match parameters.get("POINT", "RATE") {
+        Some(parameter) => Some(parameter.first_number()?),
+        None => None,
+    };
+    from_parameter
+        .into_iter()
+        .chain([header.rate])
+        .find(|rate| rate.is_finite() && *rate > 0.0)
+        .ok_or_else(|| {
+            C3dError::malformed(
+                20,
+                format!(
+                    "neither POINT:RATE ({}) nor the header (word 11: {}) gives a frame rate",
+                    from_parameter.map_or_else(|| "missing".to_owned(), |rate| rate.to_string()),
+                    header.rate
+                ),
+                "a C3D file needs a positive frame rate: the file is damaged",
+            )
+        })
+}
+
+/// POINT:UNITS as written, and the millimetres in one of its units.
+fn point_units(parameters: &Parameters) -> Result<(Option<String>, f64), C3dError> {
+    let Some(parameter) = parameters.get("POINT", "UNITS") else {
+        return Ok((None, 1.0));
+    };
+    let units = parameter.texts()?.join("").trim().to_owned();
+    let mm_per_unit = match units.to_ascii_lowercase().as_str() {
+        "" | "mm" | "millimeter" | "millimeters" | "millimetre" | "millimetres" => 1.0,
+        "cm" | "centimeter" | "centimeters" | "centimetre" | "centimetres" => 10.0,
+        "m" | "meter" | "meters" | "metre" | "metres" => 1000.0,
+        _ => {
+            return Err(parameter.error(
+                format!("the units are {units:?}, not mm, cm or m"),
+                "convert the file to a length unit in the capture software",
+            ));
+        }
+    };
+    Ok((Some(units), mm_per_unit))
+}
+
+/// The first frame's number, and the frame count where the file gives one.
+struct FrameSpan {
+    first_frame: u64,
+    /// `None`: as many as the data section holds.
+    frames: Option<u64>,
+}
+
+fn frame_span(header: &Header, parameters: &Parameters) -> Result<FrameSpan, C3dError> {
+    let header_first = u64::from(header.first_frame);
+    if let (Some(start), Some(end)) = (
+        parameters.get("TRIAL", "ACTUAL_START_FIELD"),
+        parameters.get("TRIAL", "ACTUAL_END_FIELD"),
+    ) {
+        let (first, last) = (start.long_word()?, end.long_word()?);
+        if last < first {
+            return Err(end.error(
+                format!("the last frame {last} comes before the first, {first} (TRIAL:ACTUAL_START_FIELD)"),
+                "the file is damaged",
+            ));
+        }
+        return Ok(FrameSpan {
+            first_frame: first,
+            frames: Some(last - first + 1),
+        });
+    }
+    let point_frames = parameters.get("POINT", "FRAMES");
+    if let Some(frames) = point_frames
+        && frames.value()?.kind == Kind::Float
+    {
+        return Ok(FrameSpan {
+            first_frame: header_first,
+            frames: Some(frames.first_count()?),
+        });
+    }
+    if let Some(long_frames) = parameters.get("POINT", "LONG_FRAMES") {
+        // Two 16-bit words are a 32-bit count; anything else holds the count itself.
+        let value = long_frames.numeric_value()?;
+        let frames = if value.kind == Kind::Word && value.len() >= 2 {
+            long_frames.long_word()?
+        } else {
+            long_frames.first_count()?
+        };
+        return Ok(FrameSpan {
+            first_frame: header_first,
+            frames: Some(frames),
+        });
+    }
+    let frames = if header.last_frame == u16::MAX {
+        None
+    } else if header.last_frame >= header.first_frame {
+        Some(u64::from(header.last_frame - header.first_frame) + 1)
+    } else if let Some(frames) = point_frames {
+        Some(frames.first_count()?)
+    } else {
+        return Err(C3dError::malformed(
+            8,
+            format!(
+                "the header's last frame ({}) comes before its first ({}) and there is no POINT:FRAMES",
+                header.last_frame, header.first_frame
+            ),
+            "the file is damaged",
+        ));
+    };
+    Ok(FrameSpan {
+        first_frame: header_first,
+        frames,
+    })
+}
+
+/// Where the frames lie and how they are cut.
+struct Layout {
+    data_start: usize,
+    frames: usize,
+    points: usize,
+    /// Points and analog samples of one frame.
+    frame_bytes: usize,
+    storage: Storage,
+}
+
+fn frame_layout(
+    bytes: &[u8],
+    header: &Header,
+    parameters: &Parameters,
+    storage: Storage,
+    rate_hz: f64,
+    span: &FrameSpan,
+) -> Result<Layout, C3dError> {
+    let data_block = match (header.data_block, parameters.get("POINT", "DATA_START")) {
+        (0, Some(parameter)) => parameter.first_count()?,
+        (block, _) => u64::from(block),
+    };
+    if data_block <= header.parameter_block as u64 {
+        return Err(C3dError::malformed(
+            16,
+            format!(
+                "the 3D data start at block {data_block} (header word 9, else POINT:DATA_START), not after the parameters at block {}",
+                header.parameter_block
+            ),
+            "the file is damaged",
+        ));
+    }
+    let data_start = (data_block as u128 - 1) * BLOCK_BYTES as u128;
+    let file_len = bytes.len();
+
+    // The header's and the parameters' proposals, in order of preference (see the module
+    // documentation): the first whose data end in the file's last block wins.
+    let mut point_counts = Vec::with_capacity(2);
+    if let Some(parameter) = parameters.get("POINT", "USED") {
+        point_counts.push(parameter.first_count()?);
+    }
+    push_new(&mut point_counts, u64::from(header.points));
+    let analog_values = analog_values_per_frame(header, parameters, rate_hz);
+    let word_bytes = storage.word_bytes() as u128;
+    let proposals: Vec<(u64, u128)> = point_counts
+        .iter()
+        .flat_map(|&points| {
+            analog_values.iter().map(move |&analog| {
+                (
+                    points,
+                    (u128::from(points) * 4 + u128::from(analog)).saturating_mul(word_bytes),
+                )
+            })
+        })
+        .collect();
+    let (points, frame_bytes, frames) = match span.frames {
+        Some(frames) => {
+            let end = |frame_bytes: u128| {
+                data_start.saturating_add(u128::from(frames).saturating_mul(frame_bytes))
+            };
+            let fits = |&&(_, frame_bytes): &&(u64, u128)| end(frame_bytes) <= file_len as u128;
+            let fills = |proposal: &&(u64, u128)| {
+                fits(proposal) && file_len as u128 - end(proposal.1) < BLOCK_BYTES as u128
+            };
+            // A file may carry more after its 3D data, so the preferred layout also stands
+            // where no layout fills the file; but not a less preferred one that merely
+            // fits: that would read a truncated file as another layout.
+            let chosen = proposals
+                .iter()
+                .find(fills)
+                .or_else(|| proposals.first().filter(|p| fits(p)));
+            let Some(&(points, frame_bytes)) = chosen else {
+                let (points, frame_bytes) = proposals.first().copied().unwrap_or_default();
+                return Err(C3dError::truncated(
+                    usize::try_from(data_start).unwrap_or(usize::MAX),
+                    format!(
+                        "the 3D data section ({frames} frames of {points} points, {frame_bytes} bytes a frame)"
+                    ),
+                    end(frame_bytes),
+                    file_len,
+                ));
+            };
+            (points, frame_bytes, frames)
+        }
+        None => {
+            let (points, frame_bytes) = proposals.first().copied().unwrap_or_default();
+            (
+                points,
+                frame_bytes,
+                frames_held(bytes, data_start, frame_bytes),
+            )
+        }
+    };
+    let too_large = || {
+        C3dError::malformed(
+            16,
+            format!(
+                "the 3D data section ({frames} frames of {frame_bytes} bytes) does not fit this machine's address space"
+            ),
+            "read the file on a 64-bit machine",
+        )
+    };
+    Ok(Layout {
+        data_start: usize::try_from(data_start).map_err(|_| too_large())?,
+        frames: usize::try_from(frames).map_err(|_| too_large())?,
+        points: usize::try_from(points).map_err(|_| too_large())?,
+        frame_bytes: usize::try_from(frame_bytes).map_err(|_| too_large())?,
+        storage,
+    })
+}
+
+/// The whole frames that the data section holds, for a header that only says "65535 or
+/// more". The file's last block is padded with zero bytes: whole frames of zeros in it are
+/// that padding, not data.
+fn frames_held(bytes: &[u8], data_start: u128, frame_bytes: u128) -> u64 {
+    let (Ok(data_start), Ok(frame_bytes)) =
+        (usize::try_from(data_start), usize::try_from(frame_bytes))
+    else {
+        return 0;
+    };
+    let Some(mut frames) = bytes
+        .len()
+        .saturating_sub(data_start)
+        .checked_div(frame_bytes)
+    else {
+        return 0;
+    };
+    while frames > 0 {
+        let start = data_start + (frames - 1) * frame_bytes;
+        let padding = bytes.len() - start < BLOCK_BYTES
+            && bytes
+                .get(start..start + frame_bytes)
+                .is_some_and(|frame| frame.iter().all(|&byte| byte == 0));
+        if !padding {
+            break;
+        }
+        frames -= 1;
+    }
+    frames as u64
+}
+
+fn push_new(values: &mut Vec<u64>, value: u64) {
+    if !values.contains(&value) {
+        values.push(value);
+    }
+}
+
+/// The analog values per frame that the header and the parameters propose, preferred
+/// first. A malformed analog parameter proposes nothing: analog data are only skipped.
+fn analog_values_per_frame(header: &Header, parameters: &Parameters, rate_hz: f64) -> Vec<u64> {
+    let channels = parameters
+        .get("ANALOG", "USED")
+        .and_then(|p| p.first_count().ok());
+    let analog_rate = parameters
+        .get("ANALOG", "RATE")
+        .and_then(|p| p.first_number().ok());
+    let mut proposals = Vec::with_capacity(4);
+    if let Some(channels) = channels {
+        push_new(
+            &mut proposals,
+            channels * u64::from(header.analog_samples_per_frame),
+        );
+    }
+    push_new(&mut proposals, u64::from(header.analog_values_per_frame));
+    if let (Some(channels), Some(analog_rate)) = (channels, analog_rate) {
+        let samples = analog_rate / rate_hz;
+        if samples.is_finite() && (0.0..=f64::from(u16::MAX)).contains(&samples) {
+            push_new(&mut proposals, channels * samples.floor() as u64);
+            push_new(&mut proposals, channels * samples.ceil() as u64);
+        }
+    }
+    proposals
+}
+
+fn point_labels(parameters: &Parameters, points: usize) -> Result<Vec<String>, C3dError> {
+    let mut labels: Vec<String> = Vec::with_capacity(points);
+    // One parameter holds at most 255 labels; LABELS2, LABELS3 ... hold the rest.
+    for part in 1.. {
+        if labels.len() >= points {
+            break;
+        }
+        let name = if part == 1 {
+            "LABELS".to_owned()
+        } else {
+            format!("LABELS{part}")
+        };
+        let Some(parameter) = parameters.get("POINT", &name) else {
+            break;
+        };
+        let wanted = points - labels.len();
+        labels.extend(parameter.texts()?.into_iter().take(wanted));
+    }
+    labels.resize(points, String::new());
+    for (index, label) in labels.iter_mut().enumerate() {
+        if label.is_empty() {
+            *label = format!("point_{}", index + 1);
+        }
+    }
+    Ok(labels)
+}
+
+/// Every frame's points, frame-major, in mm. The layout has been checked to lie in `bytes`.
+fn decode_points(
+    bytes: &[u8],
+    layout: &Layout,
+    processor: Processor,
+    mm_per_unit: f64,
+) -> Vec<[f64; 3]> {
+    // At most a point per 8 bytes of file: the layout fits in the file.
+    let mut points = Vec::with_capacity(layout.frames.saturating_mul(layout.points));
+    // Without points a frame may be empty, and `chunks_exact` needs a non-empty chunk.
+    if layout.points == 0 {
+        return points;
+    }
+    let data = bytes
+        .get(layout.data_start..)
+        .unwrap_or_default()
+        .chunks_exact(layout.frame_bytes)
+        .take(layout.frames);
+    let point_bytes = layout.points * 4 * layout.storage.word_bytes();
+    let frames = data.filter_map(|frame| frame.get(..point_bytes));
+    const INVALID: [f64; 3] = [f64::NAN; 3];
+    match layout.storage {
+        Storage::Integer { scale } => {
+            let mm = scale * mm_per_unit;
+            let coordinate = |word| f64::from(processor.word(word) as i16) * mm;
+            for frame in frames {
+                let words = frame.as_chunks::<2>().0.as_chunks::<4>().0;
+                points.extend(words.iter().map(|&[x, y, z, residual]| {
+                    if (processor.word(residual) as i16) < 0 {
+                        INVALID
+                    } else {
+                        [coordinate(x), coordinate(y), coordinate(z)]
+                    }
+                }));
+            }
+        }
+        Storage::Float => {
+            let coordinate = |word| processor.float(word) * mm_per_unit;
+            for frame in frames {
+                let words = frame.as_chunks::<4>().0.as_chunks::<4>().0;
+                points.extend(words.iter().map(|&[x, y, z, residual]| {
+                    let xyz = [coordinate(x), coordinate(y), coordinate(z)];
+                    if float_residual_is_invalid(processor.float(residual))
+                        || !xyz.iter().all(|c| c.is_finite())
+                    {
+                        INVALID
+                    } else {
+                        xyz
+                    }
+                }));
+            }
+        }
+    }
+    points
+}
+
+/// Float storage's fourth word, which the guide says to convert to a signed 16-bit
+/// integer: invalid where negative, or where its integer part is 32768 to 65535 (a 16-bit
+/// word with the sign bit set, written unsigned). See the module documentation.
+fn float_residual_is_invalid(residual: f64) -> bool {
+    !residual.is_finite() || residual < 0.0 || (32768.0..=65535.0).contains(&residual.trunc())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+    use std::time::{Duration, Instant};
+
+    const DATA_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/c3d");
+
+    /// The sample files of c3d.org (tests/data/c3d/README.md says what each exercises).
+    const REAL_FILES: [&str; 8] = [
+        "pc_int.c3d",
+        "pc_real.c3d",
+        "dec_real.c3d",
+        "sgi_int.c3d",
+        "evart.c3d",
+        "codamotion_gaitwands_19970212.c3d",
+        "Capture0002.c3d",
+        "basketball.c3d",
+    ];
+
+    /// Where this reader and the reference part ways because the reference breaks the
+    /// guide: points that ezc3d reads as (0, 0, 0) but whose fourth word is 65535.0, the
+    /// 16-bit word -1 that marks a gap (tests/data/c3d/README.md).
+    const GAPS_THE_REFERENCE_READS_AS_POINTS: [(&str, usize); 1] = [("Capture0002.c3d", 818)];
+
+    fn real_file(name: &str) -> Vec<u8> {
+        let path = Path::new(DATA_DIR).join(name);
+        std::fs::read(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()))
+    }
+
+    fn read(bytes: &[u8]) -> Recording {
+        read_c3d(bytes, &Limits::default()).unwrap_or_else(|error| panic!("{error}"))
+    }
+
+    fn reference_summary(name: &str) -> serde_json::Value {
+        let path = Path::new(DATA_DIR)
+            .join("reference")
+            .join(name)
+            .with_extension("json");
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+        serde_json::from_str(&text).unwrap_or_else(|error| panic!("{}: {error}", path.display()))
+    }
+
+    /// The reference's rows: frame number, label, and the point (`None`: invalid).
+    fn reference_points(name: &str) -> Vec<(u64, String, Option<[f64; 3]>)> {
+        let path = Path::new(DATA_DIR)
+            .join("reference")
+            .join(name)
+            .with_extension("csv");
+        let mut rows = csv::Reader::from_path(&path)
+            .unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+        rows.records()
+            .map(|row| {
+                let row = row.unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+                let number = |index: usize| row[index].parse::<f64>().ok();
+                let point = match (number(2), number(3), number(4)) {
+                    (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+                    _ => None,
+                };
+                (row[0].parse().unwrap_or(u64::MAX), row[1].to_owned(), point)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn real_files_match_the_reference_summaries() {
+        for name in REAL_FILES {
+            let recording = read(&real_file(name));
+            let reference = reference_summary(name);
+            assert_eq!(
+                recording.frames() as u64,
+                reference["frames"].as_u64().unwrap_or(0),
+                "{name}: frames"
+            );
+            assert_eq!(
+                recording.first_frame,
+                reference["first_frame"].as_u64().unwrap_or(0),
+                "{name}: first frame"
+            );
+            let rate = reference["rate_hz"].as_f64().unwrap_or(f64::NAN);
+            assert!(
+                (recording.rate_hz - rate).abs() <= 1e-9 * rate,
+                "{name}: rate {} vs {rate}",
+                recording.rate_hz
+            );
+            let labels: Vec<&str> = reference["labels"]
+                .as_array()
+                .map(|labels| labels.iter().filter_map(|label| label.as_str()).collect())
+                .unwrap_or_default();
+            assert_eq!(recording.labels, labels, "{name}: labels");
+            assert_eq!(
+                recording.units_in_file.as_deref(),
+                reference["units"].as_str(),
+                "{name}: units"
+            );
+        }
+    }
+
+    #[test]
+    fn real_points_match_the_reference_points() {
+        for name in REAL_FILES {
+            let recording = read(&real_file(name));
+            let scale = reference_summary(name)["point_scale"]
+                .as_f64()
+                .unwrap_or(f64::NAN);
+            let tolerance = if scale > 0.0 { scale / 2.0 } else { 1e-4 };
+            let rows = reference_points(name);
+            assert_eq!(rows.len(), recording.points.len(), "{name}: points");
+            let mut gaps_read_as_points = 0;
+            for (index, ((frame, label, expected), actual)) in
+                rows.iter().zip(&recording.points).enumerate()
+            {
+                let (frame_index, marker) = (
+                    index / recording.labels.len(),
+                    index % recording.labels.len(),
+                );
+                let at = format!("{name}: frame {frame}, {label}");
+                assert_eq!(
+                    *frame,
+                    recording.first_frame + frame_index as u64,
+                    "{at}: frame number"
+                );
+                assert_eq!(*label, recording.labels[marker], "{at}: label");
+                match expected {
+                    Some([0.0, 0.0, 0.0]) if actual[0].is_nan() => gaps_read_as_points += 1,
+                    Some(expected) => {
+                        for axis in 0..3 {
+                            let error = (actual[axis] - expected[axis]).abs();
+                            assert!(error <= tolerance, "{at}: {actual:?} vs {expected:?}");
+                        }
+                    }
+                    None => assert!(
+                        actual.iter().all(|c| c.is_nan()),
+                        "{at}: {actual:?}, invalid in the reference"
+                    ),
+                }
+            }
+            let known = GAPS_THE_REFERENCE_READS_AS_POINTS
+                .iter()
+                .find(|(file, _)| *file == name);
+            assert_eq!(
+                gaps_read_as_points,
+                known.map_or(0, |(_, count)| *count),
+                "{name}: gaps"
+            );
+        }
+    }
+
+    #[test]
+    fn one_trial_in_four_formats_agrees_to_the_integer_scale() {
+        let trial = ["pc_int.c3d", "pc_real.c3d", "dec_real.c3d", "sgi_int.c3d"]
+            .map(|name| read(&real_file(name)));
+        let Storage::Integer { scale } = point_storage_of(&real_file("pc_int.c3d")) else {
+            panic!("pc_int.c3d has integer storage");
+        };
+        let [pc_int, pc_real, dec_real, sgi_int] = &trial;
+        // Same storage, other byte order: the same recording, to the bit.
+        assert_same_apart_from_format(pc_int, sgi_int);
+        assert_same_apart_from_format(pc_real, dec_real);
+        // Integers and floats: within a step of the integer grid (the integer file is not
+        // always the float one rounded: 574.7357 mm is 2044 steps there, 2043 here).
+        assert_eq!(pc_int.labels, pc_real.labels);
+        assert_eq!(pc_int.points.len(), pc_real.points.len());
+        for (integer, float) in pc_int.points.iter().zip(&pc_real.points) {
+            assert_eq!(integer[0].is_nan(), float[0].is_nan());
+            for axis in 0..3 {
+                if float[axis].is_finite() {
+                    assert!(
+                        (integer[axis] - float[axis]).abs() <= scale * (1.0 + 1e-9),
+                        "{integer:?} vs {float:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// `Recording`'s `==` is IEEE's, and NaN (an invalid point) is equal to nothing.
+    fn assert_same_apart_from_format(a: &Recording, b: &Recording) {
+        let bits = |recording: &Recording| -> Vec<[u64; 3]> {
+            recording
+                .points
+                .iter()
+                .map(|point| point.map(f64::to_bits))
+                .collect()
+        };
+        let facts = |r: &Recording| {
+            (
+                r.rate_hz,
+                r.first_frame,
+                r.labels.clone(),
+                r.units_in_file.clone(),
+            )
+        };
+        assert_eq!(facts(a), facts(b));
+        assert!(
+            bits(a) == bits(b),
+            "{} and {} differ in their points",
+            a.format,
+            b.format
+        );
+    }
+
+    fn point_storage_of(bytes: &[u8]) -> Storage {
+        let (processor, header) = read_header(bytes).unwrap_or_else(|error| panic!("{error}"));
+        point_storage(&header, &Parameters::parse(bytes, &header, processor))
+            .unwrap_or_else(|error| panic!("{error}"))
+    }
+
+    /// A parameter's value, as the test writer stores it.
+    #[derive(Clone)]
+    enum Written {
+        Text(Vec<String>),
+        Words(Vec<i16>),
+        Floats(Vec<f32>),
+        /// A record of type 3, which no C3D reader knows.
+        UnknownType,
+    }
+
+    fn text(value: &str) -> Written {
+        Written::Text(vec![value.to_owned()])
+    }
+
+    /// A 32-bit number as two 16-bit words, low word first.
+    fn long_word(value: u32) -> Written {
+        Written::Words(vec![
+            (value & 0xffff) as u16 as i16,
+            (value >> 16) as u16 as i16,
+        ])
+    }
+
+    /// A C3D file for the tests to read: what the real files cannot show (long takes, many
+    /// labels, other units, every processor with every storage).
+    struct Synthetic {
+        processor: Processor,
+        /// > 0: integer storage with this scale; < 0: float storage.
+        scale: f32,
+        rate: f32,
+        first_frame: u16,
+        frames: usize,
+        markers: usize,
+        /// `None` for no POINT:LABELS; fewer than `markers` leaves the rest unnamed.
+        labels: Option<Vec<String>>,
+        analog_channels: u16,
+        analog_samples_per_frame: u16,
+        /// The header's analog samples per frame where it should disagree with the data.
+        header_analog_samples: Option<u16>,
+        /// Replace or add to the parameters the writer writes (group, name, value).
+        parameters: Vec<(&'static str, &'static str, Written)>,
+        /// Write the group records last; the guide lets them come anywhere.
+        groups_after_parameters: bool,
+    }
+
+    impl Synthetic {
+        fn new(processor: Processor, scale: f32, frames: usize, markers: usize) -> Self {
+            Self {
+                processor,
+                scale,
+                rate: 100.0,
+                first_frame: 1,
+                frames,
+                markers,
+                labels: Some((0..markers).map(|marker| format!("M{marker}")).collect()),
+                analog_channels: 0,
+                analog_samples_per_frame: 0,
+                header_analog_samples: None,
+                parameters: Vec::new(),
+                groups_after_parameters: false,
+            }
+        }
+
+        fn with(mut self, group: &'static str, name: &'static str, value: Written) -> Self {
+            self.parameters.push((group, name, value));
+            self
+        }
+
+        /// The point the writer stores; every seventh is invalid.
+        fn point(frame: usize, marker: usize) -> Option<[f32; 3]> {
+            let t = frame as f32 * 0.25;
+            (!(frame + 3 * marker).is_multiple_of(7))
+                .then(|| [100.0 * marker as f32 + t, -50.0 + t, 1000.0 - 0.5 * t])
+        }
+
+        /// What the reader should return for it, in the file's units.
+        fn expected(&self, frame: usize, marker: usize) -> [f64; 3] {
+            match Self::point(frame, marker) {
+                None => [f64::NAN; 3],
+                Some(xyz) if self.scale > 0.0 => {
+                    xyz.map(|c| f64::from((c / self.scale).round() as i16) * f64::from(self.scale))
+                }
+                Some(xyz) => xyz.map(f64::from),
+            }
+        }
+
+        fn word(&self, value: u16) -> [u8; 2] {
+            match self.processor {
+                Processor::Intel | Processor::Dec => value.to_le_bytes(),
+                Processor::Mips => value.to_be_bytes(),
+            }
+        }
+
+        fn float(&self, value: f32) -> [u8; 4] {
+            match self.processor {
+                Processor::Intel => value.to_le_bytes(),
+                Processor::Mips => value.to_be_bytes(),
+                Processor::Dec if value == 0.0 => [0; 4],
+                Processor::Dec => {
+                    let bits = (value * 4.0).to_bits();
+                    let [a, b] = ((bits >> 16) as u16).to_le_bytes();
+                    let [c, d] = (bits as u16).to_le_bytes();
+                    [a, b, c, d]
+                }
+            }
+        }
+
+        fn parameter_body(&self, value: &Written) -> Vec<u8> {
+            let mut body = Vec::new();
+            match value {
+                Written::Text(texts) => {
+                    let width = texts.iter().map(String::len).max().unwrap_or(0).max(1);
+                    let dims = if texts.len() == 1 {
+                        vec![width as u8]
+                    } else {
+                        vec![width as u8, texts.len() as u8]
+                    };
+                    body.extend([(-1i8) as u8, dims.len() as u8]);
+                    body.extend(dims);
+                    for text in texts {
+                        body.extend(format!("{text:width$}").bytes());
+                    }
+                }
+                Written::Words(words) => {
+                    body.extend([2, u8::from(words.len() != 1)]);
+                    if words.len() != 1 {
+                        body.push(words.len() as u8);
+                    }
+                    for &word in words {
+                        body.extend(self.word(word as u16));
+                    }
+                }
+                Written::Floats(floats) => {
+                    body.extend([4, u8::from(floats.len() != 1)]);
+                    if floats.len() != 1 {
+                        body.push(floats.len() as u8);
+                    }
+                    for &float in floats {
+                        body.extend(self.float(float));
+                    }
+                }
+                Written::UnknownType => body.extend([3, 1, 2, 0xAB, 0xCD, 0xEF, 0x01, 0x23, 0x45]),
+            }
+            body.push(0); // no description
+            body
+        }
+
+        fn all_parameters(&self, data_block: u16) -> Vec<(&'static str, String, Written)> {
+            let frames_word = self.frames.min(usize::from(u16::MAX)) as u16 as i16;
+            let mut all: Vec<(&'static str, String, Written)> = vec![
+                (
+                    "POINT",
+                    "USED".into(),
+                    Written::Words(vec![self.markers as u16 as i16]),
+                ),
+                ("POINT", "SCALE".into(), Written::Floats(vec![self.scale])),
+                ("POINT", "RATE".into(), Written::Floats(vec![self.rate])),
+                (
+                    "POINT",
+                    "DATA_START".into(),
+                    Written::Words(vec![data_block as i16]),
+                ),
+                ("POINT", "FRAMES".into(), Written::Words(vec![frames_word])),
+                (
+                    "ANALOG",
+                    "USED".into(),
+                    Written::Words(vec![self.analog_channels as i16]),
+                ),
+                (
+                    "ANALOG",
+                    "RATE".into(),
+                    Written::Floats(vec![self.rate * f32::from(self.analog_samples_per_frame)]),
+                ),
+            ];
+            for (part, labels) in self
+                .labels
+                .iter()
+                .flat_map(|labels| labels.chunks(255))
+                .enumerate()
+            {
+                let name = if part == 0 {
+                    "LABELS".to_owned()
+                } else {
+                    format!("LABELS{}", part + 1)
+                };
+                all.push(("POINT", name, Written::Text(labels.to_vec())));
+            }
+            for (group, name, value) in &self.parameters {
+                all.retain(|(g, n, _)| !(g == group && n == name));
+                all.push((group, (*name).to_owned(), value.clone()));
+            }
+            all
+        }
+
+        fn parameter_section(&self, data_block: u16) -> Vec<u8> {
+            let parameters = self.all_parameters(data_block);
+            let mut groups: Vec<&str> = Vec::new();
+            for (group, _, _) in &parameters {
+                if !groups.contains(group) {
+                    groups.push(group);
+                }
+            }
+            let processor_code = match self.processor {
+                Processor::Intel => 84,
+                Processor::Dec => 85,
+                Processor::Mips => 86,
+            };
+            // (name, id, locked, body); the POINT parameters locked, as many writers lock them.
+            let group_records = groups
+                .iter()
+                .enumerate()
+                .map(|(index, group)| (group.to_string(), -(index as i8 + 1), false, vec![0]));
+            let parameter_records = parameters.iter().map(|(group, name, value)| {
+                let id = groups.iter().position(|g| g == group).unwrap_or(0) as i8 + 1;
+                (
+                    name.clone(),
+                    id,
+                    *group == "POINT",
+                    self.parameter_body(value),
+                )
+            });
+            let records: Vec<_> = if self.groups_after_parameters {
+                parameter_records.chain(group_records).collect()
+            } else {
+                group_records.chain(parameter_records).collect()
+            };
+            let mut section = vec![1, C3D_KEY, 0, processor_code];
+            for (index, (name, id, locked, body)) in records.iter().enumerate() {
+                let length = name.len() as i8;
+                let last = index + 1 == records.len();
+                section.extend([(if *locked { -length } else { length }) as u8, *id as u8]);
+                section.extend(name.bytes());
+                section.extend(self.word(if last { 0 } else { 2 + body.len() as u16 }));
+                section.extend(body);
+            }
+            section.resize(section.len().div_ceil(BLOCK_BYTES) * BLOCK_BYTES, 0);
+            section[2] = (section.len() / BLOCK_BYTES) as u8;
+            section
+        }
+
+        fn write(&self) -> Vec<u8> {
+            let parameter_blocks = self.parameter_section(0).len() / BLOCK_BYTES;
+            let data_block = 2 + parameter_blocks as u16;
+            let mut file = vec![0; BLOCK_BYTES];
+            let analog_values = self.analog_channels * self.analog_samples_per_frame;
+            let last_frame =
+                (usize::from(self.first_frame) + self.frames - 1).min(usize::from(u16::MAX)) as u16;
+            let samples = self
+                .header_analog_samples
+                .unwrap_or(self.analog_samples_per_frame);
+            let words = [
+                (1, self.markers as u16),
+                (2, self.analog_channels * samples),
+                (3, self.first_frame),
+                (4, last_frame),
+                (5, 10),
+                (8, data_block),
+                (9, samples),
+            ];
+            file[0] = 2;
+            file[1] = C3D_KEY;
+            for (index, value) in words {
+                file[2 * index..2 * index + 2].copy_from_slice(&self.word(value));
+            }
+            file[12..16].copy_from_slice(&self.float(self.scale));
+            file[20..24].copy_from_slice(&self.float(self.rate));
+            file.extend(self.parameter_section(data_block));
+            let integer = self.scale > 0.0;
+            for frame in 0..self.frames {
+                for marker in 0..self.markers {
+                    let point = Self::point(frame, marker);
+                    if integer {
+                        let xyz = point
+                            .map_or([0; 3], |xyz| xyz.map(|c| (c / self.scale).round() as i16));
+                        for c in xyz {
+                            file.extend(self.word(c as u16));
+                        }
+                        file.extend(self.word(if point.is_some() { 0x0305 } else { u16::MAX }));
+                    } else {
+                        for c in point.unwrap_or([0.0; 3]) {
+                            file.extend(self.float(c));
+                        }
+                        file.extend(self.float(if point.is_some() { 2.0 } else { -1.0 }));
+                    }
+                }
+                // Analog samples that would be read as nonsense points if not skipped.
+                for _ in 0..analog_values {
+                    if integer {
+                        file.extend(self.word(0x7abc));
+                    } else {
+                        file.extend(self.float(-12345.0));
+                    }
+                }
+            }
+            file.resize(file.len().div_ceil(BLOCK_BYTES) * BLOCK_BYTES, 0);
+            file
+        }
+    }
+
+    fn assert_points_as_written(synthetic: &Synthetic, recording: &Recording, mm_per_unit: f64) {
+        assert_eq!(recording.frames(), synthetic.frames);
+        assert_eq!(recording.labels.len(), synthetic.markers);
+        for frame in 0..synthetic.frames {
+            for marker in 0..synthetic.markers {
+                let expected = synthetic.expected(frame, marker).map(|c| c * mm_per_unit);
+                let actual = recording.points[frame * synthetic.markers + marker];
+                // Bit-exact in mm; a unit factor may round differently by an ulp.
+                let same = (0..3).all(|axis| {
+                    (expected[axis] - actual[axis]).abs() <= 1e-12 * expected[axis].abs()
+                        || (expected[axis].is_nan() && actual[axis].is_nan())
+                });
+                assert!(
+                    same,
+                    "frame {frame}, marker {marker}: {actual:?}, written {expected:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_processor_and_storage_reads_what_was_written() {
+        for processor in [Processor::Intel, Processor::Dec, Processor::Mips] {
+            for scale in [0.1, -0.1] {
+                let mut synthetic = Synthetic::new(processor, scale, 30, 5);
+                synthetic.analog_channels = 3;
+                synthetic.analog_samples_per_frame = 4;
+                let recording = read(&synthetic.write());
+                let storage = if scale > 0.0 {
+                    "integer"
+                } else {
+                    "floating-point"
+                };
+                assert_eq!(
+                    recording.format,
+                    format!("C3D, {}, {storage} storage", processor.description())
+                );
+                assert_eq!((recording.rate_hz, recording.first_frame), (100.0, 1));
+                assert_eq!(recording.labels, ["M0", "M1", "M2", "M3", "M4"]);
+                assert_eq!(recording.units_in_file, None);
+                assert_points_as_written(&synthetic, &recording, 1.0);
+            }
+        }
+    }
+
+    #[test]
+    fn vax_floats_are_a_quarter_of_their_ieee_reading_with_the_halves_swapped() {
+        // 1.0 in VAX F: exponent 129, fraction 0: words 0x4080, 0x0000.
+        assert_eq!(vax_float([0x80, 0x40, 0, 0]), 1.0);
+        assert_eq!(vax_float([0x80, 0xC0, 0, 0]), -1.0);
+        assert_eq!(vax_float([0, 0, 0, 0]), 0.0);
+        assert!(vax_float([0, 0x80, 0, 0]).is_nan(), "reserved operand");
+        // The largest VAX float, 1.7e38, beyond what IEEE f32 / 4 could give.
+        assert_eq!(
+            vax_float([0xFF, 0x7F, 0xFF, 0xFF]),
+            f64::from(f32::MAX) / 2.0
+        );
+    }
+
+    #[test]
+    fn more_than_255_points_take_their_labels_from_labels2_and_on() {
+        let synthetic = Synthetic::new(Processor::Intel, -1.0, 2, 600);
+        let recording = read(&synthetic.write());
+        let expected: Vec<String> = (0..600).map(|marker| format!("M{marker}")).collect();
+        assert_eq!(recording.labels, expected);
+        assert_points_as_written(&synthetic, &recording, 1.0);
+    }
+
+    #[test]
+    fn missing_and_blank_labels_get_generated_names() {
+        let mut synthetic = Synthetic::new(Processor::Intel, 0.5, 3, 4);
+        synthetic.labels = Some(vec!["HEAD  ".into(), " ".into(), "TOE".into()]);
+        assert_eq!(
+            read(&synthetic.write()).labels,
+            ["HEAD", "point_2", "TOE", "point_4"]
+        );
+        synthetic.labels = None;
+        assert_eq!(
+            read(&synthetic.write()).labels,
+            ["point_1", "point_2", "point_3", "point_4"]
+        );
+    }
+
+    const LONG_TAKE: usize = 70_000;
+
+    fn assert_long_take(synthetic: &Synthetic, first_frame: u64) {
+        let recording = read(&synthetic.write());
+        assert_eq!(recording.first_frame, first_frame);
+        assert_points_as_written(synthetic, &recording, 1.0);
+    }
+
+    #[test]
+    fn trial_fields_carry_a_take_longer_than_65535_frames() {
+        let mut synthetic = Synthetic::new(Processor::Intel, -0.1, LONG_TAKE, 2)
+            .with("TRIAL", "ACTUAL_START_FIELD", long_word(7))
+            .with(
+                "TRIAL",
+                "ACTUAL_END_FIELD",
+                long_word(7 + LONG_TAKE as u32 - 1),
+            );
+        synthetic.first_frame = 7;
+        assert_long_take(&synthetic, 7);
+    }
+
+    #[test]
+    fn a_float_point_frames_carries_a_long_take() {
+        let synthetic = Synthetic::new(Processor::Mips, -0.1, LONG_TAKE, 2).with(
+            "POINT",
+            "FRAMES",
+            Written::Floats(vec![LONG_TAKE as f32]),
+        );
+        assert_long_take(&synthetic, 1);
+    }
+
+    #[test]
+    fn long_frames_carries_a_long_take() {
+        let synthetic = Synthetic::new(Processor::Dec, 0.1, LONG_TAKE, 2).with(
+            "POINT",
+            "LONG_FRAMES",
+            Written::Floats(vec![LONG_TAKE as f32]),
+        );
+        assert_long_take(&synthetic, 1);
+    }
+
+    #[test]
+    fn a_header_at_its_65535_ceiling_alone_means_every_frame_in_the_file() {
+        assert_long_take(&Synthetic::new(Processor::Intel, 0.1, LONG_TAKE, 2), 1);
+    }
+
+    #[test]
+    fn metres_and_centimetres_are_converted_to_millimetres() {
+        for (units, mm_per_unit, scale) in
+            [("m", 1000.0, -0.001), ("cm", 10.0, 0.01), ("MM", 1.0, 0.1)]
+        {
+            let synthetic =
+                Synthetic::new(Processor::Intel, scale, 10, 3).with("POINT", "UNITS", text(units));
+            let recording = read(&synthetic.write());
+            assert_eq!(recording.units_in_file.as_deref(), Some(units));
+            assert_points_as_written(&synthetic, &recording, mm_per_unit);
+        }
+    }
+
+    #[test]
+    fn units_that_are_no_length_are_refused_naming_the_parameter() {
+        let synthetic =
+            Synthetic::new(Processor::Intel, 0.1, 10, 3).with("POINT", "UNITS", text("pixels"));
+        let message = read_c3d(&synthetic.write(), &Limits::default())
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(
+            message.contains("parameter POINT:UNITS") && message.contains("\"pixels\""),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn analog_samples_follow_the_file_length_where_header_and_parameters_disagree() {
+        // Like evart.c3d: 1000 Hz analog at 60 Hz, 17 samples a frame stored.
+        let mut synthetic = Synthetic::new(Processor::Dec, 0.1, 243, 4)
+            .with("ANALOG", "RATE", Written::Floats(vec![1000.0]))
+            .with("POINT", "RATE", Written::Floats(vec![60.0]));
+        synthetic.analog_channels = 6;
+        synthetic.analog_samples_per_frame = 17;
+        // The header's samples per frame says 16; its total (word 3) then says 6 x 16 too.
+        // Only the rates, rounded up, match what is stored.
+        synthetic.header_analog_samples = Some(16);
+        assert_points_as_written(&synthetic, &read(&synthetic.write()), 1.0);
+        // A header that says nothing about analog data: the parameters' rates decide.
+        synthetic.header_analog_samples = Some(0);
+        assert_points_as_written(&synthetic, &read(&synthetic.write()), 1.0);
+    }
+
+    /// The byte where the fourth word of a point in frame 0 starts, in a float file.
+    fn float_residual_offset(file: &[u8], marker: usize) -> usize {
+        (usize::from(u16::from_le_bytes([file[16], file[17]])) - 1) * BLOCK_BYTES + 16 * marker + 12
+    }
+
+    #[test]
+    fn residual_words_say_which_points_are_invalid() {
+        let synthetic = Synthetic::new(Processor::Intel, -0.1, 1, 6);
+        let mut file = synthetic.write();
+        for (marker, residual) in [
+            (1, 65535.0f32),
+            (2, 32768.0),
+            (3, -0.5),
+            (4, 32767.0),
+            (5, 1e9),
+        ] {
+            let at = float_residual_offset(&file, marker);
+            file[at..at + 4].copy_from_slice(&residual.to_le_bytes());
+        }
+        let start = float_residual_offset(&file, 0) - 12;
+        file[start..start + 16].fill(0); // an all-zero point with residual 0: valid, as in ezc3d
+        let points = read(&file).points;
+        let valid: Vec<bool> = points.iter().map(|p| !p[0].is_nan()).collect();
+        assert_eq!(valid, [true, false, false, false, true, true]);
+        assert_eq!(points[0], [0.0; 3]);
+    }
+
+    #[test]
+    fn groups_may_come_after_their_parameters() {
+        let mut synthetic = Synthetic::new(Processor::Mips, 0.1, 5, 3);
+        synthetic.groups_after_parameters = true;
+        let recording = read(&synthetic.write());
+        assert_eq!(recording.labels, ["M0", "M1", "M2"]);
+        assert_points_as_written(&synthetic, &recording, 1.0);
+    }
+
+    #[test]
+    fn locked_records_unknown_groups_and_unknown_types_are_skipped() {
+        // The writer locks every POINT parameter; VENDOR's types are unknown or unused.
+        let synthetic = Synthetic::new(Processor::Intel, 0.1, 5, 2)
+            .with("VENDOR", "BLOB", Written::UnknownType)
+            .with("FORCE_PLATFORM", "CHANNEL", Written::Words(vec![1, 2, 3]))
+            .with("VENDOR", "NAME", text("x"));
+        assert_points_as_written(&synthetic, &read(&synthetic.write()), 1.0);
+    }
+
+    fn error_of(file: &[u8], limits: &Limits) -> C3dError {
+        match read_c3d(file, limits) {
+            Ok(recording) => panic!("read {} frames of a damaged file", recording.frames()),
+            Err(error) => error,
+        }
+    }
+
+    #[test]
+    fn damaged_files_are_refused_saying_where_and_why() {
+        let file = Synthetic::new(Processor::Intel, 0.1, 5, 2).write();
+        let damaged = |at: usize, value: u8| {
+            let mut copy = file.clone();
+            copy[at] = value;
+            error_of(&copy, &Limits::default()).to_string()
+        };
+        assert_eq!(
+            damaged(0, 0),
+            "byte 0: the header says the parameter section starts at block 0; a C3D file's parameters \
+             start at block 2 or later (block 1 is the header): the file is damaged"
+        );
+        assert!(damaged(1, 0x51).starts_with("byte 1: the header's check byte is 0x51"));
+        assert!(damaged(BLOCK_BYTES + 3, 99).starts_with("byte 515: the processor type is 99"));
+        assert!(damaged(0, 200).contains("would end at byte 101892, but the file ends at byte"));
+        let message = error_of(&file[..file.len() - BLOCK_BYTES], &Limits::default()).to_string();
+        assert!(
+            message.contains("the 3D data section (5 frames of 2 points"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn a_billion_frames_in_a_small_file_are_refused_before_allocating() {
+        let file = Synthetic::new(Processor::Intel, -0.1, 10, 20)
+            .with("TRIAL", "ACTUAL_START_FIELD", long_word(1))
+            .with("TRIAL", "ACTUAL_END_FIELD", long_word(1_000_000_000))
+            .write();
+        let error = error_of(&file, &Limits::default());
+        assert!(
+            matches!(
+                error,
+                C3dError::OverLimit {
+                    requested: 1_000_000_000,
+                    ..
+                }
+            ),
+            "{error}"
+        );
+        let unlimited = Limits {
+            max_points: usize::MAX,
+            max_frames: u64::MAX,
+            max_total_points: u64::MAX,
+        };
+        let error = error_of(&file, &unlimited);
+        assert!(
+            matches!(
+                error,
+                C3dError::Truncated {
+                    needed: 320_000_001_024,
+                    ..
+                }
+            ),
+            "{error}"
+        );
+        let few_points = Limits {
+            max_points: 19,
+            ..Limits::default()
+        };
+        let twenty_points = Synthetic::new(Processor::Intel, -0.1, 10, 20).write();
+        assert!(matches!(
+            error_of(&twenty_points, &few_points),
+            C3dError::OverLimit {
+                field: "max_points",
+                ..
+            }
+        ));
+    }
+
+    /// The lengths at which evart.c3d's data would end in the last block if it stored its
+    /// parameters' 16 analog samples a frame rather than its header's 17: 4608 bytes before
+    /// the data, 243 frames of 22 points (176 bytes) and 28 x 16 samples (896 bytes).
+    const EVART_16_SAMPLES: std::ops::Range<usize> = 265_104..265_104 + BLOCK_BYTES;
+
+    #[test]
+    fn truncated_real_files_never_panic_and_are_refused() {
+        for name in REAL_FILES {
+            let file = real_file(name);
+            let lengths =
+                (0..2 * BLOCK_BYTES + 100).chain((2 * BLOCK_BYTES..file.len()).step_by(97));
+            for length in lengths {
+                let outcome = read_c3d(&file[..length], &Limits::default());
+                // Every sample file's data end in its last block, so a shorter file lacks
+                // frames. Except where the cut happens to end another layout's data.
+                let other_layout_fits = name == "evart.c3d" && EVART_16_SAMPLES.contains(&length);
+                if length + BLOCK_BYTES <= file.len() && !other_layout_fits {
+                    assert!(outcome.is_err(), "{name} cut to {length} bytes was read");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn mutated_real_files_never_panic() {
+        let files = REAL_FILES.map(real_file);
+        let mut state = 0x2545_F491_4F6C_DD1D_u64;
+        let mut random = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let (mut read_ok, mut refused) = (0, 0);
+        for round in 0..4000 {
+            let mut file = files[round % files.len()].clone();
+            // Most changes land where the counts and offsets are: the header's words, the
+            // parameter section (first records, which are POINT's, most often).
+            let parameters = (usize::from(file[0]) - 1) * BLOCK_BYTES;
+            let (from, to) = match round % 4 {
+                0 => (0, file.len()),
+                1 => (0, HEADER_BYTES_USED),
+                2 => (parameters, parameters + 256),
+                _ => (parameters, file.len().min(13 * BLOCK_BYTES)),
+            };
+            for _ in 0..1 + random() % 8 {
+                let at = from + (random() % (to - from) as u64) as usize;
+                file[at] = match random() % 3 {
+                    0 => file[at] ^ (1 << (random() % 8)),
+                    1 => [0x00, 0x01, 0x7f, 0x80, 0xff][(random() % 5) as usize],
+                    _ => random() as u8,
+                };
+            }
+            match read_c3d(&file, &Limits::default()) {
+                Ok(recording) => {
+                    assert_eq!(
+                        recording.points.len(),
+                        recording.frames() * recording.labels.len()
+                    );
+                    read_ok += 1;
+                }
+                Err(error) => {
+                    assert!(!error.to_string().is_empty());
+                    refused += 1;
+                }
+            }
+        }
+        println!("mutated files: {read_ok} read, {refused} refused");
+        assert!(
+            read_ok > 0 && refused > 0,
+            "{read_ok} read, {refused} refused"
+        );
+    }
+
+    #[test]
+    fn a_long_float_take_reads_at_memory_speed() {
+        const FRAMES: usize = 144_000;
+        let file = Synthetic::new(Processor::Intel, -0.1, FRAMES, 20)
+            .with("TRIAL", "ACTUAL_START_FIELD", long_word(1))
+            .with("TRIAL", "ACTUAL_END_FIELD", long_word(FRAMES as u32))
+            .write();
+        let started = Instant::now();
+        let recording = read(&file);
+        let elapsed = started.elapsed();
+        assert_eq!(recording.frames(), FRAMES);
+        println!(
+            "read {FRAMES} frames of 20 float points ({:.1} MB) in {:.1} ms",
+            file.len() as f64 / 1e6,
+            elapsed.as_secs_f64() * 1e3
+        );
+        // Generous: it takes tens of milliseconds; this catches a reader gone quadratic.
+        assert!(elapsed < Duration::from_secs(2), "{elapsed:?}");
+    }
+}

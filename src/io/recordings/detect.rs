@@ -1,0 +1,244 @@
+//! Which reader a file needs, told from its content rather than its extension: Motive and
+//! Vicon exports, point lists and axiscal's own measurement CSV all end in `.csv`.
+
+use std::fmt;
+use std::str::FromStr;
+
+use super::{Limits, Lines, Separator};
+
+/// The formats axiscal reads measurements from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Format {
+    C3d,
+    Trc,
+    Motive,
+    Vicon,
+    Measurements,
+    PointList,
+}
+
+/// How many bytes of a file's start [`detect`] looks at, at most.
+pub const DETECT_BYTES: usize = 64 * 1024;
+
+/// The section names that a Vicon Nexus CSV export starts with.
+const VICON_SECTIONS: [&str; 5] = [
+    "Trajectories",
+    "Devices",
+    "Model Outputs",
+    "Joints",
+    "Segments",
+];
+
+/// The columns that make a CSV axiscal's measurement file.
+const MEASUREMENT_COLUMNS: [&str; 6] = ["joint", "pose", "marker", "x", "y", "z"];
+
+impl Format {
+    pub const ALL: [Self; 6] = [
+        Self::C3d,
+        Self::Trc,
+        Self::Motive,
+        Self::Vicon,
+        Self::Measurements,
+        Self::PointList,
+    ];
+
+    /// The name that forces this format, as `--format` takes it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::C3d => "c3d",
+            Self::Trc => "trc",
+            Self::Motive => "motive",
+            Self::Vicon => "vicon",
+            Self::Measurements => "measurements",
+            Self::PointList => "point-list",
+        }
+    }
+
+    /// What the format is, for messages.
+    pub const fn description(self) -> &'static str {
+        match self {
+            Self::C3d => "C3D",
+            Self::Trc => "TRC",
+            Self::Motive => "OptiTrack Motive CSV",
+            Self::Vicon => "Vicon Nexus CSV",
+            Self::Measurements => "axiscal measurement CSV",
+            Self::PointList => "laser-tracker point list",
+        }
+    }
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.description())
+    }
+}
+
+/// A format name that [`Format`] does not know.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown format '{0}': use c3d, trc, motive, vicon, measurements or point-list")]
+pub struct UnknownFormat(pub String);
+
+impl FromStr for Format {
+    type Err = UnknownFormat;
+
+    /// Reads a [`Format::name`] in any case, with `_` for `-`.
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let name = text.trim().to_ascii_lowercase().replace('_', "-");
+        Self::ALL
+            .into_iter()
+            .find(|format| format.name() == name)
+            .ok_or_else(|| UnknownFormat(text.trim().to_owned()))
+    }
+}
+
+/// The format of a file from its first bytes (the whole file, or its first [`DETECT_BYTES`]).
+/// - C3D: byte 2 is 0x50, and byte 1 (the parameter section's block, 2 in every file seen) is
+///   no text character, so that a text file with a `P` second is not taken for one.
+/// - TRC: the first line starts with `PathFileType`; Motive: with `Format Version`.
+/// - Vicon: the first line that is not blank is a Nexus section name alone (Trajectories,
+///   Devices, Model Outputs, Joints, Segments).
+/// - Measurements: the first line that is neither blank nor a `#` comment names the columns
+///   joint, pose, marker, x, y and z (among others, in any order).
+/// - Anything else is a point list.
+pub fn detect(head: &[u8]) -> Format {
+    let head = &head[..head.len().min(DETECT_BYTES)];
+    if let [first, 0x50, ..] = head
+        && !(first.is_ascii_graphic() || first.is_ascii_whitespace())
+    {
+        return Format::C3d;
+    }
+    let mut lines = Lines::new(head, &Limits::default()).map_while(Result::ok);
+    let Some(first) = lines.next() else {
+        return Format::PointList;
+    };
+    let text = first.text.trim_ascii_start();
+    let text = text.strip_prefix(b"\"").unwrap_or(text);
+    if text.starts_with(b"PathFileType") {
+        return Format::Trc;
+    }
+    if text.starts_with(b"Format Version") {
+        return Format::Motive;
+    }
+    let mut filled = std::iter::once(first)
+        .chain(lines)
+        .filter(|line| !line.is_blank());
+    let Some(first_filled) = filled.next() else {
+        return Format::PointList;
+    };
+    let is_vicon_section = first_filled
+        .fields(Separator::Byte(b','))
+        .is_ok_and(|fields| {
+            fields[1..].iter().all(|field| field.is_empty())
+                && VICON_SECTIONS
+                    .iter()
+                    .any(|section| fields[0].eq_ignore_ascii_case(section.as_bytes()))
+        });
+    if is_vicon_section {
+        return Format::Vicon;
+    }
+    let header = std::iter::once(first_filled)
+        .chain(filled)
+        .find(|line| !line.text.trim_ascii_start().starts_with(b"#"))
+        .and_then(|line| line.fields(Separator::Byte(b',')).ok());
+    let names_every_column = header.is_some_and(|fields| {
+        MEASUREMENT_COLUMNS.iter().all(|column| {
+            fields
+                .iter()
+                .any(|field| field.eq_ignore_ascii_case(column.as_bytes()))
+        })
+    });
+    if names_every_column {
+        Format::Measurements
+    } else {
+        Format::PointList
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::damaged_copies;
+    use super::*;
+
+    const MANIFEST: &str = env!("CARGO_MANIFEST_DIR");
+
+    fn detect_file(path: &str) -> Format {
+        let bytes = std::fs::read(path).unwrap_or_else(|error| panic!("{path}: {error}"));
+        detect(&bytes)
+    }
+
+    #[test]
+    fn detects_every_sample() {
+        for name in [
+            "pose2sim_Balancing_for_IK.trc",
+            "pose2sim_Standing_for_Scaling.trc",
+        ] {
+            let path = format!("{MANIFEST}/tests/data/recordings/{name}");
+            assert_eq!(detect_file(&path), Format::Trc, "{name}");
+        }
+        let measurements = format!("{MANIFEST}/tests/data/aid810_wrist.csv");
+        assert_eq!(detect_file(&measurements), Format::Measurements);
+        for name in [
+            "Capture0002.c3d",
+            "basketball.c3d",
+            "codamotion_gaitwands_19970212.c3d",
+            "dec_real.c3d",
+            "evart.c3d",
+            "pc_int.c3d",
+            "pc_real.c3d",
+            "sgi_int.c3d",
+        ] {
+            // shared/ lies beside the repository (and beside the development crate).
+            let path = format!("{MANIFEST}/../shared/data/c3d/{name}");
+            assert_eq!(detect_file(&path), Format::C3d, "{name}");
+        }
+    }
+
+    #[test]
+    fn detects_text_formats_by_their_first_lines() {
+        let cases: [(&str, Format); 12] = [
+            ("PathFileType\t4\t(X/Y/Z)\tx.trc\n", Format::Trc),
+            ("\u{feff}PathFileType 4 (X/Y/Z) x.trc\r\n", Format::Trc),
+            (
+                "Format Version,1.23,Take Name,t\n\n,Type,Marker\n",
+                Format::Motive,
+            ),
+            ("\"Format Version\",\"1.25\"\n", Format::Motive),
+            ("\u{feff}Devices\r\n1000\r\n", Format::Vicon),
+            ("\n\nTrajectories,,\n100\n", Format::Vicon),
+            (
+                "# made by hand, \"quoted\n\njoint,pose,marker,sample,x,y,z\n",
+                Format::Measurements,
+            ),
+            ("X,Y,Z,Marker,Pose,Joint\n", Format::Measurements),
+            ("SP01,1,2,3\n", Format::PointList),
+            ("Name;X;Y;Z\nJ1_P0_A;1;2;3\n", Format::PointList),
+            ("joint,pose,marker,x,y\n", Format::PointList),
+            ("", Format::PointList),
+        ];
+        for (text, format) in cases {
+            assert_eq!(detect(text.as_bytes()), format, "{text:?}");
+        }
+        assert_eq!(detect(&[0x02, 0x50, 0x00, 0x00]), Format::C3d);
+    }
+
+    #[test]
+    fn names_force_formats() {
+        for format in Format::ALL {
+            assert_eq!(format.name().parse(), Ok(format));
+            assert_eq!(format.to_string(), format.description());
+        }
+        assert_eq!("Point_List".parse(), Ok(Format::PointList));
+        assert_eq!(
+            "csv".parse::<Format>(),
+            Err(UnknownFormat("csv".to_owned()))
+        );
+    }
+
+    #[test]
+    fn no_damaged_input_panics() {
+        let text = "\u{feff}# c\n\"joint\",pose,marker,x,y,z\nTrajectories\nFormat Version\n";
+        for bytes in damaged_copies(text.as_bytes(), 3000) {
+            let _ = detect(&bytes);
+        }
+    }
+}

@@ -1,0 +1,836 @@
+//! Laser-tracker point lists: one named point a line with its x, y and z, as tracker
+//! software (SpatialAnalyzer, PolyWorks, Leica's) exports them, and the placing of each name
+//! at the joint, pose and marker of axiscal's measurements: by a [`NamingRule`] such as
+//! `J{joint}_P{pose}_{marker}`, or by a [`NameTable`] of `name,joint,pose,marker`.
+//!
+//! Where exports differ, the reader decides as follows.
+//! - **Comments and blank lines** are skipped; a comment line starts with `#` or `//`.
+//! - **Separator**: the first of tab, semicolon, comma and spaces that splits the first data
+//!   line into a name and three numbers. Where it is not a comma, a decimal comma (`1,5`) is
+//!   read too.
+//! - **Header**: the first line is a header where it holds no three numbers in a row. Its X,
+//!   Y and Z columns are those named x, y and z in any case, with or without a unit (`X [mm]`,
+//!   `x(m)`, `X_mm`); its name column the one named name, point, point name, point id, id,
+//!   label or target, else the column before X. A header that names no X, Y and Z is a title
+//!   and is skipped. A unit in the header must agree with the unit the list is read in.
+//! - **No header**: X, Y and Z are the first three numbers in a row after the first field,
+//!   the name the field before them (so `Group,Point,X,Y,Z` reads), in every row as in the
+//!   first. Names with spaces in a space-separated list must be quoted.
+//! - **Units**: lists rarely say, so the caller gives them (mm by default).
+//! - **Names** are unique; a name that the naming does not place is listed in
+//!   [`PointList::unplaced`] (tracker lists hold other points too: nests, references), and
+//!   two names placed at one joint, pose and marker are an error.
+
+use std::borrow::Cow;
+use std::collections::HashMap;
+use std::str::FromStr;
+
+use super::{LengthUnit, Limits, Line, Lines, ReadError, Separator, label, shown};
+
+/// Where a point belongs in axiscal's measurements.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Placement {
+    pub joint: u32,
+    pub pose: u32,
+    pub marker: String,
+}
+
+/// One placed point of a list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointRow {
+    pub joint: u32,
+    pub pose: u32,
+    pub marker: String,
+    /// The point's name in the list.
+    pub name: String,
+    pub position_mm: [f64; 3],
+    /// The line of the list it was read from (1-based).
+    pub line: u64,
+}
+
+/// A point that the naming did not place, for the caller to warn about.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnplacedPoint {
+    pub name: String,
+    pub line: u64,
+}
+
+/// A point list as read: its placed points in file order, and those the naming left out.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PointList {
+    pub rows: Vec<PointRow>,
+    pub unplaced: Vec<UnplacedPoint>,
+}
+
+/// How point names map to joint, pose and marker.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Naming {
+    Rule(NamingRule),
+    Table(NameTable),
+}
+
+impl Naming {
+    /// Where the point called `name` belongs; `None` where the naming does not place it.
+    pub fn place(&self, name: &str) -> Option<Placement> {
+        match self {
+            Self::Rule(rule) => rule.place(name),
+            Self::Table(table) => table.place(name).cloned(),
+        }
+    }
+}
+
+/// A naming rule such as `J{joint}_P{pose}_{marker}`: literal text (matched in any ASCII case)
+/// and the three placeholders, each once, with text between them. `{joint}` and `{pose}`
+/// match digits, `{marker}` any non-empty text.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NamingRule {
+    parts: Vec<Part>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Placeholder {
+    Joint,
+    Pose,
+    Marker,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Part {
+    Literal(String),
+    Placeholder(Placeholder),
+}
+
+/// Why a naming rule cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("naming rule '{pattern}': {problem}; write it as, e.g., J{{joint}}_P{{pose}}_{{marker}}")]
+pub struct PatternError {
+    pub pattern: String,
+    pub problem: String,
+}
+
+impl FromStr for NamingRule {
+    type Err = PatternError;
+
+    fn from_str(pattern: &str) -> Result<Self, Self::Err> {
+        let error = |problem: String| PatternError {
+            pattern: pattern.to_owned(),
+            problem,
+        };
+        let mut parts = Vec::new();
+        let mut rest = pattern;
+        while !rest.is_empty() {
+            match rest.find('{') {
+                Some(0) => {
+                    let close = rest
+                        .find('}')
+                        .ok_or_else(|| error("a '{' is not closed".to_owned()))?;
+                    let placeholder = match &rest[1..close] {
+                        "joint" => Placeholder::Joint,
+                        "pose" => Placeholder::Pose,
+                        "marker" => Placeholder::Marker,
+                        other => {
+                            return Err(error(format!(
+                                "unknown placeholder {{{other}}}: the placeholders are {{joint}}, {{pose}} and {{marker}}"
+                            )));
+                        }
+                    };
+                    if parts.contains(&Part::Placeholder(placeholder)) {
+                        return Err(error(format!("{} appears twice", &rest[..=close])));
+                    }
+                    if matches!(parts.last(), Some(Part::Placeholder(_))) {
+                        return Err(error(format!(
+                            "nothing separates {} from the placeholder before it",
+                            &rest[..=close]
+                        )));
+                    }
+                    parts.push(Part::Placeholder(placeholder));
+                    rest = &rest[close + 1..];
+                }
+                found => {
+                    let end = found.unwrap_or(rest.len());
+                    if rest[..end].contains('}') {
+                        return Err(error("a '}' has no '{' before it".to_owned()));
+                    }
+                    parts.push(Part::Literal(rest[..end].to_owned()));
+                    rest = &rest[end..];
+                }
+            }
+        }
+        for (placeholder, text) in [
+            (Placeholder::Joint, "{joint}"),
+            (Placeholder::Pose, "{pose}"),
+            (Placeholder::Marker, "{marker}"),
+        ] {
+            if !parts.contains(&Part::Placeholder(placeholder)) {
+                return Err(error(format!("it has no {text}")));
+            }
+        }
+        Ok(Self { parts })
+    }
+}
+
+impl NamingRule {
+    /// Where the point called `name` belongs; `None` where the name does not fit the rule.
+    pub fn place(&self, name: &str) -> Option<Placement> {
+        let mut values = [""; 3];
+        if !fit(&self.parts, name, &mut values) {
+            return None;
+        }
+        Some(Placement {
+            joint: values[0].parse().ok()?,
+            pose: values[1].parse().ok()?,
+            marker: values[2].to_owned(),
+        })
+    }
+}
+
+/// Whether `name` fits `parts`, with the placeholders' text in `values` (joint, pose, marker).
+/// A placeholder ends where the literal after it next occurs, later occurrences tried in
+/// turn; parts alternate, so the search is short.
+fn fit<'n>(parts: &[Part], name: &'n str, values: &mut [&'n str; 3]) -> bool {
+    let Some((part, rest)) = parts.split_first() else {
+        return name.is_empty();
+    };
+    match part {
+        Part::Literal(literal) => {
+            name.get(..literal.len())
+                .is_some_and(|head| head.eq_ignore_ascii_case(literal))
+                && fit(rest, &name[literal.len()..], values)
+        }
+        Part::Placeholder(placeholder) => {
+            let slot = *placeholder as usize;
+            let digits_only = *placeholder != Placeholder::Marker;
+            let ends: Box<dyn Iterator<Item = usize>> = match rest.first() {
+                Some(Part::Literal(next)) => Box::new((1..name.len()).filter(|&end| {
+                    name.get(end..end + next.len())
+                        .is_some_and(|text| text.eq_ignore_ascii_case(next))
+                })),
+                _ => Box::new(std::iter::once(name.len()).filter(|&end| end > 0)),
+            };
+            for end in ends {
+                let value = &name[..end];
+                if digits_only && !value.bytes().all(|byte| byte.is_ascii_digit()) {
+                    return false;
+                }
+                values[slot] = value;
+                if fit(rest, &name[end..], values) {
+                    return true;
+                }
+            }
+            false
+        }
+    }
+}
+
+/// A side table of `name,joint,pose,marker` rows that places each point by its name.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NameTable {
+    places: HashMap<String, Placement>,
+}
+
+const TABLE_HINT: &str = "a name table has one row per point, name,joint,pose,marker, such as J3_P2_A,3,2,A, after an optional header line";
+
+impl NameTable {
+    /// Reads a table of `name,joint,pose,marker` rows (comma, semicolon or tab separated),
+    /// with or without a header naming those columns in any order.
+    pub fn read(bytes: &[u8], limits: &Limits) -> Result<Self, ReadError> {
+        let mut lines = Lines::new(bytes, limits)
+            .filter(|line| !matches!(line, Ok(line) if line.is_blank() || is_comment(line)));
+        let mut table = Self::default();
+        let Some(first) = lines.next() else {
+            return Ok(table);
+        };
+        let first = first?;
+        let separator = [b'\t', b';', b',']
+            .into_iter()
+            .find(|&byte| first.text.contains(&byte))
+            .map_or(Separator::Byte(b','), Separator::Byte);
+        let fields = first.fields(separator)?;
+        let is_header = fields.get(1).is_none_or(|joint| {
+            !std::str::from_utf8(joint).is_ok_and(|text| text.parse::<u32>().is_ok())
+        });
+        let columns = if is_header {
+            let mut columns = [0; 4];
+            for (slot, wanted) in ["name", "joint", "pose", "marker"].into_iter().enumerate() {
+                columns[slot] = fields
+                    .iter()
+                    .position(|field| field.eq_ignore_ascii_case(wanted.as_bytes()))
+                    .ok_or_else(|| {
+                        first.error(format!("the header has no {wanted} column"), TABLE_HINT)
+                    })?;
+            }
+            columns
+        } else {
+            [0, 1, 2, 3]
+        };
+
+        let mut lines_of: HashMap<String, u64> = HashMap::new();
+        let mut names_at: HashMap<Placement, (String, u64)> = HashMap::new();
+        let rows = std::iter::once(Ok(first))
+            .filter(|_| !is_header)
+            .chain(lines);
+        for line in rows {
+            let line = line?;
+            let fields = line.fields(separator)?;
+            let field = |slot: usize| -> Result<&[u8], ReadError> {
+                match fields.get(columns[slot]) {
+                    Some(field) if !field.is_empty() => Ok(field),
+                    _ => Err(line.error_at(
+                        columns[slot] + 1,
+                        format!("no {}", ["name", "joint", "pose", "marker"][slot]),
+                        TABLE_HINT,
+                    )),
+                }
+            };
+            let name = utf8(field(0)?, &line, columns[0] + 1)?;
+            let index = |slot: usize| -> Result<u32, ReadError> {
+                let text = field(slot)?;
+                std::str::from_utf8(text)
+                    .ok()
+                    .and_then(|text| text.parse().ok())
+                    .ok_or_else(|| {
+                        let what = ["name", "joint", "pose", "marker"][slot];
+                        line.error_at(
+                            columns[slot] + 1,
+                            format!("{what} '{}' is not a whole number", shown(text)),
+                            format!("write the {what} as a number such as 0, 1 or 2"),
+                        )
+                    })
+            };
+            let placement = Placement {
+                joint: index(1)?,
+                pose: index(2)?,
+                marker: label(field(3)?),
+            };
+            if (table.places.len() as u64) >= limits.max_total_points {
+                return Err(line.error(
+                    format!(
+                        "more than {} names (Limits::max_total_points)",
+                        limits.max_total_points
+                    ),
+                    "if the table is genuine, read it with a larger limit",
+                ));
+            }
+            if let Some(earlier) = lines_of.insert(name.clone(), line.number) {
+                return Err(line.error_at(
+                    columns[0] + 1,
+                    format!("'{name}' is also placed on line {earlier}"),
+                    "give each name one row",
+                ));
+            }
+            if let Some((other, earlier)) =
+                names_at.insert(placement.clone(), (name.clone(), line.number))
+            {
+                return Err(line.error(
+                    format!(
+                        "joint {} pose {} marker {} is also given to '{other}' on line {earlier}",
+                        placement.joint, placement.pose, placement.marker
+                    ),
+                    "place each marker of each pose once",
+                ));
+            }
+            table.places.insert(name, placement);
+        }
+        Ok(table)
+    }
+
+    /// Where the point called `name` belongs; `None` where the table does not name it.
+    pub fn place(&self, name: &str) -> Option<&Placement> {
+        self.places.get(name)
+    }
+}
+
+fn is_comment(line: &Line) -> bool {
+    let text = line.text.trim_ascii_start();
+    text.starts_with(b"#") || text.starts_with(b"//")
+}
+
+fn utf8(field: &[u8], line: &Line, column: usize) -> Result<String, ReadError> {
+    std::str::from_utf8(field).map(str::to_owned).map_err(|_| {
+        line.error_at(
+            column,
+            format!("the name '{}' is not UTF-8 text", shown(field)),
+            "save the file as UTF-8",
+        )
+    })
+}
+
+/// A finite number, with a decimal comma read too where commas do not separate fields.
+fn decimal(field: &[u8], separator: Separator) -> Option<f64> {
+    let text = std::str::from_utf8(field).ok()?;
+    let value = match text.parse::<f64>() {
+        Ok(value) => value,
+        Err(_) if separator != Separator::Byte(b',') && text.matches(',').count() == 1 => {
+            text.replace(',', ".").parse().ok()?
+        }
+        Err(_) => return None,
+    };
+    value.is_finite().then_some(value)
+}
+
+/// Which fields hold a point's name and its X, Y, Z (0-based).
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    separator: Separator,
+    name: usize,
+    xyz: [usize; 3],
+}
+
+/// The layout of a data line: X, Y, Z at the first three numbers in a row after the first
+/// field, the name before them.
+fn data_layout(fields: &[Cow<[u8]>], separator: Separator) -> Option<Layout> {
+    let x = (1..fields.len().saturating_sub(2))
+        .find(|&x| (x..x + 3).all(|column| decimal(&fields[column], separator).is_some()))?;
+    Some(Layout {
+        separator,
+        name: x - 1,
+        xyz: [x, x + 1, x + 2],
+    })
+}
+
+/// The separator and layout of a data line, trying tab, semicolon, comma and spaces in turn.
+fn detect_layout(line: &Line) -> Result<Option<Layout>, ReadError> {
+    for separator in [b'\t', b';', b','] {
+        if line.text.contains(&separator) {
+            let separator = Separator::Byte(separator);
+            if let Some(layout) = data_layout(&line.fields(separator)?, separator) {
+                return Ok(Some(layout));
+            }
+        }
+    }
+    Ok(data_layout(
+        &line.fields(Separator::Whitespace)?,
+        Separator::Whitespace,
+    ))
+}
+
+/// A header cell split into its name and the unit it gives, if any: `X [mm]`, `x(m)`,
+/// `X_mm`, `X mm`.
+fn header_cell(cell: &[u8]) -> (String, Option<LengthUnit>) {
+    let text = String::from_utf8_lossy(cell).trim().to_ascii_lowercase();
+    if let Some(open) = text.find(['[', '(']) {
+        let unit = text[open + 1..].trim_end_matches([']', ')']).parse().ok();
+        return (text[..open].trim().to_owned(), unit);
+    }
+    if let Some((name, unit)) = text.split_once(['_', ' '])
+        && let Ok(unit) = unit.parse()
+    {
+        return (name.trim().to_owned(), Some(unit));
+    }
+    (text, None)
+}
+
+const NAME_HEADERS: [&str; 11] = [
+    "name",
+    "point",
+    "point name",
+    "pointname",
+    "point_name",
+    "point id",
+    "pointid",
+    "point_id",
+    "id",
+    "label",
+    "target",
+];
+
+const LIST_HINT: &str = "a point list has one point per line: a name and its x, y and z, such as J1_P0_A, 512.25, -80.5, 1204.0";
+
+/// Reads a point list, placing its points by `naming`; coordinates are in `unit`.
+pub fn read_point_list(
+    bytes: &[u8],
+    naming: &Naming,
+    unit: LengthUnit,
+    limits: &Limits,
+) -> Result<PointList, ReadError> {
+    let mut lines = Lines::new(bytes, limits)
+        .filter(|line| !matches!(line, Ok(line) if line.is_blank() || is_comment(line)));
+    let Some(first) = lines.next().transpose()? else {
+        return Ok(PointList::default());
+    };
+    if let Some(layout) = detect_layout(&first)? {
+        return read_points(Some(first), &mut lines, layout, naming, unit, limits);
+    }
+    if let Some(layout) = header_layout(&first, unit)? {
+        return read_points(None, &mut lines, layout, naming, unit, limits);
+    }
+    // A title line: the layout is the next line's.
+    let Some(second) = lines.next().transpose()? else {
+        return Err(first.error(
+            "this line holds no name followed by three numbers, and no point follows it",
+            LIST_HINT,
+        ));
+    };
+    let layout = detect_layout(&second)?.ok_or_else(|| {
+        second.error(
+            "neither this line nor the title before it holds a name and three numbers",
+            LIST_HINT,
+        )
+    })?;
+    read_points(Some(second), &mut lines, layout, naming, unit, limits)
+}
+
+/// The layout that a header line gives, where it names X, Y and Z (its separator the first
+/// of tab, semicolon, comma and spaces with which it does).
+fn header_layout(header: &Line, unit: LengthUnit) -> Result<Option<Layout>, ReadError> {
+    let separators = [b'\t', b';', b',']
+        .into_iter()
+        .filter(|&byte| header.text.contains(&byte))
+        .map(Separator::Byte)
+        .chain([Separator::Whitespace]);
+    for separator in separators {
+        let cells: Vec<(String, Option<LengthUnit>)> = header
+            .fields(separator)?
+            .iter()
+            .map(|cell| header_cell(cell))
+            .collect();
+        let column = |wanted: &str| cells.iter().position(|(name, _)| name == wanted);
+        let (Some(x), Some(y), Some(z)) = (column("x"), column("y"), column("z")) else {
+            continue;
+        };
+        for column in [x, y, z] {
+            if let Some(stated) = cells[column].1
+                && stated != unit
+            {
+                return Err(header.error_at(
+                    column + 1,
+                    format!(
+                        "the header gives coordinates in {stated}, but the list is read in {unit}"
+                    ),
+                    format!("read the list in {stated} (--units {stated})"),
+                ));
+            }
+        }
+        let name = cells
+            .iter()
+            .position(|(cell, _)| NAME_HEADERS.contains(&cell.as_str()))
+            .or(x.checked_sub(1))
+            .ok_or_else(|| {
+                header.error_at(
+                    x + 1,
+                    "no column for the point names: X is the first column",
+                    "put each point's name before its x, y and z, or head its column 'name'",
+                )
+            })?;
+        return Ok(Some(Layout {
+            separator,
+            name,
+            xyz: [x, y, z],
+        }));
+    }
+    Ok(None)
+}
+
+/// Reads `first` (where there is one) and the lines after it as points laid out by `layout`.
+fn read_points<'a>(
+    first: Option<Line<'a>>,
+    rest: &mut dyn Iterator<Item = Result<Line<'a>, ReadError>>,
+    layout: Layout,
+    naming: &Naming,
+    unit: LengthUnit,
+    limits: &Limits,
+) -> Result<PointList, ReadError> {
+    let scale = unit.millimetres();
+    let mut list = PointList::default();
+    let mut lines_of: HashMap<String, u64> = HashMap::new();
+    let mut names_at: HashMap<Placement, (String, u64)> = HashMap::new();
+    let mut fields = Vec::new();
+    for line in first.map(Ok).into_iter().chain(rest) {
+        let line = line?;
+        line.split_into(layout.separator, &mut fields)?;
+        let raw_name = fields.get(layout.name).map_or(&[][..], |field| &field[..]);
+        if raw_name.is_empty() {
+            return Err(line.error_at(layout.name + 1, "the point has no name", LIST_HINT));
+        }
+        let name = utf8(raw_name, &line, layout.name + 1)?;
+        let mut position_mm = [0.0; 3];
+        for (value, &column) in position_mm.iter_mut().zip(&layout.xyz) {
+            let field = fields.get(column).map_or(&[][..], |field| &field[..]);
+            *value = decimal(field, layout.separator).ok_or_else(|| {
+                line.error_at(
+                    column + 1,
+                    format!("coordinate '{}' is not a number", shown(field)),
+                    "give every point its x, y and z as decimal numbers, such as 512.25",
+                )
+            })? * scale;
+        }
+        if (lines_of.len() as u64) >= limits.max_total_points {
+            return Err(line.error(
+                format!(
+                    "more than {} points (Limits::max_total_points)",
+                    limits.max_total_points
+                ),
+                "if the list is genuine, read it with a larger limit",
+            ));
+        }
+        if let Some(earlier) = lines_of.insert(name.clone(), line.number) {
+            return Err(line.error_at(
+                layout.name + 1,
+                format!("point '{name}' is also on line {earlier}"),
+                "give every point its own name (measure a point again under a new name)",
+            ));
+        }
+        let Some(placement) = naming.place(&name) else {
+            list.unplaced.push(UnplacedPoint {
+                name,
+                line: line.number,
+            });
+            continue;
+        };
+        if let Some((other, earlier)) =
+            names_at.insert(placement.clone(), (name.clone(), line.number))
+        {
+            return Err(line.error_at(
+                layout.name + 1,
+                format!(
+                    "'{name}' is placed at joint {} pose {} marker {}, as '{other}' on line {earlier} is",
+                    placement.joint, placement.pose, placement.marker
+                ),
+                "place each marker of each pose once",
+            ));
+        }
+        list.rows.push(PointRow {
+            joint: placement.joint,
+            pose: placement.pose,
+            marker: placement.marker,
+            name,
+            position_mm,
+            line: line.number,
+        });
+    }
+    Ok(list)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::damaged_copies;
+    use super::*;
+
+    fn rule(pattern: &str) -> NamingRule {
+        pattern.parse().expect("a valid rule")
+    }
+
+    fn placed(joint: u32, pose: u32, marker: &str) -> Option<Placement> {
+        Some(Placement {
+            joint,
+            pose,
+            marker: marker.to_owned(),
+        })
+    }
+
+    fn read(text: &str, pattern: &str, unit: LengthUnit) -> Result<PointList, ReadError> {
+        read_point_list(
+            text.as_bytes(),
+            &Naming::Rule(rule(pattern)),
+            unit,
+            &Limits::default(),
+        )
+    }
+
+    fn error_at(text: &str) -> (u64, Option<usize>) {
+        let error = read(text, "J{joint}_P{pose}_{marker}", LengthUnit::Millimetre)
+            .expect_err("the list is broken");
+        (error.line, error.column)
+    }
+
+    #[test]
+    fn rules_place_names() {
+        let standard = rule("J{joint}_P{pose}_{marker}");
+        assert_eq!(standard.place("J3_P10_A"), placed(3, 10, "A"));
+        assert_eq!(standard.place("j03_p2_L_1"), placed(3, 2, "L_1"));
+        assert_eq!(standard.place("J3_Px_A"), None);
+        assert_eq!(standard.place("J3_P1_"), None);
+        assert_eq!(standard.place("Base1"), None);
+        let marker_first = rule("{marker}-{joint}.{pose}");
+        assert_eq!(marker_first.place("nest-a-2.7"), placed(2, 7, "nest-a"));
+        assert_eq!(
+            rule("{pose}/{marker}/{joint}").place("4/x/1"),
+            placed(1, 4, "x")
+        );
+    }
+
+    #[test]
+    fn bad_rules_say_why() {
+        for pattern in [
+            "J{joint}_P{pose}",
+            "J{joint}{pose}_{marker}",
+            "J{joint}_P{pose}_{marker}_{joint}",
+            "J{axis}_P{pose}_{marker}",
+            "J{joint_P{pose}_{marker}",
+            "J}{joint}_P{pose}_{marker}",
+        ] {
+            assert!(pattern.parse::<NamingRule>().is_err(), "{pattern}");
+        }
+        let error = "J{joint}_{pose}".parse::<NamingRule>().unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "naming rule 'J{joint}_{pose}': it has no {marker}; write it as, e.g., J{joint}_P{pose}_{marker}"
+        );
+    }
+
+    #[test]
+    fn reads_comma_lists_with_header_and_units() {
+        let text = "# exported by the tracker\r\nName,X [m],Y [m],Z [m]\r\nJ1_P0_A,0.5,0.25,1\r\nBASE,0,0,0\r\n";
+        let list = read(text, "J{joint}_P{pose}_{marker}", LengthUnit::Metre).unwrap();
+        assert_eq!(
+            list.rows,
+            [PointRow {
+                joint: 1,
+                pose: 0,
+                marker: "A".into(),
+                name: "J1_P0_A".into(),
+                position_mm: [500.0, 250.0, 1000.0],
+                line: 3,
+            }]
+        );
+        assert_eq!(
+            list.unplaced,
+            [UnplacedPoint {
+                name: "BASE".into(),
+                line: 4
+            }]
+        );
+        let error = read(text, "J{joint}_P{pose}_{marker}", LengthUnit::Millimetre).unwrap_err();
+        assert_eq!((error.line, error.column), (2, Some(2)));
+        assert!(error.hint.contains("--units m"));
+    }
+
+    #[test]
+    fn reads_every_separator() {
+        let expected = [[1.5, 2.0, -3.25], [10.0, 20.0, 30.0]];
+        for text in [
+            "J1_P0_A\t1.5\t2\t-3.25\nJ1_P1_A\t10\t20\t30\n",
+            "J1_P0_A;1,5;2;-3,25\nJ1_P1_A;10;20;30\n",
+            "J1_P0_A 1.5  2 -3.25\n  J1_P1_A   10 20 30  \n",
+            "J1_P0_A 1,5 2 -3,25\nJ1_P1_A 10 20 30\n",
+            "// SpatialAnalyzer export\nCollection,Group,Point,X,Y,Z\nA,g,J1_P0_A,1.5,2,-3.25\nA,g,J1_P1_A,10,20,30\n",
+            "A,g,J1_P0_A,1.5,2,-3.25,0.01\nA,g,J1_P1_A,10,20,30,0.01\n",
+            "\"J1_P0_A\",\"1.5\",\"2\",\"-3.25\"\n\"J1_P1_A\",10,20,30\n",
+            "Point list 2024-05-01\nJ1_P0_A,1.5,2,-3.25\nJ1_P1_A,10,20,30\n",
+        ] {
+            let list = read(text, "J{joint}_P{pose}_{marker}", LengthUnit::Millimetre)
+                .unwrap_or_else(|error| panic!("{text}: {error}"));
+            let positions: Vec<[f64; 3]> = list.rows.iter().map(|row| row.position_mm).collect();
+            assert_eq!(positions, expected, "{text}");
+        }
+        let inches = read(
+            "J1_P0_A,1,2,3\n",
+            "J{joint}_P{pose}_{marker}",
+            LengthUnit::Inch,
+        )
+        .unwrap();
+        assert_eq!(inches.rows[0].position_mm, [25.4, 2.0 * 25.4, 3.0 * 25.4]);
+    }
+
+    #[test]
+    fn a_header_may_order_columns_its_own_way() {
+        let text = "x_mm;z_mm;y_mm;Point ID\n1;3;2;J2_P5_M1\n";
+        let list = read(text, "J{joint}_P{pose}_{marker}", LengthUnit::Millimetre).unwrap();
+        assert_eq!(list.rows[0].position_mm, [1.0, 2.0, 3.0]);
+        assert_eq!(list.rows[0].marker, "M1");
+        let name_last = read(
+            "X,Y,Z,Name\n1,2,3,J1_P0_A\n",
+            "J{joint}_P{pose}_{marker}",
+            LengthUnit::Millimetre,
+        )
+        .unwrap();
+        assert_eq!(
+            (name_last.rows[0].position_mm, name_last.rows[0].line),
+            ([1.0, 2.0, 3.0], 2)
+        );
+        assert!(
+            read(
+                "Name,X,Y,Z\n",
+                "J{joint}_P{pose}_{marker}",
+                LengthUnit::Millimetre
+            )
+            .unwrap()
+            .rows
+            .is_empty()
+        );
+    }
+
+    #[test]
+    fn errors_name_line_and_column() {
+        assert_eq!(
+            error_at("# c\n\nJ1_P0_A,1,2,3\nJ1_P1_A,1,x,3\n"),
+            (4, Some(3))
+        );
+        assert_eq!(
+            error_at("# c\r\n\r\nJ1_P0_A,1,2,3\r\nJ1_P1_A,1,x,3\r\n"),
+            (4, Some(3))
+        );
+        assert_eq!(error_at("J1_P0_A\t1\t2\t3\nJ1_P1_A\t1\t2\n"), (2, Some(4)));
+        assert_eq!(error_at("J1_P0_A,1,2,3\n\nJ1_P0_A,4,5,6\n"), (3, Some(1)));
+        assert_eq!(error_at("J1_P0_A,1,2,3\nj1_p0_A,4,5,6\n"), (2, Some(1)));
+        assert_eq!(error_at("J1_P0_A,1,2,3\n,4,5,6\n"), (2, Some(1)));
+        assert_eq!(error_at("Name,X,Y,Z\nno numbers here\n"), (2, Some(2)));
+        assert_eq!(error_at("just a title\n"), (1, None));
+        assert_eq!(error_at("X,Y,Z,Code\n1,2,3,J1_P0_A\n"), (1, Some(1)));
+        assert_eq!(error_at("Title\nJ1_P0_A,1,2\n"), (2, None));
+    }
+
+    #[test]
+    fn tables_place_names() {
+        let table_text = "# side table\nname,joint,pose,marker\nT1,2,0,A\nT2,2,1,A\n";
+        let table = NameTable::read(table_text.as_bytes(), &Limits::default()).unwrap();
+        assert_eq!(table.place("T2").cloned(), placed(2, 1, "A"));
+        let without_header = NameTable::read(b"T1;2;0;A\n", &Limits::default()).unwrap();
+        assert_eq!(without_header.place("T1").cloned(), placed(2, 0, "A"));
+        let reordered =
+            NameTable::read(b"pose,marker,name,joint\n3,B,T9,1\n", &Limits::default()).unwrap();
+        assert_eq!(reordered.place("T9").cloned(), placed(1, 3, "B"));
+
+        let list = read_point_list(
+            b"T1 1 2 3\nT2 4 5 6\nT3 7 8 9\n",
+            &Naming::Table(table),
+            LengthUnit::Millimetre,
+            &Limits::default(),
+        )
+        .unwrap();
+        assert_eq!(list.rows.len(), 2);
+        assert_eq!(
+            (list.rows[1].joint, list.rows[1].pose, list.rows[1].line),
+            (2, 1, 2)
+        );
+        assert_eq!(list.unplaced[0].name, "T3");
+    }
+
+    #[test]
+    fn table_errors_name_line_and_column() {
+        let error_at = |text: &str| {
+            let error = NameTable::read(text.as_bytes(), &Limits::default()).unwrap_err();
+            (error.line, error.column)
+        };
+        assert_eq!(
+            error_at("# t\r\nname,joint,pose,marker\r\nT1,x,0,A\r\n"),
+            (3, Some(2))
+        );
+        assert_eq!(error_at("name,joint,pose\nT1,1,0\n"), (1, None));
+        assert_eq!(error_at("T1,1,0,A\nT1,1,1,A\n"), (2, Some(1)));
+        assert_eq!(error_at("T1,1,0,A\nT2,1,0,A\n"), (2, None));
+        assert_eq!(error_at("T1,1,0\n"), (1, Some(4)));
+    }
+
+    #[test]
+    fn no_damaged_input_panics() {
+        let naming = Naming::Rule(rule("J{joint}_P{pose}_{marker}"));
+        let list = "# c\nName;X [mm];Y;Z\nJ1_P0_A;1,5;2;3\n\"J1_P1_A\";4;5;6\n";
+        for bytes in damaged_copies(list.as_bytes(), 5000) {
+            let _ = read_point_list(&bytes, &naming, LengthUnit::Millimetre, &Limits::default());
+            let _ = NameTable::read(&bytes, &Limits::default());
+        }
+        let table = "name,joint,pose,marker\nT1,2,0,A\n\"T,2\",2,1,B\n";
+        for bytes in damaged_copies(table.as_bytes(), 3000) {
+            let _ = NameTable::read(&bytes, &Limits::default());
+        }
+        for pattern in ["J{joint}_P{pose}_{marker}", "{marker}{{}}_{pose}}{joint"] {
+            for bytes in damaged_copies(pattern.as_bytes(), 2000) {
+                if let Ok(rule) = String::from_utf8_lossy(&bytes).parse::<NamingRule>() {
+                    let _ = rule.place("J1_P2_A");
+                    let _ = rule.place("");
+                }
+            }
+        }
+    }
+}
