@@ -329,10 +329,16 @@ fn the_study_writes_its_tables_plots_and_findings() {
         "summary.csv",
         "software_test.csv",
         "findings.txt",
-        "bracket.png",
-        "arc_deg.png",
     ] {
         assert!(out_dir.join(name).is_file(), "{name}");
+    }
+    // The plots come with the plots feature, and only then.
+    for name in ["bracket.png", "arc_deg.png"] {
+        assert_eq!(
+            out_dir.join(name).is_file(),
+            cfg!(feature = "plots"),
+            "{name}"
+        );
     }
     let trials = std::fs::read_to_string(out_dir.join("trials.csv")).expect("trials");
     // 2 factors (3 + 4 levels) x 3 trials x 3 estimators x 4 joints, plus the header.
@@ -368,6 +374,7 @@ fn ctrl_c_stops_a_study_without_writing_anything() {
     assert!(!out_dir.exists() || std::fs::read_dir(&out_dir).expect("dir").next().is_none());
 }
 
+#[cfg(feature = "render")]
 #[test]
 fn render_writes_a_png_and_explains_a_missing_gpu() {
     let dir = tempfile::tempdir().expect("temp dir");

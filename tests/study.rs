@@ -2,9 +2,7 @@
 
 use std::sync::atomic::AtomicBool;
 
-use axiscal::experiment::plots::{HEIGHT, WIDTH, plot_factor};
 use axiscal::experiment::study::{Factor, bracket_with_depth, run_study, software_test, summarize};
-use axiscal::solver::Method;
 use axiscal::solver::checks::{centred, cloud_singular_values, condition_number};
 
 #[test]
@@ -90,8 +88,11 @@ fn every_marker_count_level_is_a_3d_cloud() {
     }
 }
 
+#[cfg(feature = "plots")]
 #[test]
 fn study_plots_draw_every_estimator() {
+    use axiscal::experiment::plots::{HEIGHT, WIDTH, plot_factor};
+    use axiscal::solver::Method;
     let records = run_study(&[Factor::Samples], 5, 1, &|| {}, &AtomicBool::new(false))
         .expect("runs")
         .expect("not cancelled");

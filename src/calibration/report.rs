@@ -8,6 +8,24 @@ use crate::geometry::wrap_deg;
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
 use crate::solver::{AxisEstimate, SolveOptions};
 
+/// A calibration, as `solve -o` writes it.
+///
+/// ```
+/// use std::path::Path;
+/// use axiscal::calibration::report::Report;
+/// use axiscal::calibration::{CalibrationOptions, Method, calibrate};
+/// use axiscal::io::measurements::read_measurements;
+/// use axiscal::robot::load_urdf_or_bundled;
+///
+/// let data = read_measurements(Path::new("tests/data/aid810_wrist.csv")).unwrap();
+/// let model = load_urdf_or_bundled(None).unwrap();
+/// let report = calibrate(&data, Method::Ml, Some(&model), &CalibrationOptions::default()).unwrap();
+/// let json = serde_json::to_string(&report).unwrap();
+/// // The contract's names, as other tools read them.
+/// assert!(json.contains("\"base_to_measurement\"") && json.contains("\"direction_std_deg\""));
+/// let back: Report = serde_json::from_str(&json).unwrap();
+/// assert_eq!(back.axes.len(), 4);
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     pub method: String,

@@ -1,8 +1,6 @@
 //! What several commands take alike: the protocol, the figure's sources and camera, and the
 //! value parsers that check every number where it enters (finite, in its range).
 
-use std::path::PathBuf;
-
 use axiscal::Choice;
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::Protocol;
@@ -78,6 +76,7 @@ pub fn at_least_one(text: &str) -> Result<usize, String> {
 }
 
 /// A vertical field of view in degrees, between 1 and 170.
+#[cfg(feature = "render")]
 pub fn field_of_view(text: &str) -> Result<f32, String> {
     match number(text)? {
         v if v > 1.0 && v < 170.0 => Ok(v as f32),
@@ -93,6 +92,7 @@ pub fn triple(text: &str) -> Result<[f64; 3], String> {
 
 /// Three comma-separated numbers in single precision (camera positions: the renderer's own
 /// precision, so that a printed camera reads back to the same one).
+#[cfg(feature = "render")]
 pub fn triple_f32(text: &str) -> Result<[f32; 3], String> {
     let values: Vec<f32> = text
         .split(',')
@@ -106,9 +106,10 @@ pub fn triple_f32(text: &str) -> Result<[f32; 3], String> {
 }
 
 /// A ROS package folder, NAME=DIR.
-pub fn package(text: &str) -> Result<(String, PathBuf), String> {
+#[cfg(feature = "render")]
+pub fn package(text: &str) -> Result<(String, std::path::PathBuf), String> {
     match text.split_once('=') {
-        Some((name, dir)) if !name.is_empty() => Ok((name.to_string(), PathBuf::from(dir))),
+        Some((name, dir)) if !name.is_empty() => Ok((name.to_string(), dir.into())),
         _ => Err(format!("it takes NAME=DIR, not '{text}'")),
     }
 }

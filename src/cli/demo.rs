@@ -10,6 +10,12 @@ use axiscal::io::output::OwnedFolder;
 use axiscal::robot::load_urdf_or_bundled;
 use clap::Args;
 
+/// The figures' files, where the renderer is built in.
+#[cfg(feature = "render")]
+const FIGURES: &[&str] = &axiscal::figure::demo::FIGURES;
+#[cfg(not(feature = "render"))]
+const FIGURES: &[&str] = &[];
+
 #[derive(Args)]
 pub struct DemoArgs {
     /// Output folder.
@@ -25,9 +31,7 @@ pub struct DemoArgs {
 
 pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let model = load_urdf_or_bundled(None)?;
-    let mut names: Vec<String> = FILES.map(String::from).to_vec();
-    #[cfg(feature = "render")]
-    names.extend(axiscal::figure::demo::FIGURES.map(String::from));
+    let names: Vec<String> = FILES.iter().chain(FIGURES).map(|n| n.to_string()).collect();
     let mut out = OwnedFolder::open(&args.out, MANIFEST, &names, args.force)?;
     let demo = axiscal::experiment::demo::run(&model, &args.out, args.seed)?;
     #[cfg(feature = "render")]

@@ -10,8 +10,9 @@ use super::simulate::{
 use crate::geometry::{Line, angle_between};
 use crate::io::measurements::Measurements;
 use crate::robot::{Chain, aid810};
-use crate::solver::ml::{AxisCovariance, cramer_rao_bound};
-use crate::solver::{AxisEstimate, Estimator, SolveError, SolveOptions, solve};
+use crate::solver::{
+    AxisCovariance, AxisEstimate, Estimator, SolveError, SolveOptions, cramer_rao_bound, solve,
+};
 
 /// A simulated experiment: robot, where it stands, the bracket, the protocol and the camera.
 #[derive(Debug, Clone, PartialEq)]

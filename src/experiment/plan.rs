@@ -10,7 +10,7 @@ use crate::geometry::Line;
 use crate::io::markers::MarkerSet;
 use crate::robot::RobotModel;
 use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
-use crate::solver::ml::cramer_rao_bound;
+use crate::solver::cramer_rao_bound;
 
 /// A proposed experiment: one joint at a time turned from home while the camera looks.
 #[derive(Debug, Clone, PartialEq)]

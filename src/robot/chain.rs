@@ -44,6 +44,22 @@ struct Link {
 }
 
 /// A robot's kinematics, built once.
+///
+/// A planar arm of two 100 mm and 50 mm links, as a DH table:
+///
+/// ```
+/// use axiscal::robot::Chain;
+/// use axiscal::robot::dh::{DhLink, DhTable};
+///
+/// let link = |a_mm| DhLink { a_mm, b_mm: 0.0, alpha_deg: 0.0, theta_offset_deg: 0.0 };
+/// let arm = Chain::from_dh(&DhTable { links: vec![link(100.0), link(50.0)] });
+/// // Joint 1 at 90 degrees points the arm along y; the flange is 150 mm up it.
+/// let flange = arm.link_pose("flange", &[90.0, 0.0]).unwrap();
+/// assert!((flange.translation.y - 150.0).abs() < 1e-9);
+/// // Joint 2's axis is where the first link ends.
+/// let (_, axis2) = arm.axes(&[90.0, 0.0])[1];
+/// assert!((axis2.point.y - 100.0).abs() < 1e-9);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
     /// Parents before children; `links[0]` is the root.

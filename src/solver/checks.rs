@@ -134,3 +134,73 @@ pub fn median_in_place(values: &mut [f64]) -> f64 {
         0.5 * (values[n / 2 - 1] + values[n / 2])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::solver::test_support::{random_rotation, random_vector};
+
+    #[test]
+    fn cloud_condition_separates_a_bent_bracket_from_a_flat_plate() {
+        let bent: Vec<Vector3<f64>> = crate::experiment::paper::bracket()
+            .into_iter()
+            .map(|(_, p)| p)
+            .collect();
+        let s = cloud_singular_values(&centred(&bent).1);
+        assert!(s[0] >= s[1] && s[1] >= s[2] && s[2] > 0.0);
+        assert!(condition_number(&s) < 10.0, "{s:?}");
+        // 12 LEDs on a flat 150 x 150 plate, 0.1 mm out of plane.
+        let flat: Vec<Vector3<f64>> = (0..12)
+            .map(|i| {
+                Vector3::new(
+                    (i % 4) as f64 * 50.0,
+                    (i / 4) as f64 * 75.0,
+                    if i % 2 == 0 { 0.1 } else { -0.1 },
+                )
+            })
+            .collect();
+        assert!(condition_number(&cloud_singular_values(&centred(&flat).1)) > 100.0);
+        // Singular values of a cube's corners (side 2) centred: each sqrt(8).
+        let cube: Vec<Vector3<f64>> = (0..8)
+            .map(|i| {
+                Vector3::new(
+                    (i & 1) as f64 * 2.0 - 1.0,
+                    ((i >> 1) & 1) as f64 * 2.0 - 1.0,
+                    ((i >> 2) & 1) as f64 * 2.0 - 1.0,
+                )
+            })
+            .collect();
+        for v in cloud_singular_values(&cube) {
+            assert!((v - 8f64.sqrt()).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn rigidity_check_names_the_swapped_markers() {
+        let mut rng = ChaCha8Rng::seed_from_u64(20);
+        let markers: Vec<Vector3<f64>> = (0..6).map(|_| random_vector(&mut rng, 100.0)).collect();
+        let mut poses: Vec<Vec<Option<Vector3<f64>>>> = (0..7)
+            .map(|_| {
+                let r = random_rotation(&mut rng);
+                let t = random_vector(&mut rng, 500.0);
+                markers
+                    .iter()
+                    .map(|m| Some(r * m + t + random_vector(&mut rng, 0.05)))
+                    .collect()
+            })
+            .collect();
+        let clean = rigidity_check(&poses, 8.0);
+        assert!(clean.violations.is_empty(), "{clean:?}");
+        assert!(clean.noise_mm > 0.0 && clean.noise_mm < 0.2);
+        poses[4].swap(1, 3);
+        poses[2][5] = None;
+        let report = rigidity_check(&poses, 8.0);
+        assert_eq!(report.violations.len(), 1, "{report:?}");
+        assert_eq!(report.violations[0].pose_index, 4);
+        assert_eq!(report.violations[0].markers, vec![1, 3]);
+    }
+}

@@ -80,3 +80,57 @@ fn apply_reflector(v: &[f64], vnorm2: f64, y: &mut [f64]) {
         *yi -= scale * vi;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{DMatrix, DVector, Vector3};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::solver::test_support::random_vector;
+
+    #[test]
+    fn householder_least_squares_matches_svd() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for m in [3usize, 4, 5, 12, 40] {
+            for _ in 0..20 {
+                let rows: Vec<Vector3<f64>> =
+                    (0..m).map(|_| random_vector(&mut rng, 100.0)).collect();
+                let b: Vec<f64> = (0..m).map(|_| rng.random_range(-50.0..50.0)).collect();
+                let qr = ThinQr::new(&rows).expect("m >= 3");
+                let mut rhs = b.clone();
+                let x = qr.solve_in_place(&mut rhs).expect("full rank");
+                let a = DMatrix::from_fn(m, 3, |i, j| rows[i][j]);
+                // nalgebra's own Householder QR as the reference.
+                let decomposition = a.clone().qr();
+                let mut qtb = DVector::from_vec(b.clone());
+                decomposition.q_tr_mul(&mut qtb);
+                let reference = decomposition
+                    .r()
+                    .solve_upper_triangular(&qtb.rows(0, 3).into_owned())
+                    .expect("full rank");
+                // And the defining property: the residual is orthogonal to the columns of A.
+                let residual = &a * DVector::from_column_slice(x.as_slice()) - DVector::from_vec(b);
+                assert!(
+                    (a.transpose() * residual).amax() < 1e-9,
+                    "normal equations violated"
+                );
+                for i in 0..3 {
+                    assert!(
+                        (x[i] - reference[i]).abs() <= 1e-12 * (1.0 + reference[i].abs()),
+                        "m={m}: {x} vs {reference}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn householder_needs_three_rows_and_full_rank() {
+        assert!(ThinQr::new(&[Vector3::x(), Vector3::y()]).is_none());
+        let rank_two = [Vector3::x(), Vector3::y(), Vector3::x() + Vector3::y()];
+        let qr = ThinQr::new(&rank_two).expect("three rows");
+        assert!(qr.solve_in_place(&mut [1.0, 2.0, 3.0]).is_none());
+    }
+}

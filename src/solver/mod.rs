@@ -1,20 +1,27 @@
 //! The numeric core: marker measurements in, joint axes out (nalgebra, f64, no GPU types).
+//!
+//! [`solve`] runs an [`Estimator`] over every joint; [`Method`] names the three this crate
+//! offers. The paper's steps are public one by one ([`lsq`], [`polar`], [`rotation`],
+//! [`per_pose`], [`checks`]) so that each can be run and measured alone; the
+//! maximum-likelihood fit is internal, with its [`cramer_rao_bound`] public for planning.
 
 pub mod checks;
 mod delta;
 mod error;
 mod estimator;
 pub mod lsq;
-pub mod ml;
+mod ml;
 pub mod per_pose;
 pub mod polar;
 pub mod rotation;
+#[cfg(test)]
+mod test_support;
 
 use nalgebra::{Matrix3, Vector3};
 
 pub use error::{JointProblem, SolveError};
 pub use estimator::Method;
-pub use ml::{AxisCovariance, MlOptions, RobustLoss};
+pub use ml::{AxisCovariance, MlOptions, RobustLoss, cramer_rao_bound};
 pub use per_pose::RotationEstimator;
 
 use crate::geometry::rotation_about;
@@ -147,6 +154,28 @@ pub enum Estimator {
 }
 
 /// Solves every joint in the file.
+///
+/// Noise-free data give the true axis to rounding:
+///
+/// ```
+/// use axiscal::experiment::montecarlo::{Scenario, axis_errors};
+/// use axiscal::experiment::simulate::Noise;
+/// use axiscal::solver::{Estimator, MlOptions, SolveOptions, solve};
+///
+/// let exact = Scenario {
+///     noise: Noise { sigma_mm: 0.0, samples: 1 },
+///     ..Scenario::paper()
+/// };
+/// let axes = solve(
+///     &exact.measure(1),
+///     Estimator::MaximumLikelihood(MlOptions::default()),
+///     &SolveOptions::default(),
+/// )
+/// .unwrap();
+/// for error in axis_errors(&axes, &exact.true_axes()) {
+///     assert!(error.direction_deg < 1e-7 && error.point_mm < 1e-6);
+/// }
+/// ```
 pub fn solve(
     measurements: &Measurements,
     estimator: Estimator,

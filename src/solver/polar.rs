@@ -77,3 +77,90 @@ pub fn polar_decomposition(q: &Matrix3<f64>) -> Option<Polar> {
         iterations,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix3, Rotation3, Vector3};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::solver::test_support::{random_matrix, random_rotation};
+
+    #[test]
+    fn higham_polar_factor_agrees_with_svd_to_1e14() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let mut worst: f64 = 0.0;
+        let mut most_iterations = 0;
+        for trial in 0..500 {
+            let mut q = random_matrix(&mut rng);
+            if trial % 5 == 0 {
+                // Near-orthogonal, like the paper's least-squares estimates.
+                q = random_rotation(&mut rng).into_inner() + random_matrix(&mut rng) * 1e-3;
+            }
+            let polar = polar_decomposition(&q).expect("nonsingular");
+            let svd = q.svd(true, true);
+            let reference = svd.u.expect("u") * svd.v_t.expect("v_t");
+            worst = worst.max((polar.orthogonal - reference).abs().max());
+            most_iterations = most_iterations.max(polar.iterations);
+            // Q = O U with U symmetric positive definite.
+            assert!((polar.orthogonal * polar.symmetric - q).abs().max() < 1e-12);
+            assert!(polar.symmetric.symmetric_eigenvalues().min() > 0.0);
+            assert!(
+                (polar.orthogonal.transpose() * polar.orthogonal - Matrix3::identity())
+                    .abs()
+                    .max()
+                    < 1e-14
+            );
+        }
+        assert!(
+            worst < 1e-14,
+            "largest deviation from the SVD polar factor: {worst:e}"
+        );
+        assert!(most_iterations <= 10, "{most_iterations} iterations");
+    }
+
+    #[test]
+    fn higham_converges_fast_on_ill_conditioned_matrices() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        for exponent in [4, 8, 12, 15] {
+            let u = random_rotation(&mut rng).into_inner();
+            let v = random_rotation(&mut rng).into_inner();
+            let s = Matrix3::from_diagonal(&Vector3::new(1.0, 0.5, 10f64.powi(-exponent)));
+            let polar = polar_decomposition(&(u * s * v)).expect("nonsingular");
+            assert!(
+                polar.iterations <= 12,
+                "cond 1e{exponent}: {} iterations",
+                polar.iterations
+            );
+            assert!((polar.orthogonal - u * v).abs().max() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn polar_of_a_rotation_is_itself_with_zero_error() {
+        let mut rng = ChaCha8Rng::seed_from_u64(14);
+        let r = random_rotation(&mut rng).into_inner();
+        let polar = polar_decomposition(&r).expect("nonsingular");
+        assert!((polar.orthogonal - r).abs().max() < 1e-15);
+        assert!(polar.max_error() < 1e-15);
+        assert!(polar.is_rotation());
+        // A reflection is orthogonal too, but not a rotation.
+        let mirror = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0)) * r;
+        assert!(
+            !polar_decomposition(&mirror)
+                .expect("nonsingular")
+                .is_rotation()
+        );
+        assert!(polar_decomposition(&Matrix3::zeros()).is_none());
+        assert!(polar_decomposition(&Matrix3::from_element(f64::NAN)).is_none());
+    }
+
+    #[test]
+    fn polar_error_of_a_scaled_rotation_is_the_scale() {
+        // Q = 1.02 R: O = R, U = 1.02 I, E = 0.02 I.
+        let r = Rotation3::from_euler_angles(0.3, -0.2, 1.1).into_inner();
+        let polar = polar_decomposition(&(r * 1.02)).expect("nonsingular");
+        assert!((polar.max_error() - 0.02).abs() < 1e-14);
+    }
+}

@@ -47,3 +47,60 @@ pub fn axis_angle(o: &Matrix3<f64>) -> Option<AxisAngle> {
     }
     Some(AxisAngle { axis, angle })
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::solver::test_support::random_vector;
+
+    #[test]
+    fn vect_of_a_rotation_is_axis_times_sine() {
+        let axis = Vector3::new(1.0, -2.0, 0.5).normalize();
+        let phi = 0.7;
+        let r = Rotation3::from_axis_angle(&Unit::new_normalize(axis), phi).into_inner();
+        assert!((vect(&r) - axis * phi.sin()).norm() < 1e-15);
+        assert!((r.trace() - (1.0 + 2.0 * phi.cos())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn axis_and_angle_are_accurate_from_tiny_angles_to_180_degrees() {
+        let mut rng = ChaCha8Rng::seed_from_u64(15);
+        let pi = std::f64::consts::PI;
+        for phi in [
+            1e-9,
+            1e-6,
+            1e-3,
+            0.1,
+            1.0,
+            pi / 2.0,
+            2.0,
+            3.0,
+            pi - 1e-4,
+            pi - 1e-8,
+            pi,
+        ] {
+            for _ in 0..50 {
+                let axis = random_vector(&mut rng, 1.0).normalize();
+                let r = Rotation3::from_axis_angle(&Unit::new_normalize(axis), phi).into_inner();
+                let got = axis_angle(&r).expect("not the identity");
+                assert!(
+                    (got.angle - phi).abs() <= 4e-16 * phi.max(1.0) * 8.0,
+                    "phi {phi}: angle {}",
+                    got.angle
+                );
+                // At exactly 180 degrees +e and -e are the same rotation.
+                let error = if phi == pi {
+                    (got.axis - axis).norm().min((got.axis + axis).norm())
+                } else {
+                    (got.axis - axis).norm()
+                };
+                assert!(error < 1e-9, "phi {phi}: axis error {error:e}");
+            }
+        }
+        assert!(axis_angle(&Matrix3::identity()).is_none());
+    }
+}

@@ -487,3 +487,6 @@ fn summarize_samples(joint: &JointMeasurements) -> SampleSummary {
         missing_samples,
     }
 }
+
+#[cfg(test)]
+mod tests;
