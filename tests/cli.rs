@@ -1,7 +1,9 @@
 //! The command line as a user runs it: real files in, real files out, clear errors.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
+
+mod common;
 
 fn axiscal(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_axiscal"))
@@ -16,7 +18,7 @@ fn text(bytes: &[u8]) -> String {
 }
 
 fn bundled() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/aid810_wrist.csv")
+    common::bundled_csv()
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The calibrated URDF reproduces the measured axes and keeps everything else.
 
-use std::path::Path;
+mod common;
 
 use axiscal::calibration::calibrated_urdf;
 use axiscal::calibration::{CalibrationOptions, Method, calibrate};
@@ -9,9 +9,7 @@ use axiscal::io::measurements::read_measurements;
 use axiscal::robot::load_urdf;
 use nalgebra::{Matrix4, Point3, Vector3};
 
-fn root(path: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
+use common::repo as root;
 
 #[test]
 fn the_exported_model_puts_its_joints_on_the_measured_axes() {

@@ -2,6 +2,8 @@
 
 use std::path::Path;
 
+mod common;
+
 use axiscal::io::InputError;
 use axiscal::io::measurements::{Measurements, parse_measurements, read_measurements};
 
@@ -239,8 +241,7 @@ fn a_missing_file_is_a_clear_error() {
 
 #[test]
 fn the_bundled_measurements_parse() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/aid810_wrist.csv");
-    let m = read_measurements(&path).expect("bundled data are valid");
+    let m = read_measurements(&common::bundled_csv()).expect("bundled data are valid");
     assert_eq!(
         m.joints.iter().map(|j| j.joint).collect::<Vec<_>>(),
         vec![3, 4, 5, 6]

@@ -1,21 +1,13 @@
 //! The renderer on lavapipe: real frames, checked by content.
 
-use std::sync::OnceLock;
-
 mod common;
 
 use axiscal::figure::scene::{
     Camera, Geometry, Layer, LegendEntry, Primitive, Scene, Shading, along,
 };
-use axiscal::render::{Image, Renderer};
+use axiscal::render::Image;
+use common::{renderer, repo};
 use glam::{Mat4, Vec3};
-
-/// One device per test process, shared by every test (they may run in parallel).
-fn renderer() -> &'static Renderer {
-    static RENDERER: OnceLock<Renderer> = OnceLock::new();
-    RENDERER
-        .get_or_init(|| Renderer::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)"))
-}
 
 fn srgb(linear: f32) -> u8 {
     let c = if linear <= 0.0031308 {
@@ -272,11 +264,9 @@ fn every_primitive_triangle_is_wound_outward() {
 #[test]
 fn one_pose_keeps_its_markers_and_everything_else() {
     use axiscal::figure::sources::{SourcePaths, Sources};
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let model = axiscal::robot::load_urdf(&root.join("models/motoman_aid810.urdf")).expect("model");
+    let model = axiscal::robot::load_urdf(&repo("models/motoman_aid810.urdf")).expect("model");
     let measurements =
-        axiscal::io::measurements::read_measurements(&root.join("tests/data/aid810_wrist.csv"))
-            .expect("data");
+        axiscal::io::measurements::read_measurements(&common::bundled_csv()).expect("data");
     let report = axiscal::calibration::calibrate(
         &measurements,
         axiscal::calibration::Method::Kabsch,
@@ -289,7 +279,7 @@ fn one_pose_keeps_its_markers_and_everything_else() {
     std::fs::write(&path, serde_json::to_string(&report).expect("json")).expect("write");
     let sources = Sources::load(&SourcePaths {
         report: Some(dir.path().to_path_buf()),
-        measurements: Some(root.join("tests/data/aid810_wrist.csv")),
+        measurements: Some(common::bundled_csv()),
         ..Default::default()
     })
     .expect("loads a folder with a report.json");

@@ -1,10 +1,10 @@
 //! Every WGSL file in shaders/ parses and validates with naga, as wgpu will see it.
 
-use std::path::Path;
+mod common;
 
 #[test]
 fn every_shader_validates() {
-    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let folder = common::repo("shaders");
     let mut checked = 0;
     for entry in std::fs::read_dir(&folder).expect("shaders/ exists") {
         let path = entry.expect("entry").path();
