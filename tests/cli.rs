@@ -428,3 +428,49 @@ fn render_writes_a_png_and_explains_a_missing_gpu() {
         text(&out.stderr)
     );
 }
+
+/// A partial result exits 2, writes the report of the joints that were solved and lists the
+/// failed ones; usage errors exit 1, help 0.
+#[test]
+fn exit_codes_tell_a_partial_result_from_bad_input() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let data = dir.path().join("one_sample.csv");
+    let report = dir.path().join("report.json");
+    let path = |p: &PathBuf| p.to_str().expect("utf-8").to_string();
+    let simulated = axiscal(&[
+        "simulate",
+        "--samples",
+        "1",
+        "--seed",
+        "7",
+        "-o",
+        &path(&data),
+    ]);
+    assert!(simulated.status.success(), "{}", text(&simulated.stderr));
+    let out = axiscal(&[
+        "solve",
+        &path(&data),
+        "--method",
+        "paper",
+        "-o",
+        &path(&report),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("could not be calibrated"));
+    assert!(text(&out.stderr).contains("--max-polar-error"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("written")).expect("json");
+    let failed = json["failed_joints"].as_array().expect("failed_joints");
+    assert!(!failed.is_empty());
+    assert_eq!(
+        failed.len() + json["axes"].as_array().expect("axes").len(),
+        4,
+        "every joint solved or listed"
+    );
+    assert_eq!(axiscal(&["solve", "--no-such-flag"]).status.code(), Some(1));
+    assert_eq!(
+        axiscal(&["solve", "--sigma", "-1", "x.csv"]).status.code(),
+        Some(1)
+    );
+    assert_eq!(axiscal(&["--help"]).status.code(), Some(0));
+}

@@ -13,10 +13,10 @@ use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
 use crate::robot::{
     RobotError, RobotModel, calibrated_robot, calibrated_urdf_text, fit_measurement_from_base,
 };
-use crate::solver::{MlOptions, SolveError, SolveOptions, solve};
+use crate::solver::{MlOptions, SolveError, SolveOptions, solve_each};
 use report::{
-    AxisReport, BaseFitResidual, DhReport, NominalReport, Report, ReportOptions, dh_difference,
-    rows_of,
+    AxisReport, BaseFitResidual, DhReport, FailedJointReport, NominalReport, Report, ReportOptions,
+    dh_difference, rows_of,
 };
 
 pub use crate::solver::Method;
@@ -79,7 +79,9 @@ pub fn home_configuration(
 }
 
 /// Calibrates every joint in `measurements` and builds the report; with a `model`, its
-/// nominal DH table and the robot base fitted into the measurement frame come with it.
+/// nominal DH table and the robot base fitted into the measurement frame come with it. A
+/// joint that cannot be solved is listed in `failed_joints` while the others are reported;
+/// only when no joint can be solved is it an error.
 ///
 /// ```
 /// use std::path::Path;
@@ -100,7 +102,17 @@ pub fn calibrate(
     model: Option<&RobotModel>,
     options: &CalibrationOptions,
 ) -> Result<Report, CalibrationError> {
-    let axes = solve(measurements, method.estimator(options.ml), &options.solve)?;
+    let (axes, failed): (Vec<_>, Vec<_>) =
+        solve_each(measurements, method.estimator(options.ml), &options.solve)
+            .into_iter()
+            .partition(Result::is_ok);
+    let axes: Vec<_> = axes.into_iter().filter_map(Result::ok).collect();
+    let failed: Vec<SolveError> = failed.into_iter().filter_map(Result::err).collect();
+    if axes.is_empty()
+        && let Some(first) = failed.first()
+    {
+        return Err(first.clone().into());
+    }
     let home_deg = home_configuration(measurements, model, &options.home_deg);
     let nominal_rows = model.map(|m| {
         dh_from_axes(
@@ -177,6 +189,7 @@ pub fn calibrate(
         options: ReportOptions::new(&options.solve, &options.dh),
         axes: axes.iter().map(AxisReport::from).collect(),
         dh,
+        failed_joints: failed.iter().map(FailedJointReport::from).collect(),
         nominal,
     })
 }

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::wrap_deg;
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
-use crate::solver::{AxisEstimate, SolveOptions};
+use crate::solver::{AxisEstimate, JointProblem, SolveError, SolveOptions};
 
 /// A calibration, as `solve -o` writes it.
 ///
@@ -35,6 +35,10 @@ pub struct Report {
     pub options: ReportOptions,
     pub axes: Vec<AxisReport>,
     pub dh: Vec<DhReport>,
+    /// The joints the data could not calibrate (their DH parameters are left out); empty
+    /// when every joint was solved.
+    #[serde(default)]
+    pub failed_joints: Vec<FailedJointReport>,
     /// The nominal table from `--model`, when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nominal: Option<NominalReport>,
@@ -104,6 +108,38 @@ pub struct PoseReport {
     pub markers: usize,
     /// This pose's own axis estimate e_k (before averaging).
     pub direction: [f64; 3],
+}
+
+/// A joint that could not be calibrated, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedJointReport {
+    pub joint: u32,
+    pub reason: String,
+    pub hint: String,
+    /// Every pose's reason, where the joint failed because no pose could be used.
+    #[serde(default)]
+    pub rejected_poses: Vec<RejectedReport>,
+}
+
+impl From<&SolveError> for FailedJointReport {
+    fn from(e: &SolveError) -> Self {
+        let rejected_poses = match &e.problem {
+            JointProblem::NoUsablePose { rejected } => rejected
+                .iter()
+                .map(|r| RejectedReport {
+                    pose: r.pose,
+                    reason: r.reason.clone(),
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        FailedJointReport {
+            joint: e.joint,
+            reason: e.problem.message(),
+            hint: e.problem.hint().to_string(),
+            rejected_poses,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -89,6 +89,13 @@ pub fn report_text(report: &Report) -> String {
             );
         }
     }
+    for failed in &report.failed_joints {
+        let _ = writeln!(
+            out,
+            "\njoint {}: not calibrated: {}\n  hint: {}",
+            failed.joint, failed.reason, failed.hint
+        );
+    }
     let _ = writeln!(
         out,
         "\nDenavit-Hartenberg parameters (* = not determined by the measured axes)"

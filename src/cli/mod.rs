@@ -61,8 +61,10 @@ enum Command {
     Plan(plan::PlanArgs),
 }
 
-/// Exit codes: bad input (usage errors included) is 1; an interrupted run 130.
+/// Exit codes: bad input (usage errors included) is 1; a partial result (a joint could not
+/// be solved, the others are written) 2; an interrupted run 130.
 const BAD_INPUT: u8 = 1;
+pub const PARTIAL: u8 = 2;
 pub const INTERRUPTED: u8 = 130;
 
 /// Parses the command line and runs the command.

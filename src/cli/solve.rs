@@ -121,5 +121,27 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
         load_urdf(path).context("the calibrated URDF does not read back")?;
         println!("calibrated URDF written to {}", path.display());
     }
-    Ok(ExitCode::SUCCESS)
+    if report.failed_joints.is_empty() {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        let joints: Vec<String> = report
+            .failed_joints
+            .iter()
+            .map(|f| f.joint.to_string())
+            .collect();
+        eprintln!(
+            "warning: joint(s) {} could not be calibrated (see above); the report holds the others",
+            joints.join(", ")
+        );
+        if report
+            .failed_joints
+            .iter()
+            .any(|f| !f.rejected_poses.is_empty())
+        {
+            eprintln!(
+                "  hint: the limits named there are --max-polar-error, --min-rotation-deg and --max-condition"
+            );
+        }
+        Ok(ExitCode::from(super::PARTIAL))
+    }
 }

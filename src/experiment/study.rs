@@ -20,7 +20,7 @@ use crate::solver::checks::centred;
 use crate::solver::lsq::ThinQr;
 use crate::solver::per_pose::least_squares_map;
 use crate::solver::polar::polar_decomposition;
-use crate::solver::{Method, MlOptions, SolveOptions, solve};
+use crate::solver::{AxisEstimate, Method, MlOptions, SolveOptions, solve_each};
 
 /// What a study varies, one at a time, from the paper's experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -253,9 +253,22 @@ pub fn run_study(
                     alpha_error_deg: None,
                     failure: None,
                 };
-                match solve(&data, method.estimator(MlOptions::default()), &options) {
-                    Err(e) => out.extend(truth.iter().map(|(joint, _)| {
-                        TrialRecord {
+                // Each joint on its own: one joint's failure leaves the others' errors.
+                let results = solve_each(&data, method.estimator(MlOptions::default()), &options);
+                let axes: Vec<AxisEstimate> = results
+                    .iter()
+                    .filter_map(|r| r.as_ref().ok())
+                    .cloned()
+                    .collect();
+                let lines: Vec<(u32, Line)> = axes
+                    .iter()
+                    .map(|a| (a.joint, Line::new(a.point, a.direction)))
+                    .collect();
+                let estimated_dh = dh_rows(&lines, &nominal);
+                let errors = axis_errors(&axes, &truth);
+                for result in &results {
+                    match result {
+                        Err(e) => out.push(TrialRecord {
                             failure: Some(
                                 e.problem
                                     .message()
@@ -263,16 +276,12 @@ pub fn run_study(
                                     .collect::<Vec<_>>()
                                     .join(" "),
                             ),
-                            ..record(*joint)
-                        }
-                    })),
-                    Ok(axes) => {
-                        let lines: Vec<(u32, Line)> = axes
-                            .iter()
-                            .map(|a| (a.joint, Line::new(a.point, a.direction)))
-                            .collect();
-                        let estimated_dh = dh_rows(&lines, &nominal);
-                        for error in axis_errors(&axes, &truth) {
+                            ..record(e.joint)
+                        }),
+                        Ok(axis) => {
+                            let Some(error) = errors.iter().find(|e| e.joint == axis.joint) else {
+                                continue;
+                            };
                             let row = estimated_dh.iter().find(|r| r.joint == error.joint);
                             let want = nominal.iter().find(|r| r.joint == error.joint);
                             let diff = |got: Option<f64>, want: Option<f64>| {

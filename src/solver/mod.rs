@@ -153,7 +153,8 @@ pub enum Estimator {
     MaximumLikelihood(MlOptions),
 }
 
-/// Solves every joint in the file.
+/// Solves every joint in the file; the first joint that cannot be solved fails it all
+/// ([`solve_each`] keeps the joints that could be solved).
 ///
 /// Noise-free data give the true axis to rounding:
 ///
@@ -181,40 +182,58 @@ pub fn solve(
     estimator: Estimator,
     options: &SolveOptions,
 ) -> Result<Vec<AxisEstimate>, SolveError> {
-    match estimator {
-        Estimator::PerPose(rotation) => measurements
-            .joints
-            .iter()
-            .map(|joint| {
-                let names = &measurements.marker_names;
-                let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
-                if !options.uncertainties {
-                    return Ok(estimate);
-                }
-                let sigma = match options.sigma_mm {
-                    Some(sigma) => Some((sigma, false)),
-                    None => solve_joint_ml(joint, names, options, &MlOptions::default())
-                        .ok()
-                        .and_then(|ml| ml.uncertainty)
-                        .map(|u| (u.sigma_mm, true)),
-                };
-                estimate.uncertainty = sigma.and_then(|(sigma_mm, sigma_estimated)| {
-                    delta::per_pose_covariance(joint, names, rotation, options, &estimate, sigma_mm)
-                        .map(|covariance| AxisUncertainty {
-                            covariance,
-                            sigma_mm,
-                            sigma_estimated,
-                        })
-                });
-                Ok(estimate)
-            })
-            .collect(),
-        Estimator::MaximumLikelihood(ml) => measurements
-            .joints
-            .iter()
-            .map(|joint| solve_joint_ml(joint, &measurements.marker_names, options, &ml))
-            .collect(),
+    solve_each(measurements, estimator, options)
+        .into_iter()
+        .collect()
+}
+
+/// Solves every joint in the file on its own: one joint's bad data leave the others' axes.
+pub fn solve_each(
+    measurements: &Measurements,
+    estimator: Estimator,
+    options: &SolveOptions,
+) -> Vec<Result<AxisEstimate, SolveError>> {
+    let names = &measurements.marker_names;
+    measurements
+        .joints
+        .iter()
+        .map(|joint| match estimator {
+            Estimator::PerPose(rotation) => {
+                solve_joint_per_pose_with_uncertainty(joint, names, rotation, options)
+            }
+            Estimator::MaximumLikelihood(ml) => solve_joint_ml(joint, names, options, &ml),
+        })
+        .collect()
+}
+
+/// One joint through a per-pose estimator, with its delta-method covariance when asked for.
+fn solve_joint_per_pose_with_uncertainty(
+    joint: &JointMeasurements,
+    names: &[String],
+    rotation: RotationEstimator,
+    options: &SolveOptions,
+) -> Result<AxisEstimate, SolveError> {
+    let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
+    if !options.uncertainties {
+        return Ok(estimate);
     }
+    let sigma = match options.sigma_mm {
+        Some(sigma) => Some((sigma, false)),
+        None => solve_joint_ml(joint, names, options, &MlOptions::default())
+            .ok()
+            .and_then(|ml| ml.uncertainty)
+            .map(|u| (u.sigma_mm, true)),
+    };
+    estimate.uncertainty = sigma.and_then(|(sigma_mm, sigma_estimated)| {
+        delta::per_pose_covariance(joint, names, rotation, options, &estimate, sigma_mm).map(
+            |covariance| AxisUncertainty {
+                covariance,
+                sigma_mm,
+                sigma_estimated,
+            },
+        )
+    });
+    Ok(estimate)
 }
 
 /// With a robust loss, observations whose residual exceeds this many standard deviations are
