@@ -70,6 +70,7 @@ fn occlusions_leave_markers_out_and_outliers_are_displaced() {
         occlusion: 0.2,
         outlier_rate: 0.05,
         outlier_mm: 20.0,
+        ..Disturbances::default()
     };
     let base = paper::measurement_from_base();
     let rows = simulate(

@@ -87,6 +87,29 @@ pub struct AxisReport {
     /// weight the loss gave them.
     #[serde(default)]
     pub outliers: Vec<OutlierReport>,
+    /// The fitted angles against the commanded ones (ml with commanded angles only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain: Option<GainReport>,
+}
+
+/// How far a joint turns for what it is commanded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GainReport {
+    /// Fitted over commanded angle (1 for a perfect encoder), and its standard deviation.
+    pub scale: f64,
+    pub scale_std: f64,
+    /// `scale - 1`: 0.003 is a joint that turns 0.3% more than commanded.
+    pub error: f64,
+    /// Whether the error is beyond 3 standard deviations.
+    pub significant: bool,
+    pub residuals: Vec<PoseAngleResidual>,
+}
+
+/// A pose's fitted angle minus the scaled commanded one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseAngleResidual {
+    pub pose: u32,
+    pub residual_deg: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -307,6 +330,17 @@ impl From<&AxisEstimate> for AxisReport {
                     weight: o.weight,
                 })
                 .collect(),
+            gain: axis.gain.as_ref().map(|g| GainReport {
+                scale: g.scale,
+                scale_std: g.scale_std,
+                error: g.scale - 1.0,
+                significant: g.significant,
+                residuals: g
+                    .residuals_deg
+                    .iter()
+                    .map(|&(pose, residual_deg)| PoseAngleResidual { pose, residual_deg })
+                    .collect(),
+            }),
         }
     }
 }

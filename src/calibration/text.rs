@@ -56,6 +56,20 @@ pub fn report_text(report: &Report) -> String {
                 }
             );
         }
+        if let Some(gain) = &axis.gain {
+            let _ = writeln!(
+                out,
+                "  gain: measured/commanded angle {:.5} +-{:.5} (error {:+.3}%{})",
+                gain.scale,
+                gain.scale_std,
+                gain.error * 100.0,
+                if gain.significant {
+                    ", significant"
+                } else {
+                    ", not significant"
+                }
+            );
+        }
         for outlier in &axis.outliers {
             let _ = writeln!(
                 out,

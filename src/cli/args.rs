@@ -58,6 +58,14 @@ pub fn probability(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A joint's scale error as a fraction, within +-10%.
+pub fn gain_error(text: &str) -> Result<f64, String> {
+    match number(text)? {
+        v if v.abs() <= 0.1 => Ok(v),
+        v => Err(format!("it is a fraction within -0.1 and 0.1, not {v}")),
+    }
+}
+
 /// A non-zero step.
 pub fn non_zero(text: &str) -> Result<f64, String> {
     match number(text)? {

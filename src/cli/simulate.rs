@@ -15,7 +15,9 @@ use axiscal::robot::{Chain, aid810, load_urdf};
 use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-use super::args::{ProtocolArgs, at_least_one, finite, non_negative, probability, triple};
+use super::args::{
+    ProtocolArgs, at_least_one, finite, gain_error, non_negative, probability, triple,
+};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum SimulatedRobot {
@@ -82,6 +84,10 @@ pub struct SimulateArgs {
     /// How far an outlier is displaced, mm.
     #[arg(long, default_value_t = 20.0, value_parser = finite)]
     outlier_mm: f64,
+    /// Every turned joint turns this fraction more than commanded (0.003: 0.3%), an encoder's
+    /// scale error; the file keeps the commanded angles.
+    #[arg(long, default_value_t = 0.0, value_parser = gain_error)]
+    gain_error: f64,
     /// Decimals written per coordinate.
     #[arg(long, default_value_t = 4)]
     decimals: usize,
@@ -162,6 +168,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         occlusion: args.occlusion,
         outlier_rate: args.outliers,
         outlier_mm: args.outlier_mm,
+        gain_error: args.gain_error,
     };
     let rows = simulate(
         &robot,

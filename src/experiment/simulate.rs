@@ -39,6 +39,9 @@ pub struct Disturbances {
     pub outlier_rate: f64,
     /// ... displaced this far in a random direction, mm.
     pub outlier_mm: f64,
+    /// Every measured joint turns this fraction more than commanded (an encoder's scale
+    /// error); the files keep the commanded angles.
+    pub gain_error: f64,
 }
 
 /// A robot as the simulator sees it: its kinematics and the link the markers are mounted on.
@@ -126,7 +129,8 @@ pub fn simulate(
             let mut q: Vec<f64> = (0..n)
                 .map(|i| protocol.home_deg.get(i).copied().unwrap_or(0.0))
                 .collect();
-            q[index] += pose as f64 * protocol.step_deg;
+            let commanded = q[index] + pose as f64 * protocol.step_deg;
+            q[index] += pose as f64 * protocol.step_deg * (1.0 + disturbances.gain_error);
             let mount = measurement_from_base * robot.mount_pose(&q);
             for (marker, (_, local)) in markers.iter().enumerate() {
                 let truth = mount * Point3::from(*local);
@@ -147,7 +151,7 @@ pub fn simulate(
                         pose: pose as u32,
                         marker,
                         sample: sample as u32,
-                        angle_deg: q[index],
+                        angle_deg: commanded,
                         position: (!occluded).then_some(position),
                     });
                 }

@@ -97,6 +97,8 @@ pub struct MlFit {
     /// Residual degrees of freedom: coordinates observed minus unknowns.
     pub dof: usize,
     pub covariance: AxisCovariance,
+    /// The covariance of the angles of poses 1..n, rad^2.
+    pub angle_covariance: DMatrix<f64>,
     pub iterations: usize,
 }
 
@@ -361,7 +363,8 @@ pub fn fit_axis(
             None => (0.0, true),
         },
     };
-    let covariance = axis_covariance(&state, observations, &weights, sigma_mm)?;
+    let (covariance, angle_covariance) =
+        global_covariance(&state, observations, &weights, sigma_mm)?;
     let point = state.s - state.e * state.s.dot(&state.e);
     let rotations = state.rotations();
     let residuals = observations
@@ -372,6 +375,7 @@ pub fn fit_axis(
         direction: state.e,
         point,
         covariance,
+        angle_covariance,
         angles: state.angles,
         markers: state.markers,
         residuals,
@@ -428,15 +432,32 @@ fn axis_covariance(
     weights: &[f64],
     sigma_mm: f64,
 ) -> Option<AxisCovariance> {
+    global_covariance(state, observations, weights, sigma_mm).map(|(axis, _)| axis)
+}
+
+/// The covariance of the axis (as [`axis_covariance`]) and of the angles of poses 1..n
+/// (rad^2), from one inverse of the reduced normal equations.
+fn global_covariance(
+    state: &State,
+    observations: &[Observation],
+    weights: &[f64],
+    sigma_mm: f64,
+) -> Option<(AxisCovariance, DMatrix<f64>)> {
     let reduced = reduced_system(state, observations, weights, 0.0);
-    let inverse = reduced.schur.cholesky()?.inverse();
-    let at_s = Matrix4::from_fn(|i, j| inverse[(i, j)]) * (sigma_mm * sigma_mm);
+    let inverse = reduced.schur.cholesky()?.inverse() * (sigma_mm * sigma_mm);
+    let at_s = Matrix4::from_fn(|i, j| inverse[(i, j)]);
     let t = -state.s.dot(&state.e);
     let mut shift = Matrix4::identity();
     shift[(2, 0)] = t;
     shift[(3, 1)] = t;
-    Some(AxisCovariance {
-        basis: normal_basis(&state.e),
-        covariance: shift * at_s * shift.transpose(),
-    })
+    let angles = inverse
+        .view((4, 4), (inverse.nrows() - 4, inverse.ncols() - 4))
+        .into_owned();
+    Some((
+        AxisCovariance {
+            basis: normal_basis(&state.e),
+            covariance: shift * at_s * shift.transpose(),
+        },
+        angles,
+    ))
 }

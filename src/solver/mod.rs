@@ -125,6 +125,56 @@ pub struct AxisEstimate {
     pub uncertainty: Option<AxisUncertainty>,
     /// With a robust loss: observations beyond [`OUTLIER_SIGMAS`] standard deviations.
     pub outliers: Vec<Outlier>,
+    /// The measured angles against the commanded ones (maximum likelihood, with commanded
+    /// angles only).
+    pub gain: Option<JointGain>,
+}
+
+/// How far a joint turns for what it is commanded: the slope of the fitted angles over the
+/// commanded ones (1 for a perfect encoder), by generalised least squares under the fit's
+/// own covariance of the angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointGain {
+    /// Measured over commanded angle; the gain error is `scale - 1`.
+    pub scale: f64,
+    pub scale_std: f64,
+    /// Whether the scale is more than [`GAIN_SIGMAS`] standard deviations from 1.
+    pub significant: bool,
+    /// Per pose: its number, and its measured minus scale times commanded angle, degrees.
+    pub residuals_deg: Vec<(u32, f64)>,
+}
+
+/// A gain error is called significant beyond this many standard deviations (a false alarm
+/// about once in 370 joints).
+pub const GAIN_SIGMAS: f64 = 3.0;
+
+/// The gain of a joint from its fitted angles `measured` (rad, poses 1..n) with covariance
+/// `covariance` and the commanded angles `commanded` (rad, from the reference pose).
+fn joint_gain(
+    poses: &[u32],
+    measured: &[f64],
+    commanded: &[f64],
+    covariance: &nalgebra::DMatrix<f64>,
+) -> Option<JointGain> {
+    let c = nalgebra::DVector::from_column_slice(commanded);
+    let a = nalgebra::DVector::from_column_slice(measured);
+    let weighted = covariance.clone().cholesky()?.solve(&c);
+    let information = weighted.dot(&c);
+    if !(information.is_finite() && information > 0.0) {
+        return None;
+    }
+    let scale = weighted.dot(&a) / information;
+    let scale_std = information.recip().sqrt();
+    Some(JointGain {
+        scale,
+        scale_std,
+        significant: (scale - 1.0).abs() > GAIN_SIGMAS * scale_std,
+        residuals_deg: poses
+            .iter()
+            .zip(measured.iter().zip(commanded))
+            .map(|(&pose, (m, c))| (pose, (m - scale * c).to_degrees()))
+            .collect(),
+    })
 }
 
 /// How well the data determine an axis.
@@ -330,10 +380,27 @@ pub fn solve_joint_ml(
             weight: *w,
         })
         .collect();
+    let commanded: Option<Vec<f64>> = start
+        .poses
+        .iter()
+        .map(|p| p.commanded_deg.map(f64::to_radians))
+        .collect();
+    let gain = commanded
+        .filter(|c| c.iter().any(|&a| a != 0.0))
+        .and_then(|commanded| {
+            let numbers: Vec<u32> = start.poses.iter().map(|p| p.pose).collect();
+            joint_gain(
+                &numbers,
+                &fit.angles[1..],
+                &commanded,
+                &fit.angle_covariance,
+            )
+        });
     Ok(AxisEstimate {
         direction: fit.direction,
         point: fit.point,
         poses,
+        gain,
         uncertainty: Some(AxisUncertainty {
             covariance: fit.covariance,
             sigma_mm: fit.sigma_mm,

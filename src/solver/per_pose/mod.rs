@@ -436,6 +436,7 @@ pub fn solve_joint_per_pose(
         samples: summarize_samples(joint),
         uncertainty: None,
         outliers: Vec::new(),
+        gain: None,
     })
 }
 
