@@ -30,12 +30,12 @@ fn the_exported_model_puts_its_joints_on_the_measured_axes() {
 
     let nominal = report.nominal.as_ref().expect("nominal section");
     let m = nominal.measurement_from_base.expect("frame fitted");
-    let to_measurement = Matrix4::from_fn(|i, j| m[i][j]);
+    let measurement_from_base = Matrix4::from_fn(|i, j| m[i][j]);
     for (joint, line) in calibrated.chain.axes(&nominal.home_deg) {
-        let point = to_measurement
+        let point = measurement_from_base
             .transform_point(&Point3::from(line.point))
             .coords;
-        let direction = to_measurement.fixed_view::<3, 3>(0, 0) * line.direction;
+        let direction = measurement_from_base.fixed_view::<3, 3>(0, 0) * line.direction;
         match report.axes.iter().find(|a| a.joint == joint) {
             Some(measured) => {
                 let measured = Line::new(

@@ -163,9 +163,9 @@ mod figures {
             .expect("nominal")
             .measurement_from_base
             .expect("frame");
-        let to_measurement =
+        let measurement_from_base =
             glam::Mat4::from_cols_array_2d(&m.map(|row| row.map(|v| v as f32))).transpose();
-        let to_base = to_measurement.inverse();
+        let base_from_measurement = measurement_from_base.inverse();
         // The cube corner at the measurement origin, and a marker of joint 4's reference pose.
         let marker = f.measurements.joints[1].poses[0].markers[0]
             .as_ref()
@@ -175,7 +175,7 @@ mod figures {
             Vec3::ZERO,
             Vec3::new(marker.x as f32, marker.y as f32, marker.z as f32),
         ] {
-            let p = to_base.transform_point3(point_mm) * 1e-3;
+            let p = base_from_measurement.transform_point3(point_mm) * 1e-3;
             let (x, y) = camera.project(p, w, h, radius).expect("in view");
             let pixel = image.pixel(x.round() as u32, y.round() as u32);
             assert!(
