@@ -1,6 +1,8 @@
 //! URDF mesh visuals: STL, OBJ and COLLADA files found through relative, file:// and
 //! package:// names, drawn where they are; missing and broken files are warnings.
 
+mod common;
+
 use axiscal::figure::framing::{View, frame_camera};
 use axiscal::figure::meshes::MeshError;
 use axiscal::figure::meshes::MeshLibrary;
@@ -8,6 +10,7 @@ use axiscal::figure::scene::{Geometry, Layer};
 use axiscal::figure::{FigureInputs, Warning, build};
 use axiscal::render::Renderer;
 use axiscal::robot::load_urdf;
+use common::renderer;
 use glam::Vec3;
 
 /// A binary STL of the axis-aligned box [lo, hi], 12 triangles.
@@ -274,4 +277,184 @@ fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
         "the links are drawn"
     );
     println!("300 mesh files loaded and drawn in {:?}", started.elapsed());
+}
+
+#[test]
+fn a_mesh_scaled_beyond_reason_is_a_warning_and_the_robot_is_still_framed() {
+    // A slip of the URDF's author (scale="1e30 1e30 1e30"): before, the camera framed the
+    // 1e30 m box, the robot shrank to nothing and the figure came out empty, with exit 0.
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(
+        dir.path().join("box.stl"),
+        stl_box([-0.1, -0.1, -0.1], [0.1, 0.1, 0.1]),
+    )
+    .expect("stl");
+    let huge = r#"<link name="huge"><visual><origin xyz="0.5 0 0" rpy="0 0 0"/><geometry><mesh filename="box.stl" scale="1e30 1e30 1e30"/></geometry></visual></link>"#;
+    let urdf = dir.path().join("robot.urdf");
+    std::fs::write(
+        &urdf,
+        format!(
+            r#"<robot name="slip">{}{huge}<joint name="j" type="revolute"><parent link="base"/><child link="huge"/>
+               <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+            visual("base", "box.stl", "0 0 0")
+        ),
+    )
+    .expect("urdf");
+    let model = load_urdf(&urdf).expect("loads");
+    let library = MeshLibrary::new(&urdf, &[], None);
+    let (scene, warnings) = build(&FigureInputs {
+        model: &model,
+        report: None,
+        measurements: None,
+        cube: None,
+        meshes: Some(&library),
+        q_deg: vec![0.0],
+        exaggerate: 1.0,
+    });
+    assert!(
+        matches!(warnings.as_slice(), [Warning::VisualOutlier { link, .. }] if link == "huge"),
+        "{warnings:#?}"
+    );
+    assert!(warnings[0].to_string().contains("framed without it"));
+    let scene = scene.filtered(&[Layer::Robot]);
+    let camera = frame_camera(&scene, View::Iso, &Layer::ALL, 35.0, 4.0 / 3.0);
+    assert!(
+        camera.eye.distance(camera.target) < 5.0,
+        "framed by the robot: {camera:?}"
+    );
+    let image = renderer()
+        .render(&scene, &camera, 400, 300)
+        .expect("renders");
+    let radius = axiscal::render::scene_radius(&scene, &camera);
+    let (x, y) = camera
+        .project(Vec3::ZERO, 400, 300, radius)
+        .expect("in view");
+    let p = image.pixel(x as u32, y as u32);
+    assert!(
+        p[0] > 100 && p[1] < 60 && p[2] < 60,
+        "the red base at ({x}, {y}): {p:?}"
+    );
+}
+
+#[test]
+fn a_mesh_name_that_is_a_folder_says_so() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::create_dir_all(dir.path().join("meshes/arm.stl")).expect("dir");
+    let urdf = dir.path().join("robot.urdf");
+    let library = MeshLibrary::new(&urdf, &[], None);
+    let error = library.mesh("meshes/arm.stl").expect_err("a folder");
+    assert!(matches!(error, MeshError::IsAFolder { .. }), "{error:?}");
+    assert!(
+        error.to_string().ends_with("is a folder, not a mesh file"),
+        "{error}"
+    );
+}
+
+#[test]
+fn ros2_install_prefixes_are_searched_after_ros_package_path() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let install = dir.path().join("install");
+    let ros1 = dir.path().join("ros1");
+    for root in [
+        install.join("share/arm_description"),
+        ros1.join("arm_description"),
+    ] {
+        std::fs::create_dir_all(root.join("meshes")).expect("dir");
+    }
+    std::fs::create_dir_all(install.join("share/gripper")).expect("dir");
+    let urdf = dir.path().join("robot.urdf");
+    let ament = format!("/nonexistent:{}", install.display());
+    let library = MeshLibrary::new(&urdf, &[], Some(ros1.to_str().expect("utf-8")))
+        .with_ament_prefix_path(Some(&ament));
+    assert_eq!(
+        library
+            .resolve("package://arm_description/meshes/a.stl")
+            .expect("resolves"),
+        ros1.join("arm_description/meshes/a.stl"),
+        "ROS_PACKAGE_PATH first"
+    );
+    assert_eq!(
+        library
+            .resolve("package:///gripper/g.dae")
+            .expect("resolves"),
+        install.join("share/gripper/g.dae"),
+        "then PREFIX/share/NAME, also with three slashes"
+    );
+    assert!(matches!(
+        library.resolve("package://elsewhere/x.stl"),
+        Err(MeshError::UnknownPackage { package }) if package == "elsewhere"
+    ));
+}
+
+#[test]
+fn a_file_part_without_triangles_is_a_warning() {
+    // A COLLADA file of two parts, the second only lines: it draws nothing, and the figure
+    // says so (mesh-loader keeps the part, without faces).
+    let dir = tempfile::tempdir().expect("temp dir");
+    let lines = DAE
+        .replace("\"tri", "\"edge")
+        .replace("#tri", "#edge")
+        .replace(
+            r##"<triangles count="1"><input semantic="VERTEX" source="#edge-vertices" offset="0"/><p>0 1 2</p></triangles>"##,
+            r##"<lines count="1"><input semantic="VERTEX" source="#edge-vertices" offset="0"/><p>0 1</p></lines>"##,
+        );
+    let geometry = |text: &str| {
+        let start = text.find("<geometry ").expect("geometry");
+        let end = text.find("</geometry>").expect("geometry") + "</geometry>".len();
+        text[start..end].to_string()
+    };
+    let two = DAE
+        .replace(
+            "</geometry>\n",
+            &format!("</geometry>\n{}\n", geometry(&lines)),
+        )
+        .replace(
+            r##"<instance_geometry url="#tri"/>"##,
+            r##"<instance_geometry url="#tri"/><instance_geometry url="#edge"/>"##,
+        );
+    std::fs::write(dir.path().join("two.dae"), two).expect("dae");
+    std::fs::write(dir.path().join("empty.stl"), [0u8; 84]).expect("stl");
+    let urdf = dir.path().join("robot.urdf");
+    std::fs::write(
+        &urdf,
+        format!(
+            r#"<robot name="r">{}<link name="tip"/><joint name="j" type="revolute"><parent link="base"/><child link="tip"/>
+               <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+            visual("base", "two.dae", "0 0 0")
+        ),
+    )
+    .expect("urdf");
+    let library = MeshLibrary::new(&urdf, &[], None);
+    let loaded = library.mesh("two.dae").expect("loads");
+    assert_eq!((loaded.parts, loaded.empty_parts), (2, 1));
+    assert_eq!(loaded.mesh.indices.len(), 3);
+    let model = load_urdf(&urdf).expect("loads");
+    let (_, warnings) = build(&FigureInputs {
+        model: &model,
+        report: None,
+        measurements: None,
+        cube: None,
+        meshes: Some(&library),
+        q_deg: vec![0.0],
+        exaggerate: 1.0,
+    });
+    assert!(
+        matches!(
+            warnings.as_slice(),
+            [Warning::MeshPartsEmpty {
+                empty: 1,
+                parts: 2,
+                ..
+            }]
+        ),
+        "{warnings:#?}"
+    );
+    assert!(
+        warnings[0]
+            .to_string()
+            .contains("1 of its 2 parts have no triangles")
+    );
+    // A file with no triangles at all is not drawn: a placeholder and a warning.
+    let empty = library.mesh("empty.stl").expect_err("no triangles");
+    assert!(matches!(empty, MeshError::NoTriangles { .. }), "{empty:?}");
 }

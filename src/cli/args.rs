@@ -85,6 +85,20 @@ pub fn field_of_view(text: &str) -> Result<f32, String> {
     }
 }
 
+/// A scale of the calibrated axes' deviations, within the figure's bounds (the viewer's keys
+/// stop at the same ones).
+pub fn exaggeration(text: &str) -> Result<f64, String> {
+    let range = axiscal::figure::EXAGGERATION;
+    match number(text)? {
+        v if range.contains(&v) => Ok(v),
+        v => Err(format!(
+            "it must be within {} to {} (1 is true size), not {v}",
+            range.start(),
+            range.end()
+        )),
+    }
+}
+
 /// Three comma-separated numbers.
 pub fn triple(text: &str) -> Result<[f64; 3], String> {
     let values: Vec<f64> = text.split(',').map(number).collect::<Result<_, _>>()?;

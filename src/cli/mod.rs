@@ -126,6 +126,10 @@ fn flag_hint(error: &anyhow::Error) -> Option<String> {
             _ => None,
         };
     }
+    #[cfg(feature = "render")]
+    if let Some(hint) = figure_hint(error) {
+        return Some(hint);
+    }
     match error.downcast_ref::<OutputError>() {
         Some(OutputError::Exists { .. }) => Some("pass --force to overwrite it".to_string()),
         Some(OutputError::NotOurs { .. }) => {
@@ -137,6 +141,33 @@ fn flag_hint(error: &anyhow::Error) -> Option<String> {
             }
             _ => None,
         },
+    }
+}
+
+/// Which flag to try, for a figure's errors (from `render`, or through the viewer's).
+#[cfg(feature = "render")]
+fn figure_hint(error: &anyhow::Error) -> Option<String> {
+    use axiscal::figure::FigureError;
+    #[cfg(feature = "viewer")]
+    let figure = error.downcast_ref::<FigureError>().or_else(|| match error
+        .downcast_ref::<axiscal::viewer::ViewerError>(
+    ) {
+        Some(axiscal::viewer::ViewerError::Figure(e)) => Some(e),
+        _ => None,
+    });
+    #[cfg(not(feature = "viewer"))]
+    let figure = error.downcast_ref::<FigureError>();
+    match figure? {
+        FigureError::JointCount { .. } => {
+            Some("--q-deg takes one angle per joint, in degrees, in that order".to_string())
+        }
+        FigureError::CameraAtTarget { .. } => {
+            Some("--eye and --target must be different points".to_string())
+        }
+        FigureError::CameraNotFinite { .. } => Some(
+            "give --eye and --target as finite points (metres) within a few kilometres".to_string(),
+        ),
+        _ => None,
     }
 }
 

@@ -11,7 +11,7 @@ use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::render::Renderer;
 use clap::Args;
 
-use super::args::{choice, field_of_view, finite, package, positive, triple_f32};
+use super::args::{choice, exaggeration, field_of_view, finite, package, triple_f32};
 use super::print_warning;
 
 /// What a figure shows and from where: shared by `render` and `view`.
@@ -55,10 +55,12 @@ pub struct SceneArgs {
     /// Vertical field of view, degrees.
     #[arg(long, default_value_t = 35.0, value_parser = field_of_view)]
     pub fov: f32,
-    /// Scale each calibrated axis' deviation from its nominal axis by this (the legend says so).
-    #[arg(long, default_value_t = 1.0, value_parser = positive)]
+    /// Scale each calibrated axis' deviation from its nominal axis by this, 1 to 10000 (the
+    /// legend says so).
+    #[arg(long, default_value_t = 1.0, value_parser = exaggeration)]
     pub exaggerate: f64,
-    /// Joint angles to draw the robot at (deg, joint 1 first); by default the report's home.
+    /// Joint angles to draw the robot at (deg, joint 1 first), one per joint of the model; by
+    /// default the report's home.
     /// Measured axes move with the joints; markers stay where they were measured.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
           value_parser = finite)]
@@ -75,13 +77,19 @@ impl SceneArgs {
         }
     }
 
-    /// The camera given by --eye and --target, if they are.
-    pub fn explicit_camera(&self) -> Option<Camera> {
-        Some(Camera {
-            eye: glam::Vec3::from(self.eye?),
-            target: glam::Vec3::from(self.target?),
+    /// The camera given by --eye and --target, if they are; refused if nothing can be seen
+    /// from it.
+    pub fn explicit_camera(&self) -> Result<Option<Camera>> {
+        let (Some(eye), Some(target)) = (self.eye, self.target) else {
+            return Ok(None);
+        };
+        let camera = Camera {
+            eye: glam::Vec3::from(eye),
+            target: glam::Vec3::from(target),
             fov_y_deg: self.fov,
-        })
+        };
+        camera.check()?;
+        Ok(Some(camera))
     }
 }
 
@@ -107,8 +115,12 @@ pub struct RenderArgs {
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
     refuse_overwrite([args.output.as_path()], args.force)?;
     let figure = &args.scene;
+    let explicit_camera = figure.explicit_camera()?;
     let sources = Sources::load(&figure.paths())?;
-    let q_deg = figure.q_deg.clone().unwrap_or_else(|| sources.home_deg());
+    let q_deg = match &figure.q_deg {
+        Some(q) => sources.joint_angles(q)?,
+        None => sources.home_deg(),
+    };
     let (scene, warnings) = sources.scene(&q_deg, figure.exaggerate);
     for warning in &warnings {
         print_warning(warning);
@@ -120,7 +132,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     if args.transparent {
         scene.background.w = 0.0;
     }
-    let camera = figure.explicit_camera().unwrap_or_else(|| {
+    let camera = explicit_camera.unwrap_or_else(|| {
         frame_camera(
             &scene,
             figure.camera,
@@ -129,6 +141,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             args.width as f32 / args.height as f32,
         )
     });
+    // A framed camera too: an empty PNG and exit 0 is worse than a clear refusal.
+    camera.check()?;
     let renderer = Renderer::new()?;
     let image = renderer.render(&scene, &camera, args.width, args.height)?;
     write_atomic(&args.output, &image.to_png()?, args.force)?;

@@ -58,6 +58,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         );
     }
     let figure = &args.scene;
+    let camera = figure.explicit_camera()?;
     let paths = figure.paths();
     let command_paths = paths.clone();
     axiscal::viewer::run(ViewOptions {
@@ -65,7 +66,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         layers: figure.show.clone(),
         pose: figure.pose,
         view: figure.camera,
-        camera: figure.explicit_camera(),
+        camera,
         fov: figure.fov,
         exaggerate: figure.exaggerate,
         q_deg: figure.q_deg.clone(),

@@ -2,7 +2,13 @@
 //! `file://` and relative names point, and the meshes themselves, loaded once each.
 //!
 //! urdf-rs's own `package://` expansion needs ROS and panics without it, so names are
-//! resolved here: `--package-path NAME=DIR` first, then the folders of `ROS_PACKAGE_PATH`.
+//! resolved here: the packages named explicitly first, then the folders of ROS 1's
+//! `ROS_PACKAGE_PATH`, then ROS 2's `AMENT_PREFIX_PATH` (a package lives in
+//! `PREFIX/share/NAME`), then a package folder beside the URDF. `package:///NAME/...` (three
+//! slashes, which ROS tools accept and TALOS's published URDFs use) means `package://NAME/...`.
+//!
+//! Files are loaded part by part (mesh-loader's own merge is not used: we merge here, and so
+//! see the parts a file drops).
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -16,10 +22,14 @@ use super::scene::TriangleMesh;
 pub enum MeshError {
     #[error("no mesh folder was given")]
     NoLibrary,
-    #[error("package '{package}' is not known: name its folder, or set ROS_PACKAGE_PATH")]
+    #[error(
+        "package '{package}' is not known: name its folder, or set ROS_PACKAGE_PATH or AMENT_PREFIX_PATH"
+    )]
     UnknownPackage { package: String },
     #[error("{} does not exist", path.display())]
     Missing { path: PathBuf },
+    #[error("{} is a folder, not a mesh file", path.display())]
+    IsAFolder { path: PathBuf },
     #[error("{}: the mesh parser failed on this file", path.display())]
     ParserFailed { path: PathBuf },
     #[error("{}: {message}", path.display())]
@@ -30,12 +40,35 @@ pub enum MeshError {
     BadIndex { path: PathBuf, index: u32 },
 }
 
+/// A mesh file as loaded: its triangles, and how many of its parts had none (they are not
+/// drawn, and a figure says so).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedMesh {
+    pub mesh: Arc<TriangleMesh>,
+    /// Parts of the file that gave no triangles.
+    pub empty_parts: usize,
+    /// Every part of the file.
+    pub parts: usize,
+}
+
 /// Finds and loads the mesh files of one URDF.
 pub struct MeshLibrary {
     urdf_folder: PathBuf,
     packages: Vec<(String, PathBuf)>,
     package_roots: Vec<PathBuf>,
-    loaded: RefCell<HashMap<PathBuf, Result<Arc<TriangleMesh>, MeshError>>>,
+    /// ROS 2 install prefixes: package NAME is PREFIX/share/NAME.
+    ament_prefixes: Vec<PathBuf>,
+    loaded: RefCell<HashMap<PathBuf, Result<LoadedMesh, MeshError>>>,
+}
+
+/// The non-empty folders of a colon-separated path variable.
+fn folders(value: Option<&str>) -> Vec<PathBuf> {
+    value
+        .unwrap_or("")
+        .split(':')
+        .filter(|s| !s.is_empty())
+        .map(PathBuf::from)
+        .collect()
 }
 
 impl MeshLibrary {
@@ -49,19 +82,23 @@ impl MeshLibrary {
         MeshLibrary {
             urdf_folder: urdf.parent().map(Path::to_path_buf).unwrap_or_default(),
             packages: packages.to_vec(),
-            package_roots: ros_package_path
-                .unwrap_or("")
-                .split(':')
-                .filter(|s| !s.is_empty())
-                .map(PathBuf::from)
-                .collect(),
+            package_roots: folders(ros_package_path),
+            ament_prefixes: Vec::new(),
             loaded: RefCell::new(HashMap::new()),
         }
+    }
+
+    /// Also searches ROS 2's `ament_prefix_path` (the value of AMENT_PREFIX_PATH,
+    /// colon-separated install prefixes), after the ROS_PACKAGE_PATH folders.
+    pub fn with_ament_prefix_path(mut self, ament_prefix_path: Option<&str>) -> Self {
+        self.ament_prefixes = folders(ament_prefix_path);
+        self
     }
 
     /// The file a URDF mesh name points at.
     pub fn resolve(&self, filename: &str) -> Result<PathBuf, MeshError> {
         if let Some(rest) = filename.strip_prefix("package://") {
+            let rest = rest.strip_prefix('/').unwrap_or(rest);
             let (package, inside) = rest.split_once('/').unwrap_or((rest, ""));
             if let Some((_, dir)) = self.packages.iter().find(|(name, _)| name == package) {
                 return Ok(dir.join(inside));
@@ -72,6 +109,12 @@ impl MeshLibrary {
                     if named && candidate.is_dir() {
                         return Ok(candidate.join(inside));
                     }
+                }
+            }
+            for prefix in &self.ament_prefixes {
+                let candidate = prefix.join("share").join(package);
+                if candidate.is_dir() {
+                    return Ok(candidate.join(inside));
                 }
             }
             // Without ROS, descriptions are often shipped as a folder: the package may sit beside
@@ -99,7 +142,7 @@ impl MeshLibrary {
     }
 
     /// The mesh a URDF names, loaded once; the error says what is wrong with it.
-    pub fn mesh(&self, filename: &str) -> Result<Arc<TriangleMesh>, MeshError> {
+    pub fn mesh(&self, filename: &str) -> Result<LoadedMesh, MeshError> {
         let path = self.resolve(filename)?;
         if let Some(done) = self.loaded.borrow().get(&path) {
             return done.clone();
@@ -111,28 +154,45 @@ impl MeshLibrary {
 }
 
 /// Loads one mesh file as a single triangle mesh with per-vertex normals.
-fn load(path: &Path) -> Result<Arc<TriangleMesh>, MeshError> {
+fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
+    if path.is_dir() {
+        return Err(MeshError::IsAFolder {
+            path: path.to_path_buf(),
+        });
+    }
     if !path.is_file() {
         return Err(MeshError::Missing {
             path: path.to_path_buf(),
         });
     }
-    // A broken file must give a warning, never take the program down.
-    let scene =
-        std::panic::catch_unwind(|| mesh_loader::Loader::default().merge_meshes(true).load(path))
-            .map_err(|_| MeshError::ParserFailed {
-                path: path.to_path_buf(),
-            })?
-            .map_err(|e| MeshError::Unreadable {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            })?;
+    // A broken file must give a warning, never take the program down. The parts are merged
+    // below, with a running vertex offset: loaded unmerged, the empty ones can be counted.
+    let scene = std::panic::catch_unwind(|| mesh_loader::Loader::default().load(path))
+        .map_err(|_| MeshError::ParserFailed {
+            path: path.to_path_buf(),
+        })?
+        .map_err(|e| MeshError::Unreadable {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
     let mut mesh = TriangleMesh {
         positions: Vec::new(),
         normals: Vec::new(),
         indices: Vec::new(),
     };
     for part in &scene.meshes {
+        // Checked before the normals are computed from the faces: a file's indices are input.
+        if let Some(&index) = part
+            .faces
+            .iter()
+            .flatten()
+            .find(|&&i| i as usize >= part.vertices.len())
+        {
+            return Err(MeshError::BadIndex {
+                path: path.to_path_buf(),
+                index,
+            });
+        }
         let base = mesh.positions.len() as u32;
         mesh.positions.extend(part.vertices.iter().copied());
         // Files may carry no normals, or zero ones (STL writers often leave them out).
@@ -161,20 +221,15 @@ fn load(path: &Path) -> Result<Arc<TriangleMesh>, MeshError> {
         mesh.indices
             .extend(part.faces.iter().flatten().map(|i| base + i));
     }
+    let empty_parts = scene.meshes.iter().filter(|m| m.faces.is_empty()).count();
     if mesh.indices.is_empty() {
         return Err(MeshError::NoTriangles {
             path: path.to_path_buf(),
         });
     }
-    if let Some(&index) = mesh
-        .indices
-        .iter()
-        .find(|&&i| i as usize >= mesh.positions.len())
-    {
-        return Err(MeshError::BadIndex {
-            path: path.to_path_buf(),
-            index,
-        });
-    }
-    Ok(Arc::new(mesh))
+    Ok(LoadedMesh {
+        mesh: Arc::new(mesh),
+        empty_parts,
+        parts: scene.meshes.len(),
+    })
 }

@@ -31,7 +31,12 @@ use crate::robot::RobotModel;
 use meshes::{MeshError, MeshLibrary};
 use scene::{Layer, Scene};
 
-/// Why a figure's files could not be loaded.
+/// The scale a calibrated axis' deviation from its nominal one may be drawn at: 1 is true
+/// size; beyond 10000 a tenth of a millimetre is drawn a metre off, and the axes leave the
+/// figure. The command line refuses, and the viewer's keys stop at, these bounds.
+pub const EXAGGERATION: std::ops::RangeInclusive<f64> = 1.0..=1e4;
+
+/// Why a figure's files could not be loaded, or its camera cannot draw it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FigureError {
     #[error(transparent)]
@@ -45,6 +50,22 @@ pub enum FigureError {
         path.display()
     )]
     FolderWithoutReport { path: PathBuf },
+    #[error(
+        "{given} joint angles for a model with {} joints; it takes one per joint, in this order: {}",
+        joints.len(),
+        joints.join(", ")
+    )]
+    JointCount { given: usize, joints: Vec<String> },
+    #[error("the camera's eye is at its target ({}, {}, {}): it looks in no direction", point[0], point[1], point[2])]
+    CameraAtTarget { point: [f32; 3] },
+    #[error(
+        "the camera is not finite (eye {eye:?}, target {target:?}, field of view {fov_y_deg} deg): nothing can be drawn from it"
+    )]
+    CameraNotFinite {
+        eye: [f32; 3],
+        target: [f32; 3],
+        fov_y_deg: f32,
+    },
 }
 
 /// Something a figure could not draw; it is drawn without it.
@@ -57,6 +78,24 @@ pub enum Warning {
         link: String,
         filename: String,
         reason: MeshError,
+    },
+    #[error(
+        "link '{link}': mesh '{filename}': {empty} of its {parts} parts have no triangles and are not drawn"
+    )]
+    MeshPartsEmpty {
+        link: String,
+        filename: String,
+        empty: usize,
+        parts: usize,
+    },
+    #[error(
+        "link '{link}': its visual spans {size_m:.3e} m and leaves the {reach_m:.0} m box around the robot's links: \
+         the figure is framed without it (is its mesh scale right?)"
+    )]
+    VisualOutlier {
+        link: String,
+        size_m: f32,
+        reach_m: f32,
     },
     #[error(
         "the report of {measurements} has no base_to_measurement (it was solved without the nominal model): its axes and markers are not drawn"

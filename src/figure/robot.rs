@@ -40,10 +40,12 @@ pub fn add_visuals(
     layer: Layer,
 ) -> Vec<Warning> {
     let mut warnings = Vec::new();
+    let reach = links_reach(robot, link_pose);
     for link in &robot.links {
         let Some(pose) = link_pose(&link.name) else {
             continue;
         };
+        let first_item = scene.items.len();
         for visual in &link.visual {
             let placed = to_mat4(&(pose * pose_to_isometry(&visual.origin)));
             let colour = visual_colour(robot, visual);
@@ -86,7 +88,17 @@ pub fn add_visuals(
                         .ok_or(MeshError::NoLibrary)
                         .and_then(|library| library.mesh(filename));
                     match loaded {
-                        Ok(mesh) => add(Geometry::Mesh(mesh), Mat4::from_scale(scale)),
+                        Ok(loaded) => {
+                            if loaded.empty_parts > 0 {
+                                warnings.push(Warning::MeshPartsEmpty {
+                                    link: link.name.clone(),
+                                    filename: filename.clone(),
+                                    empty: loaded.empty_parts,
+                                    parts: loaded.parts,
+                                });
+                            }
+                            add(Geometry::Mesh(loaded.mesh), Mat4::from_scale(scale))
+                        }
                         Err(reason) => {
                             warnings.push(Warning::MeshNotDrawn {
                                 link: link.name.clone(),
@@ -99,6 +111,60 @@ pub fn add_visuals(
                 }
             }
         }
+        if let Some(warning) = unframe_outliers(scene, first_item, reach, &link.name) {
+            warnings.push(warning);
+        }
     }
     warnings
+}
+
+/// How far from the links' frames a visual may reach before it is taken for a mistake (a
+/// mesh scale of 1e30): ten times what the link frames span, and at least 10 m.
+fn links_reach(
+    robot: &urdf_rs::Robot,
+    link_pose: &dyn Fn(&str) -> Option<Isometry3<f64>>,
+) -> (Vec3, Vec3) {
+    let origins: Vec<Vec3> = robot
+        .links
+        .iter()
+        .filter_map(|l| link_pose(&l.name))
+        .map(|pose| to_mat4(&pose).w_axis.truncate())
+        .collect();
+    let lo = origins.iter().copied().fold(Vec3::INFINITY, Vec3::min);
+    let hi = origins.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max);
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (
+            Vec3::splat(-OUTLIER_MIN_REACH_M),
+            Vec3::splat(OUTLIER_MIN_REACH_M),
+        );
+    }
+    let margin = ((hi - lo).length() * 10.0).max(OUTLIER_MIN_REACH_M);
+    (lo - Vec3::splat(margin), hi + Vec3::splat(margin))
+}
+
+/// The least reach of [`links_reach`], metres.
+const OUTLIER_MIN_REACH_M: f32 = 10.0;
+
+/// Keeps the items of one link's visuals (from `first_item` on) out of the camera's framing
+/// when they reach beyond `reach`, and says so.
+fn unframe_outliers(
+    scene: &mut Scene,
+    first_item: usize,
+    (lo, hi): (Vec3, Vec3),
+    link: &str,
+) -> Option<Warning> {
+    let mut outlier = None;
+    for item in scene.items.iter_mut().skip(first_item) {
+        let (a, b) = item.bounds();
+        let inside = a.is_finite() && b.is_finite() && a.cmpge(lo).all() && b.cmple(hi).all();
+        if !inside {
+            item.framed = false;
+            outlier = Some(outlier.unwrap_or(0.0f32).max((b - a).length()));
+        }
+    }
+    outlier.map(|size| Warning::VisualOutlier {
+        link: link.to_string(),
+        size_m: size,
+        reach_m: (hi - lo).length(),
+    })
 }

@@ -134,6 +134,37 @@ pub struct Item {
     /// The measurement pose (0 first) a marker item belongs to, so that one pose can be shown
     /// alone; `None` for everything else.
     pub pose: Option<usize>,
+    /// Whether cameras frame it. False for an outlier (a visual scaled by 1e30) that would
+    /// otherwise push the camera so far out that nothing else is seen.
+    pub framed: bool,
+}
+
+impl Item {
+    /// The item's bounding box in the world (corners of its transformed unit shape or mesh).
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let corners: Vec<Vec3> = match &self.geometry {
+            Geometry::Mesh(mesh) => mesh.positions.iter().map(|p| Vec3::from(*p)).collect(),
+            Geometry::Primitive(p) => {
+                let (lo, hi) = p.extent();
+                (0..8)
+                    .map(|i| {
+                        Vec3::new(
+                            if i & 1 == 0 { lo.x } else { hi.x },
+                            if i & 2 == 0 { lo.y } else { hi.y },
+                            if i & 4 == 0 { lo.z } else { hi.z },
+                        )
+                    })
+                    .collect()
+            }
+        };
+        corners.into_iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), c| {
+                let p = self.transform.transform_point3(c);
+                (lo.min(p), hi.max(p))
+            },
+        )
+    }
 }
 
 /// Text at a world point (drawn in screen space, offset a little up and right of it), shown
@@ -165,6 +196,32 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// Refuses a camera nothing can be drawn from: one not finite (its direction and distance
+    /// included, which overflow for eyes near f32's limits), or one whose eye is within a
+    /// micrometre of its target (no direction to look in). Either gave an empty image.
+    pub fn check(&self) -> Result<(), super::FigureError> {
+        let distance = (self.target - self.eye).length();
+        let finite = self.eye.is_finite()
+            && self.target.is_finite()
+            && distance.is_finite()
+            && self.fov_y_deg.is_finite()
+            && self.fov_y_deg > 0.0
+            && self.fov_y_deg < 180.0;
+        if !finite {
+            return Err(super::FigureError::CameraNotFinite {
+                eye: self.eye.to_array(),
+                target: self.target.to_array(),
+                fov_y_deg: self.fov_y_deg,
+            });
+        }
+        if distance < 1e-6 {
+            return Err(super::FigureError::CameraAtTarget {
+                point: self.target.to_array(),
+            });
+        }
+        Ok(())
+    }
+
     fn up(&self) -> Vec3 {
         let forward = (self.target - self.eye).normalize_or_zero();
         // Looking straight down or up: let +y be up on screen instead of z.
@@ -256,6 +313,7 @@ impl Scene {
             shading,
             layer,
             pose: None,
+            framed: true,
         });
     }
 
@@ -323,33 +381,18 @@ impl Scene {
         self.keeping(|i| layers.contains(&i.layer), labels, legend)
     }
 
-    /// The bounding box of the items on `layers` (corners of their transformed unit shapes).
+    /// The bounding box of the framed items on `layers`.
     pub fn bounds(&self, layers: &[Layer]) -> Option<(Vec3, Vec3)> {
-        let mut lo = Vec3::splat(f32::INFINITY);
-        let mut hi = Vec3::splat(f32::NEG_INFINITY);
-        for item in self.items.iter().filter(|i| layers.contains(&i.layer)) {
-            let corners: Vec<Vec3> = match &item.geometry {
-                Geometry::Mesh(mesh) => mesh.positions.iter().map(|p| Vec3::from(*p)).collect(),
-                Geometry::Primitive(p) => {
-                    let (lo, hi) = p.extent();
-                    (0..8)
-                        .map(|i| {
-                            Vec3::new(
-                                if i & 1 == 0 { lo.x } else { hi.x },
-                                if i & 2 == 0 { lo.y } else { hi.y },
-                                if i & 4 == 0 { lo.z } else { hi.z },
-                            )
-                        })
-                        .collect()
-                }
-            };
-            for c in corners {
-                let p = item.transform.transform_point3(c);
-                lo = lo.min(p);
-                hi = hi.max(p);
-            }
-        }
-        lo.is_finite().then_some((lo, hi))
+        let (lo, hi) = self
+            .items
+            .iter()
+            .filter(|i| i.framed && layers.contains(&i.layer))
+            .map(Item::bounds)
+            .fold(
+                (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
+            );
+        (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
     }
 }
 

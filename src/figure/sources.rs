@@ -80,7 +80,8 @@ impl Sources {
             &model.source,
             &paths.packages,
             std::env::var("ROS_PACKAGE_PATH").ok().as_deref(),
-        );
+        )
+        .with_ament_prefix_path(std::env::var("AMENT_PREFIX_PATH").ok().as_deref());
         Ok(Sources {
             model,
             report,
@@ -90,6 +91,20 @@ impl Sources {
             report_path,
             measurements_path,
         })
+    }
+
+    /// The joint angles a user gave (deg, joint 1 first), refused unless there is exactly one
+    /// per joint of the model: a wrong count is a slip (another robot's configuration), and
+    /// padding or dropping would draw a pose nobody asked for.
+    pub fn joint_angles(&self, angles: &[f64]) -> Result<Vec<f64>, FigureError> {
+        let joints = self.model.chain.joints();
+        if angles.len() != joints.len() {
+            return Err(FigureError::JointCount {
+                given: angles.len(),
+                joints: joints.iter().map(|j| j.name.clone()).collect(),
+            });
+        }
+        Ok(angles.to_vec())
     }
 
     /// `angles` (deg, joint 1 first) as one angle per joint of the model: missing ones 0,

@@ -34,6 +34,27 @@ use text::Atlas;
 /// lavapipe offers 1 or 4 samples.
 pub const SAMPLES: u32 = 4;
 
+/// The environment variable a program sets, before any thread starts and before its first
+/// Vulkan instance, so that a run where nothing is wrong prints no `error:` line.
+///
+/// Mesa's device-select layer (an implicit Vulkan layer, on by default) connects to Wayland
+/// whenever the instance enables `VK_KHR_wayland_surface`, which wgpu always does, even
+/// offscreen. Without an absolute `XDG_RUNTIME_DIR` libwayland then prints
+/// `error: XDG_RUNTIME_DIR is invalid or not set in the environment.` (twice a run on lavapipe)
+/// and the connection fails anyway. In exactly that case the layer is skipped with
+/// `NODEVICE_SELECT=1`: it could not have reached Wayland, and the adapter is still chosen by
+/// wgpu. Nothing is changed when the user set `NODEVICE_SELECT` or chose a device through the
+/// layer (`MESA_VK_DEVICE_SELECT`). No Vulkan or wgpu setting skips one implicit layer without
+/// the environment, hence a variable; `env` reads the environment (a map in tests).
+pub fn quiet_device_select(
+    env: impl Fn(&str) -> Option<std::ffi::OsString>,
+) -> Option<(&'static str, &'static str)> {
+    let wayland_reachable =
+        env("XDG_RUNTIME_DIR").is_some_and(|dir| std::path::Path::new(&dir).is_absolute());
+    let user_chose = env("NODEVICE_SELECT").is_some() || env("MESA_VK_DEVICE_SELECT").is_some();
+    (!wayland_reachable && !user_chose).then_some(("NODEVICE_SELECT", "1"))
+}
+
 /// Why a frame could not be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RenderError {
@@ -87,6 +108,8 @@ pub struct Renderer {
 
 impl Renderer {
     /// Opens the first Vulkan adapter (on these machines: lavapipe) and builds the pipelines.
+    /// A program applies [`quiet_device_select`] before the first call (the `axiscal` binary
+    /// does, first thing in `main`), or Mesa may print a spurious `error:` line.
     pub fn new() -> Result<Self, RenderError> {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
@@ -379,4 +402,33 @@ pub fn scene_radius(scene: &Scene, camera: &Camera) -> f32 {
                 .max((hi - lo).length() * 0.5)
         })
         .max(0.01)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quiet_device_select;
+
+    fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<std::ffi::OsString> + 'a {
+        move |name| vars.iter().find(|(n, _)| *n == name).map(|(_, v)| v.into())
+    }
+
+    #[test]
+    fn device_select_is_skipped_only_where_it_cannot_reach_wayland_and_nobody_chose() {
+        let skip = Some(("NODEVICE_SELECT", "1"));
+        assert_eq!(quiet_device_select(env(&[])), skip);
+        assert_eq!(quiet_device_select(env(&[("XDG_RUNTIME_DIR", "")])), skip);
+        assert_eq!(
+            quiet_device_select(env(&[("XDG_RUNTIME_DIR", "run/me")])),
+            skip
+        );
+        assert_eq!(
+            quiet_device_select(env(&[("XDG_RUNTIME_DIR", "/run/user/1000")])),
+            None
+        );
+        assert_eq!(quiet_device_select(env(&[("NODEVICE_SELECT", "0")])), None);
+        assert_eq!(
+            quiet_device_select(env(&[("MESA_VK_DEVICE_SELECT", "10de:2684")])),
+            None
+        );
+    }
 }

@@ -5,6 +5,7 @@
 
 use glam::Vec3;
 
+use crate::figure::EXAGGERATION;
 use crate::figure::framing::View;
 use crate::figure::scene::{Camera, Layer};
 
@@ -285,9 +286,9 @@ impl ViewState {
         Effect::Redraw
     }
 
-    /// Deviations scaled by `factor`, kept between 1 (true) and 10000.
+    /// Deviations scaled by `factor`, kept within [`EXAGGERATION`] (1 is true size).
     fn exaggerated(&mut self, factor: f64) -> Effect {
-        let next = (self.exaggerate * factor).clamp(1.0, 1e4);
+        let next = (self.exaggerate * factor).clamp(*EXAGGERATION.start(), *EXAGGERATION.end());
         if next == self.exaggerate {
             return Effect::None;
         }

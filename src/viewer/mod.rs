@@ -100,6 +100,9 @@ pub fn run(options: ViewOptions) -> Result<(), ViewerError> {
     check_display()?;
     // Input errors before any window opens.
     let sources = Sources::load(&options.paths)?;
+    if let Some(q) = &options.q_deg {
+        sources.joint_angles(q)?;
+    }
     let event_loop = EventLoop::new().map_err(|e| ViewerError::Display {
         message: e.to_string(),
         display: std::env::var("DISPLAY").unwrap_or_default(),

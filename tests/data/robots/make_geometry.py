@@ -19,6 +19,10 @@ solid of an STL):
   area             surface area
   surface_points   centres of the part's 8 largest triangles: points ON the part's surface,
                    where a render must show that part unless something is in front of it
+  spread_points    centres of 24 triangles spread over the part in document order (every
+                   k-th of the triangles at least as large as the part's median one): more
+                   points on its surface, from all of it, not only where its largest
+                   triangles are (tests/published_meshes.rs probes them)
 and the same box, centroid and triangle count over the whole file.
 
 Usage:  python3 make_geometry.py            (from anywhere; files are relative to this folder)
@@ -42,6 +46,7 @@ FILES = [
 ]
 
 SURFACE_POINTS = 8
+SPREAD_POINTS = 24
 
 
 def summary(tris):
@@ -50,6 +55,8 @@ def summary(tris):
     cross = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
     areas = 0.5 * np.linalg.norm(cross, axis=1)
     largest = np.argsort(-areas, kind="stable")[:SURFACE_POINTS]
+    large = np.flatnonzero(areas >= np.median(areas))
+    spread = large[np.linspace(0, len(large) - 1, min(SPREAD_POINTS, len(large))).astype(int)]
     return {
         "triangles": int(len(tris)),
         "bbox_min": corners.min(axis=0).tolist(),
@@ -57,6 +64,7 @@ def summary(tris):
         "centroid": corners.mean(axis=0).tolist(),
         "area": float(areas.sum()),
         "surface_points": tris[largest].mean(axis=1).tolist(),
+        "spread_points": tris[spread].mean(axis=1).tolist(),
     }
 
 

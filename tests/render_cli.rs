@@ -1,0 +1,115 @@
+//! `axiscal render` as a user types it: negative numbers as values, slips refused with what
+//! to give instead, and no `error:` line when nothing is wrong.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn axiscal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// `axiscal render` of the bundled robot at 160 x 120 into `png`, with `args`.
+fn render(png: &Path, args: &[&str]) -> Output {
+    let png = png.to_str().expect("utf-8");
+    let mut all = vec!["render", "--width", "160", "--height", "120", "-o", png];
+    all.extend(args);
+    axiscal(&all)
+}
+
+#[test]
+fn negative_numbers_are_values() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("a.png");
+    let out = render(
+        &png,
+        &[
+            "--eye",
+            "-2,1,1",
+            "--target",
+            "0,0,1",
+            "--q-deg",
+            "-30,0,0,0,0,0",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(png.is_file());
+}
+
+#[test]
+fn joint_angles_for_another_robot_are_refused_with_the_models_joints() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("a.png");
+    let out = render(&png, &["--q-deg", "0,0,0,0,0,0,0,0,0"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("9 joint angles for a model with 6 joints")
+            && stderr.contains("joint_1, joint_2, joint_3, joint_4, joint_5, joint_6")
+            && stderr.contains("--q-deg"),
+        "{stderr}"
+    );
+    assert!(!png.exists());
+}
+
+#[test]
+fn cameras_that_see_nothing_and_huge_exaggerations_are_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("a.png");
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["--eye", "1,1,1", "--target", "1,1,1"],
+            "the camera's eye is at its target (1, 1, 1)",
+        ),
+        (
+            &["--eye", "3e38,3e38,3e38", "--target", "-3e38,-3e38,-3e38"],
+            "the camera is not finite",
+        ),
+        (
+            &["--eye", "nan,0,0", "--target", "0,0,0"],
+            "not a finite number",
+        ),
+        (&["--exaggerate", "1e12"], "within 1 to 10000"),
+        (&["--exaggerate", "0.5"], "within 1 to 10000"),
+    ];
+    for (args, says) in cases {
+        let out = render(&png, args);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+        assert!(!png.exists(), "{args:?} wrote a figure");
+    }
+    let out = render(&png, &["--exaggerate", "10000"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+#[test]
+fn a_render_where_nothing_is_wrong_prints_no_error_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("a.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(["render", "--width", "64", "--height", "48", "-o"])
+        .arg(&png)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .env_remove("MESA_VK_DEVICE_SELECT")
+        .output()
+        .expect("runs");
+    let stderr = text(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        !stderr.lines().any(|l| l.trim_start().starts_with("error")),
+        "{stderr}"
+    );
+    // Before, this printed `error: XDG_RUNTIME_DIR is invalid or not set in the environment.`
+    // twice (Mesa's device-select layer, through libwayland), as the library's own tests,
+    // which create their Vulkan instances without the binary's start-up, still do.
+}
