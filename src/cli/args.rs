@@ -87,6 +87,7 @@ pub fn field_of_view(text: &str) -> Result<f32, String> {
 
 /// A scale of the calibrated axes' deviations, within the figure's bounds (the viewer's keys
 /// stop at the same ones).
+#[cfg(feature = "render")]
 pub fn exaggeration(text: &str) -> Result<f64, String> {
     let range = axiscal::figure::EXAGGERATION;
     match number(text)? {
