@@ -16,7 +16,11 @@
 //!   other parts), which are counted.
 //!
 //! The same checks are run on the old output, rebuilt from the parts as 0.1.13 merged and
-//! placed them, so that each test also shows its checks would have caught the bug.
+//! placed them, so that each test also shows its checks would have caught the bug. The
+//! rebuild is faithful: the unmerged parts of UR3's file are the same with or without the
+//! patches (its node transforms are the identity; patch 3 is STL only), its merge is
+//! 0.1.13's code, and 0.1.13 dropped Panda's node transform, a pure y + 3 mm translation,
+//! which is the shift given back. Solo's foot did not load at all.
 
 mod common;
 
