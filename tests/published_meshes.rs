@@ -20,7 +20,10 @@
 //! rebuild is faithful: the unmerged parts of UR3's file are the same with or without the
 //! patches (its node transforms are the identity; patch 3 is STL only), its merge is
 //! 0.1.13's code, and 0.1.13 dropped Panda's node transform, a pure y + 3 mm translation,
-//! which is the shift given back. Solo's foot did not load at all.
+//! which is the shift given back. Solo's foot did not load at all. Checked once against the
+//! real thing (the registry's 0.1.13 with `merge_meshes(true)`, as axiscal loaded meshes
+//! before): the same figures, to the probe and to the hundredth of a pixel, and Solo's foot
+//! "expected facet normal or endsolid".
 
 mod common;
 
