@@ -23,7 +23,7 @@
 //! which is the shift given back. Solo's foot did not load at all. Checked once against the
 //! real thing (the registry's 0.1.13 with `merge_meshes(true)`, as axiscal loaded meshes
 //! before): the same figures, to the probe and to the hundredth of a pixel, and Solo's foot
-//! "expected facet normal or endsolid".
+//! unreadable (a placeholder box drawn instead).
 
 mod common;
 

@@ -481,6 +481,8 @@ impl App {
                     message: format!("cannot open a window: {e}"),
                 })?,
         );
+        // Mesa's device-select layer is kept quiet for this instance too: the binary applies
+        // `render::quiet_device_select` before any thread starts.
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
                 Box::new(self.display.clone()),
