@@ -177,6 +177,7 @@ fn intersecting_axes_take_the_sign_of_alpha_from_the_nominal() {
             b_mm: None,
             alpha_deg: Some(alpha.signum() * 90.0),
             beta_deg: None,
+            theta_deg: None,
             a_signed_mm: Some(0.0),
             notes: Vec::new(),
         }];

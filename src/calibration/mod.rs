@@ -11,7 +11,8 @@ use crate::geometry::Line;
 use crate::io::measurements::Measurements;
 use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
 use crate::robot::{
-    RobotError, RobotModel, calibrated_robot, calibrated_urdf_text, fit_measurement_from_base,
+    RobotError, RobotModel, YamlStyle, calibrated_robot, calibrated_urdf_text, exported_robot,
+    fit_measurement_from_base, kinematics_yaml,
 };
 use crate::solver::{MlOptions, SolveError, SolveOptions, solve};
 use report::{
@@ -181,9 +182,11 @@ pub fn calibrate(
     })
 }
 
-/// The calibrated URDF for a report made with a nominal `model`: its axes, home
-/// configuration and `measurement_from_base`.
-pub fn calibrated_urdf(model: &RobotModel, report: &Report) -> Result<String, CalibrationError> {
+/// The calibrated robot for a report made with a nominal `model`, and the joints measured.
+fn calibrated(
+    model: &RobotModel,
+    report: &Report,
+) -> Result<(urdf_rs::Robot, Vec<u32>), CalibrationError> {
     let nominal = report
         .nominal
         .as_ref()
@@ -197,16 +200,49 @@ pub fn calibrated_urdf(model: &RobotModel, report: &Report) -> Result<String, Ca
         .map(|a| (a.joint, Line::new(a.point.into(), a.direction.into())))
         .collect();
     let robot = calibrated_robot(model, &nominal.home_deg, &measurement_from_base, &measured)?;
-    let joints: Vec<String> = measured.iter().map(|(j, _)| j.to_string()).collect();
+    Ok((robot, measured.iter().map(|(j, _)| *j).collect()))
+}
+
+/// Where a calibration came from, in a sentence.
+fn provenance(report: &Report, joints: &[u32], model: &RobotModel) -> String {
+    let joints: Vec<String> = joints.iter().map(u32::to_string).collect();
+    format!(
+        "Calibrated by axiscal {} (method {}) from {}: joints {} placed on their measured axes, in the base frame of {}.",
+        report.axiscal_version,
+        report.method,
+        report.measurements,
+        joints.join(", "),
+        model.source.display()
+    )
+}
+
+/// The calibrated URDF for a report made with a nominal `model`: its axes, home
+/// configuration and `measurement_from_base`. It is the model's own text with the origins of
+/// the joints that moved rewritten (see [`crate::robot::calibrated_urdf_text`]).
+pub fn calibrated_urdf(model: &RobotModel, report: &Report) -> Result<String, CalibrationError> {
+    let (robot, joints) = calibrated(model, report)?;
     Ok(calibrated_urdf_text(
+        model,
         &robot,
-        &format!(
-            "Calibrated by axiscal {} (method {}) from {}: joints {} placed on their measured axes, in the base frame of {}.",
-            report.axiscal_version,
-            report.method,
-            report.measurements,
-            joints.join(", "),
-            nominal.model
-        ),
+        &provenance(report, &joints, model),
     )?)
+}
+
+/// The calibration YAML: every revolute joint's origin in the calibrated URDF (calibrated,
+/// moved to stay in place, or nominal), with a header naming `report_name`, the report it
+/// came from.
+pub fn calibration_yaml(
+    model: &RobotModel,
+    report: &Report,
+    style: YamlStyle,
+    report_name: &str,
+) -> Result<String, CalibrationError> {
+    let (robot, joints) = calibrated(model, report)?;
+    let header = [
+        provenance(report, &joints, model),
+        format!("Report: {report_name}"),
+        "Joint origins in their parent link: x, y, z in metres, roll, pitch, yaw in radians, as in the calibrated URDF.".to_string(),
+    ];
+    let exported = exported_robot(model, &robot);
+    Ok(kinematics_yaml(&exported, &model.chain, style, &header)?)
 }

@@ -112,6 +112,11 @@ pub struct DhReport {
     pub alpha_deg: Option<f64>,
     #[serde(default)]
     pub beta_deg: Option<f64>,
+    /// DH theta at the home configuration (deg): the angle about this joint's axis from the
+    /// normal shared with the previous axis to the one shared with the next; null where those
+    /// neighbours do not define it. Calibrated minus nominal is the joint's zero offset.
+    #[serde(default)]
+    pub theta_deg: Option<f64>,
     /// One standard deviation of each parameter, propagated to first order from the axes'
     /// covariances (present where the method gives them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -122,6 +127,8 @@ pub struct DhReport {
     pub alpha_std_deg: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub beta_std_deg: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta_std_deg: Option<f64>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
 }
@@ -179,10 +186,12 @@ impl From<&DhRow> for DhReport {
             b_mm: row.b_mm,
             alpha_deg: row.alpha_deg,
             beta_deg: row.beta_deg,
+            theta_deg: row.theta_deg,
             a_std_mm: None,
             b_std_mm: None,
             alpha_std_deg: None,
             beta_std_deg: None,
+            theta_std_deg: None,
             notes: row.notes.clone(),
         }
     }
@@ -195,6 +204,7 @@ impl DhReport {
         self.b_std_mm = std.b_mm;
         self.alpha_std_deg = std.alpha_deg;
         self.beta_std_deg = std.beta_deg;
+        self.theta_std_deg = std.theta_deg;
         self
     }
 }
@@ -290,10 +300,12 @@ pub fn dh_difference(calibrated: &[DhReport], nominal: &[DhReport]) -> Vec<DhRep
                 b_mm: diff(c.b_mm, n.b_mm),
                 alpha_deg: diff(c.alpha_deg, n.alpha_deg).map(wrap_deg),
                 beta_deg: diff(c.beta_deg, n.beta_deg.or(c.beta_deg.map(|_| 0.0))),
+                theta_deg: diff(c.theta_deg, n.theta_deg).map(wrap_deg),
                 a_std_mm: c.a_std_mm,
                 b_std_mm: c.b_std_mm,
                 alpha_std_deg: c.alpha_std_deg,
                 beta_std_deg: c.beta_std_deg,
+                theta_std_deg: c.theta_std_deg,
                 notes: Vec::new(),
             })
         })

@@ -97,18 +97,19 @@ pub fn report_text(report: &Report) -> String {
         None => {
             let _ = writeln!(
                 out,
-                "  {:>5} {:>18} {:>18} {:>18} {:>18}",
-                "joint", "a mm", "b mm", "alpha deg", "beta deg"
+                "  {:>5} {:>18} {:>18} {:>18} {:>18} {:>18}",
+                "joint", "a mm", "b mm", "alpha deg", "beta deg", "theta deg"
             );
             for row in &report.dh {
                 let _ = writeln!(
                     out,
-                    "  {:>5} {:>18} {:>18} {:>18} {:>18}",
+                    "  {:>5} {:>18} {:>18} {:>18} {:>18} {:>18}",
                     row.joint,
                     cell_std(row.a_mm, row.a_std_mm, 3),
                     cell_std(row.b_mm, row.b_std_mm, 3),
                     cell_std(row.alpha_deg, row.alpha_std_deg, 3),
-                    cell_std(row.beta_deg, row.beta_std_deg, 3)
+                    cell_std(row.beta_deg, row.beta_std_deg, 3),
+                    cell_std(row.theta_deg, row.theta_std_deg, 3)
                 );
             }
         }
@@ -116,25 +117,40 @@ pub fn report_text(report: &Report) -> String {
             let _ = writeln!(out, "  nominal from {}", nominal.model);
             let _ = writeln!(
                 out,
-                "  {:>5} | {:>8} {:>8} {:>8} | {:>14} {:>16} {:>14} | {:>8} {:>8} {:>8}",
-                "joint", "a nom", "b nom", "alpha", "a cal", "b cal", "alpha", "da", "db", "dalpha"
+                "  {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>14} {:>16} {:>14} {:>14} | {:>8} {:>8} {:>8} {:>8}",
+                "joint",
+                "a nom",
+                "b nom",
+                "alpha",
+                "theta",
+                "a cal",
+                "b cal",
+                "alpha",
+                "theta",
+                "da",
+                "db",
+                "dalpha",
+                "dtheta"
             );
             for row in &report.dh {
                 let nom = nominal.dh.iter().find(|n| n.joint == row.joint);
                 let diff = nominal.difference.iter().find(|n| n.joint == row.joint);
                 let _ = writeln!(
                     out,
-                    "  {:>5} | {:>8} {:>8} {:>8} | {:>14} {:>16} {:>14} | {:>8} {:>8} {:>8}",
+                    "  {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>14} {:>16} {:>14} {:>14} | {:>8} {:>8} {:>8} {:>8}",
                     row.joint,
                     cell(nom.and_then(|n| n.a_mm), 1),
                     cell(nom.and_then(|n| n.b_mm), 1),
                     cell(nom.and_then(|n| n.alpha_deg), 1),
+                    cell(nom.and_then(|n| n.theta_deg), 1),
                     cell_std(row.a_mm, row.a_std_mm, 2),
                     cell_std(row.b_mm, row.b_std_mm, 2),
                     cell_std(row.alpha_deg, row.alpha_std_deg, 2),
+                    cell_std(row.theta_deg, row.theta_std_deg, 2),
                     cell(diff.and_then(|d| d.a_mm), 2),
                     cell(diff.and_then(|d| d.b_mm), 2),
-                    cell(diff.and_then(|d| d.alpha_deg), 2)
+                    cell(diff.and_then(|d| d.alpha_deg), 2),
+                    cell(diff.and_then(|d| d.theta_deg), 2)
                 );
             }
         }

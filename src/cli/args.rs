@@ -113,6 +113,14 @@ pub fn package(text: &str) -> Result<(String, PathBuf), String> {
     }
 }
 
+/// A xacro arg as xacro takes it on its command line: `name:=value`.
+pub fn xacro_arg(text: &str) -> Result<(String, String), String> {
+    match text.split_once(":=") {
+        Some((name, value)) if !name.is_empty() => Ok((name.to_string(), value.to_string())),
+        _ => Err(format!("it takes name:=value, not '{text}'")),
+    }
+}
+
 /// The joint-by-joint protocol, as `plan` and `simulate` take it; the paper's by default.
 #[derive(Args)]
 pub struct ProtocolArgs {

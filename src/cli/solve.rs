@@ -5,15 +5,17 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use axiscal::calibration::text::report_text;
-use axiscal::calibration::{CalibrationOptions, Method, calibrate, calibrated_urdf};
+use axiscal::calibration::{
+    CalibrationOptions, Method, calibrate, calibrated_urdf, calibration_yaml,
+};
 use axiscal::io::measurements::read_measurements;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::robot::dh::DhOptions;
-use axiscal::robot::load_urdf;
+use axiscal::robot::{XacroInputs, YamlStyle, load_model, load_urdf};
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
 
-use super::args::{choice, finite, non_negative, positive};
+use super::args::{choice, finite, non_negative, package, positive, xacro_arg};
 
 #[derive(Args)]
 pub struct SolveArgs {
@@ -29,9 +31,17 @@ pub struct SolveArgs {
     /// residuals when not given.
     #[arg(long, value_name = "MM", value_parser = positive)]
     sigma: Option<f64>,
-    /// Nominal robot (URDF): print its DH table beside the calibrated one, with differences.
+    /// Nominal robot (URDF, or a xacro template such as robot.urdf.xacro, expanded in
+    /// process): print its DH table beside the calibrated one, with differences.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
+    /// An arg of a xacro --model, as xacro takes it (repeat for more).
+    #[arg(long, value_name = "NAME:=VALUE", value_parser = xacro_arg)]
+    xacro_arg: Vec<(String, String)>,
+    /// Where a package of a xacro --model's $(find NAME) is (repeat for more); otherwise a
+    /// folder of that name holding the template or beside one that does.
+    #[arg(long, value_name = "NAME=DIR", value_parser = package)]
+    package_path: Vec<(String, PathBuf)>,
     /// Home configuration (deg, comma-separated, joint 1 first) at which the axes were measured;
     /// by default each joint's angle_deg in its pose 0, others 0.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
@@ -40,10 +50,19 @@ pub struct SolveArgs {
     /// Write the JSON report here.
     #[arg(short, long, value_name = "REPORT.json")]
     output: Option<PathBuf>,
-    /// Write the calibrated robot here: the --model URDF with every calibrated joint on its
-    /// measured axis (needs --model).
+    /// Write the calibrated robot here: the --model URDF's own text with the origin of every
+    /// joint that moved rewritten, and a comment line before it giving the old values (needs
+    /// --model).
     #[arg(long, value_name = "OUT.urdf")]
     export_urdf: Option<PathBuf>,
+    /// Write the calibrated joint origins as a kinematics YAML for xacro: x, y, z, roll,
+    /// pitch, yaw (metres, radians) of every revolute joint, the --export-urdf values (needs
+    /// --model).
+    #[arg(long, value_name = "FILE.yaml")]
+    export_yaml: Option<PathBuf>,
+    /// Layout of --export-yaml.
+    #[arg(long, value_parser = choice::<YamlStyle>(), default_value = "joints")]
+    yaml_style: YamlStyle,
     /// Overwrite existing output files.
     #[arg(long)]
     force: bool,
@@ -78,14 +97,26 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
         args.output
             .iter()
             .chain(&args.export_urdf)
+            .chain(&args.export_yaml)
             .map(PathBuf::as_path),
         args.force,
     )?;
     if args.export_urdf.is_some() && args.model.is_none() {
         bail!("--export-urdf needs the nominal model: pass --model FILE.urdf");
     }
+    if args.export_yaml.is_some() && args.model.is_none() {
+        bail!("--export-yaml needs the nominal model: pass --model FILE.urdf");
+    }
     let measurements = read_measurements(&args.measurements)?;
-    let model = args.model.as_deref().map(load_urdf).transpose()?;
+    let xacro = XacroInputs {
+        args: args.xacro_arg.clone(),
+        packages: args.package_path.clone(),
+    };
+    let model = args
+        .model
+        .as_deref()
+        .map(|path| load_model(path, &xacro))
+        .transpose()?;
     let options = CalibrationOptions {
         solve: SolveOptions {
             max_polar_error: args.max_polar_error,
@@ -120,6 +151,20 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
         // Read it back as any URDF consumer would.
         load_urdf(path).context("the calibrated URDF does not read back")?;
         println!("calibrated URDF written to {}", path.display());
+    }
+    if let (Some(path), Some(model)) = (&args.export_yaml, &model) {
+        let report_name = args.output.as_ref().map_or_else(
+            || {
+                format!(
+                    "not written (pass -o); solved from {}",
+                    args.measurements.display()
+                )
+            },
+            |p| p.display().to_string(),
+        );
+        let text = calibration_yaml(model, &report, args.yaml_style, &report_name)?;
+        write_atomic(path, text.as_bytes(), args.force)?;
+        println!("calibration YAML written to {}", path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

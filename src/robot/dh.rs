@@ -3,7 +3,9 @@
 //! Distal DH in Angeles' notation: frame i to i+1 is Rz(theta_i) Tz(b_i) Tx(a_i) Rx(alpha_i).
 //! a_i and alpha_i come from axes i and i+1; b_i needs axes i-1, i and i+1. For nearly parallel
 //! neighbours the common perpendicular is not unique, so b is undefined and Hayati's beta (a
-//! rotation about Y) is given instead.
+//! rotation about Y) is given instead. theta_i, the angle about axis i from the common normal
+//! of (i-1, i) to that of (i, i+1), needs axes i-1, i and i+1 too: at the home configuration
+//! its difference from the nominal one is how far the joint's zero is off.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
@@ -73,6 +75,10 @@ pub struct DhRow {
     pub alpha_deg: Option<f64>,
     /// Hayati's tilt for nearly parallel neighbours; `None` otherwise.
     pub beta_deg: Option<f64>,
+    /// The angle about axis i from X_i (the normal shared with axis i-1) to X_{i+1} (the one
+    /// shared with axis i+1), right-handed about z_i, at the configuration of the axes: `None`
+    /// without both neighbours or where either pair is parallel (no unique normal).
+    pub theta_deg: Option<f64>,
     /// a with a sign: the gap between the axes along the fixed normal z_i x z_i+1 (along
     /// Hayati's X for parallel axes). |a_signed| = a; unlike a it stays smooth through zero,
     /// so it is what a's standard deviation is taken from.
@@ -87,6 +93,8 @@ struct Pair {
     a_signed: f64,
     alpha: f64,
     beta: Option<f64>,
+    /// X_{i+1}: the unit normal from axis i towards axis i+1 (Hayati's X when parallel).
+    x: Vector3<f64>,
     /// Where the common perpendicular (or Hayati's plane) meets axis i and axis i+1.
     foot_on_first: Vector3<f64>,
     foot_on_second: Vector3<f64>,
@@ -126,6 +134,7 @@ fn pair_geometry(
             a_signed: a,
             alpha: (-zn.dot(&y)).atan2(zn.dot(&zi)),
             beta: Some(zn.dot(&x).clamp(-1.0, 1.0).asin()),
+            x,
             foot_on_first: *origin_on_first,
             foot_on_second: on_second,
             parallel: true,
@@ -174,6 +183,7 @@ fn pair_geometry(
         a_signed: gap.dot(&n),
         alpha: signed_angle(&zi, &zn, &x),
         beta: None,
+        x,
         foot_on_first,
         foot_on_second,
         parallel: false,
@@ -208,6 +218,8 @@ pub fn dh_from_axes(
     let mut incoming: Option<(Vector3<f64>, bool)> = base_origin
         .zip(sorted.first())
         .map(|(origin, (_, line))| (line.nearest_point(&origin), false));
+    // X of the current axis: the normal shared with the previous axis, where unique.
+    let mut incoming_x: Option<Vector3<f64>> = None;
     for (index, (joint, line)) in sorted.iter().enumerate() {
         let next = sorted.get(index + 1).filter(|(n, _)| *n == joint + 1);
         let mut row = DhRow {
@@ -216,10 +228,12 @@ pub fn dh_from_axes(
             b_mm: None,
             alpha_deg: None,
             beta_deg: None,
+            theta_deg: None,
             a_signed_mm: None,
             notes: Vec::new(),
         };
         let mut outgoing = None;
+        let mut outgoing_x = None;
         if let Some((_, next_line)) = next {
             let origin = incoming.map_or(line.point, |(foot, _)| foot);
             let tolerance = a_std_mm
@@ -250,9 +264,14 @@ pub fn dh_from_axes(
                         .to_string(),
                 );
             }
+            if let (false, Some(x_i)) = (pair.parallel, incoming_x) {
+                row.theta_deg = Some(signed_angle(&x_i, &pair.x, &line.direction).to_degrees());
+            }
             outgoing = Some((pair.foot_on_second, pair.parallel));
+            outgoing_x = (!pair.parallel).then_some(pair.x);
         }
         incoming = outgoing;
+        incoming_x = outgoing_x;
         if row.a_mm.is_some() || row.b_mm.is_some() || row.alpha_deg.is_some() {
             rows.push(row);
         }
@@ -267,6 +286,7 @@ pub struct DhStd {
     pub b_mm: Option<f64>,
     pub alpha_deg: Option<f64>,
     pub beta_deg: Option<f64>,
+    pub theta_deg: Option<f64>,
 }
 
 /// An axis with its covariance: tilt (rad) and shift (mm) of its point along `basis`.
@@ -310,16 +330,17 @@ fn dh_std(
     options: &DhOptions,
 ) -> Vec<(DhRow, DhStd)> {
     let lines: Vec<(u32, Line)> = axes.iter().map(|a| (a.joint, a.line)).collect();
-    let values = |rows: &[DhRow]| -> Vec<[Option<f64>; 4]> {
+    // Parameters 2 and on are angles (degrees), differenced across the wrap.
+    let values = |rows: &[DhRow]| -> Vec<[Option<f64>; 5]> {
         rows.iter()
-            .map(|r| [r.a_signed_mm, r.b_mm, r.alpha_deg, r.beta_deg])
+            .map(|r| [r.a_signed_mm, r.b_mm, r.alpha_deg, r.beta_deg, r.theta_deg])
             .collect()
     };
     let centre = dh_from_axes(&lines, nominal, base_origin, a_std_mm, options);
-    let mut variance: Vec<[f64; 4]> = vec![[0.0; 4]; centre.len()];
+    let mut variance: Vec<[f64; 5]> = vec![[0.0; 5]; centre.len()];
     for (index, axis) in axes.iter().enumerate() {
         // d(parameter of row) / d(unknown of this axis), by unknown, row and parameter.
-        let derivatives: Vec<Vec<[f64; 4]>> = (0..4)
+        let derivatives: Vec<Vec<[f64; 5]>> = (0..4)
             .map(|unknown| {
                 let w = axis.basis[unknown % 2];
                 let step = if unknown < 2 {
@@ -374,6 +395,7 @@ fn dh_std(
                 b_mm: std(row.b_mm, v[1]),
                 alpha_deg: std(row.alpha_deg, v[2]),
                 beta_deg: std(row.beta_deg, v[3]),
+                theta_deg: std(row.theta_deg, v[4]),
             };
             (row, std)
         })

@@ -1,5 +1,6 @@
 //! The calibrated URDF: the nominal model with every calibrated joint placed on its measured
-//! axis, expressed in the robot base frame. Links, visuals and limits are left as they are.
+//! axis, expressed in the robot base frame. Links, visuals and limits are left as they are,
+//! and the text is the model's own with only the moved joints' origins edited.
 //!
 //! Each calibrated joint keeps its local axis vector; its frame is turned by the smallest
 //! rotation that carries the nominal axis onto the measured one, and moved onto the measured
@@ -10,6 +11,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use super::RobotError;
 use super::urdf::{RobotModel, pose_to_isometry};
+use super::urdf_text::{as_exported, edit_urdf_text};
 use crate::geometry::{Line, angle_between};
 
 /// URDF lengths are metres; axiscal works in millimetres.
@@ -84,16 +86,18 @@ pub fn calibrated_robot(
     Ok(robot)
 }
 
-/// The calibrated robot as URDF text, with a comment saying where it came from.
+/// The calibrated robot as URDF text: the model's own text with the origins of the joints
+/// that moved rewritten in place (see [`edit_urdf_text`]) and `provenance` as a comment.
 pub fn calibrated_urdf_text(
+    model: &RobotModel,
     robot: &urdf_rs::Robot,
     provenance: &str,
 ) -> Result<String, RobotError> {
-    let body = urdf_rs::write_to_string(robot).map_err(|e| RobotError::Write {
-        message: e.to_string(),
-    })?;
-    let comment = provenance.replace("--", "- -");
-    Ok(format!(
-        "<?xml version=\"1.0\"?>\n<!-- {comment} -->\n{body}\n"
-    ))
+    edit_urdf_text(&model.text, &model.urdf, robot, provenance)
+}
+
+/// The joint origins the calibrated URDF text holds: those of `robot` where they moved, the
+/// model's own elsewhere.
+pub fn exported_robot(model: &RobotModel, robot: &urdf_rs::Robot) -> urdf_rs::Robot {
+    as_exported(&model.urdf, robot)
 }

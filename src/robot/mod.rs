@@ -1,6 +1,7 @@
 //! The robot: nominal models from URDF, the one forward kinematics for URDF and DH robots,
 //! Denavit-Hartenberg geometry from measured axes, the fit of the robot base into the
-//! measurement frame, and the calibrated URDF out.
+//! measurement frame, and the calibrated URDF (and its kinematics YAML) out. xacro templates
+//! come in expanded.
 
 pub mod aid810;
 mod base_fit;
@@ -8,11 +9,18 @@ mod chain;
 pub mod dh;
 mod export;
 mod urdf;
+mod urdf_text;
+mod xacro;
+mod yaml;
 
 pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_measurement_from_base};
 pub use chain::{Chain, ChainJoint, LinkPoses};
-pub use export::{calibrated_robot, calibrated_urdf_text};
-pub use urdf::{RobotModel, load_urdf, load_urdf_or_bundled, parse_urdf, pose_to_isometry};
+pub use export::{calibrated_robot, calibrated_urdf_text, exported_robot};
+pub use urdf::{
+    RobotModel, load_model, load_urdf, load_urdf_or_bundled, parse_urdf, pose_to_isometry,
+};
+pub use xacro::{XacroInputs, expand_xacro, is_xacro};
+pub use yaml::{YamlStyle, kinematics_yaml};
 
 use crate::io::InputError;
 

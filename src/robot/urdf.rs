@@ -9,6 +9,7 @@ use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3
 use crate::assets::{AID810_PATH, AID810_URDF};
 use crate::io::InputError;
 use crate::robot::chain::{Chain, TreeJoint, TreeLink};
+use crate::robot::xacro::{XacroInputs, expand_xacro, is_xacro};
 
 /// URDF lengths are metres; axiscal works in millimetres.
 const MM_PER_M: f64 = 1000.0;
@@ -17,13 +18,25 @@ const MM_PER_M: f64 = 1000.0;
 #[derive(Debug, Clone)]
 pub struct RobotModel {
     pub source: PathBuf,
+    /// The description's text as read: the calibrated URDF is an edit of it.
+    pub text: String,
     pub urdf: urdf_rs::Robot,
     /// Root link to tip along the longest chain of revolute joints.
     pub chain: Chain,
 }
 
-/// Reads a URDF file and finds its serial chain of revolute joints.
+/// Reads a URDF file (or expands a xacro template, with no args) and finds its serial chain of
+/// revolute joints.
 pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {
+    load_model(path, &XacroInputs::default())
+}
+
+/// Reads a URDF file, or expands the xacro template at `path` (see [`is_xacro`]) with
+/// `xacro`'s args and packages, and finds its serial chain of revolute joints.
+pub fn load_model(path: &Path, xacro: &XacroInputs) -> Result<RobotModel, InputError> {
+    if is_xacro(path) {
+        return parse_urdf(&expand_xacro(path, xacro)?, path);
+    }
     let text = std::fs::read_to_string(path).map_err(|e| {
         InputError::new(
             path,
@@ -54,6 +67,7 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
     let chain = kinematics(&urdf, path)?;
     Ok(RobotModel {
         source: path.to_path_buf(),
+        text: text.to_string(),
         urdf,
         chain,
     })

@@ -1,0 +1,127 @@
+//! xacro descriptions in: `robot.urdf.xacro` expanded in process by xacro-rs (properties,
+//! macros, includes, if/unless, args, `load_yaml`), with `$(find PKG)` resolved through the
+//! package folders given, else a folder of that name holding the file or beside one that does.
+//! The expanded text is then the model's text, which the calibrated URDF edits.
+
+use std::error::Error as StdError;
+use std::path::{Path, PathBuf};
+
+use xacro_rs::XacroProcessor;
+use xacro_rs::extensions::ExtensionHandler;
+
+use crate::io::InputError;
+
+/// What a xacro expansion is given: its args (`name:=value`) and where packages are.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct XacroInputs {
+    pub args: Vec<(String, String)>,
+    /// Package name and its folder.
+    pub packages: Vec<(String, PathBuf)>,
+}
+
+/// Whether `path` names a xacro template (`.xacro`, as in `robot.urdf.xacro`).
+pub fn is_xacro(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"))
+}
+
+/// `$(find PKG)`: the folder of package PKG.
+struct Find {
+    packages: Vec<(String, PathBuf)>,
+    /// The template's folder: a package holds it, or sits beside one of its ancestors.
+    start: PathBuf,
+}
+
+impl Find {
+    fn locate(&self, package: &str) -> Option<PathBuf> {
+        if let Some((_, dir)) = self.packages.iter().find(|(name, _)| name == package) {
+            return Some(dir.clone());
+        }
+        for dir in self.start.ancestors() {
+            if dir.file_name().is_some_and(|n| n == package) {
+                return Some(dir.to_path_buf());
+            }
+            let beside = dir.join(package);
+            if beside.is_dir() {
+                return Some(beside);
+            }
+        }
+        None
+    }
+}
+
+impl ExtensionHandler for Find {
+    fn resolve(&self, command: &str, args_raw: &str) -> Result<Option<String>, Box<dyn StdError>> {
+        if command != "find" {
+            return Ok(None);
+        }
+        let package = args_raw.trim();
+        match self.locate(package) {
+            Some(dir) => Ok(Some(dir.display().to_string())),
+            None => Err(format!(
+                "package '{package}' not found: it is neither given nor a folder holding or beside the template's folders"
+            )
+            .into()),
+        }
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+/// The URDF text that the xacro template at `path` expands to.
+pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputError> {
+    let start = std::fs::canonicalize(path)
+        .ok()
+        .and_then(|p| p.parent().map(Path::to_path_buf))
+        .unwrap_or_else(|| PathBuf::from("."));
+    let mut builder = XacroProcessor::builder().with_extension(Box::new(Find {
+        packages: inputs.packages.clone(),
+        start,
+    }));
+    for (name, value) in &inputs.args {
+        builder = builder.with_arg(name.clone(), value.clone());
+    }
+    builder.build().run(path).map_err(|e| {
+        InputError::new(
+            path,
+            format!("cannot expand the xacro template: {e}"),
+            format!(
+                "give the args and package folders it needs, or expand it with ROS's own tool (`xacro {} > robot.urdf`) and pass the URDF",
+                path.display()
+            ),
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn xacro_files_are_told_by_their_extension() {
+        assert!(is_xacro(Path::new("ur5.urdf.xacro")));
+        assert!(is_xacro(Path::new("arm.XACRO")));
+        assert!(!is_xacro(Path::new("ur5.urdf")));
+    }
+
+    #[test]
+    fn packages_are_found_as_given_then_around_the_template() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let template = dir.path().join("ws/src/arm_description/urdf");
+        std::fs::create_dir_all(&template).expect("dirs");
+        std::fs::create_dir_all(dir.path().join("ws/src/tools")).expect("dirs");
+        let find = Find {
+            packages: vec![("given".to_string(), PathBuf::from("/opt/given"))],
+            start: template.clone(),
+        };
+        assert_eq!(find.locate("given"), Some(PathBuf::from("/opt/given")));
+        assert_eq!(
+            find.locate("arm_description"),
+            Some(dir.path().join("ws/src/arm_description"))
+        );
+        assert_eq!(find.locate("tools"), Some(dir.path().join("ws/src/tools")));
+        assert_eq!(find.locate("nowhere"), None);
+    }
+}
