@@ -126,6 +126,14 @@ fn flag_hint(error: &anyhow::Error) -> Option<String> {
             _ => None,
         };
     }
+    if let Some(e) = error.downcast_ref::<axiscal::io::InputError>()
+        && axiscal::robot::is_xacro(&e.path)
+    {
+        return Some(
+            "a xacro --model takes its args with --xacro-arg NAME:=VALUE and its packages with --package-path NAME=DIR"
+                .to_string(),
+        );
+    }
     match error.downcast_ref::<OutputError>() {
         Some(OutputError::Exists { .. }) => Some("pass --force to overwrite it".to_string()),
         Some(OutputError::NotOurs { .. }) => {
