@@ -300,6 +300,21 @@ mod lossless {
         // Joints 3 to 6 measured: their origins and none other (joint 6's successors are fixed).
         let changed = check_lossless(&model, &report);
         assert_eq!(changed, 4);
+        // Joints 4 and 6 not measured: their origins move so that they stay where they were.
+        let mut data = read_measurements(&root("tests/data/aid810_wrist.csv")).expect("reads");
+        data.joints.retain(|j| j.joint == 3 || j.joint == 5);
+        let report = calibrate(
+            &data,
+            Method::Ml,
+            Some(&model),
+            &CalibrationOptions::default(),
+        )
+        .expect("solves");
+        let changed = check_lossless(&model, &report);
+        assert_eq!(changed, 4);
+        let out = calibrated_urdf(&model, &report).expect("exports");
+        assert!(out.contains("axiscal: joint 'joint_4' re-expressed to stay in place"));
+        assert!(out.contains("axiscal: joint 'joint_5' calibrated"));
     }
 
     #[test]

@@ -224,6 +224,7 @@ pub fn calibrated_urdf(model: &RobotModel, report: &Report) -> Result<String, Ca
     Ok(calibrated_urdf_text(
         model,
         &robot,
+        &joints,
         &provenance(report, &joints, model),
     )?)
 }

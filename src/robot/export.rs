@@ -88,12 +88,21 @@ pub fn calibrated_robot(
 
 /// The calibrated robot as URDF text: the model's own text with the origins of the joints
 /// that moved rewritten in place (see [`edit_urdf_text`]) and `provenance` as a comment.
+/// `measured` are the joint numbers placed on measured axes.
 pub fn calibrated_urdf_text(
     model: &RobotModel,
     robot: &urdf_rs::Robot,
+    measured: &[u32],
     provenance: &str,
 ) -> Result<String, RobotError> {
-    edit_urdf_text(&model.text, &model.urdf, robot, provenance)
+    let names: Vec<&str> = model
+        .chain
+        .joints()
+        .iter()
+        .filter(|j| measured.contains(&j.number))
+        .map(|j| j.name.as_str())
+        .collect();
+    edit_urdf_text(&model.text, &model.urdf, robot, &names, provenance)
 }
 
 /// The joint origins the calibrated URDF text holds: those of `robot` where they moved, the

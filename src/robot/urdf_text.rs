@@ -55,11 +55,13 @@ struct Edit {
 
 /// `text` (the nominal URDF that `nominal` was read from) with the joint origins of
 /// `calibrated` wherever they differ from the nominal ones, and `provenance` as a comment
-/// before the `<robot>` element.
+/// before the `<robot>` element. `measured` names the joints placed on measured axes; the
+/// others that change were only re-expressed after a moved parent, and their comment says so.
 pub fn edit_urdf_text(
     text: &str,
     nominal: &urdf_rs::Robot,
     calibrated: &urdf_rs::Robot,
+    measured: &[&str],
     provenance: &str,
 ) -> Result<String, RobotError> {
     let document = roxmltree::Document::parse(text).map_err(|e| RobotError::Write {
@@ -86,7 +88,12 @@ pub fn edit_urdf_text(
             .ok_or_else(|| RobotError::Write {
                 message: format!("joint '{}' is not in the model's text", old.name),
             })?;
-        edits.extend(origin_edits(text, element, &new.origin)?);
+        let why = if measured.contains(&old.name.as_str()) {
+            "calibrated"
+        } else {
+            "re-expressed to stay in place after its moved parent"
+        };
+        edits.extend(origin_edits(text, element, &new.origin, why)?);
     }
     let start = robot.range().start;
     edits.push(Edit {
@@ -127,6 +134,7 @@ fn origin_edits(
     text: &str,
     joint: roxmltree::Node,
     pose: &urdf_rs::Pose,
+    why: &str,
 ) -> Result<Vec<Edit>, RobotError> {
     let name = joint.attribute("name").unwrap_or_default();
     let values = [("xyz", triple(&pose.xyz)), ("rpy", triple(&pose.rpy))];
@@ -185,7 +193,7 @@ fn origin_edits(
         range: start..start,
         text: format!(
             "{}\n{indent}",
-            comment(&format!("axiscal: joint '{name}' calibrated; {replaced}"))
+            comment(&format!("axiscal: joint '{name}' {why}; {replaced}"))
         ),
     });
     Ok(edits)
@@ -242,7 +250,8 @@ mod tests {
     #[test]
     fn only_the_origin_values_change_and_a_comment_says_what_they_were() {
         let (nominal, calibrated) = robots(TEXT);
-        let out = edit_urdf_text(TEXT, &nominal, &calibrated, "made -- here").expect("edits");
+        let out =
+            edit_urdf_text(TEXT, &nominal, &calibrated, &["j"], "made -- here").expect("edits");
         let expected = TEXT
             .replace(
                 "<robot name",
@@ -268,15 +277,17 @@ mod tests {
     fn a_joint_without_an_origin_gains_one_and_partial_origins_are_completed() {
         let no_origin = TEXT.replace("    <origin rpy=\"0 0 0\"    xyz=\"0.10 0 0\"/>\n", "");
         let (nominal, calibrated) = robots(&no_origin);
-        let out = edit_urdf_text(&no_origin, &nominal, &calibrated, "p").expect("edits");
+        let out = edit_urdf_text(&no_origin, &nominal, &calibrated, &[], "p").expect("edits");
         assert!(out.contains(
             "<joint name=\"j\" type=\"revolute\">\n    <origin xyz=\"0.1 0.002 -0.25\" rpy=\"0 0 0\"/>\n    <parent"
         ), "{out}");
-        assert!(out.contains("it had no <origin>"));
+        assert!(out.contains(
+            "joint 'j' re-expressed to stay in place after its moved parent; it had no <origin>"
+        ));
         let only_xyz = TEXT.replace("rpy=\"0 0 0\"    ", "");
         let (nominal, mut calibrated) = robots(&only_xyz);
         calibrated.joints[0].origin.rpy = urdf_rs::Vec3([0.0, 0.0, 0.5]);
-        let out = edit_urdf_text(&only_xyz, &nominal, &calibrated, "p").expect("edits");
+        let out = edit_urdf_text(&only_xyz, &nominal, &calibrated, &["j"], "p").expect("edits");
         assert!(
             out.contains("<origin xyz=\"0.1 0.002 -0.25\" rpy=\"0 0 0.5\"/>"),
             "{out}"
@@ -294,7 +305,7 @@ mod tests {
     #[test]
     fn unchanged_origins_keep_their_text() {
         let (nominal, _) = robots(TEXT);
-        let out = edit_urdf_text(TEXT, &nominal, &nominal, "p").expect("edits");
+        let out = edit_urdf_text(TEXT, &nominal, &nominal, &["j"], "p").expect("edits");
         assert_eq!(out, TEXT.replace("<robot name", "<!-- p -->\n<robot name"));
     }
 }
