@@ -1,6 +1,8 @@
 //! xacro templates in: a published template expands to its published expansion, and args,
 //! conditionals and `$(find)` work as xacro's own do.
 
+#![cfg(feature = "xacro")]
+
 use std::path::{Path, PathBuf};
 
 use axiscal::robot::{RobotModel, XacroInputs, load_model, load_urdf, parse_urdf};

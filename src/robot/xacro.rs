@@ -1,13 +1,10 @@
 //! xacro descriptions in: `robot.urdf.xacro` expanded in process by xacro-rs (properties,
 //! macros, includes, if/unless, args, `load_yaml`), with `$(find PKG)` resolved through the
 //! package folders given, else a folder of that name holding the file or beside one that does.
-//! The expanded text is then the model's text, which the calibrated URDF edits.
+//! The expanded text is then the model's text, which the calibrated URDF edits. Built without
+//! the `xacro` feature, a template is refused with the command that expands it.
 
-use std::error::Error as StdError;
 use std::path::{Path, PathBuf};
-
-use xacro_rs::XacroProcessor;
-use xacro_rs::extensions::ExtensionHandler;
 
 use crate::io::InputError;
 
@@ -25,13 +22,20 @@ pub fn is_xacro(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("xacro"))
 }
 
+/// The command that expands `path` with ROS's own xacro, for errors.
+fn ros_command(path: &Path) -> String {
+    format!("xacro {} > robot.urdf", path.display())
+}
+
 /// `$(find PKG)`: the folder of package PKG.
+#[cfg_attr(not(feature = "xacro"), allow(dead_code))]
 struct Find {
     packages: Vec<(String, PathBuf)>,
     /// The template's folder: a package holds it, or sits beside one of its ancestors.
     start: PathBuf,
 }
 
+#[cfg_attr(not(feature = "xacro"), allow(dead_code))]
 impl Find {
     fn locate(&self, package: &str) -> Option<PathBuf> {
         if let Some((_, dir)) = self.packages.iter().find(|(name, _)| name == package) {
@@ -50,8 +54,13 @@ impl Find {
     }
 }
 
-impl ExtensionHandler for Find {
-    fn resolve(&self, command: &str, args_raw: &str) -> Result<Option<String>, Box<dyn StdError>> {
+#[cfg(feature = "xacro")]
+impl xacro_rs::extensions::ExtensionHandler for Find {
+    fn resolve(
+        &self,
+        command: &str,
+        args_raw: &str,
+    ) -> Result<Option<String>, Box<dyn std::error::Error>> {
         if command != "find" {
             return Ok(None);
         }
@@ -71,12 +80,13 @@ impl ExtensionHandler for Find {
 }
 
 /// The URDF text that the xacro template at `path` expands to.
+#[cfg(feature = "xacro")]
 pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputError> {
     let start = std::fs::canonicalize(path)
         .ok()
         .and_then(|p| p.parent().map(Path::to_path_buf))
         .unwrap_or_else(|| PathBuf::from("."));
-    let mut builder = XacroProcessor::builder().with_extension(Box::new(Find {
+    let mut builder = xacro_rs::XacroProcessor::builder().with_extension(Box::new(Find {
         packages: inputs.packages.clone(),
         start,
     }));
@@ -88,11 +98,24 @@ pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputEr
             path,
             format!("cannot expand the xacro template: {e}"),
             format!(
-                "give the args and package folders it needs, or expand it with ROS's own tool (`xacro {} > robot.urdf`) and pass the URDF",
-                path.display()
+                "give the args and package folders it needs, or expand it with ROS's own tool (`{}`) and pass the URDF",
+                ros_command(path)
             ),
         )
     })
+}
+
+/// Without the `xacro` feature: a clear refusal that says how to expand the template.
+#[cfg(not(feature = "xacro"))]
+pub fn expand_xacro(path: &Path, _inputs: &XacroInputs) -> Result<String, InputError> {
+    Err(InputError::new(
+        path,
+        "this axiscal was built without xacro support (its `xacro` feature)",
+        format!(
+            "expand the template with ROS's xacro (`{}`) and pass the URDF, or build axiscal with its default features",
+            ros_command(path)
+        ),
+    ))
 }
 
 #[cfg(test)]
@@ -104,6 +127,17 @@ mod tests {
         assert!(is_xacro(Path::new("ur5.urdf.xacro")));
         assert!(is_xacro(Path::new("arm.XACRO")));
         assert!(!is_xacro(Path::new("ur5.urdf")));
+    }
+
+    #[cfg(not(feature = "xacro"))]
+    #[test]
+    fn without_the_feature_a_template_is_refused_with_the_command_that_expands_it() {
+        let e = expand_xacro(Path::new("arm.urdf.xacro"), &XacroInputs::default())
+            .expect_err("refused");
+        assert!(
+            e.to_string().contains("xacro arm.urdf.xacro > robot.urdf"),
+            "{e}"
+        );
     }
 
     #[test]
