@@ -1,7 +1,9 @@
 //! The command line as a user runs it: real files in, real files out, clear errors.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
+
+mod common;
 
 fn axiscal(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_axiscal"))
@@ -16,7 +18,7 @@ fn text(bytes: &[u8]) -> String {
 }
 
 fn bundled() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/aid810_wrist.csv")
+    common::bundled_csv()
 }
 
 #[test]
@@ -329,10 +331,16 @@ fn the_study_writes_its_tables_plots_and_findings() {
         "summary.csv",
         "software_test.csv",
         "findings.txt",
-        "bracket.png",
-        "arc_deg.png",
     ] {
         assert!(out_dir.join(name).is_file(), "{name}");
+    }
+    // The plots come with the plots feature, and only then.
+    for name in ["bracket.png", "arc_deg.png"] {
+        assert_eq!(
+            out_dir.join(name).is_file(),
+            cfg!(feature = "plots"),
+            "{name}"
+        );
     }
     let trials = std::fs::read_to_string(out_dir.join("trials.csv")).expect("trials");
     // 2 factors (3 + 4 levels) x 3 trials x 3 estimators x 4 joints, plus the header.
@@ -368,6 +376,7 @@ fn ctrl_c_stops_a_study_without_writing_anything() {
     assert!(!out_dir.exists() || std::fs::read_dir(&out_dir).expect("dir").next().is_none());
 }
 
+#[cfg(feature = "render")]
 #[test]
 fn render_writes_a_png_and_explains_a_missing_gpu() {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -421,7 +430,7 @@ fn render_writes_a_png_and_explains_a_missing_gpu() {
 }
 
 #[test]
-fn solve_exports_the_calibration_yaml_and_takes_a_xacro_model() {
+fn solve_exports_the_calibration_yaml() {
     let dir = tempfile::tempdir().expect("temp dir");
     let yaml = dir.path().join("kinematics.yaml");
     let report = dir.path().join("report.json");
@@ -466,7 +475,12 @@ fn solve_exports_the_calibration_yaml_and_takes_a_xacro_model() {
     ]);
     assert!(!out.status.success());
     assert!(text(&out.stderr).contains("--model"));
+}
 
+#[cfg(feature = "xacro")]
+#[test]
+fn solve_takes_a_xacro_model_with_its_args() {
+    let dir = tempfile::tempdir().expect("temp dir");
     // A xacro template with an arg: the AID 810 with its upper arm set by `upper`.
     let urdf = std::fs::read_to_string("models/motoman_aid810.urdf").expect("model");
     let template = urdf
@@ -532,4 +546,50 @@ fn solve_exports_the_calibration_yaml_and_takes_a_xacro_model() {
         "{stderr}"
     );
     assert!(stderr.contains("> robot.urdf"), "{stderr}");
+}
+
+/// A partial result exits 2, writes the report of the joints that were solved and lists the
+/// failed ones; usage errors exit 1, help 0.
+#[test]
+fn exit_codes_tell_a_partial_result_from_bad_input() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let data = dir.path().join("one_sample.csv");
+    let report = dir.path().join("report.json");
+    let path = |p: &PathBuf| p.to_str().expect("utf-8").to_string();
+    let simulated = axiscal(&[
+        "simulate",
+        "--samples",
+        "1",
+        "--seed",
+        "7",
+        "-o",
+        &path(&data),
+    ]);
+    assert!(simulated.status.success(), "{}", text(&simulated.stderr));
+    let out = axiscal(&[
+        "solve",
+        &path(&data),
+        "--method",
+        "paper",
+        "-o",
+        &path(&report),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("could not be calibrated"));
+    assert!(text(&out.stderr).contains("--max-polar-error"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("written")).expect("json");
+    let failed = json["failed_joints"].as_array().expect("failed_joints");
+    assert!(!failed.is_empty());
+    assert_eq!(
+        failed.len() + json["axes"].as_array().expect("axes").len(),
+        4,
+        "every joint solved or listed"
+    );
+    assert_eq!(axiscal(&["solve", "--no-such-flag"]).status.code(), Some(1));
+    assert_eq!(
+        axiscal(&["solve", "--sigma", "-1", "x.csv"]).status.code(),
+        Some(1)
+    );
+    assert_eq!(axiscal(&["--help"]).status.code(), Some(0));
 }

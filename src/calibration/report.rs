@@ -6,8 +6,26 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::wrap_deg;
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
-use crate::solver::{AxisEstimate, SolveOptions};
+use crate::solver::{AxisEstimate, JointProblem, SolveError, SolveOptions};
 
+/// A calibration, as `solve -o` writes it.
+///
+/// ```
+/// use std::path::Path;
+/// use axiscal::calibration::report::Report;
+/// use axiscal::calibration::{CalibrationOptions, Method, calibrate};
+/// use axiscal::io::measurements::read_measurements;
+/// use axiscal::robot::load_urdf_or_bundled;
+///
+/// let data = read_measurements(Path::new("tests/data/aid810_wrist.csv")).unwrap();
+/// let model = load_urdf_or_bundled(None).unwrap();
+/// let report = calibrate(&data, Method::Ml, Some(&model), &CalibrationOptions::default()).unwrap();
+/// let json = serde_json::to_string(&report).unwrap();
+/// // The contract's names, as other tools read them.
+/// assert!(json.contains("\"base_to_measurement\"") && json.contains("\"direction_std_deg\""));
+/// let back: Report = serde_json::from_str(&json).unwrap();
+/// assert_eq!(back.axes.len(), 4);
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     pub method: String,
@@ -17,6 +35,10 @@ pub struct Report {
     pub options: ReportOptions,
     pub axes: Vec<AxisReport>,
     pub dh: Vec<DhReport>,
+    /// The joints the data could not calibrate (their DH parameters are left out); empty
+    /// when every joint was solved.
+    #[serde(default)]
+    pub failed_joints: Vec<FailedJointReport>,
     /// The nominal table from `--model`, when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nominal: Option<NominalReport>,
@@ -65,6 +87,29 @@ pub struct AxisReport {
     /// weight the loss gave them.
     #[serde(default)]
     pub outliers: Vec<OutlierReport>,
+    /// The fitted angles against the commanded ones (ml with commanded angles only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain: Option<GainReport>,
+}
+
+/// How far a joint turns for what it is commanded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GainReport {
+    /// Fitted over commanded angle (1 for a perfect encoder), and its standard deviation.
+    pub scale: f64,
+    pub scale_std: f64,
+    /// `scale - 1`: 0.003 is a joint that turns 0.3% more than commanded.
+    pub error: f64,
+    /// Whether the error is beyond 3 standard deviations.
+    pub significant: bool,
+    pub residuals: Vec<PoseAngleResidual>,
+}
+
+/// A pose's fitted angle minus the scaled commanded one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseAngleResidual {
+    pub pose: u32,
+    pub residual_deg: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -86,6 +131,38 @@ pub struct PoseReport {
     pub markers: usize,
     /// This pose's own axis estimate e_k (before averaging).
     pub direction: [f64; 3],
+}
+
+/// A joint that could not be calibrated, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedJointReport {
+    pub joint: u32,
+    pub reason: String,
+    pub hint: String,
+    /// Every pose's reason, where the joint failed because no pose could be used.
+    #[serde(default)]
+    pub rejected_poses: Vec<RejectedReport>,
+}
+
+impl From<&SolveError> for FailedJointReport {
+    fn from(e: &SolveError) -> Self {
+        let rejected_poses = match &e.problem {
+            JointProblem::NoUsablePose { rejected } => rejected
+                .iter()
+                .map(|r| RejectedReport {
+                    pose: r.pose,
+                    reason: r.reason.clone(),
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
+        FailedJointReport {
+            joint: e.joint,
+            reason: e.problem.message(),
+            hint: e.problem.hint().to_string(),
+            rejected_poses,
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -263,6 +340,17 @@ impl From<&AxisEstimate> for AxisReport {
                     weight: o.weight,
                 })
                 .collect(),
+            gain: axis.gain.as_ref().map(|g| GainReport {
+                scale: g.scale,
+                scale_std: g.scale_std,
+                error: g.scale - 1.0,
+                significant: g.significant,
+                residuals: g
+                    .residuals_deg
+                    .iter()
+                    .map(|&(pose, residual_deg)| PoseAngleResidual { pose, residual_deg })
+                    .collect(),
+            }),
         }
     }
 }

@@ -1,20 +1,27 @@
 //! The numeric core: marker measurements in, joint axes out (nalgebra, f64, no GPU types).
+//!
+//! [`solve`] runs an [`Estimator`] over every joint; [`Method`] names the three this crate
+//! offers. The paper's steps are public one by one ([`lsq`], [`polar`], [`rotation`],
+//! [`per_pose`], [`checks`]) so that each can be run and measured alone; the
+//! maximum-likelihood fit is internal, with its [`cramer_rao_bound`] public for planning.
 
 pub mod checks;
 mod delta;
 mod error;
 mod estimator;
 pub mod lsq;
-pub mod ml;
+mod ml;
 pub mod per_pose;
 pub mod polar;
 pub mod rotation;
+#[cfg(test)]
+mod test_support;
 
 use nalgebra::{Matrix3, Vector3};
 
 pub use error::{JointProblem, SolveError};
 pub use estimator::Method;
-pub use ml::{AxisCovariance, MlOptions, RobustLoss};
+pub use ml::{AxisCovariance, MlOptions, RobustLoss, cramer_rao_bound};
 pub use per_pose::RotationEstimator;
 
 use crate::geometry::rotation_about;
@@ -118,6 +125,56 @@ pub struct AxisEstimate {
     pub uncertainty: Option<AxisUncertainty>,
     /// With a robust loss: observations beyond [`OUTLIER_SIGMAS`] standard deviations.
     pub outliers: Vec<Outlier>,
+    /// The measured angles against the commanded ones (maximum likelihood, with commanded
+    /// angles only).
+    pub gain: Option<JointGain>,
+}
+
+/// How far a joint turns for what it is commanded: the slope of the fitted angles over the
+/// commanded ones (1 for a perfect encoder), by generalised least squares under the fit's
+/// own covariance of the angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointGain {
+    /// Measured over commanded angle; the gain error is `scale - 1`.
+    pub scale: f64,
+    pub scale_std: f64,
+    /// Whether the scale is more than [`GAIN_SIGMAS`] standard deviations from 1.
+    pub significant: bool,
+    /// Per pose: its number, and its measured minus scale times commanded angle, degrees.
+    pub residuals_deg: Vec<(u32, f64)>,
+}
+
+/// A gain error is called significant beyond this many standard deviations (a false alarm
+/// about once in 370 joints).
+pub const GAIN_SIGMAS: f64 = 3.0;
+
+/// The gain of a joint from its fitted angles `measured` (rad, poses 1..n) with covariance
+/// `covariance` and the commanded angles `commanded` (rad, from the reference pose).
+fn joint_gain(
+    poses: &[u32],
+    measured: &[f64],
+    commanded: &[f64],
+    covariance: &nalgebra::DMatrix<f64>,
+) -> Option<JointGain> {
+    let c = nalgebra::DVector::from_column_slice(commanded);
+    let a = nalgebra::DVector::from_column_slice(measured);
+    let weighted = covariance.clone().cholesky()?.solve(&c);
+    let information = weighted.dot(&c);
+    if !(information.is_finite() && information > 0.0) {
+        return None;
+    }
+    let scale = weighted.dot(&a) / information;
+    let scale_std = information.recip().sqrt();
+    Some(JointGain {
+        scale,
+        scale_std,
+        significant: (scale - 1.0).abs() > GAIN_SIGMAS * scale_std,
+        residuals_deg: poses
+            .iter()
+            .zip(measured.iter().zip(commanded))
+            .map(|(&pose, (m, c))| (pose, (m - scale * c).to_degrees()))
+            .collect(),
+    })
 }
 
 /// How well the data determine an axis.
@@ -146,46 +203,87 @@ pub enum Estimator {
     MaximumLikelihood(MlOptions),
 }
 
-/// Solves every joint in the file.
+/// Solves every joint in the file; the first joint that cannot be solved fails it all
+/// ([`solve_each`] keeps the joints that could be solved).
+///
+/// Noise-free data give the true axis to rounding:
+///
+/// ```
+/// use axiscal::experiment::montecarlo::{Scenario, axis_errors};
+/// use axiscal::experiment::simulate::Noise;
+/// use axiscal::solver::{Estimator, MlOptions, SolveOptions, solve};
+///
+/// let exact = Scenario {
+///     noise: Noise { sigma_mm: 0.0, samples: 1 },
+///     ..Scenario::paper()
+/// };
+/// let axes = solve(
+///     &exact.measure(1),
+///     Estimator::MaximumLikelihood(MlOptions::default()),
+///     &SolveOptions::default(),
+/// )
+/// .unwrap();
+/// for error in axis_errors(&axes, &exact.true_axes()) {
+///     assert!(error.direction_deg < 1e-7 && error.point_mm < 1e-6);
+/// }
+/// ```
 pub fn solve(
     measurements: &Measurements,
     estimator: Estimator,
     options: &SolveOptions,
 ) -> Result<Vec<AxisEstimate>, SolveError> {
-    match estimator {
-        Estimator::PerPose(rotation) => measurements
-            .joints
-            .iter()
-            .map(|joint| {
-                let names = &measurements.marker_names;
-                let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
-                if !options.uncertainties {
-                    return Ok(estimate);
-                }
-                let sigma = match options.sigma_mm {
-                    Some(sigma) => Some((sigma, false)),
-                    None => solve_joint_ml(joint, names, options, &MlOptions::default())
-                        .ok()
-                        .and_then(|ml| ml.uncertainty)
-                        .map(|u| (u.sigma_mm, true)),
-                };
-                estimate.uncertainty = sigma.and_then(|(sigma_mm, sigma_estimated)| {
-                    delta::per_pose_covariance(joint, names, rotation, options, &estimate, sigma_mm)
-                        .map(|covariance| AxisUncertainty {
-                            covariance,
-                            sigma_mm,
-                            sigma_estimated,
-                        })
-                });
-                Ok(estimate)
-            })
-            .collect(),
-        Estimator::MaximumLikelihood(ml) => measurements
-            .joints
-            .iter()
-            .map(|joint| solve_joint_ml(joint, &measurements.marker_names, options, &ml))
-            .collect(),
+    solve_each(measurements, estimator, options)
+        .into_iter()
+        .collect()
+}
+
+/// Solves every joint in the file on its own: one joint's bad data leave the others' axes.
+pub fn solve_each(
+    measurements: &Measurements,
+    estimator: Estimator,
+    options: &SolveOptions,
+) -> Vec<Result<AxisEstimate, SolveError>> {
+    let names = &measurements.marker_names;
+    measurements
+        .joints
+        .iter()
+        .map(|joint| match estimator {
+            Estimator::PerPose(rotation) => {
+                solve_joint_per_pose_with_uncertainty(joint, names, rotation, options)
+            }
+            Estimator::MaximumLikelihood(ml) => solve_joint_ml(joint, names, options, &ml),
+        })
+        .collect()
+}
+
+/// One joint through a per-pose estimator, with its delta-method covariance when asked for.
+fn solve_joint_per_pose_with_uncertainty(
+    joint: &JointMeasurements,
+    names: &[String],
+    rotation: RotationEstimator,
+    options: &SolveOptions,
+) -> Result<AxisEstimate, SolveError> {
+    let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
+    if !options.uncertainties {
+        return Ok(estimate);
     }
+    let sigma = match options.sigma_mm {
+        Some(sigma) => Some((sigma, false)),
+        None => solve_joint_ml(joint, names, options, &MlOptions::default())
+            .ok()
+            .and_then(|ml| ml.uncertainty)
+            .map(|u| (u.sigma_mm, true)),
+    };
+    estimate.uncertainty = sigma.and_then(|(sigma_mm, sigma_estimated)| {
+        delta::per_pose_covariance(joint, names, rotation, options, &estimate, sigma_mm).map(
+            |covariance| AxisUncertainty {
+                covariance,
+                sigma_mm,
+                sigma_estimated,
+            },
+        )
+    });
+    Ok(estimate)
 }
 
 /// With a robust loss, observations whose residual exceeds this many standard deviations are
@@ -282,10 +380,27 @@ pub fn solve_joint_ml(
             weight: *w,
         })
         .collect();
+    let commanded: Option<Vec<f64>> = start
+        .poses
+        .iter()
+        .map(|p| p.commanded_deg.map(f64::to_radians))
+        .collect();
+    let gain = commanded
+        .filter(|c| c.iter().any(|&a| a != 0.0))
+        .and_then(|commanded| {
+            let numbers: Vec<u32> = start.poses.iter().map(|p| p.pose).collect();
+            joint_gain(
+                &numbers,
+                &fit.angles[1..],
+                &commanded,
+                &fit.angle_covariance,
+            )
+        });
     Ok(AxisEstimate {
         direction: fit.direction,
         point: fit.point,
         poses,
+        gain,
         uncertainty: Some(AxisUncertainty {
             covariance: fit.covariance,
             sigma_mm: fit.sigma_mm,

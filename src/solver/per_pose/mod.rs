@@ -436,6 +436,7 @@ pub fn solve_joint_per_pose(
         samples: summarize_samples(joint),
         uncertainty: None,
         outliers: Vec::new(),
+        gain: None,
     })
 }
 
@@ -487,3 +488,6 @@ fn summarize_samples(joint: &JointMeasurements) -> SampleSummary {
         missing_samples,
     }
 }
+
+#[cfg(test)]
+mod tests;
