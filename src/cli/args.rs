@@ -128,12 +128,19 @@ pub fn triple_f32(text: &str) -> Result<[f32; 3], String> {
     <[f32; 3]>::try_from(values).map_err(|v| format!("it takes three numbers, not {}", v.len()))
 }
 
-/// A ROS package folder, NAME=DIR.
-#[cfg(feature = "render")]
+/// A ROS package folder, NAME=DIR (meshes for figures, `$(find NAME)` for xacro models).
 pub fn package(text: &str) -> Result<(String, std::path::PathBuf), String> {
     match text.split_once('=') {
         Some((name, dir)) if !name.is_empty() => Ok((name.to_string(), dir.into())),
         _ => Err(format!("it takes NAME=DIR, not '{text}'")),
+    }
+}
+
+/// A xacro arg as xacro takes it on its command line: `name:=value`.
+pub fn xacro_arg(text: &str) -> Result<(String, String), String> {
+    match text.split_once(":=") {
+        Some((name, value)) if !name.is_empty() => Ok((name.to_string(), value.to_string())),
+        _ => Err(format!("it takes name:=value, not '{text}'")),
     }
 }
 
