@@ -31,6 +31,7 @@ fn observation(position: Vector3<f64>) -> Option<MarkerObservation> {
     Some(MarkerObservation {
         position,
         samples: 1,
+        effective_samples: 1.0,
         spread_mm: 0.0,
     })
 }

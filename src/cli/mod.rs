@@ -3,6 +3,7 @@
 
 mod args;
 mod demo;
+mod import;
 mod plan;
 #[cfg(feature = "render")]
 mod render;
@@ -38,6 +39,10 @@ enum Command {
     /// Calibrate joint axes from a measurement CSV and print the DH table.
     #[command(allow_negative_numbers = true)]
     Solve(solve::SolveArgs),
+    /// A recording (C3D, TRC, Motive or Vicon CSV) in: its frames as CSV, or its still poses
+    /// as a measurement file.
+    #[command(allow_negative_numbers = true)]
+    Import(import::ImportArgs),
     /// Simulate the paper's wrist experiment on the AID 810 of its Table 2, with a known truth.
     #[command(allow_negative_numbers = true)]
     Simulate(simulate::SimulateArgs),
@@ -82,6 +87,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Solve(args) => solve::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Import(args) => import::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Demo(args) => demo::run(args),
         Command::Study(args) => study::run(args),

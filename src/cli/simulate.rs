@@ -9,13 +9,47 @@ use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{
     Disturbances, MountedRobot, Noise, model_truth, perturb, simulate, table_truth, to_csv, truth,
 };
+use axiscal::experiment::take::simulate::{TakeRecording, simulate_take};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::io::recordings::{c3d_bytes, trc_text};
 use axiscal::robot::{Chain, aid810, load_urdf};
 use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-use super::args::{ProtocolArgs, at_least_one, finite, non_negative, probability, triple};
+use super::args::{
+    ProtocolArgs, at_least_one, finite, non_negative, positive, probability, triple,
+};
+
+fn correlation(text: &str) -> Result<f64, String> {
+    let value = probability(text)?;
+    if value > 0.99 {
+        return Err(format!("{value} is above 0.99"));
+    }
+    Ok(value)
+}
+
+/// The recording format a take is written in, from the output's extension.
+enum TakeFormat {
+    C3d,
+    Trc,
+}
+
+fn take_format(path: &std::path::Path) -> Result<TakeFormat> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("c3d") => Ok(TakeFormat::C3d),
+        Some("trc") => Ok(TakeFormat::Trc),
+        _ => anyhow::bail!(
+            "{}: a take is written as C3D or TRC; name the output TAKE.c3d or TAKE.trc",
+            path.display()
+        ),
+    }
+}
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum SimulatedRobot {
@@ -29,9 +63,29 @@ enum SimulatedRobot {
 
 #[derive(Args)]
 pub struct SimulateArgs {
-    /// Write the measurement CSV here.
+    /// Write the measurement CSV here (with --take: a recording, TAKE.c3d or TAKE.trc).
     #[arg(short, long, value_name = "MEASUREMENTS.csv")]
     output: PathBuf,
+    /// Write a continuous take as a motion-capture system records it instead: still at home,
+    /// each joint's sweep and its return home, smooth motion between poses, noise correlated
+    /// from frame to frame, a few dropouts. The output's extension (.c3d, .trc) picks the format.
+    #[arg(long)]
+    take: bool,
+    /// Frames per second of the take.
+    #[arg(long, default_value_t = TakeRecording::default().rate_hz, value_parser = positive, requires = "take")]
+    rate_hz: f64,
+    /// How long the take holds each pose, seconds (a long hold makes a long take).
+    #[arg(long, default_value_t = TakeRecording::default().still_s, value_parser = positive, requires = "take")]
+    still_s: f64,
+    /// Joint speed between the take's poses, degrees per second.
+    #[arg(long, default_value_t = TakeRecording::default().speed_deg_s, value_parser = positive, requires = "take")]
+    speed_deg_s: f64,
+    /// The take's noise correlation from one frame to the next (AR(1), 0 to 0.99).
+    #[arg(long, default_value_t = TakeRecording::default().correlation, value_parser = correlation, requires = "take")]
+    correlation: f64,
+    /// Probability per marker and frame that a dropout (up to 0.1 s) starts in the take.
+    #[arg(long, default_value_t = TakeRecording::default().dropout_rate, value_parser = probability, requires = "take")]
+    dropouts: f64,
     /// Also write the truth as JSON: the true axes (measurement frame) and DH table.
     #[arg(long, value_name = "TRUTH.json")]
     truth: Option<PathBuf>,
@@ -153,6 +207,52 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         .find(|&&j| j == 0 || j as usize > available)
     {
         anyhow::bail!("joint {j} does not exist: the robot has joints 1 to {available}");
+    }
+    if args.take {
+        let format = take_format(&args.output)?;
+        let take = TakeRecording {
+            rate_hz: args.rate_hz,
+            still_s: args.still_s,
+            speed_deg_s: args.speed_deg_s,
+            sigma_mm: args.sigma,
+            correlation: args.correlation,
+            dropout_rate: args.dropouts,
+            dropout_frames: (args.rate_hz / 10.0).ceil() as usize,
+        };
+        let recording = simulate_take(
+            &robot,
+            &measurement_from_base,
+            &markers.markers,
+            &protocol,
+            &take,
+            args.seed,
+        );
+        let bytes = match format {
+            TakeFormat::C3d => c3d_bytes(&recording),
+            TakeFormat::Trc => {
+                let name = args
+                    .output
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned());
+                trc_text(&recording, &name.unwrap_or_default()).into_bytes()
+            }
+        };
+        write_atomic(&args.output, &bytes, args.force)?;
+        println!(
+            "a take of {} frames ({:.1} s at {} Hz) of {} markers written to {}",
+            recording.frames(),
+            recording.frames() as f64 / args.rate_hz,
+            args.rate_hz,
+            recording.labels.len(),
+            args.output.display()
+        );
+        if let Some(path) = &args.truth {
+            let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
+            let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
+            write_atomic(path, json.as_bytes(), args.force)?;
+            println!("truth written to {}", path.display());
+        }
+        return Ok(ExitCode::SUCCESS);
     }
     let noise = Noise {
         sigma_mm: args.sigma,

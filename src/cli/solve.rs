@@ -8,17 +8,39 @@ use axiscal::calibration::text::report_text;
 use axiscal::calibration::{CalibrationOptions, Method, calibrate, calibrated_urdf};
 use axiscal::io::measurements::read_measurements;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::io::recordings::Format;
+use axiscal::io::recordings::detect::{DETECT_BYTES, detect};
 use axiscal::robot::dh::DhOptions;
 use axiscal::robot::load_urdf;
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
 
 use super::args::{choice, finite, non_negative, positive};
+use super::import::{self, TakeArgs};
+
+/// Whether `path` holds a recording (C3D, TRC, Motive, Vicon) rather than a measurement CSV;
+/// anything else, a file that cannot be read included, goes to the measurement reader, which
+/// says what is wrong with it.
+fn is_recording(path: &std::path::Path) -> bool {
+    use std::io::Read;
+    let mut head = Vec::new();
+    let read = std::fs::File::open(path)
+        .and_then(|file| file.take(DETECT_BYTES as u64).read_to_end(&mut head));
+    read.is_ok()
+        && matches!(
+            detect(&head),
+            Format::C3d | Format::Trc | Format::Motive | Format::Vicon
+        )
+}
 
 #[derive(Args)]
 pub struct SolveArgs {
-    /// Measurement CSV: columns joint,pose,marker,x,y,z (mm), optional sample,angle_deg.
+    /// Measurement CSV: columns joint,pose,marker,x,y,z (mm), optional sample,angle_deg,
+    /// effective_samples; or a recording (C3D, TRC, Motive, Vicon CSV), imported in memory as
+    /// `import` would (see --protocol).
     measurements: PathBuf,
+    #[command(flatten)]
+    take: TakeArgs,
     /// Estimator.
     #[arg(long, value_parser = choice::<Method>(), default_value = "ml")]
     method: Method,
@@ -84,7 +106,12 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
     if args.export_urdf.is_some() && args.model.is_none() {
         bail!("--export-urdf needs the nominal model: pass --model FILE.urdf");
     }
-    let measurements = read_measurements(&args.measurements)?;
+    let measurements = if args.take.format.is_some() || is_recording(&args.measurements) {
+        let recording = import::read(&args.measurements, &args.take)?;
+        import::measure(&args.measurements, &recording, &args.take)?.measurements
+    } else {
+        read_measurements(&args.measurements)?
+    };
     let model = args.model.as_deref().map(load_urdf).transpose()?;
     let options = CalibrationOptions {
         solve: SolveOptions {

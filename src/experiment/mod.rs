@@ -1,6 +1,7 @@
 //! Experiments with a known truth, before and instead of a real measurement: the paper's
 //! protocol and defaults, the simulator, Monte Carlo trials and the study built on them, the
-//! Cramer-Rao plan of an experiment, the study's plots, and the demo.
+//! Cramer-Rao plan of an experiment, the study's plots, the demo, and a recorded take turned
+//! into measurements.
 
 pub mod demo;
 pub mod montecarlo;
@@ -10,6 +11,7 @@ pub mod plan;
 pub mod plots;
 pub mod simulate;
 pub mod study;
+pub mod take;
 
 use crate::calibration::CalibrationError;
 use crate::io::InputError;
@@ -41,6 +43,13 @@ pub enum ExperimentError {
     Json(#[from] serde_json::Error),
     #[error("cannot write a CSV row: {0}")]
     Csv(#[from] csv::Error),
+    /// A recording that does not fit the protocol: which part, what it holds, what was expected.
+    #[error("{part} of the recording: {problem}; expected {expected}")]
+    Take {
+        part: String,
+        problem: String,
+        expected: String,
+    },
     #[error("cannot draw a plot: {message}")]
     Plot { message: String },
 }

@@ -67,7 +67,7 @@ impl MountedRobot {
     }
 
     /// Where the markers' mount is in the robot base frame (mm) at `q_deg`.
-    fn mount_pose(&self, q_deg: &[f64]) -> Isometry3<f64> {
+    pub(crate) fn mount_pose(&self, q_deg: &[f64]) -> Isometry3<f64> {
         self.chain
             .link_pose(&self.mount, q_deg)
             .expect("the mount was checked when the robot was made")

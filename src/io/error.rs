@@ -6,16 +6,20 @@ use std::path::{Path, PathBuf};
 
 /// A problem in an input file, located as precisely as the format allows.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}{}{}: {message}{}",
+#[error("{}{}{}{}: {message}{}",
     path.display(),
     line.map(|l| format!(":{l}")).unwrap_or_default(),
+    byte.map(|b| format!(", byte {b}")).unwrap_or_default(),
     column.as_ref().map(|c| format!(", column '{c}'")).unwrap_or_default(),
     if hint.is_empty() { String::new() } else { format!("\n  hint: {hint}") })]
 pub struct InputError {
     pub path: PathBuf,
     /// 1-based line number, when the problem has one.
     pub line: Option<u64>,
-    /// The column (by header name) at fault, when there is one.
+    /// The byte offset (0-based) at fault in a binary file, when there is one. 32 bits keep
+    /// the error small; the readers' limits keep files far below 4 GiB.
+    pub byte: Option<u32>,
+    /// The column (by header name, or field number) at fault, when there is one.
     pub column: Option<String>,
     /// What was wrong.
     pub message: String,
@@ -28,6 +32,7 @@ impl InputError {
         InputError {
             path: path.to_path_buf(),
             line: None,
+            byte: None,
             column: None,
             message: message.into(),
             hint: hint.into(),
@@ -36,6 +41,11 @@ impl InputError {
 
     pub fn at_line(mut self, line: u64) -> Self {
         self.line = Some(line);
+        self
+    }
+
+    pub fn at_byte(mut self, byte: u64) -> Self {
+        self.byte = Some(u32::try_from(byte).unwrap_or(u32::MAX));
         self
     }
 

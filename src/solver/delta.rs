@@ -54,7 +54,7 @@ pub fn per_pose_covariance(
             let Some(observation) = joint.poses[pose].markers[marker].as_ref() else {
                 continue;
             };
-            let variance = sigma_mm * sigma_mm / observation.samples as f64;
+            let variance = sigma_mm * sigma_mm / observation.effective_samples;
             for coordinate in 0..3 {
                 let mut solve_moved = |step: f64| {
                     let mut moved_position = observation.position;

@@ -225,7 +225,7 @@ pub fn solve_joint_ml(
                         pose: k,
                         marker: local,
                         position: o.position,
-                        samples: o.samples as f64,
+                        samples: o.effective_samples,
                     })
                 })
         })

@@ -1,7 +1,8 @@
 //! The long-format measurement CSV that `solve` reads, parsed in one streaming pass.
 //!
-//! One row per marker per sample: `joint,pose,marker,x,y,z` (millimetres), optionally `sample`
-//! and `angle_deg` (the commanded angle of the moving joint). Samples of one marker in one
+//! One row per marker per sample: `joint,pose,marker,x,y,z` (millimetres), optionally `sample`,
+//! `angle_deg` (the commanded angle of the moving joint) and `effective_samples` (a row that is
+//! a mean worth that many independent samples, as `import` writes a recording's still pose). Samples of one marker in one
 //! pose are averaged as they stream in, so memory grows with poses x markers, not with rows.
 
 use std::collections::HashMap;
@@ -17,9 +18,9 @@ use crate::io::InputError;
 /// The columns a measurement file must have, in the order the documentation lists them.
 pub const REQUIRED_COLUMNS: [&str; 6] = ["joint", "pose", "marker", "x", "y", "z"];
 /// The columns a measurement file may have.
-pub const OPTIONAL_COLUMNS: [&str; 2] = ["sample", "angle_deg"];
+pub const OPTIONAL_COLUMNS: [&str; 3] = ["sample", "angle_deg", "effective_samples"];
 
-const COLUMN_HINT: &str = "the header must name the columns joint,pose,marker,x,y,z and may add sample,angle_deg, in any order";
+const COLUMN_HINT: &str = "the header must name the columns joint,pose,marker,x,y,z and may add sample,angle_deg,effective_samples, in any order";
 
 /// Reads a measurement file from disk.
 pub fn read_measurements(path: &Path) -> Result<Measurements, InputError> {
@@ -41,6 +42,7 @@ struct Columns {
     xyz: [usize; 3],
     sample: Option<usize>,
     angle: Option<usize>,
+    weight: Option<usize>,
 }
 
 /// The samples of one marker in one pose, with the rows seen for duplicate checks.
@@ -149,6 +151,10 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
                 None => present = false,
             }
         }
+        let weight = match columns.weight {
+            Some(c) => parse_weight(field(c)?, path, line)?,
+            None => 1.0,
+        };
         let commanded = match columns.angle {
             Some(c) => parse_angle(field(c)?, path, line)?,
             None => None,
@@ -223,7 +229,7 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
         let acc = &mut accumulators[slot];
         acc.rows.push((sample, line));
         if present {
-            acc.mean.add(&Vector3::from(xyz));
+            acc.mean.add_weighted(&Vector3::from(xyz), weight);
         } else {
             acc.missing += 1;
         }
@@ -333,6 +339,7 @@ fn parse_header(
         xyz: [index["x"], index["y"], index["z"]],
         sample: index.get("sample").copied(),
         angle: index.get("angle_deg").copied(),
+        weight: index.get("effective_samples").copied(),
     };
     Ok((columns, names))
 }
@@ -396,6 +403,20 @@ fn parse_angle(text: &str, path: &Path, line: u64) -> Result<Option<f64>, InputE
         )
         .at_line(line)
         .in_column("angle_deg")),
+    }
+}
+
+/// A row's effective sample count: a finite number above 0.
+fn parse_weight(text: &str, path: &Path, line: u64) -> Result<f64, InputError> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(InputError::new(
+            path,
+            format!("'{text}' is not a positive number"),
+            "effective_samples is how many independent samples the row's mean is worth, such as 1 or 37.5",
+        )
+        .at_line(line)
+        .in_column("effective_samples")),
     }
 }
 

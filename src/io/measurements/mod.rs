@@ -15,8 +15,12 @@ pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measu
 pub struct MarkerObservation {
     /// Mean of the samples, mm.
     pub position: Vector3<f64>,
-    /// How many samples were averaged.
+    /// How many samples (rows) were averaged.
     pub samples: usize,
+    /// How many independent samples the mean is worth, which the solver weighs it by: the sum
+    /// of the rows' `effective_samples` (1 each where the file has no such column). Frames of a
+    /// recording's still period are autocorrelated and are worth fewer than their count.
+    pub effective_samples: f64,
     /// RMS distance of the samples from their mean, mm (0 for a single sample).
     pub spread_mm: f64,
 }
@@ -26,6 +30,7 @@ pub struct MarkerObservation {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampleMean {
     count: usize,
+    weight: f64,
     mean: Vector3<f64>,
     sum_sq_dev: f64,
 }
@@ -34,6 +39,7 @@ impl Default for SampleMean {
     fn default() -> Self {
         SampleMean {
             count: 0,
+            weight: 0.0,
             mean: Vector3::zeros(),
             sum_sq_dev: 0.0,
         }
@@ -42,10 +48,16 @@ impl Default for SampleMean {
 
 impl SampleMean {
     pub fn add(&mut self, p: &Vector3<f64>) {
+        self.add_weighted(p, 1.0);
+    }
+
+    /// Adds a sample that counts as `weight` independent ones (a mean of several, > 0).
+    pub fn add_weighted(&mut self, p: &Vector3<f64>, weight: f64) {
         self.count += 1;
+        self.weight += weight;
         let delta = p - self.mean;
-        self.mean += delta / self.count as f64;
-        self.sum_sq_dev += delta.dot(&(p - self.mean));
+        self.mean += delta * (weight / self.weight);
+        self.sum_sq_dev += weight * delta.dot(&(p - self.mean));
     }
 
     /// The observation, or `None` before any sample.
@@ -53,7 +65,8 @@ impl SampleMean {
         (self.count > 0).then(|| MarkerObservation {
             position: self.mean,
             samples: self.count,
-            spread_mm: (self.sum_sq_dev / self.count as f64).sqrt(),
+            effective_samples: self.weight,
+            spread_mm: (self.sum_sq_dev / self.weight).sqrt(),
         })
     }
 }
@@ -117,5 +130,23 @@ mod tests {
         assert!((o.position - Vector3::new(3.0, 0.0, 1e6)).norm() < 1e-9);
         // Deviations -2, -1, 0, 3: mean square 14 / 4.
         assert!((o.spread_mm - (14.0f64 / 4.0).sqrt()).abs() < 1e-12);
+        assert_eq!(o.effective_samples, 4.0);
+    }
+
+    #[test]
+    fn a_weighted_sample_counts_as_that_many() {
+        let (mut weighted, mut repeated) = (SampleMean::default(), SampleMean::default());
+        weighted.add_weighted(&Vector3::new(1.0, 0.0, 0.0), 3.0);
+        weighted.add_weighted(&Vector3::new(5.0, 0.0, 0.0), 1.0);
+        for x in [1.0, 1.0, 1.0, 5.0] {
+            repeated.add(&Vector3::new(x, 0.0, 0.0));
+        }
+        let (w, r) = (
+            weighted.observation().unwrap(),
+            repeated.observation().unwrap(),
+        );
+        assert!((w.position - r.position).norm() < 1e-12);
+        assert!((w.spread_mm - r.spread_mm).abs() < 1e-12);
+        assert_eq!((w.samples, w.effective_samples), (2, 4.0));
     }
 }

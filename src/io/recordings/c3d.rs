@@ -46,63 +46,16 @@
 //! - **Rate**: POINT:RATE, else the header's rate. **Data start**: the header's word 9, else
 //!   POINT:DATA_START.
 
+use super::{Limits, Recording, default_start_time_s};
+
+/// How [`Recording::format`] ends for a file without POINT:UNITS.
+const NO_UNITS: &str = "no POINT:UNITS (read as mm)";
+
 /// Bytes in one block, the unit in which a C3D file addresses its sections.
 const BLOCK_BYTES: usize = 512;
 
 /// The header's check byte (byte 2 of every C3D file).
 const C3D_KEY: u8 = 0x50;
-
-/// A recording as read: frames of labelled 3D points, millimetres. (`==` compares points as
-/// IEEE does: NaN, an invalid point, equals nothing.)
-#[derive(Debug, Clone, PartialEq)]
-pub struct Recording {
-    /// What was read, in words, e.g. "C3D, Intel byte order, floating-point storage".
-    pub format: String,
-    /// Frames per second.
-    pub rate_hz: f64,
-    /// The number of the first frame (C3D frames are numbered; usually 1).
-    pub first_frame: u64,
-    /// One label per point (marker), in file order.
-    pub labels: Vec<String>,
-    /// POINT:UNITS as the file writes it, trimmed; `None` where the file has none (read as
-    /// mm). The points are in mm whatever this says.
-    pub units_in_file: Option<String>,
-    /// Frame-major: points[frame * labels.len() + marker], mm; NaN in all three where the
-    /// point is missing or invalid.
-    pub points: Vec<[f64; 3]>,
-}
-
-impl Recording {
-    /// The number of frames; a recording without points has none.
-    pub fn frames(&self) -> usize {
-        self.points
-            .len()
-            .checked_div(self.labels.len())
-            .unwrap_or(0)
-    }
-}
-
-/// Bounds on what a file may ask the reader to allocate. The file's length bounds it too:
-/// every point read takes at least 8 bytes of file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Limits {
-    /// Points (markers) in one frame; default 10,000, far above any marker set.
-    pub max_points: usize,
-    /// Frames; default 10^8, a day at 1 kHz.
-    pub max_frames: u64,
-    /// Points in all frames together; default 10^8, 2.4 GB as `[f64; 3]`.
-    pub max_total_points: u64,
-}
-
-impl Default for Limits {
-    fn default() -> Self {
-        Self {
-            max_points: 10_000,
-            max_frames: 100_000_000,
-            max_total_points: 100_000_000,
-        }
-    }
-}
 
 /// Why a file could not be read: what was wrong, where, and what to do.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -199,16 +152,20 @@ pub fn read_c3d(bytes: &[u8], limits: &Limits) -> Result<Recording, C3dError> {
     )?;
     let labels = point_labels(&parameters, layout.points)?;
     let points = decode_points(bytes, &layout, processor, mm_per_unit);
+    let units = match units_in_file {
+        Some(units) => format!("units {units}"),
+        None => NO_UNITS.to_owned(),
+    };
     Ok(Recording {
         format: format!(
-            "C3D, {}, {}",
+            "C3D, {}, {}, {units}",
             processor.description(),
             storage.description()
         ),
         rate_hz,
         first_frame: span.first_frame,
+        start_time_s: default_start_time_s(span.first_frame, rate_hz),
         labels,
-        units_in_file,
         points,
     })
 }
@@ -1171,10 +1128,13 @@ mod tests {
                 .map(|labels| labels.iter().filter_map(|label| label.as_str()).collect())
                 .unwrap_or_default();
             assert_eq!(recording.labels, labels, "{name}: labels");
-            assert_eq!(
-                recording.units_in_file.as_deref(),
-                reference["units"].as_str(),
-                "{name}: units"
+            let units = reference["units"]
+                .as_str()
+                .map_or(NO_UNITS.to_owned(), |units| format!("units {units}"));
+            assert!(
+                recording.format.ends_with(&units),
+                "{name}: {}",
+                recording.format
             );
         }
     }
@@ -1271,7 +1231,7 @@ mod tests {
                 r.rate_hz,
                 r.first_frame,
                 r.labels.clone(),
-                r.units_in_file.clone(),
+                r.format.rsplit(", ").next().map(str::to_owned),
             )
         };
         assert_eq!(facts(a), facts(b));
@@ -1622,11 +1582,13 @@ mod tests {
                 };
                 assert_eq!(
                     recording.format,
-                    format!("C3D, {}, {storage} storage", processor.description())
+                    format!(
+                        "C3D, {}, {storage} storage, {NO_UNITS}",
+                        processor.description()
+                    )
                 );
                 assert_eq!((recording.rate_hz, recording.first_frame), (100.0, 1));
                 assert_eq!(recording.labels, ["M0", "M1", "M2", "M3", "M4"]);
-                assert_eq!(recording.units_in_file, None);
                 assert_points_as_written(&synthetic, &recording, 1.0);
             }
         }
@@ -1724,7 +1686,7 @@ mod tests {
             let synthetic =
                 Synthetic::new(Processor::Intel, scale, 10, 3).with("POINT", "UNITS", text(units));
             let recording = read(&synthetic.write());
-            assert_eq!(recording.units_in_file.as_deref(), Some(units));
+            assert!(recording.format.ends_with(&format!("units {units}")));
             assert_points_as_written(&synthetic, &recording, mm_per_unit);
         }
     }
@@ -1857,6 +1819,7 @@ mod tests {
             max_points: usize::MAX,
             max_frames: u64::MAX,
             max_total_points: u64::MAX,
+            ..Limits::default()
         };
         let error = error_of(&file, &unlimited);
         assert!(

@@ -187,8 +187,7 @@ mod tests {
             "pc_real.c3d",
             "sgi_int.c3d",
         ] {
-            // shared/ lies beside the repository (and beside the development crate).
-            let path = format!("{MANIFEST}/../shared/data/c3d/{name}");
+            let path = format!("{MANIFEST}/tests/data/c3d/{name}");
             assert_eq!(detect_file(&path), Format::C3d, "{name}");
         }
     }

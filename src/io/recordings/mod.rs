@@ -12,18 +12,21 @@ use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
-#[path = "/work/main/src/io/recordings/detect.rs"]
+pub mod c3d;
 pub mod detect;
-#[path = "/work/main/src/io/recordings/joint_log.rs"]
+mod file;
 pub mod joint_log;
-#[path = "/work/main/src/io/recordings/motive.rs"]
 pub mod motive;
-#[path = "/work/main/src/io/recordings/point_list.rs"]
 pub mod point_list;
-#[path = "/work/main/src/io/recordings/trc.rs"]
 pub mod trc;
-#[path = "/work/main/src/io/recordings/vicon.rs"]
 pub mod vicon;
+mod write;
+
+pub use detect::Format;
+pub use file::{
+    FRAMES_HEADER, csv_field, frames_csv, parse_recording, read_joint_log, read_recording,
+};
+pub use write::{c3d_bytes, trc_text};
 
 /// A recording as read: frames of labelled 3D points, millimetres.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,10 +38,33 @@ pub struct Recording {
     pub rate_hz: f64,
     /// The number of the first frame.
     pub first_frame: u64,
+    /// The time of the first frame, seconds: the file's own time column where it has one
+    /// (TRC, Motive), else (first frame - 1) / rate, frame 1 at time 0 as in C3D and Vicon.
+    pub start_time_s: f64,
     /// One label per point (marker), in file order.
     pub labels: Vec<String>,
     /// Frame-major: points[frame * labels.len() + marker], mm; NaN in all three where the point is missing.
     pub points: Vec<[f64; 3]>,
+}
+
+impl Recording {
+    /// The number of frames; a recording without points has none.
+    pub fn frames(&self) -> usize {
+        self.points
+            .len()
+            .checked_div(self.labels.len())
+            .unwrap_or(0)
+    }
+
+    /// The time of the frame at `index` (0 for the first), seconds.
+    pub fn time_s(&self, index: usize) -> f64 {
+        self.start_time_s + index as f64 / self.rate_hz
+    }
+}
+
+/// The time of the first frame where a file does not give it: frame 1 at time 0.
+pub(crate) fn default_start_time_s(first_frame: u64, rate_hz: f64) -> f64 {
+    first_frame.saturating_sub(1) as f64 / rate_hz
 }
 
 /// Bounds on what a file may make a reader allocate, checked before allocating, so that a
@@ -485,6 +511,7 @@ pub(crate) struct FrameBuilder {
     markers: usize,
     points: Vec<[f64; 3]>,
     first_frame: Option<u64>,
+    start_time_s: Option<f64>,
     frames: u64,
     max_frames: u64,
     max_total_points: u64,
@@ -514,6 +541,7 @@ impl FrameBuilder {
             markers,
             points: Vec::with_capacity(points),
             first_frame: None,
+            start_time_s: None,
             frames: 0,
             max_frames: limits.max_frames,
             max_total_points: limits.max_total_points,
@@ -565,6 +593,14 @@ impl FrameBuilder {
         self.frames
     }
 
+    /// Takes the first frame's time from its time field (a later call changes nothing); a
+    /// field that is no finite number leaves the default of [`Recording::start_time_s`].
+    pub(crate) fn note_start_time(&mut self, field: Option<&[u8]>) {
+        if self.start_time_s.is_none() && self.frames == 0 {
+            self.start_time_s = field.and_then(parse_f64).filter(|time| time.is_finite());
+        }
+    }
+
     /// The recording; `first_frame_if_empty` numbers a recording without frames.
     pub(crate) fn finish(
         self,
@@ -573,10 +609,14 @@ impl FrameBuilder {
         labels: Vec<String>,
         first_frame_if_empty: u64,
     ) -> Recording {
+        let first_frame = self.first_frame.unwrap_or(first_frame_if_empty);
         Recording {
             format,
             rate_hz,
-            first_frame: self.first_frame.unwrap_or(first_frame_if_empty),
+            first_frame,
+            start_time_s: self
+                .start_time_s
+                .unwrap_or_else(|| default_start_time_s(first_frame, rate_hz)),
             labels,
             points: self.points,
         }

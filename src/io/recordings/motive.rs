@@ -62,6 +62,7 @@ pub fn read_motive(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError
         }
         line.split_into(COMMA, &mut fields)?;
         let frame = whole_number(&fields[0], &line, 1, "the frame number")?;
+        frames.note_start_time(fields.get(1).map(|field| &field[..]));
         let points = frames.start_frame(frame, &line)?;
         for (marker, point) in markers.iter().zip(points.iter_mut()) {
             let mut xyz = [0.0; 3];

@@ -103,6 +103,7 @@ pub fn read_trc(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
                 "give each row Frame#, Time and X Y Z for each marker named on line 4, no more",
             ));
         }
+        frames.note_start_time(fields.get(1).map(|field| &field[..]));
         let points = frames.start_frame(frame, &line)?;
         for (marker, point) in points.iter_mut().enumerate() {
             let mut xyz = [0.0; 3];

@@ -1,0 +1,559 @@
+//! A continuous take turned into measurements: its still poses ([`segment`]), grouped into
+//! joints by the axis of the rotation between consecutive poses (a change of axis starts the
+//! next joint), numbered and given commanded angles by a [`TakeProtocol`] or a joint log.
+//!
+//! Each pose's marker positions are the means over its still period. Frames of one period are
+//! autocorrelated (vibration, tracker filtering), so the mean of n frames is worth n / tau
+//! independent samples, tau the integrated autocorrelation time; the measurements carry that
+//! effective count, and the solver weighs each mean by it.
+
+pub mod segment;
+pub mod simulate;
+
+use std::fmt::Write;
+use std::path::Path;
+
+use nalgebra::{Matrix3, Vector3};
+
+pub use segment::{DroppedFrames, Segmentation, StillOptions, StillPose, segment};
+
+use super::ExperimentError;
+use crate::geometry::{Line, angle_between, proper_rotation};
+use crate::io::measurements::{JointMeasurements, MarkerObservation, Measurements, Pose};
+use crate::io::recordings::Recording;
+use crate::io::recordings::joint_log::JointLog;
+use crate::solver::rotation::axis_angle;
+
+/// What the take is expected to hold: the joints in the order they were turned, and
+/// optionally the steps of each sweep and the home angles.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TakeProtocol {
+    /// The joints' numbers in the order they were turned; `None`: number the groups 1, 2, ...
+    /// (or by the joint log).
+    pub joints: Option<Vec<u32>>,
+    /// Steps of each sweep after pose 0.
+    pub steps: Option<usize>,
+    /// The commanded step, degrees.
+    pub step_deg: Option<f64>,
+    /// Home angles, degrees, joint 1 first (0 where not given).
+    pub home_deg: Vec<f64>,
+}
+
+/// How the poses are grouped into joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroupOptions {
+    /// The rotation axis changes (a new joint starts) where its direction turns by more than
+    /// this, degrees ...
+    pub axis_tol_deg: f64,
+    /// ... or the axis line moves by more than this near the markers, mm.
+    pub axis_tol_mm: f64,
+}
+
+impl Default for GroupOptions {
+    fn default() -> Self {
+        Self {
+            axis_tol_deg: 5.0,
+            axis_tol_mm: 10.0,
+        }
+    }
+}
+
+/// One joint's sweep: indices of still poses, pose 0 first, and their commanded angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointSweep {
+    pub joint: u32,
+    pub poses: Vec<usize>,
+    pub angles_deg: Option<Vec<f64>>,
+}
+
+/// A take as measurements: its segmentation, the sweeps, and notes on what each home was
+/// used for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TakeMeasurements {
+    pub segmentation: Segmentation,
+    pub sweeps: Vec<JointSweep>,
+    pub notes: Vec<String>,
+    pub measurements: Measurements,
+}
+
+/// The rotation between two still poses as a line and an angle.
+struct Step {
+    axis: Line,
+    angle_deg: f64,
+}
+
+/// The rigid motion from pose `a` to pose `b` over the markers both see: the axis line and
+/// angle of its rotation; `None` with fewer than three shared markers or no rotation.
+fn step(a: &StillPose, b: &StillPose) -> Option<Step> {
+    let pairs: Vec<(Vector3<f64>, Vector3<f64>)> = a
+        .positions
+        .iter()
+        .zip(&b.positions)
+        .filter_map(|(a, b)| Some(((*a)?, (*b)?)))
+        .collect();
+    if pairs.len() < 3 {
+        return None;
+    }
+    let n = pairs.len() as f64;
+    let ca: Vector3<f64> = pairs.iter().map(|p| p.0).sum::<Vector3<f64>>() / n;
+    let cb: Vector3<f64> = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / n;
+    let h: Matrix3<f64> = pairs
+        .iter()
+        .map(|(pa, pb)| (pb - cb) * (pa - ca).transpose())
+        .sum();
+    let rotation = proper_rotation(&h)?;
+    let turn = axis_angle(&rotation)?;
+    // x' = R x + t with t = cb - R ca; a point s of the axis has (I - R) s = t. Of those, the
+    // one level with the markers' centroid along the axis.
+    let t = cb - rotation * ca;
+    let a_matrix = Matrix3::identity() - rotation;
+    let e = turn.axis;
+    let mut normal = a_matrix.transpose() * a_matrix + e * e.transpose();
+    let rhs = a_matrix.transpose() * t + e * e.dot(&((ca + cb) * 0.5));
+    if !normal.try_inverse_mut() {
+        return None;
+    }
+    Some(Step {
+        axis: Line::new(normal * rhs, e),
+        angle_deg: turn.angle.to_degrees(),
+    })
+}
+
+/// Whether two steps turn about one axis: directions within the tolerance (either sign) and
+/// the lines near each other where the second passes.
+fn same_axis(a: &Line, b: &Line, options: &GroupOptions) -> bool {
+    let turn = angle_between(&a.direction, &b.direction).to_degrees();
+    let turn = turn.min(180.0 - turn);
+    turn <= options.axis_tol_deg
+        && (a.nearest_point(&b.point) - b.point).norm() <= options.axis_tol_mm
+}
+
+/// A time span for messages, seconds.
+fn span(recording: &Recording, frames: &std::ops::Range<usize>) -> String {
+    format!(
+        "{:.2}-{:.2} s",
+        recording.time_s(frames.start),
+        recording.time_s(frames.end.saturating_sub(1))
+    )
+}
+
+fn take_error(part: String, problem: String, expected: String) -> ExperimentError {
+    ExperimentError::Take {
+        part,
+        problem,
+        expected,
+    }
+}
+
+/// Groups the still poses into sweeps by their rotation axes. A pose where the axis changes
+/// ends one sweep and starts the next; where it coincides with the sweep's pose 0 (the robot
+/// went back home) it is the next sweep's pose 0 only.
+fn group(
+    recording: &Recording,
+    segmentation: &Segmentation,
+    options: &GroupOptions,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Vec<usize>>, ExperimentError> {
+    let poses = &segmentation.poses;
+    if poses.len() < 2 {
+        return Err(take_error(
+            "the whole take".into(),
+            format!("{} still pose(s) found", poses.len()),
+            "a pose 0 and at least one step of each joint, each still for the minimum time".into(),
+        ));
+    }
+    let mut sweeps: Vec<Vec<usize>> = vec![vec![0]];
+    let mut axis: Option<Line> = None;
+    let mut smallest_step = f64::INFINITY;
+    for i in 0..poses.len() - 1 {
+        let Some(step) = step(&poses[i], &poses[i + 1]) else {
+            return Err(take_error(
+                format!(
+                    "still poses {} and {} ({} and {})",
+                    i + 1,
+                    i + 2,
+                    span(recording, &poses[i].frames),
+                    span(recording, &poses[i + 1].frames)
+                ),
+                "they share fewer than three markers, or do not turn".into(),
+                "three or more markers seen in both, the bracket turned between them".into(),
+            ));
+        };
+        let current = sweeps.last_mut().expect("one sweep at least");
+        match &axis {
+            Some(line) if !same_axis(line, &step.axis, options) => {
+                close_sweep(
+                    recording,
+                    segmentation,
+                    current,
+                    smallest_step,
+                    false,
+                    notes,
+                );
+                sweeps.push(vec![i, i + 1]);
+                smallest_step = step.angle_deg;
+                axis = Some(step.axis);
+            }
+            Some(_) => {
+                current.push(i + 1);
+                smallest_step = smallest_step.min(step.angle_deg);
+            }
+            None => {
+                current.push(i + 1);
+                smallest_step = step.angle_deg;
+                axis = Some(step.axis);
+            }
+        }
+    }
+    let last = sweeps.last_mut().expect("one sweep at least");
+    close_sweep(recording, segmentation, last, smallest_step, true, notes);
+    Ok(sweeps)
+}
+
+/// Drops a sweep's last pose where it is back at pose 0 (within a quarter of its smallest
+/// step), and notes what that pose is used for.
+fn close_sweep(
+    recording: &Recording,
+    segmentation: &Segmentation,
+    sweep: &mut Vec<usize>,
+    smallest_step_deg: f64,
+    at_end: bool,
+    notes: &mut Vec<String>,
+) {
+    let poses = &segmentation.poses;
+    let (Some(&first), Some(&last)) = (sweep.first(), sweep.last()) else {
+        return;
+    };
+    if sweep.len() < 3 {
+        return;
+    }
+    let back_home = step(&poses[first], &poses[last])
+        .is_none_or(|step| step.angle_deg < smallest_step_deg / 4.0);
+    let at = span(recording, &poses[last].frames);
+    if back_home {
+        sweep.pop();
+        notes.push(if at_end {
+            format!(
+                "still pose {} ({at}) is back home at the end: not used",
+                last + 1
+            )
+        } else {
+            format!(
+                "still pose {} ({at}) is back home: it closes one sweep and is pose 0 of the next",
+                last + 1
+            )
+        });
+    } else if !at_end {
+        notes.push(format!(
+            "still pose {} ({at}) ends one sweep and is pose 0 of the next (no return home between them)",
+            last + 1
+        ));
+    }
+}
+
+/// Which joint each sweep turns: the protocol's order, else the joint whose logged angle
+/// changes most over the sweep, else 1, 2, ...
+fn joint_numbers(
+    recording: &Recording,
+    segmentation: &Segmentation,
+    sweeps: &[Vec<usize>],
+    protocol: &TakeProtocol,
+    log: Option<&JointLog>,
+) -> Result<Vec<u32>, ExperimentError> {
+    let describe = || {
+        sweeps
+            .iter()
+            .map(|sweep| {
+                let poses = &segmentation.poses;
+                let frames = poses[sweep[0]].frames.start..poses[sweep[sweep.len() - 1]].frames.end;
+                format!("{} poses at {}", sweep.len(), span(recording, &frames))
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    if let Some(joints) = &protocol.joints {
+        if joints.len() != sweeps.len() {
+            return Err(take_error(
+                "the whole take".into(),
+                format!(
+                    "{} sweeps about distinct axes ({})",
+                    sweeps.len(),
+                    describe()
+                ),
+                format!("{} sweeps, one per joint {joints:?}", joints.len()),
+            ));
+        }
+        return Ok(joints.clone());
+    }
+    let Some(log) = log else {
+        return Ok((1..=sweeps.len() as u32).collect());
+    };
+    sweeps
+        .iter()
+        .map(|sweep| {
+            let angles: Vec<Vec<f64>> = sweep
+                .iter()
+                .map(|&pose| logged_angles(recording, segmentation, log, pose))
+                .collect::<Result<_, _>>()?;
+            let range = |joint: usize| {
+                let values = angles.iter().map(|a| a[joint]);
+                values.clone().fold(f64::MIN, f64::max) - values.fold(f64::MAX, f64::min)
+            };
+            let moving = (0..log.joints())
+                .max_by(|&a, &b| range(a).total_cmp(&range(b)))
+                .unwrap_or(0);
+            Ok(moving as u32 + 1)
+        })
+        .collect()
+}
+
+fn logged_angles(
+    recording: &Recording,
+    segmentation: &Segmentation,
+    log: &JointLog,
+    pose: usize,
+) -> Result<Vec<f64>, ExperimentError> {
+    let frames = &segmentation.poses[pose].frames;
+    let (t0, t1) = (
+        recording.time_s(frames.start),
+        recording.time_s(frames.end.saturating_sub(1)),
+    );
+    log.angles_during(t0, t1).ok_or_else(|| {
+        let (first, last) = log.time_span_s();
+        take_error(
+            format!("still pose {} ({})", pose + 1, span(recording, frames)),
+            format!("the joint log covers {first:.2}-{last:.2} s only"),
+            "a joint log over the whole take, on the recording's clock".into(),
+        )
+    })
+}
+
+/// The take as measurements: segmented, grouped, numbered and given angles.
+pub fn take_measurements(
+    recording: &Recording,
+    source: &Path,
+    still: &StillOptions,
+    grouping: &GroupOptions,
+    protocol: &TakeProtocol,
+    log: Option<&JointLog>,
+) -> Result<TakeMeasurements, ExperimentError> {
+    let segmentation = segment(recording, still);
+    let mut notes = Vec::new();
+    let groups = group(recording, &segmentation, grouping, &mut notes)?;
+    let joints = joint_numbers(recording, &segmentation, &groups, protocol, log)?;
+    let mut sweeps = Vec::with_capacity(groups.len());
+    for (poses, joint) in groups.into_iter().zip(joints) {
+        let frames = segmentation.poses[poses[0]].frames.start
+            ..segmentation.poses[poses[poses.len() - 1]].frames.end;
+        if let Some(steps) = protocol.steps
+            && poses.len() != steps + 1
+        {
+            return Err(take_error(
+                format!("the sweep of joint {joint} ({})", span(recording, &frames)),
+                format!("{} still poses", poses.len()),
+                format!("pose 0 and {steps} steps: {} still poses", steps + 1),
+            ));
+        }
+        let home = protocol
+            .home_deg
+            .get(joint as usize - 1)
+            .copied()
+            .unwrap_or(0.0);
+        let angles_deg = match (log, protocol.step_deg) {
+            (Some(log), _) => Some(
+                poses
+                    .iter()
+                    .map(|&pose| {
+                        let angles = logged_angles(recording, &segmentation, log, pose)?;
+                        angles.get(joint as usize - 1).copied().ok_or_else(|| {
+                            take_error(
+                                "the joint log".into(),
+                                format!("angles of {} joints", log.joints()),
+                                format!("an angle of joint {joint}"),
+                            )
+                        })
+                    })
+                    .collect::<Result<Vec<f64>, _>>()?,
+            ),
+            (None, Some(step)) => Some((0..poses.len()).map(|k| home + k as f64 * step).collect()),
+            (None, None) => None,
+        };
+        sweeps.push(JointSweep {
+            joint,
+            poses,
+            angles_deg,
+        });
+    }
+    let measurements = to_measurements(recording, &segmentation, &sweeps, source);
+    Ok(TakeMeasurements {
+        segmentation,
+        sweeps,
+        notes,
+        measurements,
+    })
+}
+
+fn to_measurements(
+    recording: &Recording,
+    segmentation: &Segmentation,
+    sweeps: &[JointSweep],
+    source: &Path,
+) -> Measurements {
+    let mut joints: Vec<JointMeasurements> = sweeps
+        .iter()
+        .map(|sweep| JointMeasurements {
+            joint: sweep.joint,
+            poses: sweep
+                .poses
+                .iter()
+                .enumerate()
+                .map(|(k, &index)| {
+                    let still = &segmentation.poses[index];
+                    Pose {
+                        pose: k as u32,
+                        commanded_deg: sweep.angles_deg.as_ref().map(|a| a[k]),
+                        markers: (0..recording.labels.len())
+                            .map(|marker| {
+                                still.positions[marker].map(|position| MarkerObservation {
+                                    position,
+                                    samples: still.seen[marker],
+                                    effective_samples: still.effective_samples(marker),
+                                    spread_mm: still.spread_mm[marker],
+                                })
+                            })
+                            .collect(),
+                        missing_samples: still.frames.len() * recording.labels.len()
+                            - still.seen.iter().sum::<usize>(),
+                        first_line: 0,
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    joints.sort_by_key(|joint| joint.joint);
+    Measurements {
+        source: source.to_path_buf(),
+        marker_names: recording.labels.clone(),
+        joints,
+        rows: recording.frames() as u64,
+    }
+}
+
+/// The measurement CSV of a take: one row per marker per pose, its mean over the still period,
+/// `effective_samples` the independent samples it is worth (see the module's doc).
+pub fn measurements_csv(take: &TakeMeasurements, header_comment: &str) -> String {
+    let m = &take.measurements;
+    let mut out = String::new();
+    for line in header_comment.lines() {
+        let _ = writeln!(out, "# {line}");
+    }
+    out.push_str("joint,pose,marker,angle_deg,effective_samples,x,y,z\n");
+    for joint in &m.joints {
+        for pose in &joint.poses {
+            let angle = pose
+                .commanded_deg
+                .map(|a| a.to_string())
+                .unwrap_or_default();
+            for (marker, observation) in pose.markers.iter().enumerate() {
+                if let Some(o) = observation {
+                    let _ = writeln!(
+                        out,
+                        "{},{},{},{angle},{},{},{},{}",
+                        joint.joint,
+                        pose.pose,
+                        crate::io::recordings::csv_field(&m.marker_names[marker]),
+                        o.effective_samples,
+                        o.position.x,
+                        o.position.y,
+                        o.position.z
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The summary table: still poses (times, frames, markers, effective samples, what each was
+/// used for), the sweeps, what was dropped and why.
+pub fn summary(recording: &Recording, take: &TakeMeasurements) -> String {
+    let segmentation = &take.segmentation;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} still poses in {} frames ({:.1} s); noise {:.3} mm per coordinate (robust, from the stillest blocks)",
+        segmentation.poses.len(),
+        recording.frames(),
+        recording.frames() as f64 / recording.rate_hz,
+        segmentation.sigma_mm
+    );
+    let mut used: Vec<Vec<String>> = vec![Vec::new(); segmentation.poses.len()];
+    for sweep in &take.sweeps {
+        for (k, &pose) in sweep.poses.iter().enumerate() {
+            used[pose].push(format!("joint {} pose {k}", sweep.joint));
+        }
+    }
+    let _ = writeln!(
+        out,
+        "  pose   start s     end s  frames  markers  tau frames  n_eff  used as"
+    );
+    for (index, pose) in segmentation.poses.iter().enumerate() {
+        let used = if used[index].is_empty() {
+            "not used".to_owned()
+        } else {
+            used[index].join(", ")
+        };
+        let n_eff = pose.frames.len() as f64 / pose.correlation_frames;
+        let _ = writeln!(
+            out,
+            "  {:>4}  {:>8.3}  {:>8.3}  {:>6}  {:>3}/{:<3}  {:>10.1}  {:>5.0}  {used}",
+            index + 1,
+            recording.time_s(pose.frames.start),
+            recording.time_s(pose.frames.end - 1),
+            pose.frames.len(),
+            pose.markers_seen(),
+            recording.labels.len(),
+            pose.correlation_frames,
+            n_eff
+        );
+    }
+    for sweep in &take.sweeps {
+        let angles = match &sweep.angles_deg {
+            Some(angles) => format!(
+                "commanded {} deg",
+                angles
+                    .iter()
+                    .map(|a| format!("{a}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            None => "no commanded angles".to_owned(),
+        };
+        let _ = writeln!(
+            out,
+            "joint {}: still poses {} ({angles})",
+            sweep.joint,
+            sweep
+                .poses
+                .iter()
+                .map(|p| (p + 1).to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    for note in &take.notes {
+        let _ = writeln!(out, "note: {note}");
+    }
+    let dropped: usize = segmentation.dropped.iter().map(|d| d.frames.len()).sum();
+    let _ = writeln!(out, "dropped {dropped} frames:");
+    for d in &segmentation.dropped {
+        let _ = writeln!(
+            out,
+            "  {} ({} frames): {}",
+            span(recording, &d.frames),
+            d.frames.len(),
+            d.reason
+        );
+    }
+    out
+}

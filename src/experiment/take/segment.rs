@@ -1,0 +1,529 @@
+//! The still poses of a continuous take. A still pose is a run of frames in which every
+//! visible marker stays within k sigma of its own median over the run, for at least a minimum
+//! time. Sigma is the camera noise, estimated robustly from the take's stillest blocks; a
+//! threshold on frame-to-frame motion could not tell slow motion from rest (at 240 Hz a marker
+//! 150 mm from an axis turning at 10 deg/s moves 0.1 mm a frame).
+
+use nalgebra::Vector3;
+
+use crate::io::recordings::Recording;
+
+/// How still poses are told from motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StillOptions {
+    /// A frame belongs to a still run while every marker stays within this many sigmas of its
+    /// median over the run (per coordinate).
+    pub k_sigma: f64,
+    /// Shorter runs are motion, seconds.
+    pub min_still_s: f64,
+}
+
+impl Default for StillOptions {
+    fn default() -> Self {
+        Self {
+            k_sigma: 6.0,
+            min_still_s: 0.5,
+        }
+    }
+}
+
+/// The smallest noise the segmentation assumes, mm: a micrometre, below any camera, so that
+/// noise-free or coarsely quantised data still segment.
+const MIN_SIGMA_MM: f64 = 1e-3;
+
+/// Which quantile of the blocks' noise scales is taken for the noise: the stillest quarter,
+/// so that a take that moves most of the time is still read right.
+const STILL_QUANTILE: f64 = 0.25;
+
+/// A run's median is recomputed whenever the run doubles in length, from this many frames on:
+/// the median follows the run at a cost of log(n) passes over it.
+const FIRST_REFRESH_FRAMES: usize = 4;
+
+/// One still period of the take.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StillPose {
+    /// Frame indices (0 for the take's first frame), the end excluded.
+    pub frames: std::ops::Range<usize>,
+    /// Each marker's mean position over the period, mm; `None` where it was never seen.
+    pub positions: Vec<Option<Vector3<f64>>>,
+    /// Each marker's frames seen.
+    pub seen: Vec<usize>,
+    /// Each marker's RMS distance from its mean, mm.
+    pub spread_mm: Vec<f64>,
+    /// The integrated autocorrelation time of the noise, frames (1 for independent frames): a
+    /// mean of n frames is worth n / this independent samples.
+    pub correlation_frames: f64,
+}
+
+impl StillPose {
+    /// How many independent samples the mean of marker `marker` is worth.
+    pub fn effective_samples(&self, marker: usize) -> f64 {
+        (self.seen[marker] as f64 / self.correlation_frames).max(1.0)
+    }
+
+    pub fn markers_seen(&self) -> usize {
+        self.positions.iter().flatten().count()
+    }
+}
+
+/// Frames that belong to no still pose, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DroppedFrames {
+    pub frames: std::ops::Range<usize>,
+    pub reason: String,
+}
+
+/// The still poses of a take, in time order, and what was dropped between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segmentation {
+    /// The camera noise per coordinate, mm, as estimated.
+    pub sigma_mm: f64,
+    pub poses: Vec<StillPose>,
+    pub dropped: Vec<DroppedFrames>,
+}
+
+/// The marker positions of frame `index`.
+fn frame(recording: &Recording, index: usize) -> &[[f64; 3]] {
+    let markers = recording.labels.len();
+    &recording.points[index * markers..(index + 1) * markers]
+}
+
+fn visible(point: &[f64; 3]) -> bool {
+    point.iter().all(|c| c.is_finite())
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    let middle = values.len() / 2;
+    let (_, upper, _) = values.select_nth_unstable_by(middle, f64::total_cmp);
+    *upper
+}
+
+/// The camera noise per coordinate, mm. The take is cut into blocks of `block` frames; in
+/// each, every marker's coordinate is fitted with a straight line over time (so that a steady
+/// motion is not taken for noise), and the block's scale is the median over markers and
+/// coordinates of 1.4826 times the median absolute residual (sigma for Gaussian noise). The
+/// noise is the [`STILL_QUANTILE`] of the blocks' scales. `None` for a take without a full
+/// block.
+pub fn noise_sigma(recording: &Recording, block: usize) -> Option<f64> {
+    let markers = recording.labels.len();
+    let block = block.max(3);
+    let mut scales = Vec::new();
+    let mut samples: Vec<(f64, f64)> = Vec::with_capacity(block);
+    let mut residuals = Vec::with_capacity(block);
+    let mut block_scales = Vec::with_capacity(markers * 3);
+    let full_blocks = recording.frames() / block;
+    for start in (0..full_blocks).map(|b| b * block) {
+        block_scales.clear();
+        for marker in 0..markers {
+            for axis in 0..3 {
+                samples.clear();
+                samples.extend((start..start + block).filter_map(|index| {
+                    let point = frame(recording, index)[marker];
+                    visible(&point).then(|| ((index - start) as f64, point[axis]))
+                }));
+                if samples.len() * 2 < block {
+                    continue;
+                }
+                let n = samples.len() as f64;
+                let (mean_t, mean_v) = samples
+                    .iter()
+                    .fold((0.0, 0.0), |(t, v), (ti, vi)| (t + ti / n, v + vi / n));
+                let (mut stv, mut stt) = (0.0, 0.0);
+                for (t, v) in &samples {
+                    stv += (t - mean_t) * (v - mean_v);
+                    stt += (t - mean_t) * (t - mean_t);
+                }
+                let slope = if stt > 0.0 { stv / stt } else { 0.0 };
+                residuals.clear();
+                residuals.extend(
+                    samples
+                        .iter()
+                        .map(|(t, v)| (v - mean_v - slope * (t - mean_t)).abs()),
+                );
+                block_scales.push(1.4826 * median(&mut residuals));
+            }
+        }
+        if !block_scales.is_empty() {
+            scales.push(median(&mut block_scales));
+        }
+    }
+    if scales.is_empty() {
+        return None;
+    }
+    scales.sort_by(f64::total_cmp);
+    let at = ((scales.len() - 1) as f64 * STILL_QUANTILE).round() as usize;
+    Some(scales[at])
+}
+
+/// Each marker's median over `frames`, per coordinate; `None` where it is never seen.
+fn medians(recording: &Recording, frames: std::ops::Range<usize>) -> Vec<Option<[f64; 3]>> {
+    let mut values = Vec::with_capacity(frames.len());
+    (0..recording.labels.len())
+        .map(|marker| {
+            let mut centre = [0.0; 3];
+            for (axis, value) in centre.iter_mut().enumerate() {
+                values.clear();
+                values.extend(
+                    frames
+                        .clone()
+                        .map(|index| frame(recording, index)[marker])
+                        .filter(visible)
+                        .map(|point| point[axis]),
+                );
+                if values.is_empty() {
+                    return None;
+                }
+                *value = median(&mut values);
+            }
+            Some(centre)
+        })
+        .collect()
+}
+
+/// Whether every visible marker of frame `index` lies within `threshold` of `reference`
+/// (markers without a reference pass).
+fn within(
+    recording: &Recording,
+    index: usize,
+    reference: &[Option<[f64; 3]>],
+    threshold: f64,
+) -> bool {
+    frame(recording, index)
+        .iter()
+        .zip(reference)
+        .all(|(point, centre)| match centre {
+            Some(centre) if visible(point) => {
+                (0..3).all(|axis| (point[axis] - centre[axis]).abs() <= threshold)
+            }
+            _ => true,
+        })
+}
+
+/// The runs of frames that stay within `threshold` of the run's median, in time order,
+/// covering the take; each run's leading and trailing frames that are off its final median
+/// (settling, setting off) are trimmed from it.
+fn still_runs(recording: &Recording, threshold: f64) -> Vec<std::ops::Range<usize>> {
+    let frames = recording.frames();
+    let mut runs = Vec::new();
+    let mut start = 0;
+    while start < frames {
+        let mut reference = medians(recording, start..start + 1);
+        let mut refresh = start + FIRST_REFRESH_FRAMES;
+        let mut end = start + 1;
+        while end < frames {
+            if end == refresh {
+                reference = medians(recording, start..end);
+                refresh = start + 2 * (end - start);
+            }
+            if !within(recording, end, &reference, threshold) {
+                break;
+            }
+            for (centre, point) in reference.iter_mut().zip(frame(recording, end)) {
+                if centre.is_none() && visible(point) {
+                    *centre = Some(*point);
+                }
+            }
+            end += 1;
+        }
+        if end - start > FIRST_REFRESH_FRAMES {
+            let reference = medians(recording, start..end);
+            let mut first = start;
+            while first < end && !within(recording, first, &reference, threshold) {
+                first += 1;
+            }
+            let mut last = end;
+            while last > first && !within(recording, last - 1, &reference, threshold) {
+                last -= 1;
+            }
+            runs.push(first..last);
+        }
+        start = end;
+    }
+    runs
+}
+
+/// Whether two runs hold one pose: their medians agree within `threshold` for every marker
+/// both see, and they share at least one.
+fn same_place(
+    recording: &Recording,
+    a: &std::ops::Range<usize>,
+    b: &std::ops::Range<usize>,
+    threshold: f64,
+) -> bool {
+    let (a, b) = (medians(recording, a.clone()), medians(recording, b.clone()));
+    let mut shared = 0;
+    for (a, b) in a.iter().zip(&b) {
+        if let (Some(a), Some(b)) = (a, b) {
+            shared += 1;
+            if (0..3).any(|axis| (a[axis] - b[axis]).abs() > threshold) {
+                return false;
+            }
+        }
+    }
+    shared > 0
+}
+
+/// The integrated autocorrelation time of the noise over `frames`, pooled over every marker
+/// and coordinate: 1 + 2 times the sum of the autocorrelations at lags 1, 2, ... up to the
+/// first that is not positive (the initial positive sequence), at least 1.
+fn correlation_frames(
+    recording: &Recording,
+    frames: &std::ops::Range<usize>,
+    means: &[Option<Vector3<f64>>],
+) -> f64 {
+    let lag_sum = |lag: usize| -> f64 {
+        let mut sum = 0.0;
+        for index in frames.start..frames.end.saturating_sub(lag) {
+            let (now, later) = (frame(recording, index), frame(recording, index + lag));
+            for ((a, b), mean) in now.iter().zip(later).zip(means) {
+                if let Some(mean) = mean
+                    && visible(a)
+                    && visible(b)
+                {
+                    sum += (0..3)
+                        .map(|axis| (a[axis] - mean[axis]) * (b[axis] - mean[axis]))
+                        .sum::<f64>();
+                }
+            }
+        }
+        sum
+    };
+    let variance = lag_sum(0);
+    if variance <= 0.0 {
+        return 1.0;
+    }
+    let mut tau = 1.0;
+    for lag in 1..frames.len() / 2 {
+        let rho = lag_sum(lag) / variance;
+        if rho <= 0.0 {
+            break;
+        }
+        tau += 2.0 * rho;
+    }
+    tau.min(frames.len() as f64).max(1.0)
+}
+
+/// The pose of `frames`: each marker's mean over the points within `threshold` of its median
+/// (an outlier, or a jolt between two runs merged into one pose, counts for nothing).
+fn still_pose(recording: &Recording, frames: std::ops::Range<usize>, threshold: f64) -> StillPose {
+    let markers = recording.labels.len();
+    let centres = medians(recording, frames.clone());
+    let usable = |marker: usize, point: &[f64; 3]| {
+        visible(point)
+            && centres[marker].is_some_and(|centre| {
+                (0..3).all(|axis| (point[axis] - centre[axis]).abs() <= threshold)
+            })
+    };
+    let mut sums = vec![Vector3::zeros(); markers];
+    let mut seen = vec![0usize; markers];
+    for index in frames.clone() {
+        for (marker, point) in frame(recording, index).iter().enumerate() {
+            if usable(marker, point) {
+                sums[marker] += Vector3::from(*point);
+                seen[marker] += 1;
+            }
+        }
+    }
+    let positions: Vec<Option<Vector3<f64>>> = sums
+        .iter()
+        .zip(&seen)
+        .map(|(sum, &n)| (n > 0).then(|| sum / n as f64))
+        .collect();
+    let mut spread = vec![0.0; markers];
+    for index in frames.clone() {
+        for (marker, point) in frame(recording, index).iter().enumerate() {
+            if let Some(mean) = positions[marker]
+                && usable(marker, point)
+            {
+                spread[marker] += (Vector3::from(*point) - mean).norm_squared();
+            }
+        }
+    }
+    let spread_mm = spread
+        .iter()
+        .zip(&seen)
+        .map(|(sum, &n)| if n > 0 { (sum / n as f64).sqrt() } else { 0.0 })
+        .collect();
+    let correlation_frames = correlation_frames(recording, &frames, &positions);
+    StillPose {
+        frames,
+        positions,
+        seen,
+        spread_mm,
+        correlation_frames,
+    }
+}
+
+/// The still poses of `recording`, in time order.
+pub fn segment(recording: &Recording, options: &StillOptions) -> Segmentation {
+    let min_frames = ((options.min_still_s * recording.rate_hz).ceil() as usize).max(2);
+    let sigma_mm = noise_sigma(recording, min_frames)
+        .unwrap_or(MIN_SIGMA_MM)
+        .max(MIN_SIGMA_MM);
+    let threshold = options.k_sigma * sigma_mm;
+    let mut kept: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut dropped = Vec::new();
+    let mut covered = 0;
+    for run in still_runs(recording, threshold) {
+        let seen = |index: usize| frame(recording, index).iter().any(visible);
+        if run.len() < min_frames || !run.clone().any(seen) {
+            continue;
+        }
+        match kept.last_mut() {
+            Some(last) if same_place(recording, last, &run, threshold) => {
+                if run.start > last.end {
+                    dropped.push(DroppedFrames {
+                        frames: last.end..run.start,
+                        reason: "off the still pose around them (a jolt, an outlier or a dropout)"
+                            .into(),
+                    });
+                }
+                last.end = run.end;
+            }
+            _ => {
+                if run.start > covered {
+                    dropped.push(DroppedFrames {
+                        frames: covered..run.start,
+                        reason: format!(
+                            "in motion: no {} s in which every marker stays within {:.3} mm ({} sigma)",
+                            options.min_still_s, threshold, options.k_sigma
+                        ),
+                    });
+                }
+                kept.push(run);
+            }
+        }
+        covered = kept.last().map_or(0, |last| last.end);
+    }
+    if covered < recording.frames() {
+        dropped.push(DroppedFrames {
+            frames: covered..recording.frames(),
+            reason: "in motion, or still for less than the minimum at the end of the take".into(),
+        });
+    }
+    let poses = kept
+        .into_iter()
+        .map(|frames| still_pose(recording, frames, threshold))
+        .collect();
+    Segmentation {
+        sigma_mm,
+        poses,
+        dropped,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use rand_distr::StandardNormal;
+
+    /// A take of one marker: still at x = 0, a move at `speed` mm/s to x = 10, still there,
+    /// with AR(1) noise of marginal `sigma` and lag-one correlation `rho`.
+    fn take(rate: f64, speed: f64, sigma: f64, rho: f64, seed: u64) -> Recording {
+        let mut random = ChaCha8Rng::seed_from_u64(seed);
+        let still = (2.0 * rate) as usize;
+        let moving = (10.0 / speed * rate) as usize;
+        let mut noise = [0.0; 3];
+        let innovation = sigma * (1.0 - rho * rho).sqrt();
+        let mut points = Vec::new();
+        for index in 0..2 * still + moving {
+            let x = if index < still {
+                0.0
+            } else if index < still + moving {
+                speed * (index - still) as f64 / rate
+            } else {
+                10.0
+            };
+            for n in &mut noise {
+                *n = rho * *n + innovation * random.sample::<f64, _>(StandardNormal);
+            }
+            points.push([x + noise[0], 100.0 + noise[1], noise[2]]);
+        }
+        Recording {
+            format: "test".into(),
+            rate_hz: rate,
+            first_frame: 1,
+            start_time_s: 0.0,
+            labels: vec!["A".into()],
+            points,
+        }
+    }
+
+    #[test]
+    fn slow_motion_is_not_taken_for_rest() {
+        // 1 mm/s at 240 Hz: 0.004 mm a frame, far below the noise of 0.05 mm.
+        let recording = take(240.0, 1.0, 0.05, 0.0, 1);
+        let segmentation = segment(&recording, &StillOptions::default());
+        assert_eq!(segmentation.poses.len(), 2, "{:?}", segmentation.dropped);
+        assert!(
+            (segmentation.sigma_mm - 0.05).abs() < 0.01,
+            "{}",
+            segmentation.sigma_mm
+        );
+        let [first, second] = [0, 1].map(|i| segmentation.poses[i].positions[0].unwrap());
+        assert!(
+            first.x.abs() < 0.02 && (second.x - 10.0).abs() < 0.02,
+            "{first} {second}"
+        );
+        // Rest ends within a few sigma of the start of the move, 480 frames in.
+        let end = segmentation.poses[0].frames.end;
+        // Rest ends where the move has gone k sigma (0.3 mm, 0.3 s at 1 mm/s), or before.
+        assert!((480..=552).contains(&end), "{end}");
+        assert!(!segmentation.dropped.is_empty());
+    }
+
+    #[test]
+    fn the_effective_sample_count_follows_the_noise_correlation() {
+        // AR(1) with rho = 0.8: the mean of n frames is worth n (1 - rho) / (1 + rho) = n / 9.
+        let mut taus = Vec::new();
+        for seed in 0..10 {
+            let recording = take(240.0, 20.0, 0.1, 0.8, seed);
+            let segmentation = segment(&recording, &StillOptions::default());
+            assert_eq!(segmentation.poses.len(), 2, "seed {seed}");
+            taus.extend(
+                segmentation
+                    .poses
+                    .iter()
+                    .map(|pose| pose.correlation_frames),
+            );
+        }
+        let mean = taus.iter().sum::<f64>() / taus.len() as f64;
+        assert!((mean - 9.0).abs() < 1.5, "{taus:?}");
+        let independent = segment(&take(240.0, 20.0, 0.1, 0.0, 3), &StillOptions::default());
+        assert!(
+            independent
+                .poses
+                .iter()
+                .all(|pose| pose.correlation_frames < 1.3)
+        );
+    }
+
+    #[test]
+    fn an_outlier_frame_does_not_split_a_pose_and_a_gap_is_no_motion() {
+        let mut recording = take(240.0, 20.0, 0.1, 0.0, 2);
+        recording.points[200] = [50.0, 0.0, 0.0];
+        for point in &mut recording.points[300..330] {
+            *point = [f64::NAN; 3];
+        }
+        let segmentation = segment(&recording, &StillOptions::default());
+        assert_eq!(segmentation.poses.len(), 2);
+        assert_eq!(
+            segmentation.poses[0].seen[0],
+            segmentation.poses[0].frames.len() - 31
+        );
+        assert!(segmentation.dropped.iter().any(|d| d.frames.contains(&200)));
+    }
+
+    #[test]
+    fn a_take_without_rest_has_no_still_pose() {
+        let mut recording = take(240.0, 20.0, 0.1, 0.0, 4);
+        for (index, point) in recording.points.iter_mut().enumerate() {
+            point[1] += index as f64 * 0.2;
+        }
+        let segmentation = segment(&recording, &StillOptions::default());
+        assert!(segmentation.poses.is_empty());
+        assert_eq!(segmentation.dropped.len(), 1);
+    }
+}

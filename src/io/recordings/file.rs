@@ -1,0 +1,218 @@
+//! Recordings read from disk and written back as frames: the format told from the content
+//! (or given), and every reader's error turned into an [`InputError`] that names the file and
+//! the line (text formats) or the byte (C3D) at fault.
+
+use std::io::Write;
+use std::path::Path;
+
+use super::c3d::{C3dError, read_c3d};
+use super::detect::{Format, detect};
+use super::joint_log::JointLog;
+use super::motive::read_motive;
+use super::trc::read_trc;
+use super::vicon::read_vicon;
+use super::{Limits, ReadError, Recording};
+use crate::io::InputError;
+
+/// The columns of a frames file, one row per point per frame.
+pub const FRAMES_HEADER: &str = "frame,time_s,marker,x,y,z";
+
+/// Reads the recording at `path` in `format`, or in the format its content shows.
+pub fn read_recording(
+    path: &Path,
+    format: Option<Format>,
+    limits: &Limits,
+) -> Result<(Format, Recording), InputError> {
+    let bytes = read_bytes(path, "recording")?;
+    let format = format.unwrap_or_else(|| detect(&bytes));
+    parse_recording(&bytes, format, path, limits).map(|recording| (format, recording))
+}
+
+/// Parses a recording's bytes in `format`; `path` names it in errors.
+pub fn parse_recording(
+    bytes: &[u8],
+    format: Format,
+    path: &Path,
+    limits: &Limits,
+) -> Result<Recording, InputError> {
+    let text = |error: ReadError| text_error(path, error);
+    match format {
+        Format::C3d => read_c3d(bytes, limits).map_err(|error| c3d_error(path, error)),
+        Format::Trc => read_trc(bytes, limits).map_err(text),
+        Format::Motive => read_motive(bytes, limits).map_err(text),
+        Format::Vicon => read_vicon(bytes, limits).map_err(text),
+        Format::Measurements => Err(InputError::new(
+            path,
+            "this is already an axiscal measurement file (joint, pose, marker, x, y, z), not a recording of frames",
+            "solve it as it is; it needs no import",
+        )),
+        Format::PointList => Err(InputError::new(
+            path,
+            "this reads as a point list (or no format axiscal knows), not a recording of frames",
+            "a recording is C3D, TRC, Motive CSV or Vicon Nexus CSV; name its format if it was not recognised",
+        )),
+    }
+}
+
+/// Reads a robot controller's joint log at `path`.
+pub fn read_joint_log(path: &Path, limits: &Limits) -> Result<JointLog, InputError> {
+    let bytes = read_bytes(path, "joint log")?;
+    JointLog::read(&bytes, limits).map_err(|error| text_error(path, error))
+}
+
+fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {
+    std::fs::read(path).map_err(|error| {
+        InputError::new(
+            path,
+            format!("cannot read the {what}: {error}"),
+            "check the path",
+        )
+    })
+}
+
+/// A text reader's error at its line and field.
+fn text_error(path: &Path, error: ReadError) -> InputError {
+    let located = InputError::new(path, error.problem, error.hint).at_line(error.line);
+    match error.column {
+        Some(column) => located.in_column(format!("field {column}")),
+        None => located,
+    }
+}
+
+/// The C3D reader's error at its byte.
+fn c3d_error(path: &Path, error: C3dError) -> InputError {
+    match error {
+        C3dError::Malformed {
+            offset,
+            problem,
+            hint,
+        } => InputError::new(path, problem, hint).at_byte(offset),
+        C3dError::Parameter {
+            offset,
+            group,
+            name,
+            problem,
+            hint,
+        } => InputError::new(path, format!("parameter {group}:{name}: {problem}"), hint)
+            .at_byte(offset),
+        C3dError::Truncated {
+            offset,
+            what,
+            needed,
+            file_len,
+        } => InputError::new(
+            path,
+            format!("{what} would end at byte {needed}, but the file ends at byte {file_len}"),
+            "the file is truncated (an interrupted copy or export?) or its counts are wrong",
+        )
+        .at_byte(offset),
+        C3dError::OverLimit {
+            what,
+            requested,
+            limit,
+            field,
+        } => InputError::new(
+            path,
+            format!(
+                "the file holds {requested} {what}, more than the limit of {limit} (Limits::{field})"
+            ),
+            "check that the file is a C3D file; a genuine one this large must be split",
+        ),
+    }
+}
+
+/// Every point of every frame as CSV: [`FRAMES_HEADER`], mm, an invalid point with empty
+/// x, y and z. Numbers are written in the shortest form that reads back to the same f64.
+pub fn frames_csv(recording: &Recording) -> Vec<u8> {
+    let markers = recording.labels.len();
+    let mut out = Vec::with_capacity(recording.points.len() * 48 + 64);
+    // Writing into a Vec cannot fail.
+    let _ = writeln!(out, "{FRAMES_HEADER}");
+    if markers == 0 {
+        return out;
+    }
+    for (index, frame) in recording.points.chunks_exact(markers).enumerate() {
+        let number = recording.first_frame + index as u64;
+        let time = recording.time_s(index);
+        for (label, point) in recording.labels.iter().zip(frame) {
+            let _ = if point.iter().all(|c| c.is_finite()) {
+                writeln!(
+                    out,
+                    "{number},{time},{},{},{},{}",
+                    csv_field(label),
+                    point[0],
+                    point[1],
+                    point[2]
+                )
+            } else {
+                writeln!(out, "{number},{time},{},,,", csv_field(label))
+            };
+        }
+    }
+    out
+}
+
+/// A label as one CSV field: quoted where it holds a comma, a quote or a line end.
+pub fn csv_field(label: &str) -> std::borrow::Cow<'_, str> {
+    if label.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", label.replace('"', "\"\"")).into()
+    } else {
+        label.into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn recording() -> Recording {
+        Recording {
+            format: "test".into(),
+            rate_hz: 4.0,
+            first_frame: 3,
+            start_time_s: 0.5,
+            labels: vec!["A".into(), "b,c".into()],
+            points: vec![
+                [1.0, 2.5, -3.0],
+                [f64::NAN; 3],
+                [0.1, 0.0, 1e6],
+                [4.0, 5.0, 6.0],
+            ],
+        }
+    }
+
+    #[test]
+    fn frames_are_written_one_row_a_point_with_gaps_empty() {
+        let text = String::from_utf8(frames_csv(&recording())).unwrap();
+        assert_eq!(
+            text,
+            "frame,time_s,marker,x,y,z\n\
+             3,0.5,A,1,2.5,-3\n\
+             3,0.5,\"b,c\",,,\n\
+             4,0.75,A,0.1,0,1000000\n\
+             4,0.75,\"b,c\",4,5,6\n"
+        );
+    }
+
+    #[test]
+    fn errors_name_the_line_and_field_or_the_byte() {
+        let path = Path::new("take.trc");
+        let error = parse_recording(b"PathFileType\t4\n", Format::Trc, path, &Limits::default())
+            .unwrap_err();
+        assert!(error.line.is_some(), "{error}");
+        let error =
+            parse_recording(b"\x02\x50\0\0", Format::C3d, path, &Limits::default()).unwrap_err();
+        assert!(
+            error.line.is_none() && error.to_string().starts_with("take.trc"),
+            "{error}"
+        );
+        let error = parse_recording(
+            b"joint,pose,marker,x,y,z\n",
+            Format::Measurements,
+            path,
+            &Limits::default(),
+        )
+        .unwrap_err();
+        assert!(error.message.contains("measurement file"), "{error}");
+    }
+}
