@@ -1,0 +1,228 @@
+//! A continuous take, as a motion-capture system records it: `simulate --take` writes one,
+//! `import` segments it into still poses and joints, and `solve` on it finds the same axes as
+//! on the per-pose measurement file of the same truth, within the uncertainties it reports.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn axiscal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = axiscal(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn path(dir: &Path, name: &str) -> String {
+    dir.join(name).to_str().expect("utf-8").to_owned()
+}
+
+fn json(path: &str) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("read")).expect("json")
+}
+
+const PROTOCOL: &str = "joints=3,4,5,6,steps=6,step-deg=10,home-deg=0,0,0,0,30,0";
+
+/// (direction, point, direction std in degrees, point std in mm) of each joint's axis.
+type Axis = ([f64; 3], [f64; 3], f64, f64);
+
+fn axes(report: &Value) -> Vec<(u64, Axis)> {
+    let vector = |v: &Value| [0, 1, 2].map(|i| v[i].as_f64().expect("a number"));
+    report["axes"]
+        .as_array()
+        .expect("axes")
+        .iter()
+        .map(|axis| {
+            (
+                axis["joint"].as_u64().expect("joint"),
+                (
+                    vector(&axis["direction"]),
+                    vector(&axis["point"]),
+                    axis["direction_std_deg"].as_f64().expect("std"),
+                    axis["point_std_mm"].as_f64().expect("std"),
+                ),
+            )
+        })
+        .collect()
+}
+
+/// The angle between two axes' directions (degrees) and the distance of `b`'s point from
+/// `a`'s line (mm).
+fn axis_difference(a: &Axis, b: &Axis) -> (f64, f64) {
+    let dot: f64 = (0..3).map(|i| a.0[i] * b.0[i]).sum();
+    let angle = dot.abs().min(1.0).acos().to_degrees();
+    let offset: Vec<f64> = (0..3).map(|i| b.1[i] - a.1[i]).collect();
+    let along: f64 = (0..3).map(|i| offset[i] * a.0[i]).sum();
+    let distance = (offset.iter().map(|o| o * o).sum::<f64>() - along * along)
+        .max(0.0)
+        .sqrt();
+    (angle, distance)
+}
+
+#[test]
+fn a_simulated_take_solves_to_the_axes_of_its_per_pose_file() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (take, seed) in [("take.c3d", "3"), ("take.trc", "4")] {
+        let (take, truth) = (path(dir.path(), take), path(dir.path(), "truth.json"));
+        let (measurements, per_pose) =
+            (path(dir.path(), "take.csv"), path(dir.path(), "poses.csv"));
+        let (from_take, from_poses) = (
+            path(dir.path(), "take.json"),
+            path(dir.path(), "poses.json"),
+        );
+        ok(&[
+            "simulate", "--take", "-o", &take, "--seed", seed, "--truth", &truth, "--force",
+        ]);
+        ok(&["simulate", "-o", &per_pose, "--seed", seed, "--force"]);
+        let summary = ok(&[
+            "import",
+            &take,
+            "-o",
+            &measurements,
+            "--protocol",
+            PROTOCOL,
+            "--force",
+        ]);
+        assert!(summary.contains("29 still poses"), "{summary}");
+        assert!(
+            summary.contains("is back home: it closes one sweep and is pose 0 of the next"),
+            "{summary}"
+        );
+        // import + solve, and solve on the recording itself, agree exactly.
+        ok(&["solve", &measurements, "-o", &from_take, "--force"]);
+        let direct = path(dir.path(), "direct.json");
+        ok(&[
+            "solve",
+            &take,
+            "--protocol",
+            PROTOCOL,
+            "-o",
+            &direct,
+            "--force",
+        ]);
+        assert_eq!(axes(&json(&from_take)), axes(&json(&direct)));
+        ok(&["solve", &per_pose, "-o", &from_poses, "--force"]);
+
+        let truth: Vec<(u64, Axis)> = json(&truth)["axes"]
+            .as_array()
+            .expect("axes")
+            .iter()
+            .map(|axis| {
+                let vector = |v: &Value| [0, 1, 2].map(|i| v[i].as_f64().expect("a number"));
+                let joint = axis["joint"].as_u64().expect("joint");
+                (
+                    joint,
+                    (vector(&axis["direction"]), vector(&axis["point"]), 0.0, 0.0),
+                )
+            })
+            .collect();
+        let (take_axes, pose_axes) = (axes(&json(&from_take)), axes(&json(&from_poses)));
+        assert_eq!(take_axes.len(), 4);
+        for ((joint, take_axis), (_, pose_axis)) in take_axes.iter().zip(&pose_axes) {
+            let (_, true_axis) = truth.iter().find(|(j, _)| j == joint).expect("a true axis");
+            // Against the truth: within 4 of the take's own reported sigmas (its effective
+            // sample counts make them honest despite the correlated noise).
+            let (angle, distance) = axis_difference(true_axis, take_axis);
+            assert!(
+                angle < 4.0 * take_axis.2,
+                "{take} joint {joint}: {angle} deg, std {}",
+                take_axis.2
+            );
+            assert!(
+                distance < 4.0 * take_axis.3,
+                "{take} joint {joint}: {distance} mm, std {}",
+                take_axis.3
+            );
+            // Against the per-pose file: within 4 sigmas of the difference.
+            let (angle, distance) = axis_difference(pose_axis, take_axis);
+            assert!(
+                angle < 4.0 * take_axis.2.hypot(pose_axis.2),
+                "{take} joint {joint}: {angle} deg"
+            );
+            assert!(
+                distance < 4.0 * take_axis.3.hypot(pose_axis.3),
+                "{take} joint {joint}: {distance} mm"
+            );
+            // The take's uncertainty is of the per-pose file's size: 50 samples there, about
+            // 500 frames worth 9 each here (AR(1) noise, rho 0.8).
+            let ratio = take_axis.2 / pose_axis.2;
+            assert!(
+                (0.5..2.0).contains(&ratio),
+                "{take} joint {joint}: std ratio {ratio}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_take_longer_than_65535_frames_round_trips_through_c3d() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (take, frames) = (path(dir.path(), "long.c3d"), path(dir.path(), "frames.csv"));
+    let written = ok(&[
+        "simulate",
+        "--take",
+        "--still-s",
+        "10",
+        "-o",
+        &take,
+        "--dropouts",
+        "0",
+    ]);
+    assert!(written.contains("a take of 81"), "{written}");
+    ok(&["import", &take, "--frames", "-o", &frames]);
+    let text = std::fs::read_to_string(&frames).expect("frames");
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    let (count, last) = (rows.len(), rows.last().expect("rows"));
+    let frame: u64 = last
+        .split(',')
+        .next()
+        .and_then(|f| f.parse().ok())
+        .expect("a frame");
+    assert!(frame > 65_535, "{last}");
+    assert_eq!(count as u64, frame * 5);
+    let measurements = path(dir.path(), "long.csv");
+    let summary = ok(&["import", &take, "-o", &measurements, "--protocol", PROTOCOL]);
+    assert!(summary.contains("29 still poses"), "{summary}");
+}
+
+#[test]
+fn a_take_that_does_not_fit_the_protocol_says_where_and_what_was_expected() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let take = path(dir.path(), "take.trc");
+    ok(&["simulate", "--take", "-o", &take]);
+    let out_csv = path(dir.path(), "m.csv");
+    for (protocol, expected) in [
+        ("joints=3,4,5", "expected 3 sweeps, one per joint [3, 4, 5]"),
+        ("joints=3,4,5,6,steps=5", "the sweep of joint 3 (0.00-"),
+    ] {
+        let out = axiscal(&["import", &take, "-o", &out_csv, "--protocol", protocol]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains(expected) && stderr.contains("--protocol"),
+            "{protocol}: {stderr}"
+        );
+        assert!(!Path::new(&out_csv).exists());
+    }
+    let out = axiscal(&[
+        "import",
+        &take,
+        "-o",
+        &out_csv,
+        "--protocol",
+        "joints=3,steps",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+}
