@@ -7,22 +7,20 @@
 //! independent samples, tau the integrated autocorrelation time; the measurements carry that
 //! effective count, and the solver weighs each mean by it.
 
+mod group;
 pub mod segment;
 pub mod simulate;
 
 use std::fmt::Write;
 use std::path::Path;
 
-use nalgebra::{Matrix3, Vector3};
-
+use group::group;
 pub use segment::{DroppedFrames, Segmentation, StillOptions, StillPose, segment};
 
 use super::ExperimentError;
-use crate::geometry::{Line, angle_between, proper_rotation};
 use crate::io::measurements::{JointMeasurements, MarkerObservation, Measurements, Pose};
 use crate::io::recordings::Recording;
 use crate::io::recordings::joint_log::JointLog;
-use crate::solver::rotation::axis_angle;
 
 /// What the take is expected to hold: the joints in the order they were turned, and
 /// optionally the steps of each sweep and the home angles.
@@ -76,60 +74,8 @@ pub struct TakeMeasurements {
     pub measurements: Measurements,
 }
 
-/// The rotation between two still poses as a line and an angle.
-struct Step {
-    axis: Line,
-    angle_deg: f64,
-}
-
-/// The rigid motion from pose `a` to pose `b` over the markers both see: the axis line and
-/// angle of its rotation; `None` with fewer than three shared markers or no rotation.
-fn step(a: &StillPose, b: &StillPose) -> Option<Step> {
-    let pairs: Vec<(Vector3<f64>, Vector3<f64>)> = a
-        .positions
-        .iter()
-        .zip(&b.positions)
-        .filter_map(|(a, b)| Some(((*a)?, (*b)?)))
-        .collect();
-    if pairs.len() < 3 {
-        return None;
-    }
-    let n = pairs.len() as f64;
-    let ca: Vector3<f64> = pairs.iter().map(|p| p.0).sum::<Vector3<f64>>() / n;
-    let cb: Vector3<f64> = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / n;
-    let h: Matrix3<f64> = pairs
-        .iter()
-        .map(|(pa, pb)| (pb - cb) * (pa - ca).transpose())
-        .sum();
-    let rotation = proper_rotation(&h)?;
-    let turn = axis_angle(&rotation)?;
-    // x' = R x + t with t = cb - R ca; a point s of the axis has (I - R) s = t. Of those, the
-    // one level with the markers' centroid along the axis.
-    let t = cb - rotation * ca;
-    let a_matrix = Matrix3::identity() - rotation;
-    let e = turn.axis;
-    let mut normal = a_matrix.transpose() * a_matrix + e * e.transpose();
-    let rhs = a_matrix.transpose() * t + e * e.dot(&((ca + cb) * 0.5));
-    if !normal.try_inverse_mut() {
-        return None;
-    }
-    Some(Step {
-        axis: Line::new(normal * rhs, e),
-        angle_deg: turn.angle.to_degrees(),
-    })
-}
-
-/// Whether two steps turn about one axis: directions within the tolerance (either sign) and
-/// the lines near each other where the second passes.
-fn same_axis(a: &Line, b: &Line, options: &GroupOptions) -> bool {
-    let turn = angle_between(&a.direction, &b.direction).to_degrees();
-    let turn = turn.min(180.0 - turn);
-    turn <= options.axis_tol_deg
-        && (a.nearest_point(&b.point) - b.point).norm() <= options.axis_tol_mm
-}
-
 /// A time span for messages, seconds.
-fn span(recording: &Recording, frames: &std::ops::Range<usize>) -> String {
+pub(crate) fn span(recording: &Recording, frames: &std::ops::Range<usize>) -> String {
     format!(
         "{:.2}-{:.2} s",
         recording.time_s(frames.start),
@@ -137,117 +83,11 @@ fn span(recording: &Recording, frames: &std::ops::Range<usize>) -> String {
     )
 }
 
-fn take_error(part: String, problem: String, expected: String) -> ExperimentError {
+pub(crate) fn take_error(part: String, problem: String, expected: String) -> ExperimentError {
     ExperimentError::Take {
         part,
         problem,
         expected,
-    }
-}
-
-/// Groups the still poses into sweeps by their rotation axes. A pose where the axis changes
-/// ends one sweep and starts the next; where it coincides with the sweep's pose 0 (the robot
-/// went back home) it is the next sweep's pose 0 only.
-fn group(
-    recording: &Recording,
-    segmentation: &Segmentation,
-    options: &GroupOptions,
-    notes: &mut Vec<String>,
-) -> Result<Vec<Vec<usize>>, ExperimentError> {
-    let poses = &segmentation.poses;
-    if poses.len() < 2 {
-        return Err(take_error(
-            "the whole take".into(),
-            format!("{} still pose(s) found", poses.len()),
-            "a pose 0 and at least one step of each joint, each still for the minimum time".into(),
-        ));
-    }
-    let mut sweeps: Vec<Vec<usize>> = vec![vec![0]];
-    let mut axis: Option<Line> = None;
-    let mut smallest_step = f64::INFINITY;
-    for i in 0..poses.len() - 1 {
-        let Some(step) = step(&poses[i], &poses[i + 1]) else {
-            return Err(take_error(
-                format!(
-                    "still poses {} and {} ({} and {})",
-                    i + 1,
-                    i + 2,
-                    span(recording, &poses[i].frames),
-                    span(recording, &poses[i + 1].frames)
-                ),
-                "they share fewer than three markers, or do not turn".into(),
-                "three or more markers seen in both, the bracket turned between them".into(),
-            ));
-        };
-        let current = sweeps.last_mut().expect("one sweep at least");
-        match &axis {
-            Some(line) if !same_axis(line, &step.axis, options) => {
-                close_sweep(
-                    recording,
-                    segmentation,
-                    current,
-                    smallest_step,
-                    false,
-                    notes,
-                );
-                sweeps.push(vec![i, i + 1]);
-                smallest_step = step.angle_deg;
-                axis = Some(step.axis);
-            }
-            Some(_) => {
-                current.push(i + 1);
-                smallest_step = smallest_step.min(step.angle_deg);
-            }
-            None => {
-                current.push(i + 1);
-                smallest_step = step.angle_deg;
-                axis = Some(step.axis);
-            }
-        }
-    }
-    let last = sweeps.last_mut().expect("one sweep at least");
-    close_sweep(recording, segmentation, last, smallest_step, true, notes);
-    Ok(sweeps)
-}
-
-/// Drops a sweep's last pose where it is back at pose 0 (within a quarter of its smallest
-/// step), and notes what that pose is used for.
-fn close_sweep(
-    recording: &Recording,
-    segmentation: &Segmentation,
-    sweep: &mut Vec<usize>,
-    smallest_step_deg: f64,
-    at_end: bool,
-    notes: &mut Vec<String>,
-) {
-    let poses = &segmentation.poses;
-    let (Some(&first), Some(&last)) = (sweep.first(), sweep.last()) else {
-        return;
-    };
-    if sweep.len() < 3 {
-        return;
-    }
-    let back_home = step(&poses[first], &poses[last])
-        .is_none_or(|step| step.angle_deg < smallest_step_deg / 4.0);
-    let at = span(recording, &poses[last].frames);
-    if back_home {
-        sweep.pop();
-        notes.push(if at_end {
-            format!(
-                "still pose {} ({at}) is back home at the end: not used",
-                last + 1
-            )
-        } else {
-            format!(
-                "still pose {} ({at}) is back home: it closes one sweep and is pose 0 of the next",
-                last + 1
-            )
-        });
-    } else if !at_end {
-        notes.push(format!(
-            "still pose {} ({at}) ends one sweep and is pose 0 of the next (no return home between them)",
-            last + 1
-        ));
     }
 }
 
