@@ -226,3 +226,20 @@ fn a_take_that_does_not_fit_the_protocol_says_where_and_what_was_expected() {
     ]);
     assert_eq!(out.status.code(), Some(1));
 }
+
+#[test]
+fn a_joint_log_names_the_joints_and_gives_the_commanded_angles() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (take, log) = (path(dir.path(), "take.c3d"), path(dir.path(), "log.csv"));
+    ok(&["simulate", "--take", "-o", &take, "--joint-log", &log]);
+    let measurements = path(dir.path(), "m.csv");
+    let summary = ok(&["import", &take, "-o", &measurements, "--joint-log", &log]);
+    assert!(
+        summary.contains("joint 5: still poses 15, 16, 17, 18, 19, 20, 21 (commanded 30, 40, 50, 60, 70, 80, 90 deg)"),
+        "{summary}"
+    );
+    let report = path(dir.path(), "r.json");
+    ok(&["solve", &measurements, "-o", &report]);
+    let joints: Vec<u64> = axes(&json(&report)).iter().map(|(j, _)| *j).collect();
+    assert_eq!(joints, [3, 4, 5, 6]);
+}

@@ -9,7 +9,7 @@ use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{
     Disturbances, MountedRobot, Noise, model_truth, perturb, simulate, table_truth, to_csv, truth,
 };
-use axiscal::experiment::take::simulate::{TakeRecording, simulate_take};
+use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::io::recordings::{c3d_bytes, trc_text};
@@ -83,6 +83,10 @@ pub struct SimulateArgs {
     /// The take's noise correlation from one frame to the next (AR(1), 0 to 0.99).
     #[arg(long, default_value_t = TakeRecording::default().correlation, value_parser = correlation, requires = "take")]
     correlation: f64,
+    /// Also write the robot controller's joint log of the take (time_s,q1_deg,... at 1/4 of
+    /// the frame rate), which `import --joint-log` reads.
+    #[arg(long, value_name = "LOG.csv", requires = "take")]
+    joint_log: Option<PathBuf>,
     /// Probability per marker and frame that a dropout (up to 0.1 s) starts in the take.
     #[arg(long, default_value_t = TakeRecording::default().dropout_rate, value_parser = probability, requires = "take")]
     dropouts: f64,
@@ -148,6 +152,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     refuse_overwrite(
         std::iter::once(&args.output)
             .chain(&args.truth)
+            .chain(&args.joint_log)
             .map(PathBuf::as_path),
         args.force,
     )?;
@@ -246,6 +251,11 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
             recording.labels.len(),
             args.output.display()
         );
+        if let Some(path) = &args.joint_log {
+            let log = take_joint_log(&robot, &protocol, &take, 4);
+            write_atomic(path, log.as_bytes(), args.force)?;
+            println!("joint log written to {}", path.display());
+        }
         if let Some(path) = &args.truth {
             let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
             let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;

@@ -125,6 +125,34 @@ pub fn simulate_take(
     }
 }
 
+/// The robot controller's log of the take: `time_s,q1_deg,...` every `every` frames, on the
+/// take's clock, as [`crate::io::recordings::joint_log`] reads it.
+pub fn take_joint_log(
+    robot: &MountedRobot,
+    protocol: &Protocol,
+    take: &TakeRecording,
+    every: usize,
+) -> String {
+    let joints = robot.chain.len();
+    let mut out = String::from("time_s");
+    for joint in 1..=joints {
+        out.push_str(&format!(",q{joint}_deg"));
+    }
+    out.push('\n');
+    for (index, q) in schedule(protocol, joints, take)
+        .iter()
+        .enumerate()
+        .step_by(every.max(1))
+    {
+        out.push_str(&format!("{}", index as f64 / take.rate_hz));
+        for angle in q {
+            out.push_str(&format!(",{angle}"));
+        }
+        out.push('\n');
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
