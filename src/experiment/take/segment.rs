@@ -265,20 +265,22 @@ fn same_place(
 
 /// The integrated autocorrelation time of the noise over `frames`, pooled over every marker
 /// and coordinate: 1 + 2 times the sum of the autocorrelations at lags 1, 2, ... up to the
-/// first that is not positive (the initial positive sequence), at least 1.
+/// first that is not positive (the initial positive sequence), at least 1. Only the points
+/// that `usable` keeps (marker, point) count.
 fn correlation_frames(
     recording: &Recording,
     frames: &std::ops::Range<usize>,
     means: &[Option<Vector3<f64>>],
+    usable: &dyn Fn(usize, &[f64; 3]) -> bool,
 ) -> f64 {
     let lag_sum = |lag: usize| -> f64 {
         let mut sum = 0.0;
         for index in frames.start..frames.end.saturating_sub(lag) {
             let (now, later) = (frame(recording, index), frame(recording, index + lag));
-            for ((a, b), mean) in now.iter().zip(later).zip(means) {
+            for (marker, ((a, b), mean)) in now.iter().zip(later).zip(means).enumerate() {
                 if let Some(mean) = mean
-                    && visible(a)
-                    && visible(b)
+                    && usable(marker, a)
+                    && usable(marker, b)
                 {
                     sum += (0..3)
                         .map(|axis| (a[axis] - mean[axis]) * (b[axis] - mean[axis]))
@@ -344,7 +346,7 @@ fn still_pose(recording: &Recording, frames: std::ops::Range<usize>, threshold: 
         .zip(&seen)
         .map(|(sum, &n)| if n > 0 { (sum / n as f64).sqrt() } else { 0.0 })
         .collect();
-    let correlation_frames = correlation_frames(recording, &frames, &positions);
+    let correlation_frames = correlation_frames(recording, &frames, &positions, &usable);
     StillPose {
         frames,
         positions,
