@@ -155,9 +155,16 @@ pub fn noise_sigma(recording: &Recording, block: usize) -> Option<f64> {
     Some(scales[at])
 }
 
-/// Each marker's median over `frames`, per coordinate; `None` where it is never seen.
+/// A run's median is taken from at most this many of its frames, spread evenly over it: for
+/// Gaussian noise that median is within 0.08 sigma of the whole run's, at a fixed cost.
+const MEDIAN_FRAMES: usize = 256;
+
+/// Each marker's median over `frames` (at most [`MEDIAN_FRAMES`] of them), per coordinate;
+/// `None` where it is never seen in those.
 fn medians(recording: &Recording, frames: std::ops::Range<usize>) -> Vec<Option<[f64; 3]>> {
-    let mut values = Vec::with_capacity(frames.len());
+    let stride = frames.len().div_ceil(MEDIAN_FRAMES).max(1);
+    let frames = frames.step_by(stride);
+    let mut values = Vec::with_capacity(MEDIAN_FRAMES);
     (0..recording.labels.len())
         .map(|marker| {
             let mut centre = [0.0; 3];
@@ -273,22 +280,40 @@ fn correlation_frames(
     means: &[Option<Vector3<f64>>],
     usable: &dyn Fn(usize, &[f64; 3]) -> bool,
 ) -> f64 {
+    // Each marker coordinate's deviations from its mean, contiguous (NaN where unusable), so
+    // that every lag is one pass over flat arrays.
+    let series: Vec<Vec<f64>> = means
+        .iter()
+        .enumerate()
+        .filter_map(|(marker, mean)| mean.map(|mean| (marker, mean)))
+        .flat_map(|(marker, mean)| {
+            (0..3).map(move |axis| {
+                frames
+                    .clone()
+                    .map(|index| {
+                        let point = frame(recording, index)[marker];
+                        if usable(marker, &point) {
+                            point[axis] - mean[axis]
+                        } else {
+                            f64::NAN
+                        }
+                    })
+                    .collect()
+            })
+        })
+        .collect();
     let lag_sum = |lag: usize| -> f64 {
-        let mut sum = 0.0;
-        for index in frames.start..frames.end.saturating_sub(lag) {
-            let (now, later) = (frame(recording, index), frame(recording, index + lag));
-            for (marker, ((a, b), mean)) in now.iter().zip(later).zip(means).enumerate() {
-                if let Some(mean) = mean
-                    && usable(marker, a)
-                    && usable(marker, b)
-                {
-                    sum += (0..3)
-                        .map(|axis| (a[axis] - mean[axis]) * (b[axis] - mean[axis]))
-                        .sum::<f64>();
-                }
-            }
-        }
-        sum
+        series
+            .iter()
+            .map(|values| {
+                values
+                    .iter()
+                    .zip(&values[lag..])
+                    .map(|(a, b)| a * b)
+                    .filter(|product| !product.is_nan())
+                    .sum::<f64>()
+            })
+            .sum()
     };
     let variance = lag_sum(0);
     if variance <= 0.0 {
