@@ -1,0 +1,901 @@
+//! The C3D reader's tests: the real files against their independent references, and
+//! synthetic files for what the real ones cannot show.
+
+use super::*;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+const DATA_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/c3d");
+
+/// The sample files of c3d.org (tests/data/c3d/README.md says what each exercises).
+const REAL_FILES: [&str; 8] = [
+    "pc_int.c3d",
+    "pc_real.c3d",
+    "dec_real.c3d",
+    "sgi_int.c3d",
+    "evart.c3d",
+    "codamotion_gaitwands_19970212.c3d",
+    "Capture0002.c3d",
+    "basketball.c3d",
+];
+
+/// Where this reader and the reference part ways because the reference breaks the
+/// guide: points that ezc3d reads as (0, 0, 0) but whose fourth word is 65535.0, the
+/// 16-bit word -1 that marks a gap (tests/data/c3d/README.md).
+const GAPS_THE_REFERENCE_READS_AS_POINTS: [(&str, usize); 1] = [("Capture0002.c3d", 818)];
+
+fn real_file(name: &str) -> Vec<u8> {
+    let path = Path::new(DATA_DIR).join(name);
+    std::fs::read(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()))
+}
+
+fn read(bytes: &[u8]) -> Recording {
+    read_c3d(bytes, &Limits::default()).unwrap_or_else(|error| panic!("{error}"))
+}
+
+fn reference_summary(name: &str) -> serde_json::Value {
+    let path = Path::new(DATA_DIR)
+        .join("reference")
+        .join(name)
+        .with_extension("json");
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|error| panic!("{}: {error}", path.display()))
+}
+
+/// The reference's rows: frame number, label, and the point (`None`: invalid).
+fn reference_points(name: &str) -> Vec<(u64, String, Option<[f64; 3]>)> {
+    let path = Path::new(DATA_DIR)
+        .join("reference")
+        .join(name)
+        .with_extension("csv");
+    let mut rows =
+        csv::Reader::from_path(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+    rows.records()
+        .map(|row| {
+            let row = row.unwrap_or_else(|error| panic!("{}: {error}", path.display()));
+            let number = |index: usize| row[index].parse::<f64>().ok();
+            let point = match (number(2), number(3), number(4)) {
+                (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+                _ => None,
+            };
+            (row[0].parse().unwrap_or(u64::MAX), row[1].to_owned(), point)
+        })
+        .collect()
+}
+
+#[test]
+fn real_files_match_the_reference_summaries() {
+    for name in REAL_FILES {
+        let recording = read(&real_file(name));
+        let reference = reference_summary(name);
+        assert_eq!(
+            recording.frames() as u64,
+            reference["frames"].as_u64().unwrap_or(0),
+            "{name}: frames"
+        );
+        assert_eq!(
+            recording.first_frame,
+            reference["first_frame"].as_u64().unwrap_or(0),
+            "{name}: first frame"
+        );
+        let rate = reference["rate_hz"].as_f64().unwrap_or(f64::NAN);
+        assert!(
+            (recording.rate_hz - rate).abs() <= 1e-9 * rate,
+            "{name}: rate {} vs {rate}",
+            recording.rate_hz
+        );
+        let labels: Vec<&str> = reference["labels"]
+            .as_array()
+            .map(|labels| labels.iter().filter_map(|label| label.as_str()).collect())
+            .unwrap_or_default();
+        assert_eq!(recording.labels, labels, "{name}: labels");
+        let units = reference["units"]
+            .as_str()
+            .map_or(NO_UNITS.to_owned(), |units| format!("units {units}"));
+        assert!(
+            recording.format.ends_with(&units),
+            "{name}: {}",
+            recording.format
+        );
+    }
+}
+
+#[test]
+fn real_points_match_the_reference_points() {
+    for name in REAL_FILES {
+        let recording = read(&real_file(name));
+        let scale = reference_summary(name)["point_scale"]
+            .as_f64()
+            .unwrap_or(f64::NAN);
+        let tolerance = if scale > 0.0 { scale / 2.0 } else { 1e-4 };
+        let rows = reference_points(name);
+        assert_eq!(rows.len(), recording.points.len(), "{name}: points");
+        let mut gaps_read_as_points = 0;
+        for (index, ((frame, label, expected), actual)) in
+            rows.iter().zip(&recording.points).enumerate()
+        {
+            let (frame_index, marker) = (
+                index / recording.labels.len(),
+                index % recording.labels.len(),
+            );
+            let at = format!("{name}: frame {frame}, {label}");
+            assert_eq!(
+                *frame,
+                recording.first_frame + frame_index as u64,
+                "{at}: frame number"
+            );
+            assert_eq!(*label, recording.labels[marker], "{at}: label");
+            match expected {
+                Some([0.0, 0.0, 0.0]) if actual[0].is_nan() => gaps_read_as_points += 1,
+                Some(expected) => {
+                    for axis in 0..3 {
+                        let error = (actual[axis] - expected[axis]).abs();
+                        assert!(error <= tolerance, "{at}: {actual:?} vs {expected:?}");
+                    }
+                }
+                None => assert!(
+                    actual.iter().all(|c| c.is_nan()),
+                    "{at}: {actual:?}, invalid in the reference"
+                ),
+            }
+        }
+        let known = GAPS_THE_REFERENCE_READS_AS_POINTS
+            .iter()
+            .find(|(file, _)| *file == name);
+        assert_eq!(
+            gaps_read_as_points,
+            known.map_or(0, |(_, count)| *count),
+            "{name}: gaps"
+        );
+    }
+}
+
+#[test]
+fn one_trial_in_four_formats_agrees_to_the_integer_scale() {
+    let trial = ["pc_int.c3d", "pc_real.c3d", "dec_real.c3d", "sgi_int.c3d"]
+        .map(|name| read(&real_file(name)));
+    let Storage::Integer { scale } = point_storage_of(&real_file("pc_int.c3d")) else {
+        panic!("pc_int.c3d has integer storage");
+    };
+    let [pc_int, pc_real, dec_real, sgi_int] = &trial;
+    // Same storage, other byte order: the same recording, to the bit.
+    assert_same_apart_from_format(pc_int, sgi_int);
+    assert_same_apart_from_format(pc_real, dec_real);
+    // Integers and floats: within a step of the integer grid (the integer file is not
+    // always the float one rounded: 574.7357 mm is 2044 steps there, 2043 here).
+    assert_eq!(pc_int.labels, pc_real.labels);
+    assert_eq!(pc_int.points.len(), pc_real.points.len());
+    for (integer, float) in pc_int.points.iter().zip(&pc_real.points) {
+        assert_eq!(integer[0].is_nan(), float[0].is_nan());
+        for axis in 0..3 {
+            if float[axis].is_finite() {
+                assert!(
+                    (integer[axis] - float[axis]).abs() <= scale * (1.0 + 1e-9),
+                    "{integer:?} vs {float:?}"
+                );
+            }
+        }
+    }
+}
+
+/// `Recording`'s `==` is IEEE's, and NaN (an invalid point) is equal to nothing.
+fn assert_same_apart_from_format(a: &Recording, b: &Recording) {
+    let bits = |recording: &Recording| -> Vec<[u64; 3]> {
+        recording
+            .points
+            .iter()
+            .map(|point| point.map(f64::to_bits))
+            .collect()
+    };
+    let facts = |r: &Recording| {
+        (
+            r.rate_hz,
+            r.first_frame,
+            r.labels.clone(),
+            r.format.rsplit(", ").next().map(str::to_owned),
+        )
+    };
+    assert_eq!(facts(a), facts(b));
+    assert!(
+        bits(a) == bits(b),
+        "{} and {} differ in their points",
+        a.format,
+        b.format
+    );
+}
+
+fn point_storage_of(bytes: &[u8]) -> Storage {
+    let (processor, header) = read_header(bytes).unwrap_or_else(|error| panic!("{error}"));
+    point_storage(&header, &Parameters::parse(bytes, &header, processor))
+        .unwrap_or_else(|error| panic!("{error}"))
+}
+
+/// A parameter's value, as the test writer stores it.
+#[derive(Clone)]
+enum Written {
+    Text(Vec<String>),
+    Words(Vec<i16>),
+    Floats(Vec<f32>),
+    /// A record of type 3, which no C3D reader knows.
+    UnknownType,
+}
+
+fn text(value: &str) -> Written {
+    Written::Text(vec![value.to_owned()])
+}
+
+/// A 32-bit number as two 16-bit words, low word first.
+fn long_word(value: u32) -> Written {
+    Written::Words(vec![
+        (value & 0xffff) as u16 as i16,
+        (value >> 16) as u16 as i16,
+    ])
+}
+
+/// A C3D file for the tests to read: what the real files cannot show (long takes, many
+/// labels, other units, every processor with every storage).
+struct Synthetic {
+    processor: Processor,
+    /// > 0: integer storage with this scale; < 0: float storage.
+    scale: f32,
+    rate: f32,
+    first_frame: u16,
+    frames: usize,
+    markers: usize,
+    /// `None` for no POINT:LABELS; fewer than `markers` leaves the rest unnamed.
+    labels: Option<Vec<String>>,
+    analog_channels: u16,
+    analog_samples_per_frame: u16,
+    /// The header's analog samples per frame where it should disagree with the data.
+    header_analog_samples: Option<u16>,
+    /// Replace or add to the parameters the writer writes (group, name, value).
+    parameters: Vec<(&'static str, &'static str, Written)>,
+    /// Write the group records last; the guide lets them come anywhere.
+    groups_after_parameters: bool,
+}
+
+impl Synthetic {
+    fn new(processor: Processor, scale: f32, frames: usize, markers: usize) -> Self {
+        Self {
+            processor,
+            scale,
+            rate: 100.0,
+            first_frame: 1,
+            frames,
+            markers,
+            labels: Some((0..markers).map(|marker| format!("M{marker}")).collect()),
+            analog_channels: 0,
+            analog_samples_per_frame: 0,
+            header_analog_samples: None,
+            parameters: Vec::new(),
+            groups_after_parameters: false,
+        }
+    }
+
+    fn with(mut self, group: &'static str, name: &'static str, value: Written) -> Self {
+        self.parameters.push((group, name, value));
+        self
+    }
+
+    /// The point the writer stores; every seventh is invalid.
+    fn point(frame: usize, marker: usize) -> Option<[f32; 3]> {
+        let t = frame as f32 * 0.25;
+        (!(frame + 3 * marker).is_multiple_of(7))
+            .then(|| [100.0 * marker as f32 + t, -50.0 + t, 1000.0 - 0.5 * t])
+    }
+
+    /// What the reader should return for it, in the file's units.
+    fn expected(&self, frame: usize, marker: usize) -> [f64; 3] {
+        match Self::point(frame, marker) {
+            None => [f64::NAN; 3],
+            Some(xyz) if self.scale > 0.0 => {
+                xyz.map(|c| f64::from((c / self.scale).round() as i16) * f64::from(self.scale))
+            }
+            Some(xyz) => xyz.map(f64::from),
+        }
+    }
+
+    fn word(&self, value: u16) -> [u8; 2] {
+        match self.processor {
+            Processor::Intel | Processor::Dec => value.to_le_bytes(),
+            Processor::Mips => value.to_be_bytes(),
+        }
+    }
+
+    fn float(&self, value: f32) -> [u8; 4] {
+        match self.processor {
+            Processor::Intel => value.to_le_bytes(),
+            Processor::Mips => value.to_be_bytes(),
+            Processor::Dec if value == 0.0 => [0; 4],
+            Processor::Dec => {
+                let bits = (value * 4.0).to_bits();
+                let [a, b] = ((bits >> 16) as u16).to_le_bytes();
+                let [c, d] = (bits as u16).to_le_bytes();
+                [a, b, c, d]
+            }
+        }
+    }
+
+    fn parameter_body(&self, value: &Written) -> Vec<u8> {
+        let mut body = Vec::new();
+        match value {
+            Written::Text(texts) => {
+                let width = texts.iter().map(String::len).max().unwrap_or(0).max(1);
+                let dims = if texts.len() == 1 {
+                    vec![width as u8]
+                } else {
+                    vec![width as u8, texts.len() as u8]
+                };
+                body.extend([(-1i8) as u8, dims.len() as u8]);
+                body.extend(dims);
+                for text in texts {
+                    body.extend(format!("{text:width$}").bytes());
+                }
+            }
+            Written::Words(words) => {
+                body.extend([2, u8::from(words.len() != 1)]);
+                if words.len() != 1 {
+                    body.push(words.len() as u8);
+                }
+                for &word in words {
+                    body.extend(self.word(word as u16));
+                }
+            }
+            Written::Floats(floats) => {
+                body.extend([4, u8::from(floats.len() != 1)]);
+                if floats.len() != 1 {
+                    body.push(floats.len() as u8);
+                }
+                for &float in floats {
+                    body.extend(self.float(float));
+                }
+            }
+            Written::UnknownType => body.extend([3, 1, 2, 0xAB, 0xCD, 0xEF, 0x01, 0x23, 0x45]),
+        }
+        body.push(0); // no description
+        body
+    }
+
+    fn all_parameters(&self, data_block: u16) -> Vec<(&'static str, String, Written)> {
+        let frames_word = self.frames.min(usize::from(u16::MAX)) as u16 as i16;
+        let mut all: Vec<(&'static str, String, Written)> = vec![
+            (
+                "POINT",
+                "USED".into(),
+                Written::Words(vec![self.markers as u16 as i16]),
+            ),
+            ("POINT", "SCALE".into(), Written::Floats(vec![self.scale])),
+            ("POINT", "RATE".into(), Written::Floats(vec![self.rate])),
+            (
+                "POINT",
+                "DATA_START".into(),
+                Written::Words(vec![data_block as i16]),
+            ),
+            ("POINT", "FRAMES".into(), Written::Words(vec![frames_word])),
+            (
+                "ANALOG",
+                "USED".into(),
+                Written::Words(vec![self.analog_channels as i16]),
+            ),
+            (
+                "ANALOG",
+                "RATE".into(),
+                Written::Floats(vec![self.rate * f32::from(self.analog_samples_per_frame)]),
+            ),
+        ];
+        for (part, labels) in self
+            .labels
+            .iter()
+            .flat_map(|labels| labels.chunks(255))
+            .enumerate()
+        {
+            let name = if part == 0 {
+                "LABELS".to_owned()
+            } else {
+                format!("LABELS{}", part + 1)
+            };
+            all.push(("POINT", name, Written::Text(labels.to_vec())));
+        }
+        for (group, name, value) in &self.parameters {
+            all.retain(|(g, n, _)| !(g == group && n == name));
+            all.push((group, (*name).to_owned(), value.clone()));
+        }
+        all
+    }
+
+    fn parameter_section(&self, data_block: u16) -> Vec<u8> {
+        let parameters = self.all_parameters(data_block);
+        let mut groups: Vec<&str> = Vec::new();
+        for (group, _, _) in &parameters {
+            if !groups.contains(group) {
+                groups.push(group);
+            }
+        }
+        let processor_code = match self.processor {
+            Processor::Intel => 84,
+            Processor::Dec => 85,
+            Processor::Mips => 86,
+        };
+        // (name, id, locked, body); the POINT parameters locked, as many writers lock them.
+        let group_records = groups
+            .iter()
+            .enumerate()
+            .map(|(index, group)| (group.to_string(), -(index as i8 + 1), false, vec![0]));
+        let parameter_records = parameters.iter().map(|(group, name, value)| {
+            let id = groups.iter().position(|g| g == group).unwrap_or(0) as i8 + 1;
+            (
+                name.clone(),
+                id,
+                *group == "POINT",
+                self.parameter_body(value),
+            )
+        });
+        let records: Vec<_> = if self.groups_after_parameters {
+            parameter_records.chain(group_records).collect()
+        } else {
+            group_records.chain(parameter_records).collect()
+        };
+        let mut section = vec![1, C3D_KEY, 0, processor_code];
+        for (index, (name, id, locked, body)) in records.iter().enumerate() {
+            let length = name.len() as i8;
+            let last = index + 1 == records.len();
+            section.extend([(if *locked { -length } else { length }) as u8, *id as u8]);
+            section.extend(name.bytes());
+            section.extend(self.word(if last { 0 } else { 2 + body.len() as u16 }));
+            section.extend(body);
+        }
+        section.resize(section.len().div_ceil(BLOCK_BYTES) * BLOCK_BYTES, 0);
+        section[2] = (section.len() / BLOCK_BYTES) as u8;
+        section
+    }
+
+    fn write(&self) -> Vec<u8> {
+        let parameter_blocks = self.parameter_section(0).len() / BLOCK_BYTES;
+        let data_block = 2 + parameter_blocks as u16;
+        let mut file = vec![0; BLOCK_BYTES];
+        let analog_values = self.analog_channels * self.analog_samples_per_frame;
+        let last_frame =
+            (usize::from(self.first_frame) + self.frames - 1).min(usize::from(u16::MAX)) as u16;
+        let samples = self
+            .header_analog_samples
+            .unwrap_or(self.analog_samples_per_frame);
+        let words = [
+            (1, self.markers as u16),
+            (2, self.analog_channels * samples),
+            (3, self.first_frame),
+            (4, last_frame),
+            (5, 10),
+            (8, data_block),
+            (9, samples),
+        ];
+        file[0] = 2;
+        file[1] = C3D_KEY;
+        for (index, value) in words {
+            file[2 * index..2 * index + 2].copy_from_slice(&self.word(value));
+        }
+        file[12..16].copy_from_slice(&self.float(self.scale));
+        file[20..24].copy_from_slice(&self.float(self.rate));
+        file.extend(self.parameter_section(data_block));
+        let integer = self.scale > 0.0;
+        for frame in 0..self.frames {
+            for marker in 0..self.markers {
+                let point = Self::point(frame, marker);
+                if integer {
+                    let xyz =
+                        point.map_or([0; 3], |xyz| xyz.map(|c| (c / self.scale).round() as i16));
+                    for c in xyz {
+                        file.extend(self.word(c as u16));
+                    }
+                    file.extend(self.word(if point.is_some() { 0x0305 } else { u16::MAX }));
+                } else {
+                    for c in point.unwrap_or([0.0; 3]) {
+                        file.extend(self.float(c));
+                    }
+                    file.extend(self.float(if point.is_some() { 2.0 } else { -1.0 }));
+                }
+            }
+            // Analog samples that would be read as nonsense points if not skipped.
+            for _ in 0..analog_values {
+                if integer {
+                    file.extend(self.word(0x7abc));
+                } else {
+                    file.extend(self.float(-12345.0));
+                }
+            }
+        }
+        file.resize(file.len().div_ceil(BLOCK_BYTES) * BLOCK_BYTES, 0);
+        file
+    }
+}
+
+fn assert_points_as_written(synthetic: &Synthetic, recording: &Recording, mm_per_unit: f64) {
+    assert_eq!(recording.frames(), synthetic.frames);
+    assert_eq!(recording.labels.len(), synthetic.markers);
+    for frame in 0..synthetic.frames {
+        for marker in 0..synthetic.markers {
+            let expected = synthetic.expected(frame, marker).map(|c| c * mm_per_unit);
+            let actual = recording.points[frame * synthetic.markers + marker];
+            // Bit-exact in mm; a unit factor may round differently by an ulp.
+            let same = (0..3).all(|axis| {
+                (expected[axis] - actual[axis]).abs() <= 1e-12 * expected[axis].abs()
+                    || (expected[axis].is_nan() && actual[axis].is_nan())
+            });
+            assert!(
+                same,
+                "frame {frame}, marker {marker}: {actual:?}, written {expected:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_processor_and_storage_reads_what_was_written() {
+    for processor in [Processor::Intel, Processor::Dec, Processor::Mips] {
+        for scale in [0.1, -0.1] {
+            let mut synthetic = Synthetic::new(processor, scale, 30, 5);
+            synthetic.analog_channels = 3;
+            synthetic.analog_samples_per_frame = 4;
+            let recording = read(&synthetic.write());
+            let storage = if scale > 0.0 {
+                "integer"
+            } else {
+                "floating-point"
+            };
+            assert_eq!(
+                recording.format,
+                format!(
+                    "C3D, {}, {storage} storage, {NO_UNITS}",
+                    processor.description()
+                )
+            );
+            assert_eq!((recording.rate_hz, recording.first_frame), (100.0, 1));
+            assert_eq!(recording.labels, ["M0", "M1", "M2", "M3", "M4"]);
+            assert_points_as_written(&synthetic, &recording, 1.0);
+        }
+    }
+}
+
+#[test]
+fn vax_floats_are_a_quarter_of_their_ieee_reading_with_the_halves_swapped() {
+    // 1.0 in VAX F: exponent 129, fraction 0: words 0x4080, 0x0000.
+    assert_eq!(vax_float([0x80, 0x40, 0, 0]), 1.0);
+    assert_eq!(vax_float([0x80, 0xC0, 0, 0]), -1.0);
+    assert_eq!(vax_float([0, 0, 0, 0]), 0.0);
+    assert!(vax_float([0, 0x80, 0, 0]).is_nan(), "reserved operand");
+    // The largest VAX float, 1.7e38, beyond what IEEE f32 / 4 could give.
+    assert_eq!(
+        vax_float([0xFF, 0x7F, 0xFF, 0xFF]),
+        f64::from(f32::MAX) / 2.0
+    );
+}
+
+#[test]
+fn more_than_255_points_take_their_labels_from_labels2_and_on() {
+    let synthetic = Synthetic::new(Processor::Intel, -1.0, 2, 600);
+    let recording = read(&synthetic.write());
+    let expected: Vec<String> = (0..600).map(|marker| format!("M{marker}")).collect();
+    assert_eq!(recording.labels, expected);
+    assert_points_as_written(&synthetic, &recording, 1.0);
+}
+
+#[test]
+fn missing_and_blank_labels_get_generated_names() {
+    let mut synthetic = Synthetic::new(Processor::Intel, 0.5, 3, 4);
+    synthetic.labels = Some(vec!["HEAD  ".into(), " ".into(), "TOE".into()]);
+    assert_eq!(
+        read(&synthetic.write()).labels,
+        ["HEAD", "point_2", "TOE", "point_4"]
+    );
+    synthetic.labels = None;
+    assert_eq!(
+        read(&synthetic.write()).labels,
+        ["point_1", "point_2", "point_3", "point_4"]
+    );
+}
+
+const LONG_TAKE: usize = 70_000;
+
+fn assert_long_take(synthetic: &Synthetic, first_frame: u64) {
+    let recording = read(&synthetic.write());
+    assert_eq!(recording.first_frame, first_frame);
+    assert_points_as_written(synthetic, &recording, 1.0);
+}
+
+#[test]
+fn trial_fields_carry_a_take_longer_than_65535_frames() {
+    let mut synthetic = Synthetic::new(Processor::Intel, -0.1, LONG_TAKE, 2)
+        .with("TRIAL", "ACTUAL_START_FIELD", long_word(7))
+        .with(
+            "TRIAL",
+            "ACTUAL_END_FIELD",
+            long_word(7 + LONG_TAKE as u32 - 1),
+        );
+    synthetic.first_frame = 7;
+    assert_long_take(&synthetic, 7);
+}
+
+#[test]
+fn a_float_point_frames_carries_a_long_take() {
+    let synthetic = Synthetic::new(Processor::Mips, -0.1, LONG_TAKE, 2).with(
+        "POINT",
+        "FRAMES",
+        Written::Floats(vec![LONG_TAKE as f32]),
+    );
+    assert_long_take(&synthetic, 1);
+}
+
+#[test]
+fn long_frames_carries_a_long_take() {
+    let synthetic = Synthetic::new(Processor::Dec, 0.1, LONG_TAKE, 2).with(
+        "POINT",
+        "LONG_FRAMES",
+        Written::Floats(vec![LONG_TAKE as f32]),
+    );
+    assert_long_take(&synthetic, 1);
+}
+
+#[test]
+fn a_header_at_its_65535_ceiling_alone_means_every_frame_in_the_file() {
+    assert_long_take(&Synthetic::new(Processor::Intel, 0.1, LONG_TAKE, 2), 1);
+}
+
+#[test]
+fn metres_and_centimetres_are_converted_to_millimetres() {
+    for (units, mm_per_unit, scale) in [("m", 1000.0, -0.001), ("cm", 10.0, 0.01), ("MM", 1.0, 0.1)]
+    {
+        let synthetic =
+            Synthetic::new(Processor::Intel, scale, 10, 3).with("POINT", "UNITS", text(units));
+        let recording = read(&synthetic.write());
+        assert!(recording.format.ends_with(&format!("units {units}")));
+        assert_points_as_written(&synthetic, &recording, mm_per_unit);
+    }
+}
+
+#[test]
+fn units_that_are_no_length_are_refused_naming_the_parameter() {
+    let synthetic =
+        Synthetic::new(Processor::Intel, 0.1, 10, 3).with("POINT", "UNITS", text("pixels"));
+    let message = read_c3d(&synthetic.write(), &Limits::default())
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        message.contains("parameter POINT:UNITS") && message.contains("\"pixels\""),
+        "{message}"
+    );
+}
+
+#[test]
+fn analog_samples_follow_the_file_length_where_header_and_parameters_disagree() {
+    // Like evart.c3d: 1000 Hz analog at 60 Hz, 17 samples a frame stored.
+    let mut synthetic = Synthetic::new(Processor::Dec, 0.1, 243, 4)
+        .with("ANALOG", "RATE", Written::Floats(vec![1000.0]))
+        .with("POINT", "RATE", Written::Floats(vec![60.0]));
+    synthetic.analog_channels = 6;
+    synthetic.analog_samples_per_frame = 17;
+    // The header's samples per frame says 16; its total (word 3) then says 6 x 16 too.
+    // Only the rates, rounded up, match what is stored.
+    synthetic.header_analog_samples = Some(16);
+    assert_points_as_written(&synthetic, &read(&synthetic.write()), 1.0);
+    // A header that says nothing about analog data: the parameters' rates decide.
+    synthetic.header_analog_samples = Some(0);
+    assert_points_as_written(&synthetic, &read(&synthetic.write()), 1.0);
+}
+
+/// The byte where the fourth word of a point in frame 0 starts, in a float file.
+fn float_residual_offset(file: &[u8], marker: usize) -> usize {
+    (usize::from(u16::from_le_bytes([file[16], file[17]])) - 1) * BLOCK_BYTES + 16 * marker + 12
+}
+
+#[test]
+fn residual_words_say_which_points_are_invalid() {
+    let synthetic = Synthetic::new(Processor::Intel, -0.1, 1, 6);
+    let mut file = synthetic.write();
+    for (marker, residual) in [
+        (1, 65535.0f32),
+        (2, 32768.0),
+        (3, -0.5),
+        (4, 32767.0),
+        (5, 1e9),
+    ] {
+        let at = float_residual_offset(&file, marker);
+        file[at..at + 4].copy_from_slice(&residual.to_le_bytes());
+    }
+    let start = float_residual_offset(&file, 0) - 12;
+    file[start..start + 16].fill(0); // an all-zero point with residual 0: valid, as in ezc3d
+    let points = read(&file).points;
+    let valid: Vec<bool> = points.iter().map(|p| !p[0].is_nan()).collect();
+    assert_eq!(valid, [true, false, false, false, true, true]);
+    assert_eq!(points[0], [0.0; 3]);
+}
+
+#[test]
+fn groups_may_come_after_their_parameters() {
+    let mut synthetic = Synthetic::new(Processor::Mips, 0.1, 5, 3);
+    synthetic.groups_after_parameters = true;
+    let recording = read(&synthetic.write());
+    assert_eq!(recording.labels, ["M0", "M1", "M2"]);
+    assert_points_as_written(&synthetic, &recording, 1.0);
+}
+
+#[test]
+fn locked_records_unknown_groups_and_unknown_types_are_skipped() {
+    // The writer locks every POINT parameter; VENDOR's types are unknown or unused.
+    let synthetic = Synthetic::new(Processor::Intel, 0.1, 5, 2)
+        .with("VENDOR", "BLOB", Written::UnknownType)
+        .with("FORCE_PLATFORM", "CHANNEL", Written::Words(vec![1, 2, 3]))
+        .with("VENDOR", "NAME", text("x"));
+    assert_points_as_written(&synthetic, &read(&synthetic.write()), 1.0);
+}
+
+fn error_of(file: &[u8], limits: &Limits) -> C3dError {
+    match read_c3d(file, limits) {
+        Ok(recording) => panic!("read {} frames of a damaged file", recording.frames()),
+        Err(error) => error,
+    }
+}
+
+#[test]
+fn damaged_files_are_refused_saying_where_and_why() {
+    let file = Synthetic::new(Processor::Intel, 0.1, 5, 2).write();
+    let damaged = |at: usize, value: u8| {
+        let mut copy = file.clone();
+        copy[at] = value;
+        error_of(&copy, &Limits::default()).to_string()
+    };
+    assert_eq!(
+        damaged(0, 0),
+        "byte 0: the header says the parameter section starts at block 0; a C3D file's parameters \
+         start at block 2 or later (block 1 is the header): the file is damaged"
+    );
+    assert!(damaged(1, 0x51).starts_with("byte 1: the header's check byte is 0x51"));
+    assert!(damaged(BLOCK_BYTES + 3, 99).starts_with("byte 515: the processor type is 99"));
+    assert!(damaged(0, 200).contains("would end at byte 101892, but the file ends at byte"));
+    let message = error_of(&file[..file.len() - BLOCK_BYTES], &Limits::default()).to_string();
+    assert!(
+        message.contains("the 3D data section (5 frames of 2 points"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_billion_frames_in_a_small_file_are_refused_before_allocating() {
+    let file = Synthetic::new(Processor::Intel, -0.1, 10, 20)
+        .with("TRIAL", "ACTUAL_START_FIELD", long_word(1))
+        .with("TRIAL", "ACTUAL_END_FIELD", long_word(1_000_000_000))
+        .write();
+    let error = error_of(&file, &Limits::default());
+    assert!(
+        matches!(
+            error,
+            C3dError::OverLimit {
+                requested: 1_000_000_000,
+                ..
+            }
+        ),
+        "{error}"
+    );
+    let unlimited = Limits {
+        max_points: usize::MAX,
+        max_frames: u64::MAX,
+        max_total_points: u64::MAX,
+        ..Limits::default()
+    };
+    let error = error_of(&file, &unlimited);
+    assert!(
+        matches!(
+            error,
+            C3dError::Truncated {
+                needed: 320_000_001_024,
+                ..
+            }
+        ),
+        "{error}"
+    );
+    let few_points = Limits {
+        max_points: 19,
+        ..Limits::default()
+    };
+    let twenty_points = Synthetic::new(Processor::Intel, -0.1, 10, 20).write();
+    assert!(matches!(
+        error_of(&twenty_points, &few_points),
+        C3dError::OverLimit {
+            field: "max_points",
+            ..
+        }
+    ));
+}
+
+/// The lengths at which evart.c3d's data would end in the last block if it stored its
+/// parameters' 16 analog samples a frame rather than its header's 17: 4608 bytes before
+/// the data, 243 frames of 22 points (176 bytes) and 28 x 16 samples (896 bytes).
+const EVART_16_SAMPLES: std::ops::Range<usize> = 265_104..265_104 + BLOCK_BYTES;
+
+#[test]
+fn truncated_real_files_never_panic_and_are_refused() {
+    for name in REAL_FILES {
+        let file = real_file(name);
+        let lengths = (0..2 * BLOCK_BYTES + 100).chain((2 * BLOCK_BYTES..file.len()).step_by(97));
+        for length in lengths {
+            let outcome = read_c3d(&file[..length], &Limits::default());
+            // Every sample file's data end in its last block, so a shorter file lacks
+            // frames. Except where the cut happens to end another layout's data.
+            let other_layout_fits = name == "evart.c3d" && EVART_16_SAMPLES.contains(&length);
+            if length + BLOCK_BYTES <= file.len() && !other_layout_fits {
+                assert!(outcome.is_err(), "{name} cut to {length} bytes was read");
+            }
+        }
+    }
+}
+
+#[test]
+fn mutated_real_files_never_panic() {
+    let files = REAL_FILES.map(real_file);
+    let mut state = 0x2545_F491_4F6C_DD1D_u64;
+    let mut random = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (mut read_ok, mut refused) = (0, 0);
+    for round in 0..4000 {
+        let mut file = files[round % files.len()].clone();
+        // Most changes land where the counts and offsets are: the header's words, the
+        // parameter section (first records, which are POINT's, most often).
+        let parameters = (usize::from(file[0]) - 1) * BLOCK_BYTES;
+        let (from, to) = match round % 4 {
+            0 => (0, file.len()),
+            1 => (0, HEADER_BYTES_USED),
+            2 => (parameters, parameters + 256),
+            _ => (parameters, file.len().min(13 * BLOCK_BYTES)),
+        };
+        for _ in 0..1 + random() % 8 {
+            let at = from + (random() % (to - from) as u64) as usize;
+            file[at] = match random() % 3 {
+                0 => file[at] ^ (1 << (random() % 8)),
+                1 => [0x00, 0x01, 0x7f, 0x80, 0xff][(random() % 5) as usize],
+                _ => random() as u8,
+            };
+        }
+        match read_c3d(&file, &Limits::default()) {
+            Ok(recording) => {
+                assert_eq!(
+                    recording.points.len(),
+                    recording.frames() * recording.labels.len()
+                );
+                read_ok += 1;
+            }
+            Err(error) => {
+                assert!(!error.to_string().is_empty());
+                refused += 1;
+            }
+        }
+    }
+    println!("mutated files: {read_ok} read, {refused} refused");
+    assert!(
+        read_ok > 0 && refused > 0,
+        "{read_ok} read, {refused} refused"
+    );
+}
+
+#[test]
+fn a_long_float_take_reads_at_memory_speed() {
+    const FRAMES: usize = 144_000;
+    let file = Synthetic::new(Processor::Intel, -0.1, FRAMES, 20)
+        .with("TRIAL", "ACTUAL_START_FIELD", long_word(1))
+        .with("TRIAL", "ACTUAL_END_FIELD", long_word(FRAMES as u32))
+        .write();
+    let started = Instant::now();
+    let recording = read(&file);
+    let elapsed = started.elapsed();
+    assert_eq!(recording.frames(), FRAMES);
+    println!(
+        "read {FRAMES} frames of 20 float points ({:.1} MB) in {:.1} ms",
+        file.len() as f64 / 1e6,
+        elapsed.as_secs_f64() * 1e3
+    );
+    // Generous: it takes tens of milliseconds; this catches a reader gone quadratic.
+    assert!(elapsed < Duration::from_secs(2), "{elapsed:?}");
+}
