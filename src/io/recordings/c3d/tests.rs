@@ -1,6 +1,7 @@
 //! The C3D reader's tests: the real files against their independent references, and
 //! synthetic files for what the real ones cannot show.
 
+use super::header::{HEADER_BYTES_USED, vax_float};
 use super::*;
 use std::path::Path;
 use std::time::{Duration, Instant};
