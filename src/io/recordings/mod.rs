@@ -288,8 +288,18 @@ impl FrameBuilder {
         Ok(&mut self.points[start..])
     }
 
-    pub(crate) fn frames(&self) -> u64 {
-        self.frames
+    /// What a recording's format says when its header's frame count is not what the file
+    /// holds (readers accept that: OpenSim's own sample files do it); empty otherwise.
+    pub(crate) fn frame_count_note(&self, said: Option<u64>) -> String {
+        match said {
+            Some(said) if said != self.frames => {
+                format!(
+                    "; the header says {said} frames, the file holds {}",
+                    self.frames
+                )
+            }
+            _ => String::new(),
+        }
     }
 
     /// Takes the first frame's time from its time field (a later call changes nothing); a

@@ -46,7 +46,7 @@ const MAX_HEADER_ROWS: usize = 12;
 /// Reads a Motive CSV export from its bytes (UTF-8 or ASCII; a byte order mark is skipped).
 pub fn read_motive(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
     let mut lines = Lines::new(bytes, limits);
-    let first = next_line(&mut lines, "the Format Version line")?;
+    let first = lines.next_required("the Format Version line", HEADER_HINT)?;
     let settings = Settings::read(&first)?;
     let header = Header::read(&mut lines)?;
     let markers = header.markers(limits)?;
@@ -95,26 +95,8 @@ pub fn read_motive(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError
     {
         format += &format!(", coordinate space {space}");
     }
-    if let Some(said) = settings.frames
-        && said != frames.frames()
-    {
-        format += &format!(
-            "; the header says {said} frames, the file holds {}",
-            frames.frames()
-        );
-    }
+    format += &frames.frame_count_note(settings.frames);
     Ok(frames.finish(format, settings.rate_hz, labels, 0))
-}
-
-fn next_line<'a>(lines: &mut Lines<'a>, what: &str) -> Result<Line<'a>, ReadError> {
-    lines.next_filled().unwrap_or_else(|| {
-        Err(ReadError::new(
-            lines.last_number() + 1,
-            None,
-            format!("the file ends before {what}"),
-            HEADER_HINT,
-        ))
-    })
 }
 
 /// What the reader needs of the first line's pairs of setting and value.
@@ -230,7 +212,8 @@ impl<'a> Header<'a> {
         let mut ids = Vec::new();
         let mut kinds = None;
         for _ in 0..MAX_HEADER_ROWS {
-            let line = next_line(lines, "the Frame,Time (Seconds),X,Y,Z,... row")?;
+            let line =
+                lines.next_required("the Frame,Time (Seconds),X,Y,Z,... row", HEADER_HINT)?;
             let fields = line.fields(COMMA)?;
             if fields[0].eq_ignore_ascii_case(b"Frame") {
                 return Ok(Self {

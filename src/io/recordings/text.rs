@@ -178,6 +178,19 @@ impl<'a> Lines<'a> {
     pub(crate) fn next_filled(&mut self) -> Option<Result<Line<'a>, ReadError>> {
         self.find(|line| !matches!(line, Ok(line) if line.is_blank()))
     }
+
+    /// The next line that is not blank, which the format requires: `what` it is, and `hint`
+    /// (how the file should start) for a file that ends before it.
+    pub(crate) fn next_required(&mut self, what: &str, hint: &str) -> Result<Line<'a>, ReadError> {
+        self.next_filled().unwrap_or_else(|| {
+            Err(ReadError::new(
+                self.last_number() + 1,
+                None,
+                format!("the file ends before {what}"),
+                hint,
+            ))
+        })
+    }
 }
 
 impl<'a> Iterator for Lines<'a> {

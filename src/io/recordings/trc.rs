@@ -36,7 +36,7 @@ const HEADER_HINT: &str = "a TRC file starts with the lines PathFileType ...; th
 /// Reads a TRC file from its bytes (UTF-8 or ASCII; a byte order mark is skipped).
 pub fn read_trc(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
     let mut lines = Lines::new(bytes, limits);
-    let first = header_line(&mut lines, "the PathFileType line")?;
+    let first = lines.next_required("the PathFileType line", HEADER_HINT)?;
     if !first.text.starts_with(b"PathFileType") {
         return Err(first.error_at(
             1,
@@ -64,11 +64,12 @@ pub fn read_trc(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
         .map(|field| label(field))
         .unwrap_or_default();
 
-    let keys = header_line(&mut lines, "the line of header keys (DataRate ...)")?;
-    let values = header_line(&mut lines, "the line of header values")?;
+    let keys = lines.next_required("the line of header keys (DataRate ...)", HEADER_HINT)?;
+    let values = lines.next_required("the line of header values", HEADER_HINT)?;
     let header = Header::read(&keys, &values, separator, limits)?;
 
-    let names_line = header_line(&mut lines, "the line of marker names (Frame# Time ...)")?;
+    let names_line =
+        lines.next_required("the line of marker names (Frame# Time ...)", HEADER_HINT)?;
     let labels = marker_names(&names_line, separator, &header, limits)?;
     let markers = labels.len();
 
@@ -125,27 +126,8 @@ pub fn read_trc(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
     }
 
     let mut format = format!("TRC (PathFileType {path_type}), units {}", header.unit);
-    if let Some(said) = header.frames
-        && said != frames.frames()
-    {
-        format += &format!(
-            "; the header says {said} frames, the file holds {}",
-            frames.frames()
-        );
-    }
+    format += &frames.frame_count_note(header.frames);
     Ok(frames.finish(format, header.rate_hz, labels, 1))
-}
-
-/// The next non-blank line of the header, which must be there.
-fn header_line<'a>(lines: &mut Lines<'a>, what: &str) -> Result<Line<'a>, ReadError> {
-    lines.next_filled().unwrap_or_else(|| {
-        Err(ReadError::new(
-            lines.last_number() + 1,
-            None,
-            format!("the file ends before {what}"),
-            HEADER_HINT,
-        ))
-    })
 }
 
 /// What the reader needs of lines 2 and 3.

@@ -57,7 +57,7 @@ pub fn read_vicon(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError>
         }
     }
 
-    let rate_line = next_line(&mut lines, "the Trajectories rate")?;
+    let rate_line = lines.next_required("the Trajectories rate", SECTION_HINT)?;
     let rate_fields = rate_line.fields(COMMA)?;
     let rate_hz = number(&rate_fields[0], &rate_line, 1, "the trajectory rate")?;
     if rate_hz <= 0.0 {
@@ -67,9 +67,9 @@ pub fn read_vicon(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError>
             "export again from Nexus: the line after Trajectories is the rate in Hz",
         ));
     }
-    let names_line = next_line(&mut lines, "the row of marker names")?;
-    let axes_line = next_line(&mut lines, "the Frame,Sub Frame,X,Y,Z,... row")?;
-    let units_line = next_line(&mut lines, "the row of units")?;
+    let names_line = lines.next_required("the row of marker names", SECTION_HINT)?;
+    let axes_line = lines.next_required("the Frame,Sub Frame,X,Y,Z,... row", SECTION_HINT)?;
+    let units_line = lines.next_required("the row of units", SECTION_HINT)?;
     let markers = Markers::read(&names_line, &axes_line, &units_line, limits)?;
 
     let mut frames = FrameBuilder::new(markers.labels.len(), None, bytes.len(), limits);
@@ -117,17 +117,6 @@ pub fn read_vicon(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError>
         markers.units.join(" and ")
     );
     Ok(frames.finish(format, rate_hz, markers.labels, 1))
-}
-
-fn next_line<'a>(lines: &mut Lines<'a>, what: &str) -> Result<Line<'a>, ReadError> {
-    lines.next_filled().unwrap_or_else(|| {
-        Err(ReadError::new(
-            lines.last_number() + 1,
-            None,
-            format!("the file ends before {what}"),
-            SECTION_HINT,
-        ))
-    })
 }
 
 /// The section that a line of these fields starts (a single field that is no number), if it
