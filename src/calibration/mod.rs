@@ -1,9 +1,12 @@
 //! The calibration job: measurements -> axes -> DH table -> report, and the calibrated URDF
 //! from a report. The report ([`report`]) is the JSON contract other tools read; [`text`] is
-//! the table people read.
+//! the table people read; [`validation`] compares the calibrated and nominal models' predictions
+//! with markers measured at general configurations.
 
+mod home;
 pub mod report;
 pub mod text;
+pub mod validation;
 
 use nalgebra::Vector3;
 
@@ -191,6 +194,7 @@ pub fn calibrate(
         axes: axes.iter().map(AxisReport::from).collect(),
         dh,
         failed_joints: failed.iter().map(FailedJointReport::from).collect(),
+        home_markers: home::home_markers(measurements, &axes, &home_deg),
         nominal,
     })
 }

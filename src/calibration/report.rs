@@ -39,9 +39,43 @@ pub struct Report {
     /// when every joint was solved.
     #[serde(default)]
     pub failed_joints: Vec<FailedJointReport>,
+    /// The markers measured at the home configuration, which `validate` moves by the
+    /// measured axes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub home_markers: Option<HomeMarkersReport>,
     /// The nominal table from `--model`, when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nominal: Option<NominalReport>,
+}
+
+/// Where the markers were at the home configuration (mm, measurement frame): the mean of the
+/// pose-0 positions of the joints measured from one home.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HomeMarkersReport {
+    /// The joint angles (deg, joint 1 first) of that home configuration.
+    pub home_deg: Vec<f64>,
+    /// The joints whose pose 0 was averaged.
+    pub joints: Vec<u32>,
+    /// Joints whose pose 0 was elsewhere (not at that home), left out.
+    #[serde(default)]
+    pub other_homes: Vec<OtherHomeReport>,
+    pub markers: Vec<HomeMarkerReport>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OtherHomeReport {
+    pub joint: u32,
+    /// The farthest a marker of its pose 0 was from the first averaged joint's, mm; null
+    /// with no marker in common.
+    pub distance_mm: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HomeMarkerReport {
+    pub marker: String,
+    pub position: [f64; 3],
+    /// How many independent samples the position is the mean of.
+    pub samples: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -10,6 +10,7 @@ mod render;
 mod simulate;
 mod solve;
 mod study;
+mod validate;
 #[cfg(feature = "viewer")]
 mod view;
 
@@ -60,6 +61,10 @@ enum Command {
     #[cfg(feature = "viewer")]
     #[command(allow_negative_numbers = true)]
     View(view::ViewArgs),
+    /// Does the calibration make the robot more accurate? Predicts markers measured at general
+    /// configurations by the calibrated and the nominal model and compares their errors.
+    #[command(allow_negative_numbers = true)]
+    Validate(validate::ValidateArgs),
     /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
     /// for several marker sets side by side.
     #[command(allow_negative_numbers = true)]
@@ -93,6 +98,7 @@ pub fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Demo(args) => demo::run(args),
         Command::Study(args) => study::run(args),
+        Command::Validate(args) => validate::run(args),
         #[cfg(feature = "render")]
         Command::Render(args) => render::run(args),
         #[cfg(feature = "viewer")]

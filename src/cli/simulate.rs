@@ -10,10 +10,11 @@ use axiscal::experiment::simulate::{
     Disturbances, MountedRobot, Noise, model_truth, perturb, simulate, table_truth, to_csv, truth,
 };
 use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
+use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::io::recordings::{c3d_bytes, trc_text};
-use axiscal::robot::{Chain, aid810, load_urdf};
+use axiscal::robot::{Chain, aid810, load_urdf, load_urdf_or_bundled};
 use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
@@ -144,6 +145,17 @@ pub struct SimulateArgs {
     /// scale error; the file keeps the commanded angles.
     #[arg(long, default_value_t = 0.0, value_parser = gain_error)]
     gain_error: f64,
+    /// Also write this many random configurations (the --joints within the model's limits,
+    /// the others at home) as a validation file for `validate`: same robot, base, bracket and
+    /// noise.
+    #[arg(long, value_name = "N", conflicts_with = "take", value_parser = at_least_one)]
+    validation: Option<usize>,
+    /// Where the validation file goes (default: NAME_validation.csv beside -o).
+    #[arg(long, value_name = "FILE.csv", requires = "validation")]
+    validation_output: Option<PathBuf>,
+    /// Measure each validation configuration this many times (ISO 9283 repeatability).
+    #[arg(long, default_value_t = 1, value_parser = at_least_one, requires = "validation")]
+    validation_repeats: usize,
     /// Decimals written per coordinate.
     #[arg(long, default_value_t = 4)]
     decimals: usize,
@@ -152,11 +164,26 @@ pub struct SimulateArgs {
     force: bool,
 }
 
+/// The validation file's path: given, or NAME_validation.csv beside the measurements.
+fn validation_path(args: &SimulateArgs) -> Option<PathBuf> {
+    args.validation?;
+    Some(args.validation_output.clone().unwrap_or_else(|| {
+        let stem = args
+            .output
+            .file_stem()
+            .unwrap_or_default()
+            .to_string_lossy();
+        args.output.with_file_name(format!("{stem}_validation.csv"))
+    }))
+}
+
 pub fn run(args: SimulateArgs) -> Result<ExitCode> {
+    let validation_output = validation_path(&args);
     refuse_overwrite(
         std::iter::once(&args.output)
             .chain(&args.truth)
             .chain(&args.joint_log)
+            .chain(&validation_output)
             .map(PathBuf::as_path),
         args.force,
     )?;
@@ -169,14 +196,16 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         _ => paper::measurement_from_base(),
     };
     let protocol = args.protocol.protocol();
-    let (robot, truth_dh) = match &args.model {
+    let (robot, truth_dh, limits_deg) = match &args.model {
         Some(path) => {
             let model = load_urdf(path)?;
             let dh = model_truth(&model, &protocol.home_deg);
             let described = model.source.display().to_string();
+            let limits = model.limits_deg();
             (
                 MountedRobot::new(model.chain, &markers.frame, described)?,
                 dh,
+                limits,
             )
         }
         None => {
@@ -203,9 +232,12 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
                 ),
             };
             let dh = table_truth(&table);
+            // The DH robots are AID 810s: the bundled model's limits are theirs.
+            let limits = load_urdf_or_bundled(None)?.limits_deg();
             (
                 MountedRobot::new(Chain::from_dh(&table), &markers.frame, described)?,
                 dh,
+                limits,
             )
         }
     };
@@ -307,6 +339,44 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     let csv = to_csv(&rows, &names, &comment, Some(args.decimals));
     write_atomic(&args.output, csv.as_bytes(), args.force)?;
     println!("{} rows written to {}", rows.len(), args.output.display());
+    if let (Some(count), Some(path)) = (args.validation, &validation_output) {
+        let plan = ValidationPlan {
+            joints: protocol.joints.clone(),
+            home_deg: protocol.home_deg.clone(),
+            limits_deg,
+            count,
+            repeats: args.validation_repeats,
+            gain_error: args.gain_error,
+        };
+        let rows = simulate_validation(
+            &robot,
+            &measurement_from_base,
+            &markers.markers,
+            &plan,
+            &noise,
+            args.seed,
+        );
+        let comment = format!(
+            "Validation poses simulated by axiscal {} for {}: {count} random configurations of joints {:?} within the model's limits
+             (the others at home {:?} deg), each measured {} time(s), same robot, base, {} and noise (sigma {} mm, {} samples, seed {}).",
+            env!("CARGO_PKG_VERSION"),
+            args.output.display(),
+            protocol.joints,
+            protocol.home_deg,
+            args.validation_repeats,
+            markers.name,
+            args.sigma,
+            args.samples,
+            args.seed
+        );
+        let csv = validation_csv(&rows, &names, &comment, args.decimals);
+        write_atomic(path, csv.as_bytes(), args.force)?;
+        println!(
+            "{} validation rows written to {}",
+            rows.len(),
+            path.display()
+        );
+    }
     if let Some(path) = &args.truth {
         let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
         let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;

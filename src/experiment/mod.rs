@@ -1,7 +1,7 @@
 //! Experiments with a known truth, before and instead of a real measurement: the paper's
-//! protocol and defaults, the simulator, Monte Carlo trials and the study built on them, the
-//! Cramer-Rao plan of an experiment, the study's plots, the demo, and a recorded take turned
-//! into measurements.
+//! protocol and defaults, the simulator and its validation poses, Monte Carlo trials and the
+//! study built on them, the Cramer-Rao plan of an experiment, the study's plots, the demo, and
+//! a recorded take turned into measurements.
 
 pub mod demo;
 pub mod montecarlo;
@@ -12,6 +12,7 @@ pub mod plots;
 pub mod simulate;
 pub mod study;
 pub mod take;
+pub mod validation;
 
 use crate::calibration::CalibrationError;
 use crate::io::InputError;

@@ -1,14 +1,18 @@
-//! Study plots (plotters, drawn into memory, written as PNG): RMS axis errors of every
-//! estimator against one factor of the experiment.
+//! Plots (plotters, drawn into memory): the study's RMS axis errors of every estimator
+//! against one factor of the experiment (PNG), and a validation's error histograms (PNG and
+//! SVG).
 
 use std::io::Cursor;
 
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
+use plotters::coord::Shift;
+
 use super::ExperimentError;
 use super::study::SummaryRow;
 use crate::assets::FONT;
+use crate::calibration::validation::Validation;
 use crate::solver::Method;
 
 pub const WIDTH: u32 = 1200;
@@ -168,6 +172,11 @@ pub fn plot_factor(
         }
         root.present().map_err(plot_error)?;
     }
+    png_of(pixels)
+}
+
+/// RGB pixels of a WIDTH x HEIGHT plot as PNG.
+fn png_of(pixels: Vec<u8>) -> Result<Vec<u8>, ExperimentError> {
     let image = image::RgbImage::from_raw(WIDTH, HEIGHT, pixels)
         .ok_or_else(|| plot_error("the plot buffer has the wrong size"))?;
     let mut png = Cursor::new(Vec::new());
@@ -175,4 +184,165 @@ pub fn plot_factor(
         .write_to(&mut png, image::ImageFormat::Png)
         .map_err(|e| plot_error(format!("cannot encode the plot as PNG: {e}")))?;
     Ok(png.into_inner())
+}
+
+/// The nominal and calibrated models' colours: those of their axes in the figures (figure::style).
+const NOMINAL: RGBColor = RGBColor(77, 10, 140);
+const CALIBRATED: RGBColor = RGBColor(242, 71, 5);
+
+/// A validation's errors as two histograms on one log axis (nominal purple, calibrated
+/// orange), each model's RMS and the calibrated model's expected RMS marked: PNG and SVG.
+pub fn error_histograms(validation: &Validation) -> Result<(Vec<u8>, String), ExperimentError> {
+    register()?;
+    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    draw_histograms(
+        BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area(),
+        validation,
+    )?;
+    let mut svg = String::new();
+    draw_histograms(
+        SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area(),
+        validation,
+    )?;
+    Ok((png_of(pixels)?, svg))
+}
+
+/// Bins per decade of error.
+const BINS_PER_DECADE: f64 = 12.0;
+
+fn draw_histograms<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    validation: &Validation,
+) -> Result<(), ExperimentError> {
+    let nominal: Vec<f64> = validation
+        .markers
+        .iter()
+        .map(|m| m.nominal_error_mm())
+        .collect();
+    let calibrated: Vec<f64> = validation
+        .markers
+        .iter()
+        .map(|m| m.calibrated_error_mm())
+        .collect();
+    let positive = || {
+        nominal
+            .iter()
+            .chain(&calibrated)
+            .copied()
+            .filter(|e| *e > 0.0)
+    };
+    let low = positive().fold(f64::INFINITY, f64::min).max(1e-6);
+    let high = positive().fold(f64::NEG_INFINITY, f64::max).max(low * 10.0);
+    let (first, last) = (
+        (low.log10() * BINS_PER_DECADE).floor() as i32,
+        (high.log10() * BINS_PER_DECADE).ceil() as i32,
+    );
+    let edge = |i: i32| 10f64.powf(i as f64 / BINS_PER_DECADE);
+    let counts = |errors: &[f64]| {
+        let mut counts = vec![0usize; (last - first).max(1) as usize];
+        for e in errors.iter().filter(|e| **e > 0.0) {
+            let bin = ((e.log10() * BINS_PER_DECADE).floor() as i32 - first)
+                .clamp(0, counts.len() as i32 - 1);
+            counts[bin as usize] += 1;
+        }
+        counts
+    };
+    let (nominal_counts, calibrated_counts) = (counts(&nominal), counts(&calibrated));
+    let top = nominal_counts
+        .iter()
+        .chain(&calibrated_counts)
+        .copied()
+        .max()
+        .unwrap_or(1) as f64
+        * 1.15;
+    root.fill(&WHITE).map_err(plot_error)?;
+    let o = &validation.overall;
+    let title = format!(
+        "Position errors at {} validation markers: nominal RMS {:.2} mm, calibrated RMS {:.3} mm ({:.0} x better)",
+        o.markers, o.nominal.rms_mm, o.calibrated.rms_mm, o.improvement
+    );
+    let root = root
+        .titled(&title, ("sans-serif", 20))
+        .map_err(plot_error)?;
+    let (x_min, x_max) = (edge(first), edge(last));
+    let mut chart = ChartBuilder::on(&root)
+        .margin(18)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(
+            (x_min..x_max)
+                .log_scale()
+                .with_key_points(key_points(x_min, x_max)),
+            0.0..top,
+        )
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("position error, mm (log scale)")
+        .y_desc("markers")
+        .x_label_formatter(&|v| significant(*v))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .light_line_style(RGBColor(238, 238, 238))
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()
+        .map_err(plot_error)?;
+    for (counts, colour, name, rms) in [
+        (&nominal_counts, NOMINAL, "nominal model", o.nominal.rms_mm),
+        (
+            &calibrated_counts,
+            CALIBRATED,
+            "calibrated model",
+            o.calibrated.rms_mm,
+        ),
+    ] {
+        chart
+            .draw_series(
+                counts
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| **c > 0)
+                    .map(|(i, c)| {
+                        let i = first + i as i32;
+                        Rectangle::new(
+                            [(edge(i), 0.0), (edge(i + 1), *c as f64)],
+                            colour.mix(0.6).filled(),
+                        )
+                    }),
+            )
+            .map_err(plot_error)?
+            .label(format!("{name} (RMS {})", significant(rms)))
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], colour.filled()));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(rms, 0.0), (rms, top)],
+                colour.stroke_width(3),
+            )))
+            .map_err(plot_error)?;
+    }
+    if let Some(expected) = o.expected_rms_mm {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(expected, 0.0), (expected, top)],
+                8,
+                6,
+                BLACK.stroke_width(2),
+            ))
+            .map_err(plot_error)?
+            .label(format!(
+                "calibrated RMS expected from the covariances ({})",
+                significant(expected)
+            ))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font(("sans-serif", 16))
+        .draw()
+        .map_err(plot_error)?;
+    root.present().map_err(plot_error)?;
+    Ok(())
 }

@@ -304,16 +304,46 @@ impl Chain {
         q_deg: &[f64],
         measured: &[(u32, Line)],
     ) -> Vec<(u32, Line)> {
+        let (before, _) = self.motions(home_deg, q_deg, measured);
+        measured
+            .iter()
+            .map(|(joint, line)| {
+                let moved = (*joint as usize)
+                    .checked_sub(1)
+                    .and_then(|i| before.get(i))
+                    .map_or(*line, |motion| line.transformed(motion));
+                (*joint, moved)
+            })
+            .collect()
+    }
+
+    /// The rigid motion (base frame) that turning from `home_deg` to `q_deg` gives the chain's
+    /// last link, by the same product of exponentials as [`Chain::moved_axes`]: what moves a
+    /// point measured on the tip at home to where it is at `q_deg`.
+    pub fn tip_motion(
+        &self,
+        home_deg: &[f64],
+        q_deg: &[f64],
+        measured: &[(u32, Line)],
+    ) -> Isometry3<f64> {
+        self.motions(home_deg, q_deg, measured).1
+    }
+
+    /// The motion before each chain joint turns (joint 1 first), and after the last.
+    fn motions(
+        &self,
+        home_deg: &[f64],
+        q_deg: &[f64],
+        measured: &[(u32, Line)],
+    ) -> (Vec<Isometry3<f64>>, Isometry3<f64>) {
         let mut motion = Isometry3::<f64>::identity();
-        let mut moved: Vec<Option<Line>> = vec![None; measured.len()];
+        let mut before = Vec::with_capacity(self.joints.len());
         for (index, (joint, nominal)) in self.axes(home_deg).iter().enumerate() {
-            let home_line = match measured.iter().position(|(j, _)| j == joint) {
-                Some(i) => {
-                    moved[i] = Some(measured[i].1.transformed(&motion));
-                    measured[i].1
-                }
-                None => *nominal,
-            };
+            before.push(motion);
+            let home_line = measured
+                .iter()
+                .find(|(j, _)| j == joint)
+                .map_or(*nominal, |(_, line)| *line);
             let turn = (angle(q_deg, index) - angle(home_deg, index)).to_radians();
             if turn != 0.0 {
                 let about = Translation3::from(home_line.point);
@@ -321,11 +351,19 @@ impl Chain {
                 motion *= about * rotation * about.inverse();
             }
         }
-        measured
-            .iter()
-            .zip(moved)
-            .map(|((joint, line), moved)| (*joint, moved.unwrap_or(*line)))
-            .collect()
+        (before, motion)
+    }
+
+    /// The pose of the chain's last link (after its joint's rotation) in the base frame at
+    /// `q_deg`: the link a bracket beyond every joint hangs from; the base without joints.
+    pub fn tip_pose(&self, q_deg: &[f64]) -> Isometry3<f64> {
+        match (self.joint_frames(q_deg).last(), self.joints.last()) {
+            (Some(frame), Some(joint)) => {
+                let q = angle(q_deg, self.joints.len() - 1).to_radians();
+                frame * UnitQuaternion::from_axis_angle(&joint.axis, q)
+            }
+            _ => Isometry3::identity(),
+        }
     }
 }
 
@@ -381,5 +419,16 @@ mod tests {
             assert!((a.direction - b.direction).norm() < 1e-12);
             assert!((a.nearest_point(&b.point) - b.point).norm() < 1e-9);
         }
+    }
+
+    #[test]
+    fn the_tip_motion_over_nominal_axes_is_forward_kinematics() {
+        let chain = two_link_planar();
+        let home = [10.0, 20.0];
+        let q = [-35.0, 50.0];
+        let moved = chain.tip_motion(&home, &q, &[]) * chain.tip_pose(&home);
+        let expected = chain.link_pose("link_2", &q).expect("the last link");
+        assert!((moved.translation.vector - expected.translation.vector).norm() < 1e-9);
+        assert!(moved.rotation.angle_to(&expected.rotation) < 1e-12);
     }
 }

@@ -25,6 +25,29 @@ pub struct RobotModel {
     pub chain: Chain,
 }
 
+impl RobotModel {
+    /// Each chain joint's range (lower, upper), degrees, joint 1 first: a continuous joint, or
+    /// one without a usable limit, turns a full circle either way.
+    pub fn limits_deg(&self) -> Vec<(f64, f64)> {
+        self.chain
+            .joints()
+            .iter()
+            .map(|chain_joint| {
+                self.urdf
+                    .joints
+                    .iter()
+                    .find(|j| j.name == chain_joint.name)
+                    .filter(|j| j.joint_type == urdf_rs::JointType::Revolute)
+                    .map(|j| (j.limit.lower.to_degrees(), j.limit.upper.to_degrees()))
+                    .filter(|(lower, upper)| {
+                        lower.is_finite() && upper.is_finite() && lower < upper
+                    })
+                    .unwrap_or((-180.0, 180.0))
+            })
+            .collect()
+    }
+}
+
 /// Reads a URDF file (or expands a xacro template, with no args) and finds its serial chain of
 /// revolute joints.
 pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {

@@ -103,30 +103,9 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
     let mut last_marker = 0u32;
 
     while let Some(line) = read_record(&mut csv, &mut record, path)? {
-        if record.len() != names.len() {
-            return Err(InputError::new(
-                path,
-                format!(
-                    "this row has {} fields but the header has {}",
-                    record.len(),
-                    names.len()
-                ),
-                "every row needs one field per header column (leave a field empty, not out)",
-            )
-            .at_line(line));
-        }
+        check_field_count(&record, &names, path, line)?;
         rows += 1;
-        let field = |column: usize| -> Result<&str, InputError> {
-            std::str::from_utf8(record[column].trim_ascii()).map_err(|_| {
-                InputError::new(
-                    path,
-                    "the field is not valid UTF-8 text",
-                    "save the file as UTF-8",
-                )
-                .at_line(line)
-                .in_column(names[column].clone())
-            })
-        };
+        let field = |column: usize| text_field(&record, column, &names, path, line);
         let joint = parse_index(field(columns.joint)?, path, line, "joint")?;
         let pose = parse_index(field(columns.pose)?, path, line, "pose")?;
         let marker_name = field(columns.marker)?;
@@ -252,7 +231,7 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
 }
 
 /// Reads the next record; returns its line number, or `None` at the end of the input.
-fn read_record<R: Read>(
+pub(super) fn read_record<R: Read>(
     csv: &mut csv::Reader<R>,
     record: &mut csv::ByteRecord,
     path: &Path,
@@ -273,11 +252,53 @@ fn read_record<R: Read>(
     }
 }
 
-fn parse_header(
+/// A row must have one field per header column.
+pub(super) fn check_field_count(
+    record: &csv::ByteRecord,
+    names: &[String],
+    path: &Path,
+    line: u64,
+) -> Result<(), InputError> {
+    if record.len() == names.len() {
+        return Ok(());
+    }
+    Err(InputError::new(
+        path,
+        format!(
+            "this row has {} fields but the header has {}",
+            record.len(),
+            names.len()
+        ),
+        "every row needs one field per header column (leave a field empty, not out)",
+    )
+    .at_line(line))
+}
+
+/// Field `column` of `record` as trimmed text.
+pub(super) fn text_field<'r>(
+    record: &'r csv::ByteRecord,
+    column: usize,
+    names: &[String],
+    path: &Path,
+    line: u64,
+) -> Result<&'r str, InputError> {
+    std::str::from_utf8(record[column].trim_ascii()).map_err(|_| {
+        InputError::new(
+            path,
+            "the field is not valid UTF-8 text",
+            "save the file as UTF-8",
+        )
+        .at_line(line)
+        .in_column(names[column].clone())
+    })
+}
+
+/// The header's column names, lower case, without a UTF-8 byte order mark.
+pub(super) fn header_names(
     record: &csv::ByteRecord,
     line: u64,
     path: &Path,
-) -> Result<(Columns, Vec<String>), InputError> {
+) -> Result<Vec<String>, InputError> {
     let mut names = Vec::with_capacity(record.len());
     for (i, raw) in record.iter().enumerate() {
         let raw = if i == 0 {
@@ -296,6 +317,15 @@ fn parse_header(
         })?;
         names.push(name.to_ascii_lowercase());
     }
+    Ok(names)
+}
+
+fn parse_header(
+    record: &csv::ByteRecord,
+    line: u64,
+    path: &Path,
+) -> Result<(Columns, Vec<String>), InputError> {
+    let names = header_names(record, line, path)?;
     let mut index: HashMap<&str, usize> = HashMap::new();
     for (i, name) in names.iter().enumerate() {
         if !REQUIRED_COLUMNS.contains(&name.as_str()) && !OPTIONAL_COLUMNS.contains(&name.as_str())
@@ -344,7 +374,12 @@ fn parse_header(
     Ok((columns, names))
 }
 
-fn parse_index(text: &str, path: &Path, line: u64, column: &str) -> Result<u32, InputError> {
+pub(super) fn parse_index(
+    text: &str,
+    path: &Path,
+    line: u64,
+    column: &str,
+) -> Result<u32, InputError> {
     text.parse::<u32>().map_err(|_| {
         InputError::new(
             path,
@@ -357,7 +392,7 @@ fn parse_index(text: &str, path: &Path, line: u64, column: &str) -> Result<u32, 
 }
 
 /// A coordinate in mm; `None` for an occluded marker (empty field or NaN).
-fn parse_coordinate(
+pub(super) fn parse_coordinate(
     text: &str,
     path: &Path,
     line: u64,

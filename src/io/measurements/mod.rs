@@ -1,14 +1,19 @@
 //! Marker measurements: every marker's averaged position in every pose of every joint, as the
 //! solver takes them. They come from the long-format CSV ([`csv`]) or straight from the
-//! simulator; both average samples with the one [`SampleMean`].
+//! simulator; both average samples with the one [`SampleMean`]. The validation file
+//! ([`validation`]) holds markers at general configurations, read by the same rules.
 
 mod csv;
+mod validation;
 
 use std::path::PathBuf;
 
 use nalgebra::Vector3;
 
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
+pub use validation::{
+    MAX_ANGLE_DEG, MAX_JOINTS, ValidationData, ValidationPose, parse_validation, read_validation,
+};
 
 /// The averaged position of one marker in one pose.
 #[derive(Debug, Clone, PartialEq)]

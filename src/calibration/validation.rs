@@ -1,0 +1,579 @@
+//! Does the calibration make the robot more accurate? Every marker of a validation file
+//! (general configurations) predicted by the calibrated model and by the nominal one, and the
+//! position errors of both; the calibrated prediction's expected error from the report's
+//! covariances beside them; ISO 9283 pose accuracy and repeatability where poses repeat.
+//!
+//! - Calibrated: the product of exponentials over the measured axes from the home
+//!   configuration (nominal axes, placed by `base_to_measurement`, for joints not measured)
+//!   applied to the markers' measured home positions. No DH table is involved.
+//! - Nominal: the model's forward kinematics placed by `base_to_measurement`, the markers
+//!   fixed to its last link where the home configuration puts them.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use nalgebra::{Isometry3, Matrix4, Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::report::Report;
+use crate::geometry::Line;
+use crate::io::measurements::ValidationData;
+use crate::robot::RobotModel;
+
+/// Why a validation could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ValidationError {
+    #[error(
+        "the report has no home marker positions (it was written by an older axiscal); solve the measurements again"
+    )]
+    NoHomeMarkers,
+    #[error(
+        "the report places no robot base in the measurement frame (base_to_measurement), which the nominal model needs"
+    )]
+    NoBaseFit,
+    #[error(
+        "{}: the file has {columns} joint columns but {model} has {joints} joints",
+        path.display()
+    )]
+    JointCount {
+        path: PathBuf,
+        columns: usize,
+        model: String,
+        joints: usize,
+    },
+    #[error(
+        "{}: none of its markers ({markers}) is in the report's home positions ({home})",
+        path.display()
+    )]
+    NoCommonMarker {
+        path: PathBuf,
+        markers: String,
+        home: String,
+    },
+}
+
+/// Position errors of one model over a set of markers, mm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ErrorStats {
+    pub rms_mm: f64,
+    pub mean_mm: f64,
+    /// 95th percentile (nearest rank).
+    pub p95_mm: f64,
+    pub max_mm: f64,
+}
+
+impl ErrorStats {
+    /// The statistics of `errors`; all 0 for none.
+    fn of(errors: &[f64]) -> Self {
+        if errors.is_empty() {
+            return ErrorStats {
+                rms_mm: 0.0,
+                mean_mm: 0.0,
+                p95_mm: 0.0,
+                max_mm: 0.0,
+            };
+        }
+        let n = errors.len() as f64;
+        let mut sorted = errors.to_vec();
+        sorted.sort_unstable_by(f64::total_cmp);
+        let rank = ((0.95 * n).ceil() as usize).clamp(1, sorted.len());
+        ErrorStats {
+            rms_mm: (errors.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),
+            mean_mm: errors.iter().sum::<f64>() / n,
+            p95_mm: sorted[rank - 1],
+            max_mm: sorted[sorted.len() - 1],
+        }
+    }
+}
+
+/// One model's errors beside the other's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    pub markers: usize,
+    pub nominal: ErrorStats,
+    pub calibrated: ErrorStats,
+    /// The calibrated model's expected RMS error: the axes' covariances propagated to the
+    /// markers, with the noise of the home positions and of the validation measurement; null
+    /// where the report has no covariances.
+    pub expected_rms_mm: Option<f64>,
+    /// Nominal RMS over calibrated RMS.
+    pub improvement: f64,
+}
+
+/// One validation pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseValidation {
+    pub pose: u32,
+    pub q_deg: Vec<f64>,
+    /// Joints away from home that were not calibrated: their nominal axis stood in, and their
+    /// error is in no covariance.
+    pub nominal_joints: Vec<u32>,
+    #[serde(flatten)]
+    pub errors: Comparison,
+}
+
+/// One marker of one pose: where it was measured and where each model put it (mm,
+/// measurement frame).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MarkerPrediction {
+    pub pose: u32,
+    pub marker: String,
+    pub measured: [f64; 3],
+    pub calibrated: [f64; 3],
+    pub nominal: [f64; 3],
+    /// The calibrated prediction's expected error (RMS over repetitions), when known.
+    pub expected_mm: Option<f64>,
+}
+
+impl MarkerPrediction {
+    pub fn calibrated_error_mm(&self) -> f64 {
+        (Vector3::from(self.calibrated) - Vector3::from(self.measured)).norm()
+    }
+
+    pub fn nominal_error_mm(&self) -> f64 {
+        (Vector3::from(self.nominal) - Vector3::from(self.measured)).norm()
+    }
+}
+
+/// ISO 9283 position accuracy and repeatability of one configuration measured several times,
+/// of the markers' centroid (the markers seen in every repetition).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Iso9283Pose {
+    pub poses: Vec<u32>,
+    pub q_deg: Vec<f64>,
+    /// Distance of the mean measured centroid from each model's prediction (AP_p), mm.
+    pub nominal_ap_mm: f64,
+    pub calibrated_ap_mm: f64,
+    /// Mean distance of the measured centroids from their mean plus 3 standard deviations of
+    /// that distance (RP_l), mm.
+    pub rp_mm: f64,
+}
+
+/// The validation, as `validate -o` writes it. Field names are a contract like the report's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Validation {
+    pub validation: String,
+    pub report: String,
+    pub model: String,
+    /// The configuration the calibrated model turns from, and the joints whose pose 0 gave
+    /// the markers' home positions.
+    pub home_deg: Vec<f64>,
+    pub home_joints: Vec<u32>,
+    /// Set where the joints' pose 0 were not all at one home: which was used.
+    pub home_note: Option<String>,
+    pub calibrated_joints: Vec<u32>,
+    /// The noise per coordinate and sample the expected error assumes, mm.
+    pub sigma_mm: Option<f64>,
+    pub overall: Comparison,
+    pub poses: Vec<PoseValidation>,
+    #[serde(default)]
+    pub iso9283: Vec<Iso9283Pose>,
+    pub markers: Vec<MarkerPrediction>,
+}
+
+/// A calibrated axis with its covariance: tilt along the basis (rad), then shift (mm).
+struct UncertainAxis {
+    joint: u32,
+    line: Line,
+    basis: [Vector3<f64>; 2],
+    covariance: Matrix4<f64>,
+}
+
+impl UncertainAxis {
+    /// The axis moved by `delta` (tilt, tilt, shift, shift) in its covariance's coordinates.
+    fn perturbed(&self, delta: &[f64; 4]) -> Line {
+        let [b0, b1] = self.basis;
+        Line::new(
+            self.line.point + b0 * delta[2] + b1 * delta[3],
+            self.line.direction + b0 * delta[0] + b1 * delta[1],
+        )
+    }
+}
+
+/// Central-difference steps of the tilts (rad) and shifts (mm).
+const STEPS: [f64; 4] = [1e-6, 1e-6, 1e-4, 1e-4];
+
+/// Predicts every marker of `data` by the calibrated and the nominal model of `report` on
+/// `model`, and compares with where it was measured.
+pub fn validate(
+    report: &Report,
+    model: &RobotModel,
+    data: &ValidationData,
+    report_name: &str,
+) -> Result<Validation, ValidationError> {
+    let home = report
+        .home_markers
+        .as_ref()
+        .ok_or(ValidationError::NoHomeMarkers)?;
+    let measurement_from_base = report
+        .nominal
+        .as_ref()
+        .and_then(|n| n.measurement_from_base_isometry())
+        .ok_or(ValidationError::NoBaseFit)?;
+    let chain = &model.chain;
+    if data.joints != chain.len() {
+        return Err(ValidationError::JointCount {
+            path: data.source.clone(),
+            columns: data.joints,
+            model: model.source.display().to_string(),
+            joints: chain.len(),
+        });
+    }
+    let home_markers: Vec<Option<(Vector3<f64>, f64)>> = data
+        .marker_names
+        .iter()
+        .map(|name| {
+            let m = home.markers.iter().find(|m| &m.marker == name)?;
+            Some((Vector3::from(m.position), m.samples))
+        })
+        .collect();
+    if home_markers.iter().all(Option::is_none) {
+        let names = |n: Vec<&str>| n.join(", ");
+        return Err(ValidationError::NoCommonMarker {
+            path: data.source.clone(),
+            markers: names(data.marker_names.iter().map(String::as_str).collect()),
+            home: names(home.markers.iter().map(|m| m.marker.as_str()).collect()),
+        });
+    }
+    let home_deg: Vec<f64> = (0..chain.len())
+        .map(|i| home.home_deg.get(i).copied().unwrap_or(0.0))
+        .collect();
+    let base_from_measurement = measurement_from_base.inverse();
+    let axes: Vec<(u32, Line)> = report
+        .axes
+        .iter()
+        .map(|a| (a.joint, Line::new(a.point.into(), a.direction.into())))
+        .collect();
+    let uncertain: Vec<UncertainAxis> = report
+        .axes
+        .iter()
+        .zip(&axes)
+        .filter_map(|(a, (joint, line))| {
+            let covariance = a.covariance?;
+            Some(UncertainAxis {
+                joint: *joint,
+                line: *line,
+                basis: a.covariance_basis?.map(Vector3::from),
+                covariance: Matrix4::from_fn(|i, j| covariance[i][j]),
+            })
+        })
+        .collect();
+    let sigma_mm = {
+        let sigmas: Vec<f64> = report.axes.iter().filter_map(|a| a.sigma_mm).collect();
+        (!sigmas.is_empty())
+            .then(|| (sigmas.iter().map(|s| s * s).sum::<f64>() / sigmas.len() as f64).sqrt())
+    };
+    let covariances = (!uncertain.is_empty() && uncertain.len() == axes.len())
+        .then_some(sigma_mm)
+        .flatten();
+    // The calibrated model's motion from home, in the measurement frame.
+    let calibrated = |q: &[f64], axes: &[(u32, Line)]| -> Isometry3<f64> {
+        let in_base: Vec<(u32, Line)> = axes
+            .iter()
+            .map(|(j, l)| (*j, l.transformed(&base_from_measurement)))
+            .collect();
+        measurement_from_base * chain.tip_motion(&home_deg, q, &in_base) * base_from_measurement
+    };
+    // A point at home in the measurement frame, in the frame of the nominal model's last link.
+    let tip_from_measurement = chain.tip_pose(&home_deg).inverse() * base_from_measurement;
+
+    let mut markers = Vec::new();
+    let mut poses = Vec::new();
+    let mut all = Errors::default();
+    for pose in &data.poses {
+        let q = &pose.q_deg;
+        let cal = calibrated(q, &axes);
+        let nom = measurement_from_base * chain.tip_pose(q) * tip_from_measurement;
+        // How each calibrated axis' parameters move the prediction (per unit of each).
+        let sensitivities: Vec<(Matrix4<f64>, [Isometry3<f64>; 4], [Isometry3<f64>; 4])> =
+            match covariances {
+                Some(_) => uncertain
+                    .iter()
+                    .map(|u| {
+                        let moved = |k: usize, sign: f64| {
+                            let mut delta = [0.0; 4];
+                            delta[k] = sign * STEPS[k];
+                            let mut perturbed = axes.clone();
+                            if let Some(slot) = perturbed.iter_mut().find(|(j, _)| *j == u.joint) {
+                                slot.1 = u.perturbed(&delta);
+                            }
+                            calibrated(q, &perturbed)
+                        };
+                        (
+                            u.covariance,
+                            std::array::from_fn(|k| moved(k, 1.0)),
+                            std::array::from_fn(|k| moved(k, -1.0)),
+                        )
+                    })
+                    .collect(),
+                None => Vec::new(),
+            };
+        let mut errors = Errors::default();
+        for (m, observation) in pose.markers.iter().enumerate() {
+            let (Some(observation), Some((at_home, home_samples))) = (observation, home_markers[m])
+            else {
+                continue;
+            };
+            let p = Point3::from(at_home);
+            let predicted = (cal * p).coords;
+            let expected = covariances.map(|sigma| {
+                let mut variance = 3.0
+                    * sigma
+                    * sigma
+                    * (1.0 / home_samples + 1.0 / observation.effective_samples);
+                for (covariance, plus, minus) in &sensitivities {
+                    let columns: [Vector3<f64>; 4] = std::array::from_fn(|k| {
+                        ((plus[k] * p).coords - (minus[k] * p).coords) / (2.0 * STEPS[k])
+                    });
+                    for k in 0..4 {
+                        for l in 0..4 {
+                            variance += covariance[(k, l)] * columns[k].dot(&columns[l]);
+                        }
+                    }
+                }
+                variance
+            });
+            let prediction = MarkerPrediction {
+                pose: pose.pose,
+                marker: data.marker_names[m].clone(),
+                measured: observation.position.into(),
+                calibrated: predicted.into(),
+                nominal: (nom * p).coords.into(),
+                expected_mm: expected.map(f64::sqrt),
+            };
+            errors.add(&prediction, expected);
+            all.add(&prediction, expected);
+            markers.push(prediction);
+        }
+        let nominal_joints = (0..chain.len())
+            .filter(|&i| q[i] != home_deg[i])
+            .map(|i| i as u32 + 1)
+            .filter(|j| !axes.iter().any(|(a, _)| a == j))
+            .collect();
+        poses.push(PoseValidation {
+            pose: pose.pose,
+            q_deg: q.clone(),
+            nominal_joints,
+            errors: errors.comparison(),
+        });
+    }
+    let home_note = (!home.other_homes.is_empty()).then(|| {
+        format!(
+            "the joints' pose 0 were not all at one home configuration: the markers' home positions are the pose 0 of joints {} (joints {} were measured from elsewhere)",
+            list(&home.joints),
+            list(&home.other_homes.iter().map(|o| o.joint).collect::<Vec<_>>())
+        )
+    });
+    Ok(Validation {
+        validation: data.source.display().to_string(),
+        report: report_name.to_string(),
+        model: model.source.display().to_string(),
+        home_deg,
+        home_joints: home.joints.clone(),
+        home_note,
+        calibrated_joints: axes.iter().map(|(j, _)| *j).collect(),
+        sigma_mm: covariances,
+        overall: all.comparison(),
+        iso9283: iso9283(&data.poses, &markers),
+        poses,
+        markers,
+    })
+}
+
+/// Numbers as "3, 4, 5".
+fn list(joints: &[u32]) -> String {
+    let text: Vec<String> = joints.iter().map(u32::to_string).collect();
+    text.join(", ")
+}
+
+/// Errors collected over markers.
+#[derive(Default)]
+struct Errors {
+    nominal: Vec<f64>,
+    calibrated: Vec<f64>,
+    /// Sum of expected squared errors, while every marker has one.
+    expected: Option<f64>,
+    any: bool,
+}
+
+impl Errors {
+    fn add(&mut self, prediction: &MarkerPrediction, expected_variance: Option<f64>) {
+        self.nominal.push(prediction.nominal_error_mm());
+        self.calibrated.push(prediction.calibrated_error_mm());
+        self.expected = match (self.any, self.expected, expected_variance) {
+            (false, _, v) => v,
+            (true, Some(sum), Some(v)) => Some(sum + v),
+            _ => None,
+        };
+        self.any = true;
+    }
+
+    fn comparison(&self) -> Comparison {
+        let (nominal, calibrated) = (
+            ErrorStats::of(&self.nominal),
+            ErrorStats::of(&self.calibrated),
+        );
+        Comparison {
+            markers: self.calibrated.len(),
+            nominal,
+            calibrated,
+            expected_rms_mm: self
+                .expected
+                .map(|sum| (sum / self.calibrated.len() as f64).sqrt()),
+            improvement: nominal.rms_mm / calibrated.rms_mm,
+        }
+    }
+}
+
+/// ISO 9283 AP and RP for every configuration that `poses` measure more than once.
+fn iso9283(
+    poses: &[crate::io::measurements::ValidationPose],
+    markers: &[MarkerPrediction],
+) -> Vec<Iso9283Pose> {
+    let mut groups: Vec<(Vec<f64>, Vec<u32>)> = Vec::new();
+    for pose in poses {
+        match groups.iter_mut().find(|(q, _)| *q == pose.q_deg) {
+            Some((_, members)) => members.push(pose.pose),
+            None => groups.push((pose.q_deg.clone(), vec![pose.pose])),
+        }
+    }
+    groups
+        .into_iter()
+        .filter(|(_, members)| members.len() > 1)
+        .filter_map(|(q_deg, members)| {
+            let of = |pose: u32| markers.iter().filter(move |m| m.pose == pose);
+            // The markers seen in every repetition.
+            let common: Vec<&str> = of(members[0])
+                .map(|m| m.marker.as_str())
+                .filter(|name| members.iter().all(|&p| of(p).any(|m| m.marker == *name)))
+                .collect();
+            if common.is_empty() {
+                return None;
+            }
+            let centroid = |pose: u32, get: fn(&MarkerPrediction) -> [f64; 3]| {
+                of(pose)
+                    .filter(|m| common.contains(&m.marker.as_str()))
+                    .map(|m| Vector3::from(get(m)))
+                    .sum::<Vector3<f64>>()
+                    / common.len() as f64
+            };
+            let measured: Vec<Vector3<f64>> = members
+                .iter()
+                .map(|&p| centroid(p, |m| m.measured))
+                .collect();
+            let n = measured.len() as f64;
+            let mean = measured.iter().sum::<Vector3<f64>>() / n;
+            let distances: Vec<f64> = measured.iter().map(|x| (x - mean).norm()).collect();
+            let mean_distance = distances.iter().sum::<f64>() / n;
+            let spread = (distances
+                .iter()
+                .map(|l| (l - mean_distance).powi(2))
+                .sum::<f64>()
+                / (n - 1.0))
+                .sqrt();
+            Some(Iso9283Pose {
+                nominal_ap_mm: (centroid(members[0], |m| m.nominal) - mean).norm(),
+                calibrated_ap_mm: (centroid(members[0], |m| m.calibrated) - mean).norm(),
+                rp_mm: mean_distance + 3.0 * spread,
+                poses: members,
+                q_deg,
+            })
+        })
+        .collect()
+}
+
+/// The before/after table, for people.
+pub fn validation_text(v: &Validation) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Validation: {} markers in {} poses of {}, predicted from {}",
+        v.overall.markers,
+        v.poses.len(),
+        v.validation,
+        v.report
+    );
+    let _ = writeln!(
+        out,
+        "  calibrated: the measured axes of joints {} turned from home {:?} deg (markers at home from the pose 0 of joints {})",
+        list(&v.calibrated_joints),
+        v.home_deg,
+        list(&v.home_joints)
+    );
+    let _ = writeln!(
+        out,
+        "  nominal: {} placed by base_to_measurement, the markers fitted at home",
+        v.model
+    );
+    if let Some(note) = &v.home_note {
+        let _ = writeln!(out, "  note: {note}");
+    }
+    let expected = |e: Option<f64>| e.map_or_else(|| "*".to_string(), |e| format!("{e:.3}"));
+    let _ = writeln!(
+        out,
+        "\n  {:>5} {:>7} | {:>10} {:>10} | {:>10} {:>10} {:>9} | nominal axes for",
+        "pose", "markers", "nominal", "max", "calibrated", "max", "expected"
+    );
+    for p in &v.poses {
+        let stand_in = if p.nominal_joints.is_empty() {
+            "-".to_string()
+        } else {
+            format!("joints {} (not calibrated)", list(&p.nominal_joints))
+        };
+        let _ = writeln!(
+            out,
+            "  {:>5} {:>7} | {:>10.3} {:>10.3} | {:>10.3} {:>10.3} {:>9} | {stand_in}",
+            p.pose,
+            p.errors.markers,
+            p.errors.nominal.rms_mm,
+            p.errors.nominal.max_mm,
+            p.errors.calibrated.rms_mm,
+            p.errors.calibrated.max_mm,
+            expected(p.errors.expected_rms_mm)
+        );
+    }
+    let o = &v.overall;
+    let _ = writeln!(
+        out,
+        "\n  position error, mm   {:>9} {:>9} {:>9} {:>9}",
+        "RMS", "mean", "p95", "max"
+    );
+    for (name, s) in [("nominal", &o.nominal), ("calibrated", &o.calibrated)] {
+        let _ = writeln!(
+            out,
+            "  {name:<19} {:>9.3} {:>9.3} {:>9.3} {:>9.3}",
+            s.rms_mm, s.mean_mm, s.p95_mm, s.max_mm
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  expected (calibrated) {:>7}   from the report's covariances{}",
+        expected(o.expected_rms_mm),
+        v.sigma_mm
+            .map(|s| format!(" and {s:.3} mm noise"))
+            .unwrap_or_default()
+    );
+    let _ = writeln!(
+        out,
+        "  improvement: {:.1} x (nominal RMS / calibrated RMS)",
+        o.improvement
+    );
+    if !v.iso9283.is_empty() {
+        let _ = writeln!(
+            out,
+            "\n  ISO 9283 (markers' centroid)    {:>12} {:>14} {:>8}",
+            "AP nominal", "AP calibrated", "RP"
+        );
+        for iso in &v.iso9283 {
+            let _ = writeln!(
+                out,
+                "  poses {:<25} {:>12.3} {:>14.3} {:>8.3}",
+                list(&iso.poses),
+                iso.nominal_ap_mm,
+                iso.calibrated_ap_mm,
+                iso.rp_mm
+            );
+        }
+    }
+    out
+}

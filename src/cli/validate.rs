@@ -1,0 +1,119 @@
+//! `axiscal validate`: how far the calibrated and the nominal model put the markers at
+//! general configurations, against where they were measured.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use axiscal::calibration::report::Report;
+use axiscal::calibration::validation::{validate, validation_text};
+use axiscal::io::InputError;
+use axiscal::io::measurements::read_validation;
+use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::robot::{RobotModel, load_urdf, load_urdf_or_bundled};
+use clap::Args;
+
+#[derive(Args)]
+pub struct ValidateArgs {
+    /// The calibration report (`solve -o`, solved with --model).
+    report: PathBuf,
+    /// Validation CSV: pose,marker,x,y,z (mm) and q1_deg,q2_deg,... (every joint's commanded
+    /// angle), optional sample.
+    validation: PathBuf,
+    /// The nominal robot (URDF); by default the model the report names.
+    #[arg(long, value_name = "FILE.urdf")]
+    model: Option<PathBuf>,
+    /// Write the validation (every error, per pose and overall, and every prediction) as JSON.
+    #[arg(short, long, value_name = "VALIDATION.json")]
+    output: Option<PathBuf>,
+    /// Write a histogram of both models' errors as this PNG and, beside it, an SVG.
+    #[cfg(feature = "plots")]
+    #[arg(long, value_name = "ERRORS.png")]
+    histogram: Option<PathBuf>,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Reads a report, naming the line and column where it is not one.
+pub fn read_report(path: &Path) -> Result<Report, InputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        InputError::new(
+            path,
+            format!("cannot read the report: {e}"),
+            "check the path",
+        )
+    })?;
+    serde_json::from_str(&text).map_err(|e| {
+        InputError::new(
+            path,
+            format!("not an axiscal report: {e}"),
+            "give the JSON that `axiscal solve -o` writes",
+        )
+        .at_line(e.line() as u64)
+    })
+}
+
+/// The nominal model: given, or the one the report was solved with.
+fn nominal_model(given: Option<&Path>, report: &Report) -> Result<RobotModel> {
+    if let Some(path) = given {
+        return Ok(load_urdf(path)?);
+    }
+    let Some(nominal) = &report.nominal else {
+        bail!("the report was solved without a nominal model; pass --model FILE.urdf");
+    };
+    let path = Path::new(&nominal.model);
+    if path.exists() {
+        return Ok(load_urdf(path)?);
+    }
+    let bundled = load_urdf_or_bundled(None)?;
+    if bundled.source == path {
+        return Ok(bundled);
+    }
+    bail!(
+        "the report's model {} cannot be found; pass --model FILE.urdf",
+        path.display()
+    )
+}
+
+pub fn run(args: ValidateArgs) -> Result<ExitCode> {
+    // The histogram's PNG, then its SVG.
+    #[cfg(feature = "plots")]
+    let histogram: Vec<PathBuf> = args
+        .histogram
+        .iter()
+        .flat_map(|p| [p.clone(), p.with_extension("svg")])
+        .collect();
+    #[cfg(not(feature = "plots"))]
+    let histogram: Vec<PathBuf> = Vec::new();
+    refuse_overwrite(
+        args.output.iter().chain(&histogram).map(PathBuf::as_path),
+        args.force,
+    )?;
+    let report = read_report(&args.report)?;
+    let model = nominal_model(args.model.as_deref(), &report)?;
+    let data = read_validation(&args.validation)?;
+    let validation = validate(&report, &model, &data, &args.report.display().to_string())?;
+    #[cfg(feature = "plots")]
+    let plots = match histogram.is_empty() {
+        true => None,
+        false => Some(axiscal::experiment::plots::error_histograms(&validation)?),
+    };
+    print!("{}", validation_text(&validation));
+    if let Some(path) = &args.output {
+        let json = serde_json::to_string_pretty(&validation).context("cannot encode it")?;
+        write_atomic(path, json.as_bytes(), args.force)?;
+        println!("validation written to {}", path.display());
+    }
+    #[cfg(feature = "plots")]
+    if let (Some((png, svg)), [png_path, svg_path]) = (plots, histogram.as_slice()) {
+        write_atomic(png_path, &png, args.force)?;
+        write_atomic(svg_path, svg.as_bytes(), args.force)?;
+        println!(
+            "histogram written to {} and {}",
+            png_path.display(),
+            svg_path.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

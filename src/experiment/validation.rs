@@ -1,0 +1,134 @@
+//! Simulated validation data: the markers at random general configurations of the simulated
+//! robot, for the same truth, base pose, bracket and camera as its calibration file, written
+//! as the validation CSV that `validate` reads.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::simulate::{MountedRobot, Noise};
+
+/// Which configurations to measure: `count` of them, each measured `repeats` times (ISO 9283
+/// repeats a pose to give its repeatability).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationPlan {
+    /// The joints that move, uniformly within their limits; the others stay at home.
+    pub joints: Vec<u32>,
+    pub home_deg: Vec<f64>,
+    /// Each chain joint's (lower, upper) limit, degrees.
+    pub limits_deg: Vec<(f64, f64)>,
+    pub count: usize,
+    pub repeats: usize,
+    /// Every moving joint turns this fraction more than commanded, as in the calibration.
+    pub gain_error: f64,
+}
+
+/// One row of a validation file; `q_deg` are the commanded angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationRow {
+    pub pose: u32,
+    pub marker: usize,
+    pub sample: u32,
+    pub q_deg: Vec<f64>,
+    pub position: Vector3<f64>,
+}
+
+/// The plan's random configurations, commanded angles, in pose order (repeats adjacent).
+pub fn configurations(plan: &ValidationPlan, joints: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::with_capacity(plan.count * plan.repeats);
+    for _ in 0..plan.count {
+        let mut q: Vec<f64> = (0..joints)
+            .map(|i| plan.home_deg.get(i).copied().unwrap_or(0.0))
+            .collect();
+        for &joint in &plan.joints {
+            let i = joint as usize - 1;
+            let (lower, upper) = plan.limits_deg.get(i).copied().unwrap_or((-180.0, 180.0));
+            // Rounded to 0.01 deg, as a controller is commanded.
+            q[i] = ((lower + rng.random::<f64>() * (upper - lower)) * 100.0).round() / 100.0;
+        }
+        out.extend(std::iter::repeat_n(q, plan.repeats));
+    }
+    out
+}
+
+/// Measures the markers at every configuration of `plan`, with the camera's noise; its own
+/// random stream, so that the same seed as the calibration gives independent noise.
+pub fn simulate_validation(
+    robot: &MountedRobot,
+    measurement_from_base: &Isometry3<f64>,
+    markers: &[(String, Vector3<f64>)],
+    plan: &ValidationPlan,
+    noise: &Noise,
+    seed: u64,
+) -> Vec<ValidationRow> {
+    let n = robot.chain.len();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1);
+    let gaussian = Normal::new(0.0, noise.sigma_mm.max(0.0)).expect("a non-negative sigma");
+    let mut rows = Vec::new();
+    for (pose, commanded) in configurations(plan, n, seed).into_iter().enumerate() {
+        let q: Vec<f64> = commanded
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                let home = plan.home_deg.get(i).copied().unwrap_or(0.0);
+                home + (c - home) * (1.0 + plan.gain_error)
+            })
+            .collect();
+        let mount = measurement_from_base * robot.mount_pose(&q);
+        for (marker, (_, local)) in markers.iter().enumerate() {
+            let truth = mount * Point3::from(*local);
+            for sample in 0..noise.samples {
+                rows.push(ValidationRow {
+                    pose: pose as u32,
+                    marker,
+                    sample: sample as u32,
+                    q_deg: commanded.clone(),
+                    position: truth.coords + Vector3::from_fn(|_, _| gaussian.sample(&mut rng)),
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// The rows as a validation CSV; coordinates rounded to `decimals`.
+pub fn validation_csv(
+    rows: &[ValidationRow],
+    marker_names: &[String],
+    header_comment: &str,
+    decimals: usize,
+) -> String {
+    let mut out = String::with_capacity(rows.len() * 80);
+    for line in header_comment.lines() {
+        out.push_str("# ");
+        out.push_str(line);
+        out.push('\n');
+    }
+    let joints = rows.first().map_or(0, |r| r.q_deg.len());
+    out.push_str("pose,marker,sample");
+    for j in 1..=joints {
+        out.push_str(&format!(",q{j}_deg"));
+    }
+    out.push_str(",x,y,z\n");
+    for row in rows {
+        out.push_str(&format!(
+            "{},{},{}",
+            row.pose, marker_names[row.marker], row.sample
+        ));
+        for q in &row.q_deg {
+            out.push_str(&format!(",{q}"));
+        }
+        let p = row.position;
+        out.push_str(&format!(
+            ",{:.d$},{:.d$},{:.d$}\n",
+            p.x,
+            p.y,
+            p.z,
+            d = decimals
+        ));
+    }
+    out
+}

@@ -1,0 +1,310 @@
+//! The validation CSV that `validate` reads: markers measured at general configurations, one
+//! row per marker per sample, `pose,marker,x,y,z` with every joint's angle (`q1_deg`,
+//! `q2_deg`, ... as numbered in the calibration file) and optionally `sample`. It follows the
+//! measurement CSV's rules (see [`super::csv`]): errors name the file, line and column.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::{BufReader, Read};
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+
+use super::csv::{
+    check_field_count, header_names, parse_coordinate, parse_index, read_record, text_field,
+};
+use super::{MarkerObservation, SampleMean};
+use crate::io::InputError;
+
+/// More joint columns than this are refused: no arm has that many, and each costs a column.
+pub const MAX_JOINTS: usize = 64;
+/// Angles beyond ten turns are refused: they are not degrees.
+pub const MAX_ANGLE_DEG: f64 = 3600.0;
+
+const COLUMN_HINT: &str = "the header must name the columns pose,marker,x,y,z and q1_deg,q2_deg,... (one per joint, numbered from 1 without gaps) and may add sample, in any order";
+
+/// One validation pose: the commanded configuration and every marker seen in it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationPose {
+    pub pose: u32,
+    /// Commanded angle of every joint, degrees, joint 1 first.
+    pub q_deg: Vec<f64>,
+    /// Indexed by marker id (see [`ValidationData::marker_names`]); `None` where not seen.
+    pub markers: Vec<Option<MarkerObservation>>,
+    /// The first line of the file that belongs to this pose.
+    pub first_line: u64,
+}
+
+/// A whole validation file, poses sorted by number.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationData {
+    pub source: PathBuf,
+    pub marker_names: Vec<String>,
+    /// How many joint columns the file has.
+    pub joints: usize,
+    pub poses: Vec<ValidationPose>,
+}
+
+/// Reads a validation file from disk.
+pub fn read_validation(path: &Path) -> Result<ValidationData, InputError> {
+    let file = File::open(path).map_err(|e| {
+        InputError::new(
+            path,
+            format!("cannot open the validation file: {e}"),
+            "check the path",
+        )
+    })?;
+    parse_validation(BufReader::with_capacity(1 << 16, file), path)
+}
+
+struct Columns {
+    pose: usize,
+    marker: usize,
+    xyz: [usize; 3],
+    sample: Option<usize>,
+    /// Column of q1_deg, q2_deg, ...
+    q: Vec<usize>,
+}
+
+/// The joint number of a `qN_deg` column name.
+fn joint_column(name: &str) -> Option<usize> {
+    let digits = name.strip_prefix('q')?.strip_suffix("_deg")?;
+    if digits.starts_with('0') || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    digits.parse().ok()
+}
+
+fn parse_header(names: &[String], line: u64, path: &Path) -> Result<Columns, InputError> {
+    let mut index: HashMap<&str, usize> = HashMap::new();
+    let mut joints: Vec<(usize, usize)> = Vec::new();
+    for (i, name) in names.iter().enumerate() {
+        if let Some(joint) = joint_column(name) {
+            if joint > MAX_JOINTS {
+                return Err(InputError::new(
+                    path,
+                    format!("column '{name}' is beyond the limit of {MAX_JOINTS} joints"),
+                    COLUMN_HINT,
+                )
+                .at_line(line));
+            }
+            joints.push((joint, i));
+        } else if !["pose", "marker", "x", "y", "z", "sample"].contains(&name.as_str()) {
+            let what = if name.is_empty() {
+                "an empty column name".to_string()
+            } else {
+                format!("unknown column '{name}'")
+            };
+            return Err(InputError::new(path, what, COLUMN_HINT).at_line(line));
+        }
+        if index.insert(name, i).is_some() {
+            return Err(InputError::new(
+                path,
+                format!("column '{name}' appears twice"),
+                COLUMN_HINT,
+            )
+            .at_line(line));
+        }
+    }
+    let missing: Vec<&str> = ["pose", "marker", "x", "y", "z"]
+        .into_iter()
+        .filter(|c| !index.contains_key(c))
+        .collect();
+    if !missing.is_empty() {
+        return Err(InputError::new(
+            path,
+            format!(
+                "the header lacks the column(s) {} (is the first non-comment line a header?)",
+                missing.join(",")
+            ),
+            COLUMN_HINT,
+        )
+        .at_line(line));
+    }
+    joints.sort_unstable();
+    if joints.is_empty() {
+        return Err(InputError::new(
+            path,
+            "the header has no joint angle column (q1_deg, q2_deg, ...)",
+            COLUMN_HINT,
+        )
+        .at_line(line));
+    }
+    if let Some(gap) = (1..=joints.len()).find(|&j| joints[j - 1].0 != j) {
+        return Err(InputError::new(
+            path,
+            format!(
+                "the header has q{}_deg but no q{gap}_deg",
+                joints[joints.len() - 1].0
+            ),
+            COLUMN_HINT,
+        )
+        .at_line(line));
+    }
+    Ok(Columns {
+        pose: index["pose"],
+        marker: index["marker"],
+        xyz: [index["x"], index["y"], index["z"]],
+        sample: index.get("sample").copied(),
+        q: joints.into_iter().map(|(_, i)| i).collect(),
+    })
+}
+
+fn parse_joint_angle(text: &str, path: &Path, line: u64, column: &str) -> Result<f64, InputError> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v.abs() <= MAX_ANGLE_DEG => Ok(v),
+        _ => Err(InputError::new(
+            path,
+            format!("'{text}' is not a joint angle"),
+            format!(
+                "every joint column holds the commanded angle in degrees (finite, within +-{MAX_ANGLE_DEG}), on every row"
+            ),
+        )
+        .at_line(line)
+        .in_column(column)),
+    }
+}
+
+/// The samples of one marker in one pose.
+struct Accumulator {
+    mean: SampleMean,
+    /// The line of every sample number.
+    rows: HashMap<u32, u64>,
+}
+
+struct PoseInfo {
+    q_deg: Vec<f64>,
+    first_line: u64,
+    markers: HashMap<usize, Accumulator>,
+}
+
+/// Parses a validation CSV from any reader; `path` is used in error messages.
+pub fn parse_validation<R: Read>(reader: R, path: &Path) -> Result<ValidationData, InputError> {
+    let mut csv = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(reader);
+    let mut record = csv::ByteRecord::new();
+    let Some(header_line) = read_record(&mut csv, &mut record, path)? else {
+        return Err(InputError::new(
+            path,
+            "the file is empty: no header row",
+            COLUMN_HINT,
+        ));
+    };
+    let names = header_names(&record, header_line, path)?;
+    let columns = parse_header(&names, header_line, path)?;
+
+    let mut marker_ids: HashMap<String, usize> = HashMap::new();
+    let mut marker_names: Vec<String> = Vec::new();
+    let mut poses: HashMap<u32, PoseInfo> = HashMap::new();
+    while let Some(line) = read_record(&mut csv, &mut record, path)? {
+        check_field_count(&record, &names, path, line)?;
+        let field = |column: usize| text_field(&record, column, &names, path, line);
+        let pose = parse_index(field(columns.pose)?, path, line, "pose")?;
+        let marker_name = field(columns.marker)?;
+        if marker_name.is_empty() {
+            return Err(InputError::new(
+                path,
+                "the marker name is empty",
+                "name every marker as in the calibration file, e.g. L1",
+            )
+            .at_line(line)
+            .in_column("marker"));
+        }
+        let sample = match columns.sample {
+            Some(c) => parse_index(field(c)?, path, line, "sample")?,
+            None => 0,
+        };
+        let mut xyz = [0.0; 3];
+        let mut present = true;
+        for (axis, &c) in columns.xyz.iter().enumerate() {
+            match parse_coordinate(field(c)?, path, line, ["x", "y", "z"][axis])? {
+                Some(v) => xyz[axis] = v,
+                None => present = false,
+            }
+        }
+        let q_deg = columns
+            .q
+            .iter()
+            .map(|&c| parse_joint_angle(field(c)?, path, line, &names[c]))
+            .collect::<Result<Vec<f64>, InputError>>()?;
+        let info = poses.entry(pose).or_insert_with(|| PoseInfo {
+            q_deg: q_deg.clone(),
+            first_line: line,
+            markers: HashMap::new(),
+        });
+        if let Some(j) = (0..q_deg.len()).find(|&j| q_deg[j] != info.q_deg[j]) {
+            return Err(InputError::new(
+                path,
+                format!(
+                    "pose {pose} has q{}_deg {} here but {} on line {}",
+                    j + 1,
+                    q_deg[j],
+                    info.q_deg[j],
+                    info.first_line
+                ),
+                "give every row of one pose the same joint angles (a pose measured again is a new pose number)",
+            )
+            .at_line(line)
+            .in_column(names[columns.q[j]].clone()));
+        }
+        let next_id = marker_names.len();
+        let marker = *marker_ids.entry(marker_name.to_string()).or_insert(next_id);
+        if marker == next_id {
+            marker_names.push(marker_name.to_string());
+        }
+        let acc = info.markers.entry(marker).or_insert_with(|| Accumulator {
+            mean: SampleMean::default(),
+            rows: HashMap::new(),
+        });
+        if let Some(&first) = acc.rows.get(&sample) {
+            let (what, hint) = if columns.sample.is_some() {
+                (
+                    format!(
+                        "pose {pose} marker {marker_name} sample {sample} appears twice (also on line {first})"
+                    ),
+                    "number the samples of one marker in one pose 0, 1, 2, ...",
+                )
+            } else {
+                (
+                    format!(
+                        "pose {pose} marker {marker_name} appears twice (also on line {first})"
+                    ),
+                    "add a 'sample' column to give several samples of one marker in one pose",
+                )
+            };
+            return Err(InputError::new(path, what, hint).at_line(line));
+        }
+        acc.rows.insert(sample, line);
+        if present {
+            acc.mean.add(&Vector3::from(xyz));
+        }
+    }
+    if poses.is_empty() {
+        return Err(InputError::new(
+            path,
+            "the file has a header but no data rows",
+            "add one row per marker per sample",
+        ));
+    }
+    let mut poses: Vec<(u32, PoseInfo)> = poses.into_iter().collect();
+    poses.sort_unstable_by_key(|(pose, _)| *pose);
+    Ok(ValidationData {
+        source: path.to_path_buf(),
+        joints: columns.q.len(),
+        poses: poses
+            .into_iter()
+            .map(|(pose, info)| ValidationPose {
+                pose,
+                q_deg: info.q_deg,
+                markers: (0..marker_names.len())
+                    .map(|m| info.markers.get(&m).and_then(|a| a.mean.observation()))
+                    .collect(),
+                first_line: info.first_line,
+            })
+            .collect(),
+        marker_names,
+    })
+}
