@@ -1,0 +1,198 @@
+//! `validate` on simulated data with a known truth: the nominal model's error is what the
+//! truth implies (computed here from the simulated robot, independently of the library's
+//! prediction), and the calibrated model's error is what its covariances promise.
+
+mod common;
+
+use std::path::Path;
+
+use axiscal::calibration::validation::{Validation, validate};
+use axiscal::calibration::{CalibrationOptions, Method, calibrate, calibrated_urdf};
+use axiscal::experiment::paper;
+use axiscal::experiment::simulate::{
+    Disturbances, MountedRobot, Noise, Protocol, measurements_from_rows, perturb, simulate,
+};
+use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
+use axiscal::io::measurements::parse_validation;
+use axiscal::robot::{Chain, RobotModel, aid810, load_urdf_or_bundled, parse_urdf};
+use nalgebra::{Point3, Vector3};
+
+/// One simulated calibration and validation of `robot` against the bundled nominal model.
+struct Run {
+    validation: Validation,
+    /// The nominal model's RMS error computed from the truth.
+    nominal_rms_from_truth: f64,
+}
+
+fn run(robot: &MountedRobot, protocol: &Protocol, samples: usize, seed: u64) -> Run {
+    let model = load_urdf_or_bundled(None).expect("the bundled model");
+    let measurement_from_base = paper::measurement_from_base();
+    let markers = paper::bracket();
+    let noise = Noise {
+        sigma_mm: paper::SIGMA_MM,
+        samples,
+    };
+    let rows = simulate(
+        robot,
+        &measurement_from_base,
+        &markers,
+        protocol,
+        &noise,
+        &Disturbances::default(),
+        seed,
+    );
+    let measurements = measurements_from_rows(&rows, &markers);
+    let report = calibrate(
+        &measurements,
+        Method::Ml,
+        Some(&model),
+        &CalibrationOptions::default(),
+    )
+    .expect("solves");
+    let plan = ValidationPlan {
+        joints: protocol.joints.clone(),
+        home_deg: protocol.home_deg.clone(),
+        limits_deg: model.limits_deg(),
+        count: 30,
+        repeats: 1,
+        gain_error: 0.0,
+    };
+    let validation_rows =
+        simulate_validation(robot, &measurement_from_base, &markers, &plan, &noise, seed);
+    let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
+    let csv = validation_csv(&validation_rows, &names, "test", 6);
+    let data = parse_validation(csv.as_bytes(), Path::new("validation.csv")).expect("reads");
+    let validation = validate(&report, &model, &data, "report.json").expect("validates");
+
+    // The nominal prediction from the truth: the bundled URDF's flange placed by the fitted
+    // base, carrying each marker where the true robot has it at home.
+    let fitted = report
+        .nominal
+        .as_ref()
+        .and_then(|n| n.measurement_from_base_isometry())
+        .expect("a base fit");
+    let flange = |q: &[f64]| fitted * model.chain.link_pose("tool0", q).expect("tool0");
+    let true_position = |q: &[f64], local: &Vector3<f64>| {
+        (measurement_from_base
+            * robot.chain.link_pose(&robot.mount, q).expect("mount")
+            * Point3::from(*local))
+        .coords
+    };
+    let mut sum = 0.0;
+    for m in &validation.markers {
+        let q = &data.poses[m.pose as usize].q_deg;
+        let local = &markers
+            .iter()
+            .find(|(n, _)| *n == m.marker)
+            .expect("a marker")
+            .1;
+        let at_home = true_position(&protocol.home_deg, local);
+        let nominal = flange(q) * (flange(&protocol.home_deg).inverse() * Point3::from(at_home));
+        sum += (nominal.coords - Vector3::from(m.measured)).norm_squared();
+    }
+    Run {
+        nominal_rms_from_truth: (sum / validation.markers.len() as f64).sqrt(),
+        validation,
+    }
+}
+
+/// Checks one robot over `seeds` (the paper's 50 samples a pose): the nominal RMS against the
+/// truth's, and the calibrated RMS against its expectation pooled over the seeds (within
+/// 1.5 x either way). One seed's ratio is one draw of the axes' errors, so it varies more:
+/// it is held to 2.5 x.
+fn check(name: &str, robot: &MountedRobot, protocol: &Protocol, seeds: std::ops::Range<u64>) {
+    let (mut observed, mut expected) = (0.0, 0.0);
+    let n = seeds.clone().count() as f64;
+    for seed in seeds {
+        let Run {
+            validation: v,
+            nominal_rms_from_truth,
+        } = run(robot, protocol, paper::SAMPLES, seed);
+        let o = &v.overall;
+        let relative = (o.nominal.rms_mm - nominal_rms_from_truth).abs() / nominal_rms_from_truth;
+        assert!(
+            relative < 0.01,
+            "{name} seed {seed}: nominal RMS {} mm, the truth implies {nominal_rms_from_truth} mm",
+            o.nominal.rms_mm
+        );
+        let promised = o.expected_rms_mm.expect("ml gives covariances");
+        let ratio = o.calibrated.rms_mm / promised;
+        println!(
+            "{name} seed {seed}: nominal {:.3} mm (truth {nominal_rms_from_truth:.3}), calibrated {:.4} mm, expected {promised:.4} mm, ratio {ratio:.2}",
+            o.nominal.rms_mm, o.calibrated.rms_mm
+        );
+        assert!(
+            ratio < 2.5,
+            "{name} seed {seed}: calibrated RMS {} mm against {promised} mm promised",
+            o.calibrated.rms_mm
+        );
+        assert!(o.improvement > 5.0, "{name} seed {seed}: {o:?}");
+        assert!(v.poses.iter().all(|p| p.nominal_joints.is_empty()));
+        observed += o.calibrated.rms_mm.powi(2);
+        expected += promised.powi(2);
+    }
+    let pooled = (observed / expected).sqrt();
+    println!("{name}: pooled ratio {pooled:.3} over {n} seeds");
+    assert!(
+        (1.0 / 1.5..1.5).contains(&pooled),
+        "{name}: pooled calibrated RMS over expected {pooled}"
+    );
+}
+
+#[test]
+fn on_the_table_2_robot_the_errors_are_what_the_truth_and_the_covariances_say() {
+    let robot = MountedRobot::new(
+        Chain::from_dh(&aid810::table2()),
+        "flange",
+        "table 2".to_string(),
+    )
+    .expect("a flange");
+    check("table 2", &robot, &paper::protocol(), 1..9);
+}
+
+#[test]
+fn on_a_random_dh_robot_the_errors_are_what_the_truth_and_the_covariances_say() {
+    let table = perturb(&aid810::nominal(), 1.0, 0.5, 7);
+    let robot =
+        MountedRobot::new(Chain::from_dh(&table), "flange", "random".to_string()).expect("flange");
+    check("random DH", &robot, &paper::protocol(), 1..9);
+}
+
+/// A URDF robot that is not the nominal one: the bundled model calibrated on a random-DH
+/// robot, written out as URDF and simulated exactly, every joint calibrated and moved.
+fn urdf_truth() -> RobotModel {
+    let model = load_urdf_or_bundled(None).expect("the bundled model");
+    let table = perturb(&aid810::nominal(), 1.0, 0.5, 11);
+    let robot =
+        MountedRobot::new(Chain::from_dh(&table), "flange", "random".to_string()).expect("flange");
+    let rows = simulate(
+        &robot,
+        &paper::measurement_from_base(),
+        &paper::bracket(),
+        &all_joints(),
+        &paper::noise(paper::SAMPLES),
+        &Disturbances::default(),
+        1,
+    );
+    let measurements = measurements_from_rows(&rows, &paper::bracket());
+    let report = calibrate(
+        &measurements,
+        Method::Ml,
+        Some(&model),
+        &CalibrationOptions::default(),
+    )
+    .expect("solves");
+    let text = calibrated_urdf(&model, &report).expect("a calibrated URDF");
+    parse_urdf(&text, Path::new("truth.urdf")).expect("reads back")
+}
+
+fn all_joints() -> Protocol {
+    common::protocol(&[1, 2, 3, 4, 5, 6])
+}
+
+#[test]
+fn on_a_urdf_robot_with_every_joint_calibrated_the_errors_are_what_they_should_be() {
+    let truth = urdf_truth();
+    let robot = MountedRobot::new(truth.chain, "tool0", "truth.urdf".to_string()).expect("tool0");
+    check("URDF", &robot, &all_joints(), 1..9);
+}
