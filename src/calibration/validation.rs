@@ -482,8 +482,8 @@ fn iso9283(
         .collect()
 }
 
-/// The before/after table, for people.
-pub fn validation_text(v: &Validation) -> String {
+/// The before/after table, for people; with `per_pose`, a line for every pose first.
+pub fn validation_text(v: &Validation, per_pose: bool) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -509,12 +509,26 @@ pub fn validation_text(v: &Validation) -> String {
         let _ = writeln!(out, "  note: {note}");
     }
     let expected = |e: Option<f64>| e.map_or_else(|| "*".to_string(), |e| format!("{e:.3}"));
-    let _ = writeln!(
-        out,
-        "\n  {:>5} {:>7} | {:>10} {:>10} | {:>10} {:>10} {:>9} | nominal axes for",
-        "pose", "markers", "nominal", "max", "calibrated", "max", "expected"
-    );
-    for p in &v.poses {
+    let poses = if per_pose { v.poses.as_slice() } else { &[] };
+    let stand_ins = v
+        .poses
+        .iter()
+        .filter(|p| !p.nominal_joints.is_empty())
+        .count();
+    if !per_pose && stand_ins > 0 {
+        let _ = writeln!(
+            out,
+            "  note: {stand_ins} poses moved joints that were not calibrated; their nominal axes stood in"
+        );
+    }
+    if per_pose {
+        let _ = writeln!(
+            out,
+            "\n  {:>5} {:>7} | {:>10} {:>10} | {:>10} {:>10} {:>9} | nominal axes for",
+            "pose", "markers", "nominal", "max", "calibrated", "max", "expected"
+        );
+    }
+    for p in poses {
         let stand_in = if p.nominal_joints.is_empty() {
             "-".to_string()
         } else {
@@ -558,7 +572,27 @@ pub fn validation_text(v: &Validation) -> String {
         "  improvement: {:.1} x (nominal RMS / calibrated RMS)",
         o.improvement
     );
-    if !v.iso9283.is_empty() {
+    if !per_pose && !v.iso9283.is_empty() {
+        let column = |get: fn(&Iso9283Pose) -> f64| {
+            let values: Vec<f64> = v.iso9283.iter().map(get).collect();
+            (
+                values.iter().sum::<f64>() / values.len() as f64,
+                values.iter().copied().fold(0.0, f64::max),
+            )
+        };
+        let _ = writeln!(
+            out,
+            "\n  ISO 9283 over {} repeated poses (mean / max, mm): AP nominal {:.3} / {:.3}, AP calibrated {:.3} / {:.3}, RP {:.3} / {:.3}",
+            v.iso9283.len(),
+            column(|i| i.nominal_ap_mm).0,
+            column(|i| i.nominal_ap_mm).1,
+            column(|i| i.calibrated_ap_mm).0,
+            column(|i| i.calibrated_ap_mm).1,
+            column(|i| i.rp_mm).0,
+            column(|i| i.rp_mm).1
+        );
+    }
+    if per_pose && !v.iso9283.is_empty() {
         let _ = writeln!(
             out,
             "\n  ISO 9283 (markers' centroid)    {:>12} {:>14} {:>8}",

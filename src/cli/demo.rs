@@ -16,6 +16,12 @@ const FIGURES: &[&str] = &axiscal::figure::demo::FIGURES;
 #[cfg(not(feature = "render"))]
 const FIGURES: &[&str] = &[];
 
+/// The validation's error histograms, where the plots are built in.
+#[cfg(feature = "plots")]
+const PLOTS: &[&str] = &["validation_errors.png", "validation_errors.svg"];
+#[cfg(not(feature = "plots"))]
+const PLOTS: &[&str] = &[];
+
 #[derive(Args)]
 pub struct DemoArgs {
     /// Output folder.
@@ -31,7 +37,12 @@ pub struct DemoArgs {
 
 pub fn run(args: DemoArgs) -> Result<ExitCode> {
     let model = load_urdf_or_bundled(None)?;
-    let names: Vec<String> = FILES.iter().chain(FIGURES).map(|n| n.to_string()).collect();
+    let names: Vec<String> = FILES
+        .iter()
+        .chain(FIGURES)
+        .chain(PLOTS)
+        .map(|n| n.to_string())
+        .collect();
     let mut out = OwnedFolder::open(&args.out, MANIFEST, &names, args.force)?;
     let demo = axiscal::experiment::demo::run(&model, &args.out, args.seed)?;
     #[cfg(feature = "render")]
@@ -48,6 +59,9 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
             })
             .collect::<Result<Vec<_>>>()?
     };
+    #[cfg(feature = "plots")]
+    let (histogram_png, histogram_svg) =
+        axiscal::experiment::plots::error_histograms(&demo.validation)?;
     // Write everything only once all of it has been computed.
     for (name, bytes) in &demo.files {
         out.write(name, bytes)?;
@@ -55,6 +69,11 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     #[cfg(feature = "render")]
     for (name, png) in &figures {
         out.write(name, png)?;
+    }
+    #[cfg(feature = "plots")]
+    {
+        out.write(PLOTS[0], &histogram_png)?;
+        out.write(PLOTS[1], histogram_svg.as_bytes())?;
     }
     let files = out.finish()?;
     print!("{}", demo.text);

@@ -99,7 +99,7 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode> {
         true => None,
         false => Some(axiscal::experiment::plots::error_histograms(&validation)?),
     };
-    print!("{}", validation_text(&validation));
+    print!("{}", validation_text(&validation, true));
     if let Some(path) = &args.output {
         let json = serde_json::to_string_pretty(&validation).context("cannot encode it")?;
         write_atomic(path, json.as_bytes(), args.force)?;

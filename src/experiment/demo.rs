@@ -1,5 +1,6 @@
 //! The demo: the paper's experiment simulated on the AID 810 whose wrist is its Table 2 robot,
-//! solved by every estimator, set beside the paper's Tables 1 and 2 and the truth.
+//! solved by every estimator, set beside the paper's Tables 1 and 2 and the truth, and the ml
+//! calibration validated at random configurations against the nominal model.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -8,13 +9,15 @@ use super::ExperimentError;
 use super::montecarlo::Scenario;
 use super::paper;
 use super::simulate::{measurements_from_rows, simulate, to_csv};
+use super::validation::{ValidationPlan, simulate_validation, validation_csv};
 use crate::calibration::report::{DhReport, Report};
 use crate::calibration::text::cell;
+use crate::calibration::validation::{Validation, validate, validation_text};
 use crate::calibration::{
     CalibrationOptions, Method, calibrate, calibrated_urdf, home_configuration,
 };
 use crate::geometry::{Line, wrap_deg};
-use crate::io::measurements::Measurements;
+use crate::io::measurements::{Measurements, parse_validation};
 use crate::robot::RobotModel;
 use crate::robot::dh::{DhOptions, DhRow, dh_from_axes};
 
@@ -22,13 +25,20 @@ use crate::robot::dh::{DhOptions, DhRow, dh_from_axes};
 pub const MANIFEST: &str = ".axiscal-demo";
 
 /// The files of the demo's data and results, besides its figures.
-pub const FILES: [&str; 5] = [
+pub const FILES: [&str; 7] = [
     "measurements.csv",
     "report.json",
     "report_kabsch.json",
     "report_paper.json",
     "calibrated.urdf",
+    "validation.csv",
+    "validation.json",
 ];
+
+/// The demo's validation: this many random configurations of the measured joints, each
+/// measured this many times (ISO 9283 repeatability).
+const VALIDATION_POSES: usize = 20;
+const VALIDATION_REPEATS: usize = 3;
 
 /// The paper's Table 2 (calibrated), as printed: joint, then a, b, alpha; `None` for its
 /// asterisks.
@@ -49,8 +59,11 @@ pub struct Demo {
     pub reports: Vec<(Method, Report)>,
     /// [`FILES`] with their contents.
     pub files: Vec<(String, Vec<u8>)>,
-    /// The comparison with the paper's tables, for people.
+    /// The comparison with the paper's tables, and the validation's before/after table, for
+    /// people.
     pub text: String,
+    /// The ml report's validation at random configurations.
+    pub validation: Validation,
 }
 
 /// Runs the paper's experiment on the Table 2 robot with `seed` and solves it with every
@@ -90,6 +103,48 @@ pub fn run(model: &RobotModel, folder: &Path, seed: u64) -> Result<Demo, Experim
         files.push((name.to_string(), serde_json::to_vec_pretty(report)?));
     }
     files.push(("calibrated.urdf".to_string(), urdf.into_bytes()));
+    let plan = ValidationPlan {
+        joints: scenario.protocol.joints.clone(),
+        home_deg: scenario.protocol.home_deg.clone(),
+        limits_deg: model.limits_deg(),
+        count: VALIDATION_POSES,
+        repeats: VALIDATION_REPEATS,
+        gain_error: 0.0,
+    };
+    let validation_rows = simulate_validation(
+        &scenario.robot,
+        &scenario.measurement_from_base,
+        &scenario.markers,
+        &plan,
+        &scenario.noise,
+        seed,
+    );
+    let validation_text_csv = validation_csv(
+        &validation_rows,
+        &names_only,
+        &format!(
+            "axiscal demo (seed {seed}): {VALIDATION_POSES} random configurations of joints 3-6 within the model's limits, each measured {VALIDATION_REPEATS} times."
+        ),
+        4,
+    );
+    let data = parse_validation(
+        validation_text_csv.as_bytes(),
+        &folder.join("validation.csv"),
+    )?;
+    let validation = validate(
+        &reports[0].1,
+        model,
+        &data,
+        &folder.join("report.json").display().to_string(),
+    )?;
+    files.push((
+        "validation.csv".to_string(),
+        validation_text_csv.into_bytes(),
+    ));
+    files.push((
+        "validation.json".to_string(),
+        serde_json::to_vec_pretty(&validation)?,
+    ));
 
     let home = home_configuration(&measurements, Some(model), &[]);
     let true_axes: Vec<(u32, Line)> = scenario
@@ -106,11 +161,14 @@ pub fn run(model: &RobotModel, folder: &Path, seed: u64) -> Result<Demo, Experim
          solved by every estimator. The full ml report is in report.json; `axiscal solve` prints it.\n"
     );
     text.push_str(&comparison(&reports, &truth));
+    text.push('\n');
+    text.push_str(&validation_text(&validation, false));
     Ok(Demo {
         measurements,
         reports,
         files,
         text,
+        validation,
     })
 }
 

@@ -51,6 +51,8 @@ pub enum ExperimentError {
         problem: String,
         expected: String,
     },
+    #[error(transparent)]
+    Validation(#[from] crate::calibration::validation::ValidationError),
     #[error("cannot draw a plot: {message}")]
     Plot { message: String },
 }
