@@ -256,9 +256,26 @@ fn the_demo_writes_its_folder_and_only_overwrites_its_own_files() {
         "report_kabsch.json",
         "report_paper.json",
         "calibrated.urdf",
+        "validation.csv",
+        "validation.json",
     ] {
         assert!(out_dir.join(name).is_file(), "{name}");
     }
+    // The before/after table: nominal tens of mm, calibrated near the noise floor.
+    assert!(stdout.contains("expected (calibrated)"), "{stdout}");
+    let validation: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("validation.json")).expect("validation"),
+    )
+    .expect("json");
+    let rms = |model: &str| {
+        validation["overall"][model]["rms_mm"]
+            .as_f64()
+            .expect("rms")
+    };
+    assert!(
+        rms("nominal") > 10.0 && rms("calibrated") < 0.5,
+        "{validation}"
+    );
     // Every estimate of the Table 2 parameters is within 4 of its own sigmas of the truth.
     let report: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out_dir.join("report.json")).expect("report"),

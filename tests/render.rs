@@ -112,7 +112,7 @@ mod figures {
         demo().scene(exaggerate)
     }
 
-    const ALL: [Layer; 7] = Layer::ALL;
+    const ALL: [Layer; 8] = Layer::ALL;
 
     fn linear_to_srgb(c: Vec3) -> [u8; 3] {
         [srgb(c.x), srgb(c.y), srgb(c.z)]
@@ -183,6 +183,100 @@ mod figures {
                 "nothing drawn at {p} -> ({x}, {y}): {pixel:?}"
             );
         }
+    }
+
+    /// The demo's ml calibration validated at a few simulated configurations of its robot,
+    /// the markers of one pose kept.
+    fn validation() -> axiscal::calibration::validation::Validation {
+        use axiscal::experiment::montecarlo::Scenario;
+        use axiscal::experiment::paper;
+        use axiscal::experiment::validation::{
+            ValidationPlan, simulate_validation, validation_csv,
+        };
+        let f = demo();
+        let scenario = Scenario::paper();
+        let plan = ValidationPlan {
+            joints: scenario.protocol.joints.clone(),
+            home_deg: scenario.protocol.home_deg.clone(),
+            limits_deg: f.model.limits_deg(),
+            count: 3,
+            repeats: 1,
+            gain_error: 0.0,
+        };
+        let noise = paper::noise(paper::SAMPLES);
+        let rows = simulate_validation(
+            &scenario.robot,
+            &scenario.measurement_from_base,
+            &scenario.markers,
+            &plan,
+            &noise,
+            1,
+        );
+        let names: Vec<String> = scenario.markers.iter().map(|(n, _)| n.clone()).collect();
+        let csv = validation_csv(&rows, &names, "", 4);
+        let data = axiscal::io::measurements::parse_validation(
+            csv.as_bytes(),
+            std::path::Path::new("v.csv"),
+        )
+        .expect("reads");
+        let mut v = axiscal::calibration::validation::validate(&f.report, &f.model, &data, "r")
+            .expect("validates");
+        v.markers.retain(|m| m.pose == 1);
+        v
+    }
+
+    #[test]
+    fn validation_errors_are_drawn_from_each_marker_to_its_exaggerated_predictions() {
+        let f = demo();
+        let v = validation();
+        let m = f
+            .report
+            .nominal
+            .as_ref()
+            .and_then(|n| n.measurement_from_base_isometry())
+            .expect("a base fit");
+        let base_from_measurement = m.inverse();
+        let scene_at = |exaggerate: f64| {
+            let mut scene = Scene::new();
+            axiscal::figure::errors::add_errors(&mut scene, &v, &base_from_measurement, exaggerate);
+            scene
+        };
+        let exaggerated = scene_at(10.0);
+        let camera = frame_camera(&exaggerated, View::Iso, &ALL, 35.0, 4.0 / 3.0);
+        let (w, h) = (800, 600);
+        let radius = axiscal::render::scene_radius(&exaggerated, &camera);
+        let project = |p_mm: nalgebra::Vector3<f64>| {
+            let p = (base_from_measurement * nalgebra::Point3::from(p_mm)).coords * 1e-3;
+            let (x, y) = camera
+                .project(Vec3::new(p.x as f32, p.y as f32, p.z as f32), w, h, radius)
+                .expect("in view");
+            (x.round() as u32, y.round() as u32)
+        };
+        let image = render(&exaggerated, &camera, w, h);
+        let true_size = render(&scene_at(1.0), &camera, w, h);
+        let background = linear_to_srgb(exaggerated.background.truncate());
+        let (mut on_rod, mut gone) = (0, 0);
+        for marker in &v.markers {
+            let measured = nalgebra::Vector3::from(marker.measured);
+            let (x, y) = project(measured);
+            assert!(
+                !close(image.pixel(x, y), background, 6),
+                "{}: no marker at ({x}, {y})",
+                marker.marker
+            );
+            // 60% of the way to the nominal prediction drawn 10 times as far: on its rod at
+            // 10 x, empty at true size.
+            let miss = nalgebra::Vector3::from(marker.nominal) - measured;
+            let (x, y) = project(measured + miss * 6.0);
+            on_rod += usize::from(close(image.pixel(x, y), linear_to_srgb(NOMINAL), 3));
+            gone += usize::from(close(true_size.pixel(x, y), background, 3));
+        }
+        // A rod may pass behind another marker's sphere; most are seen.
+        let n = v.markers.len();
+        assert!(
+            on_rod + 1 >= n && gone + 1 >= n,
+            "{on_rod} and {gone} of {n}"
+        );
     }
 
     #[test]

@@ -196,3 +196,92 @@ fn on_a_urdf_robot_with_every_joint_calibrated_the_errors_are_what_they_should_b
     let robot = MountedRobot::new(truth.chain, "tool0", "truth.urdf".to_string()).expect("tool0");
     check("URDF", &robot, &all_joints(), 1..9);
 }
+
+fn axiscal(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn simulate_writes_validation_poses_that_validate_reads() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = |name: &str| dir.path().join(name).to_str().expect("utf-8").to_string();
+    let measurements = path("m.csv");
+    let simulate = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "-o",
+            &measurements,
+            "--validation",
+            "4",
+            "--samples",
+            "5",
+        ];
+        args.extend_from_slice(extra);
+        axiscal(&args)
+    };
+    let out = simulate(&["--validation-repeats", "2"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The default name is beside the measurements; it is not overwritten without --force.
+    let validation = path("m_validation.csv");
+    let text = std::fs::read_to_string(&validation).expect("written");
+    assert!(text.contains("pose,marker,sample,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,x,y,z"));
+    let again = simulate(&[]);
+    assert_eq!(again.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("already exists"));
+
+    let report = path("r.json");
+    let solved = axiscal(&[
+        "solve",
+        &measurements,
+        "--model",
+        "models/motoman_aid810.urdf",
+        "-o",
+        &report,
+    ]);
+    assert!(
+        solved.status.success(),
+        "{}",
+        String::from_utf8_lossy(&solved.stderr)
+    );
+    let out = axiscal(&[
+        "validate",
+        &report,
+        &validation,
+        "-o",
+        &path("v.json"),
+        "--force",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("improvement") && stdout.contains("ISO 9283"),
+        "{stdout}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path("v.json")).expect("written"))
+            .expect("json");
+    assert_eq!(json["poses"].as_array().expect("poses").len(), 8);
+    assert_eq!(json["iso9283"].as_array().expect("iso").len(), 4);
+
+    // A file with the wrong joint count is bad input, named.
+    std::fs::write(path("bad.csv"), "pose,marker,x,y,z,q1_deg\n0,L1,1,2,3,0\n").expect("write");
+    let bad = axiscal(&["validate", &report, &path("bad.csv")]);
+    assert_eq!(bad.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        stderr.contains("1 joint columns but") && stderr.contains("6 joints"),
+        "{stderr}"
+    );
+}

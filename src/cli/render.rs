@@ -26,6 +26,10 @@ pub struct SceneArgs {
     /// The measurements to draw; by default the file the report names.
     #[arg(long, value_name = "MEASUREMENTS.csv")]
     pub measurements: Option<PathBuf>,
+    /// A validation from `validate -o` for the errors layer (a demo folder's validation.json by
+    /// default).
+    #[arg(long, value_name = "VALIDATION.json")]
+    pub validation: Option<PathBuf>,
     /// Where a ROS package of the model's meshes is (package://NAME/...); repeatable. The
     /// folders of ROS_PACKAGE_PATH are searched after these.
     #[arg(long, value_name = "NAME=DIR", value_parser = package)]
@@ -35,7 +39,7 @@ pub struct SceneArgs {
         long,
         value_parser = choice::<Layer>(),
         value_delimiter = ',',
-        default_value = "robot,nominal,calibrated,markers,cube,grid,labels"
+        default_value = "robot,nominal,calibrated,markers,cube,grid,labels,errors"
     )]
     pub show: Vec<Layer>,
     /// Only the markers of this measurement pose (0 first) of every joint.
@@ -74,6 +78,7 @@ impl SceneArgs {
             model: self.model.clone(),
             measurements: self.measurements.clone(),
             packages: self.package_path.clone(),
+            validation: self.validation.clone(),
         }
     }
 

@@ -4,10 +4,12 @@
 //! glam f32. Data flow one way: report -> scene; the renderer only draws the result.
 //!
 //! One builder per layer: [`robot`] (visuals), [`axes`] (nominal and calibrated), [`markers`],
-//! [`frame`] (grid and cube); [`framing`] places the camera, [`overlay`] lays out the text.
+//! [`frame`] (grid and cube), [`errors`] (a validation's misses); [`framing`] places the
+//! camera, [`overlay`] lays out the text.
 
 pub mod axes;
 pub mod demo;
+pub mod errors;
 pub mod frame;
 pub mod framing;
 pub mod markers;
@@ -45,6 +47,8 @@ pub enum FigureError {
     ReportUnreadable { path: PathBuf, message: String },
     #[error("{} is not an axiscal report ({message}); `axiscal solve -o` writes one", path.display())]
     NotAReport { path: PathBuf, message: String },
+    #[error("{} is not a validation ({message}); `axiscal validate -o` writes one", path.display())]
+    NotAValidation { path: PathBuf, message: String },
     #[error(
         "{} is a folder without a report.json: name a report from `axiscal solve -o`, or a folder `axiscal demo` wrote",
         path.display()

@@ -73,10 +73,11 @@ pub enum Layer {
     Cube,
     Grid,
     Labels,
+    Errors,
 }
 
 impl Layer {
-    pub const ALL: [Layer; 7] = [
+    pub const ALL: [Layer; 8] = [
         Layer::Robot,
         Layer::Nominal,
         Layer::Calibrated,
@@ -84,6 +85,7 @@ impl Layer {
         Layer::Cube,
         Layer::Grid,
         Layer::Labels,
+        Layer::Errors,
     ];
 }
 
@@ -98,6 +100,7 @@ impl crate::Choice for Layer {
             Layer::Cube => "cube",
             Layer::Grid => "grid",
             Layer::Labels => "labels",
+            Layer::Errors => "errors",
         }
     }
     fn description(self) -> &'static str {
@@ -109,6 +112,9 @@ impl crate::Choice for Layer {
             Layer::Cube => "the calibration cube and the measurement frame",
             Layer::Grid => "the floor grid",
             Layer::Labels => "joint labels",
+            Layer::Errors => {
+                "a validation's markers, with the nominal and calibrated predictions' misses (--validation)"
+            }
         }
     }
 }

@@ -9,6 +9,7 @@ use super::meshes::MeshLibrary;
 use super::scene::Scene;
 use super::{FigureError, FigureInputs, Warning, bundled_cube};
 use crate::calibration::report::Report;
+use crate::calibration::validation::Validation;
 use crate::io::measurements::{Measurements, read_measurements};
 use crate::robot::{RobotModel, load_urdf_or_bundled};
 
@@ -23,6 +24,9 @@ pub struct SourcePaths {
     pub measurements: Option<PathBuf>,
     /// ROS packages of the model's meshes, NAME=DIR.
     pub packages: Vec<(String, PathBuf)>,
+    /// A validation from `validate -o` to draw (the errors layer); in a demo folder by default
+    /// its validation.json.
+    pub validation: Option<PathBuf>,
 }
 
 /// Everything loaded.
@@ -35,6 +39,17 @@ pub struct Sources {
     /// The report file read (inside a demo folder, its report.json).
     pub report_path: Option<PathBuf>,
     pub measurements_path: Option<PathBuf>,
+    pub validation: Option<Validation>,
+    pub validation_path: Option<PathBuf>,
+}
+
+fn read_validation(path: &Path) -> Result<Validation, FigureError> {
+    let not_one = |message: String| FigureError::NotAValidation {
+        path: path.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| not_one(e.to_string()))?;
+    serde_json::from_str(&text).map_err(|e| not_one(e.to_string()))
 }
 
 fn read_report(path: &Path) -> Result<Report, FigureError> {
@@ -51,6 +66,17 @@ fn read_report(path: &Path) -> Result<Report, FigureError> {
 impl Sources {
     pub fn load(paths: &SourcePaths) -> Result<Self, FigureError> {
         let model = load_urdf_or_bundled(paths.model.as_deref())?;
+        let in_folder = paths
+            .report
+            .as_ref()
+            .filter(|p| p.is_dir())
+            .map(|p| p.join("validation.json"))
+            .filter(|p| p.is_file());
+        let validation_path = paths.validation.clone().or(in_folder);
+        let validation = validation_path
+            .as_deref()
+            .map(read_validation)
+            .transpose()?;
         let report_path = match &paths.report {
             Some(p) if p.is_dir() => {
                 let inside = p.join("report.json");
@@ -90,6 +116,8 @@ impl Sources {
             cube: bundled_cube(),
             report_path,
             measurements_path,
+            validation,
+            validation_path,
         })
     }
 
@@ -124,7 +152,7 @@ impl Sources {
     /// The whole figure at joint angles `q_deg` with deviations scaled by `exaggerate`, and
     /// warnings for what could not be drawn.
     pub fn scene(&self, q_deg: &[f64], exaggerate: f64) -> (Scene, Vec<Warning>) {
-        super::build(&FigureInputs {
+        let (mut scene, warnings) = super::build(&FigureInputs {
             model: &self.model,
             report: self.report.as_ref(),
             measurements: self.measurements.as_ref(),
@@ -132,7 +160,19 @@ impl Sources {
             meshes: Some(&self.meshes),
             q_deg: q_deg.to_vec(),
             exaggerate,
-        })
+        });
+        let base_from_measurement = self
+            .report
+            .as_ref()
+            .and_then(|r| r.nominal.as_ref())
+            .and_then(|n| n.measurement_from_base_isometry())
+            .map(|m| m.inverse());
+        if let (Some(validation), Some(base_from_measurement)) =
+            (&self.validation, base_from_measurement)
+        {
+            super::errors::add_errors(&mut scene, validation, &base_from_measurement, exaggerate);
+        }
+        (scene, warnings)
     }
 
     /// The files to watch for changes: the report, the measurements and the model (the
@@ -142,6 +182,7 @@ impl Sources {
             .report_path
             .iter()
             .chain(&self.measurements_path)
+            .chain(&self.validation_path)
             .cloned()
             .collect();
         if self.model.source.is_file() {

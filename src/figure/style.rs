@@ -18,6 +18,8 @@ pub const ALERT: Vec3 = Vec3::new(0.75, 0.02, 0.02);
 /// Marker arcs and the bracket.
 pub const ARC: Vec3 = Vec3::new(0.3, 0.3, 0.3);
 pub const BRACKET: Vec3 = Vec3::new(0.08, 0.08, 0.08);
+/// Validation markers where they were measured (their misses take the models' colours).
+pub const VALIDATION_MARKER: Vec3 = Vec3::new(0.02, 0.45, 0.2);
 /// The measurement frame's x, y and z axes at the cube corner.
 pub const FRAME_AXES: [Vec3; 3] = [
     Vec3::new(0.8, 0.02, 0.02),
@@ -28,6 +30,8 @@ pub const FRAME_AXES: [Vec3; 3] = [
 pub const AXIS_LENGTH_M: f32 = 0.7;
 pub const NOMINAL_RADIUS_M: f32 = 0.011;
 pub const CALIBRATED_RADIUS_M: f32 = 0.007;
+/// The rods from a validation marker to its predictions.
+pub const ERROR_RADIUS_M: f32 = 0.002;
 pub const MARKER_RADIUS_M: f32 = 0.007;
 
 /// Text sizes in pixels at a 1080-pixel-high image; other sizes scale with the height.

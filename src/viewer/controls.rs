@@ -113,7 +113,7 @@ pub const HELP: &[&str] = &[
     "arrows orbit; shift+arrows pan; + and - zoom",
     "1 iso  2 front  3 side  4 top  5 wrist (framed)",
     "r robot  n nominal  c calibrated  m markers",
-    "b cube  g grid  l labels",
+    "b cube  g grid  l labels  e errors",
     ", and . markers of one pose / all poses",
     "] and [ exaggerate deviations x2 / /2",
     "j and shift+j select a joint",
@@ -220,6 +220,7 @@ impl ViewState {
             'b' => Some(Layer::Cube),
             'g' => Some(Layer::Grid),
             'l' => Some(Layer::Labels),
+            'e' => Some(Layer::Errors),
             _ => None,
         };
         if let Some(layer) = layer {
