@@ -142,6 +142,7 @@ fn letters_toggle_layers_and_digits_pick_presets() {
         ("b", Layer::Cube),
         ("g", Layer::Grid),
         ("l", Layer::Labels),
+        ("e", Layer::Errors),
     ] {
         s.apply(key(name));
         assert!(!s.layers.contains(&layer), "{name}");
