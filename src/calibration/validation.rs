@@ -190,6 +190,26 @@ impl UncertainAxis {
     }
 }
 
+/// One calibrated axis' motions at a pose with each parameter stepped up and down.
+struct Sensitivity {
+    covariance: Matrix4<f64>,
+    plus: [Isometry3<f64>; 4],
+    minus: [Isometry3<f64>; 4],
+}
+
+impl Sensitivity {
+    /// The expected squared miss of `p` from this axis' covariance (first order).
+    fn variance(&self, p: &Point3<f64>) -> f64 {
+        let columns: [Vector3<f64>; 4] = std::array::from_fn(|k| {
+            ((self.plus[k] * p).coords - (self.minus[k] * p).coords) / (2.0 * STEPS[k])
+        });
+        (0..4)
+            .flat_map(|k| (0..4).map(move |l| (k, l)))
+            .map(|(k, l)| self.covariance[(k, l)] * columns[k].dot(&columns[l]))
+            .sum()
+    }
+}
+
 /// Central-difference steps of the tilts (rad) and shifts (mm).
 const STEPS: [f64; 4] = [1e-6, 1e-6, 1e-4, 1e-4];
 
@@ -284,30 +304,29 @@ pub fn validate(
         let q = &pose.q_deg;
         let cal = calibrated(q, &axes);
         let nom = measurement_from_base * chain.tip_pose(q) * tip_from_measurement;
-        // How each calibrated axis' parameters move the prediction (per unit of each).
-        let sensitivities: Vec<(Matrix4<f64>, [Isometry3<f64>; 4], [Isometry3<f64>; 4])> =
-            match covariances {
-                Some(_) => uncertain
-                    .iter()
-                    .map(|u| {
-                        let moved = |k: usize, sign: f64| {
-                            let mut delta = [0.0; 4];
-                            delta[k] = sign * STEPS[k];
-                            let mut perturbed = axes.clone();
-                            if let Some(slot) = perturbed.iter_mut().find(|(j, _)| *j == u.joint) {
-                                slot.1 = u.perturbed(&delta);
-                            }
-                            calibrated(q, &perturbed)
-                        };
-                        (
-                            u.covariance,
-                            std::array::from_fn(|k| moved(k, 1.0)),
-                            std::array::from_fn(|k| moved(k, -1.0)),
-                        )
-                    })
-                    .collect(),
-                None => Vec::new(),
-            };
+        // Each calibrated axis' motion with its parameters moved either way by STEPS.
+        let sensitivities: Vec<Sensitivity> = match covariances {
+            Some(_) => uncertain
+                .iter()
+                .map(|u| {
+                    let moved = |k: usize, sign: f64| {
+                        let mut delta = [0.0; 4];
+                        delta[k] = sign * STEPS[k];
+                        let mut perturbed = axes.clone();
+                        if let Some(slot) = perturbed.iter_mut().find(|(j, _)| *j == u.joint) {
+                            slot.1 = u.perturbed(&delta);
+                        }
+                        calibrated(q, &perturbed)
+                    };
+                    Sensitivity {
+                        covariance: u.covariance,
+                        plus: std::array::from_fn(|k| moved(k, 1.0)),
+                        minus: std::array::from_fn(|k| moved(k, -1.0)),
+                    }
+                })
+                .collect(),
+            None => Vec::new(),
+        };
         let mut errors = Errors::default();
         for (m, observation) in pose.markers.iter().enumerate() {
             let (Some(observation), Some((at_home, home_samples))) = (observation, home_markers[m])
@@ -316,22 +335,13 @@ pub fn validate(
             };
             let p = Point3::from(at_home);
             let predicted = (cal * p).coords;
+            // The home position's and the measurement's noise (3 coordinates), then the axes'.
             let expected = covariances.map(|sigma| {
-                let mut variance = 3.0
+                let noise = 3.0
                     * sigma
                     * sigma
                     * (1.0 / home_samples + 1.0 / observation.effective_samples);
-                for (covariance, plus, minus) in &sensitivities {
-                    let columns: [Vector3<f64>; 4] = std::array::from_fn(|k| {
-                        ((plus[k] * p).coords - (minus[k] * p).coords) / (2.0 * STEPS[k])
-                    });
-                    for k in 0..4 {
-                        for l in 0..4 {
-                            variance += covariance[(k, l)] * columns[k].dot(&columns[l]);
-                        }
-                    }
-                }
-                variance
+                noise + sensitivities.iter().map(|s| s.variance(&p)).sum::<f64>()
             });
             let prediction = MarkerPrediction {
                 pose: pose.pose,
