@@ -285,3 +285,48 @@ fn simulate_writes_validation_poses_that_validate_reads() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_joint_measured_from_elsewhere_and_an_uncalibrated_joint_are_said() {
+    use axiscal::experiment::montecarlo::Scenario;
+    let scenario = Scenario {
+        noise: paper::noise(paper::SAMPLES),
+        ..Scenario::paper()
+    };
+    let model = load_urdf_or_bundled(None).expect("the bundled model");
+    let mut measurements = scenario.measure(1);
+    // Joint 6 measured after the robot moved 30 mm: its pose 0 is another home.
+    let shift = Vector3::new(30.0, 0.0, 0.0);
+    for pose in &mut measurements.joints[3].poses {
+        for o in pose.markers.iter_mut().flatten() {
+            o.position += shift;
+        }
+    }
+    let report = calibrate(
+        &measurements,
+        Method::Ml,
+        Some(&model),
+        &CalibrationOptions::default(),
+    )
+    .expect("solves");
+    let home = report.home_markers.as_ref().expect("home markers");
+    assert_eq!(home.joints, [3, 4, 5]);
+    assert_eq!(home.other_homes.len(), 1);
+    assert_eq!(home.other_homes[0].joint, 6);
+    let distance = home.other_homes[0].distance_mm.expect("markers in common");
+    assert!((distance - 30.0).abs() < 1.0, "{distance}");
+
+    // A pose that turns joint 1, which was not calibrated.
+    let text = "pose,marker,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,x,y,z\n\
+                0,L1,10,0,0,0,30,0,0,0,0\n";
+    let data = parse_validation(text.as_bytes(), Path::new("v.csv")).expect("reads");
+    let v = validate(&report, &model, &data, "report.json").expect("validates");
+    assert_eq!(v.poses[0].nominal_joints, [1]);
+    let note = v.home_note.as_deref().expect("a note");
+    assert!(
+        note.contains("joints 3, 4, 5") && note.contains("joints 6"),
+        "{note}"
+    );
+    let table = axiscal::calibration::validation::validation_text(&v, true);
+    assert!(table.contains("joints 1 (not calibrated)"), "{table}");
+}
