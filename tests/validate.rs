@@ -330,3 +330,21 @@ fn a_joint_measured_from_elsewhere_and_an_uncalibrated_joint_are_said() {
     let table = axiscal::calibration::validation::validation_text(&v, true);
     assert!(table.contains("joints 1 (not calibrated)"), "{table}");
 }
+
+#[cfg(feature = "plots")]
+#[test]
+fn the_error_histograms_are_a_png_and_an_svg() {
+    let robot = MountedRobot::new(
+        Chain::from_dh(&aid810::table2()),
+        "flange",
+        "table 2".to_string(),
+    )
+    .expect("a flange");
+    let v = run(&robot, &paper::protocol(), paper::SAMPLES, 1).validation;
+    let (png, svg) = axiscal::experiment::plots::error_histograms(&v).expect("draws");
+    let image = image::load_from_memory(&png).expect("a PNG");
+    assert_eq!((image.width(), image.height()), (1200, 500));
+    let doc = roxmltree::Document::parse(&svg).expect("an SVG");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    assert!(svg.contains("calibrated model (RMS"), "{svg}");
+}

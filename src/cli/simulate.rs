@@ -357,7 +357,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
             args.seed,
         );
         let comment = format!(
-            "Validation poses simulated by axiscal {} for {}: {count} random configurations of joints {:?} within the model's limits
+            "Validation poses simulated by axiscal {} for {}: {count} random configurations of joints {:?} within the model's limits\n\
              (the others at home {:?} deg), each measured {} time(s), same robot, base, {} and noise (sigma {} mm, {} samples, seed {}).",
             env!("CARGO_PKG_VERSION"),
             args.output.display(),

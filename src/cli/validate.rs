@@ -36,7 +36,7 @@ pub struct ValidateArgs {
 }
 
 /// Reads a report, naming the line and column where it is not one.
-pub fn read_report(path: &Path) -> Result<Report, InputError> {
+fn read_report(path: &Path) -> Result<Report, InputError> {
     let text = std::fs::read_to_string(path).map_err(|e| {
         InputError::new(
             path,
