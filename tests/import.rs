@@ -244,6 +244,10 @@ fn bad_recordings_are_refused_saying_where_and_why() {
 
     let stderr = import_error("forced.csv", b"hello\n", &["--format", "vicon"]);
     assert!(stderr.contains("forced.csv:"), "{stderr}");
+    let stderr = import_error("steps.c3d", &c3d, &["--protocol", "step-deg=10"]);
+    assert!(stderr.contains("step-deg needs joints="), "{stderr}");
+    let stderr = import_error("units.c3d", &c3d, &["--units", "m"]);
+    assert!(stderr.contains("--units are for point lists"), "{stderr}");
     let stderr = import_error("x.csv", b"hello\n", &["--format", "nope"]);
     assert!(stderr.contains("unknown format 'nope'"), "{stderr}");
 }

@@ -9,7 +9,7 @@ use axiscal::figure::meshes::MeshLibrary;
 use axiscal::figure::scene::{Geometry, Layer};
 use axiscal::figure::{FigureInputs, Warning, build};
 use axiscal::render::Renderer;
-use axiscal::robot::load_urdf;
+use axiscal::robot::{PackageFinder, load_urdf};
 use common::renderer;
 use glam::Vec3;
 
@@ -128,7 +128,10 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
     .expect("urdf");
     let model = load_urdf(&urdf).expect("loads");
     let ros_path = dir.path().join("ros");
-    let library = MeshLibrary::new(&urdf, &[], Some(ros_path.to_str().expect("utf-8")));
+    let library = MeshLibrary::new(
+        &urdf,
+        PackageFinder::default().with_ros_package_path(Some(ros_path.to_str().expect("utf-8"))),
+    );
     assert_eq!(
         library
             .resolve("package://tool_pkg/meshes/part.stl")
@@ -140,14 +143,17 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
         robot_dir.join("meshes/tetra.obj")
     );
     // Without ROS a package may be a folder beside the URDF (pybullet's data ship this way).
-    let beside = MeshLibrary::new(&urdf, &[], None);
+    let beside = MeshLibrary::new(&urdf, PackageFinder::default());
     assert_eq!(
         beside
             .resolve("package://meshes/tetra.obj")
             .expect("resolves"),
         robot_dir.join("meshes/tetra.obj")
     );
-    let explicit = MeshLibrary::new(&urdf, &[("tool_pkg".into(), package.clone())], None);
+    let explicit = MeshLibrary::new(
+        &urdf,
+        PackageFinder::new(&[("tool_pkg".into(), package.clone())]),
+    );
     assert_eq!(
         explicit
             .resolve("package://tool_pkg/meshes/part.stl")
@@ -241,7 +247,7 @@ fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
     let started = std::time::Instant::now();
     let model = load_urdf(&urdf).expect("loads");
     assert_eq!(model.chain.len(), 299);
-    let library = MeshLibrary::new(&urdf, &[], None);
+    let library = MeshLibrary::new(&urdf, PackageFinder::default());
     let (scene, warnings) = build(&FigureInputs {
         model: &model,
         report: None,
@@ -301,7 +307,7 @@ fn a_mesh_scaled_beyond_reason_is_a_warning_and_the_robot_is_still_framed() {
     )
     .expect("urdf");
     let model = load_urdf(&urdf).expect("loads");
-    let library = MeshLibrary::new(&urdf, &[], None);
+    let library = MeshLibrary::new(&urdf, PackageFinder::default());
     let (scene, warnings) = build(&FigureInputs {
         model: &model,
         report: None,
@@ -341,7 +347,7 @@ fn a_mesh_name_that_is_a_folder_says_so() {
     let dir = tempfile::tempdir().expect("temp dir");
     std::fs::create_dir_all(dir.path().join("meshes/arm.stl")).expect("dir");
     let urdf = dir.path().join("robot.urdf");
-    let library = MeshLibrary::new(&urdf, &[], None);
+    let library = MeshLibrary::new(&urdf, PackageFinder::default());
     let error = library.mesh("meshes/arm.stl").expect_err("a folder");
     assert!(matches!(error, MeshError::IsAFolder { .. }), "{error:?}");
     assert!(
@@ -364,8 +370,12 @@ fn ros2_install_prefixes_are_searched_after_ros_package_path() {
     std::fs::create_dir_all(install.join("share/gripper")).expect("dir");
     let urdf = dir.path().join("robot.urdf");
     let ament = format!("/nonexistent:{}", install.display());
-    let library = MeshLibrary::new(&urdf, &[], Some(ros1.to_str().expect("utf-8")))
-        .with_ament_prefix_path(Some(&ament));
+    let library = MeshLibrary::new(
+        &urdf,
+        PackageFinder::default()
+            .with_ros_package_path(Some(ros1.to_str().expect("utf-8")))
+            .with_ament_prefix_path(Some(&ament)),
+    );
     assert_eq!(
         library
             .resolve("package://arm_description/meshes/a.stl")
@@ -424,7 +434,7 @@ fn a_file_part_without_triangles_is_a_warning() {
         ),
     )
     .expect("urdf");
-    let library = MeshLibrary::new(&urdf, &[], None);
+    let library = MeshLibrary::new(&urdf, PackageFinder::default());
     let loaded = library.mesh("two.dae").expect("loads");
     assert_eq!((loaded.parts, loaded.empty_parts), (2, 1));
     assert_eq!(loaded.mesh.indices.len(), 3);

@@ -34,7 +34,7 @@ use axiscal::figure::meshes::{MeshError, MeshLibrary};
 use axiscal::figure::robot::add_visuals;
 use axiscal::figure::scene::{Camera, Geometry, Layer, Primitive, Scene, Shading, TriangleMesh};
 use axiscal::figure::{FigureInputs, Warning, build};
-use axiscal::robot::load_urdf;
+use axiscal::robot::{PackageFinder, load_urdf};
 use common::{renderer, repo};
 use glam::{Mat4, Quat, Vec3};
 use nalgebra::Isometry3;
@@ -72,7 +72,7 @@ fn geometry(mesh: &str) -> Geometry3d {
 fn figure(urdf: &str) -> (Scene, Vec<Warning>) {
     let urdf = repo(&format!("tests/data/robots/{urdf}"));
     let model = load_urdf(&urdf).expect("fixture loads");
-    let library = MeshLibrary::new(&urdf, &[], None);
+    let library = MeshLibrary::new(&urdf, PackageFinder::default());
     let (scene, warnings) = build(&FigureInputs {
         model: &model,
         report: None,
@@ -421,7 +421,7 @@ fn package_names_with_three_slashes_resolve() {
     // are, each link at its joint's origin.
     let urdf = repo("tests/data/robots/package_triple_slash.urdf");
     let robot = urdf_rs::read_file(&urdf).expect("fixture parses");
-    let library = MeshLibrary::new(&urdf, &[], None);
+    let library = MeshLibrary::new(&urdf, PackageFinder::default());
     let mut scene = Scene::new();
     let warnings = add_visuals(
         &mut scene,

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use axiscal::robot::{RobotModel, XacroInputs, load_model, load_urdf, parse_urdf};
+use axiscal::robot::{PackageFinder, RobotModel, XacroInputs, load_model, load_urdf, parse_urdf};
 
 fn root(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
@@ -75,7 +75,7 @@ fn the_published_pr2_template_expands_to_its_published_expansion() {
     // $(find xacro) through the package folder given ...
     let given = XacroInputs {
         args: Vec::new(),
-        packages: vec![("xacro".to_string(), root("tests/data/xacro"))],
+        packages: PackageFinder::new(&[("xacro".to_string(), root("tests/data/xacro"))]),
     };
     let expanded = load_model(&root(PR2), &given).expect("expands");
     // The golden file is xacro 1.11.4's output, which wrote Python 2's str() of each float:
@@ -134,7 +134,7 @@ fn args_conditionals_macros_and_find_expand() {
         r#"<robot xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="extra"/><joint name="extra_joint" type="fixed"><parent link="base"/><child link="extra"/></joint></robot>"#,
     )
     .expect("write");
-    let packages = vec![("extras".to_string(), extras.clone())];
+    let packages = PackageFinder::new(&[("extras".to_string(), extras.clone())]);
     let defaults = load_model(
         &path,
         &XacroInputs {
@@ -180,4 +180,111 @@ fn args_conditionals_macros_and_find_expand() {
         text.contains("xacro ") && text.contains("> robot.urdf"),
         "{text}"
     );
+}
+
+/// Every command that reads a model takes --xacro-arg and --package-path, and finds
+/// `$(find)` packages on AMENT_PREFIX_PATH as meshes are found.
+#[test]
+fn plan_and_simulate_expand_a_template_with_args_and_packages() {
+    use std::process::Command;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let template = dir.path().join("arm.urdf.xacro");
+    std::fs::write(&template, TEMPLATE).expect("write");
+    let prefix = dir.path().join("install");
+    let extras = prefix.join("share/extras");
+    std::fs::create_dir_all(&extras).expect("dir");
+    std::fs::write(
+        extras.join("extra.xacro"),
+        r#"<robot xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="extra"/><joint name="extra_joint" type="fixed"><parent link="base"/><child link="extra"/></joint></robot>"#,
+    )
+    .expect("write");
+    let markers = dir.path().join("markers.json");
+    std::fs::write(
+        &markers,
+        r#"{"name": "tool", "frame": "l2", "markers": [
+            {"name": "A", "position_mm": [100, 0, 50]}, {"name": "B", "position_mm": [-100, 0, 50]},
+            {"name": "C", "position_mm": [0, 80, 50]}, {"name": "D", "position_mm": [0, -60, 120]}]}"#,
+    )
+    .expect("write");
+    let run = |command: &str, extra: &[&str], ament: Option<&Path>| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_axiscal"));
+        c.args([command, "--model", template.to_str().expect("utf-8")])
+            .args(extra)
+            .env_remove("ROS_PACKAGE_PATH")
+            .env_remove("AMENT_PREFIX_PATH");
+        if let Some(prefix) = ament {
+            c.env("AMENT_PREFIX_PATH", prefix);
+        }
+        c.output().expect("runs")
+    };
+    let plan_args = [
+        "--markers",
+        markers.to_str().expect("utf-8"),
+        "--joints",
+        "1,2",
+        "--home-deg",
+        "0,0",
+    ];
+    // $(find extras) is nowhere without a package path ...
+    let out = run("plan", &plan_args, None);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("package 'extras' not found"), "{stderr}");
+    // ... is found on AMENT_PREFIX_PATH, or where --package-path says.
+    let by_ament = run("plan", &plan_args, Some(&prefix));
+    assert!(
+        by_ament.status.success(),
+        "{}",
+        String::from_utf8_lossy(&by_ament.stderr)
+    );
+    let given = format!("extras={}", extras.display());
+    let mut with_arg = plan_args.to_vec();
+    with_arg.extend(["--package-path", &given, "--xacro-arg", "upper:=0.9"]);
+    let longer = run("plan", &with_arg, None);
+    assert!(
+        longer.status.success(),
+        "{}",
+        String::from_utf8_lossy(&longer.stderr)
+    );
+    // The arg took effect: a longer upper arm moves the markers along joint 1's axis, away
+    // from the point the bound is given at (the axis' point nearest the origin).
+    let point_std = |out: &std::process::Output| -> f64 {
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        let line = stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with("joint      1"))
+            .unwrap_or_else(|| panic!("no joint 1 row: {stdout}"))
+            .to_owned();
+        line.split('|')
+            .nth(1)
+            .and_then(|cell| cell.split_whitespace().nth(1))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no point std in '{line}'"))
+    };
+    assert!(
+        point_std(&longer) > 1.5 * point_std(&by_ament),
+        "{} vs {}",
+        point_std(&longer),
+        point_std(&by_ament)
+    );
+    // simulate takes the same.
+    let csv = dir.path().join("m.csv");
+    let mut simulate_args = vec![
+        "--markers",
+        markers.to_str().expect("utf-8"),
+        "--joints",
+        "1,2",
+        "--home-deg",
+        "0,0",
+        "-o",
+        csv.to_str().expect("utf-8"),
+    ];
+    simulate_args.extend(["--package-path", &given, "--xacro-arg", "upper:=0.9"]);
+    let simulated = run("simulate", &simulate_args, None);
+    assert!(
+        simulated.status.success(),
+        "{}",
+        String::from_utf8_lossy(&simulated.stderr)
+    );
+    assert!(csv.is_file());
 }

@@ -15,10 +15,10 @@ use crate::solver::{AxisEstimate, JointProblem, SolveError, SolveOptions};
 /// use axiscal::calibration::report::Report;
 /// use axiscal::calibration::{CalibrationOptions, Method, calibrate};
 /// use axiscal::io::measurements::read_measurements;
-/// use axiscal::robot::load_urdf_or_bundled;
+/// use axiscal::robot::{XacroInputs, load_model_or_bundled};
 ///
 /// let data = read_measurements(Path::new("tests/data/aid810_wrist.csv")).unwrap();
-/// let model = load_urdf_or_bundled(None).unwrap();
+/// let model = load_model_or_bundled(None, &XacroInputs::default()).unwrap();
 /// let report = calibrate(&data, Method::Ml, Some(&model), &CalibrationOptions::default()).unwrap();
 /// let json = serde_json::to_string(&report).unwrap();
 /// // The contract's names, as other tools read them.

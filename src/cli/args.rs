@@ -4,6 +4,7 @@
 use axiscal::Choice;
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::Protocol;
+use axiscal::robot::{PackageFinder, XacroInputs};
 use clap::Args;
 use clap::builder::{PossibleValue, TypedValueParser};
 
@@ -141,6 +142,29 @@ pub fn xacro_arg(text: &str) -> Result<(String, String), String> {
     match text.split_once(":=") {
         Some((name, value)) if !name.is_empty() => Ok((name.to_string(), value.to_string())),
         _ => Err(format!("it takes name:=value, not '{text}'")),
+    }
+}
+
+/// How a xacro --model expands, and where ROS packages are: every command that reads a model
+/// takes these.
+#[derive(Args)]
+pub struct XacroArgs {
+    /// An arg of a xacro --model, as xacro takes it (repeat for more).
+    #[arg(long, value_name = "NAME:=VALUE", value_parser = xacro_arg)]
+    pub xacro_arg: Vec<(String, String)>,
+    /// Where ROS package NAME is (repeat for more): a xacro --model's $(find NAME) and the
+    /// model's package://NAME/... meshes. ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are searched
+    /// after these, then the folders around the model.
+    #[arg(long, value_name = "NAME=DIR", value_parser = package)]
+    pub package_path: Vec<(String, std::path::PathBuf)>,
+}
+
+impl XacroArgs {
+    pub fn inputs(&self) -> XacroInputs {
+        XacroInputs {
+            args: self.xacro_arg.clone(),
+            packages: PackageFinder::from_env(&self.package_path),
+        }
     }
 }
 

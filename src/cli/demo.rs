@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use axiscal::experiment::demo::{FILES, MANIFEST};
 use axiscal::io::output::OwnedFolder;
-use axiscal::robot::load_urdf_or_bundled;
+use axiscal::robot::{XacroInputs, load_model_or_bundled};
 use clap::Args;
 
 /// The figures' files, where the renderer is built in.
@@ -30,7 +30,7 @@ pub struct DemoArgs {
 }
 
 pub fn run(args: DemoArgs) -> Result<ExitCode> {
-    let model = load_urdf_or_bundled(None)?;
+    let model = load_model_or_bundled(None, &XacroInputs::default())?;
     let names: Vec<String> = FILES.iter().chain(FIGURES).map(|n| n.to_string()).collect();
     let mut out = OwnedFolder::open(&args.out, MANIFEST, &names, args.force)?;
     let demo = axiscal::experiment::demo::run(&model, &args.out, args.seed)?;

@@ -1,19 +1,23 @@
 //! `axiscal import`: a recording (C3D, TRC, Motive or Vicon CSV) in; out, every frame as CSV,
-//! or the take's still poses as a measurement file. `solve` takes a recording through
-//! [`TakeArgs`] too.
+//! or the take's still poses as a measurement file. A laser tracker's point list comes in as
+//! a measurement file too, each point placed by its name. `solve` takes both through
+//! [`TakeArgs`].
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use axiscal::experiment::take::{
-    GroupOptions, StillOptions, TakeMeasurements, TakeProtocol, measurements_csv, summary,
+    GroupOptions, StillOptions, TakeMeasurements, TakeProtocol, point_list_measurements, summary,
     take_measurements,
 };
+use axiscal::io::measurements::{Measurements, measurements_csv};
 use axiscal::io::output::{refuse_overwrite, write_atomic};
-use axiscal::io::recordings::detect::UnknownFormat;
+use axiscal::io::recordings::detect::{DETECT_BYTES, UnknownFormat, detect};
+use axiscal::io::recordings::point_list::{Naming, NamingRule, PatternError};
 use axiscal::io::recordings::{
-    Format, Limits, Recording, frames_csv, read_joint_log, read_recording,
+    Format, LengthUnit, Limits, Recording, frames_csv, read_joint_log, read_name_table,
+    read_point_list_file, read_recording,
 };
 use clap::Args;
 
@@ -22,10 +26,21 @@ use super::args::positive;
 /// How a take becomes measurements: shared by `import` and `solve`.
 #[derive(Args)]
 pub struct TakeArgs {
-    /// Read the recording in this format instead of the one its content shows: c3d, trc,
-    /// motive or vicon.
+    /// Read the file in this format instead of the one its content shows: c3d, trc, motive,
+    /// vicon or point-list.
     #[arg(long, value_name = "NAME", value_parser = format)]
     pub format: Option<Format>,
+    /// How a point list's names place each point at its joint, pose and marker: a rule with
+    /// {joint}, {pose} and {marker} [default: J{joint}_P{pose}_{marker}].
+    #[arg(long, value_name = "RULE", value_parser = naming_rule, conflicts_with = "name_table")]
+    naming: Option<NamingRule>,
+    /// A table that places each point of a point list by its name: name,joint,pose,marker.
+    #[arg(long, value_name = "TABLE.csv")]
+    name_table: Option<PathBuf>,
+    /// The unit of a point list's coordinates (mm, cm, m, in): lists rarely say [default: mm].
+    /// Recordings state their own.
+    #[arg(long, value_name = "UNIT", value_parser = unit)]
+    units: Option<LengthUnit>,
     /// What the take holds: joints=3,4,5,6 (the joints in the order they were turned),
     /// steps=6 and step-deg=10 (the commanded angles of each sweep), home-deg=0,0,0,0,30,0.
     #[arg(long, value_name = "joints=J,...[,steps=N,step-deg=D,home-deg=D,...]", value_parser = protocol,
@@ -51,7 +66,8 @@ pub struct TakeArgs {
 
 #[derive(Args)]
 pub struct ImportArgs {
-    /// The recording: C3D, TRC, OptiTrack Motive CSV or Vicon Nexus CSV, told from its content.
+    /// The recording (C3D, TRC, OptiTrack Motive CSV or Vicon Nexus CSV) or a laser tracker's
+    /// point list, told from its content.
     recording: PathBuf,
     /// Write every frame as read: frame,time_s,marker,x,y,z (mm), a missing point with empty
     /// x,y,z. Without it, the take's still poses as a measurement CSV.
@@ -71,6 +87,150 @@ fn format(text: &str) -> Result<Format, String> {
     text.parse()
         .map_err(|error: UnknownFormat| error.to_string())
 }
+
+fn naming_rule(text: &str) -> Result<NamingRule, String> {
+    text.parse()
+        .map_err(|error: PatternError| error.to_string())
+}
+
+fn unit(text: &str) -> Result<LengthUnit, String> {
+    text.parse()
+        .map_err(|error: axiscal::io::recordings::UnknownUnit| error.to_string())
+}
+
+/// The format of the file at `path` as its content shows (its first [`DETECT_BYTES`]), or
+/// `None` where it cannot be read (the reader then says why).
+pub fn content_format(path: &Path) -> Option<Format> {
+    use std::io::Read;
+    let mut head = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|file| file.take(DETECT_BYTES as u64).read_to_end(&mut head))
+        .ok()?;
+    Some(detect(&head))
+}
+
+/// What a file given to `import` or `solve` is read as.
+pub enum Input {
+    Recording,
+    PointList,
+    Measurements,
+}
+
+impl TakeArgs {
+    /// What the file at `path` is: as --format says, else as its content shows. Text that
+    /// matches no format is a point list where a naming or unit is given; otherwise it is
+    /// read as `unknown` (`import` takes it for a point list, `solve` for a broken measurement
+    /// file), a file that cannot be read as `unreadable`; their readers say what is wrong.
+    pub fn input(&self, path: &Path, unknown: Input, unreadable: Input) -> Input {
+        let wants_list = self.naming.is_some() || self.name_table.is_some() || self.units.is_some();
+        match self.format.or_else(|| content_format(path)) {
+            Some(Format::Measurements) => Input::Measurements,
+            Some(Format::PointList) if wants_list || self.format.is_some() => Input::PointList,
+            Some(Format::PointList) => unknown,
+            Some(_) => Input::Recording,
+            None => unreadable,
+        }
+    }
+
+    /// Refuses the options that do not apply to `input`: those of point lists for a
+    /// recording, a joint log for a point list, and every take option for a measurement file.
+    pub fn check_for(&self, input: &Input) -> Result<()> {
+        let list_options =
+            self.naming.is_some() || self.name_table.is_some() || self.units.is_some();
+        match input {
+            Input::PointList => {
+                if self.joint_log.is_some() {
+                    bail!(
+                        "--joint-log is for recordings: a point list's names give each pose (and --protocol step-deg=D its angles)"
+                    );
+                }
+            }
+            Input::Recording => {
+                let protocol = self.protocol.as_ref();
+                if protocol.is_some_and(|p| p.step_deg.is_some() && p.joints.is_none())
+                    && self.joint_log.is_none()
+                {
+                    bail!(
+                        "--protocol step-deg needs joints=... for a recording: which joint each sweep turns"
+                    );
+                }
+                if list_options {
+                    bail!(
+                        "--naming, --name-table and --units are for point lists; this file is read as a recording (--format point-list reads it as a list)"
+                    );
+                }
+            }
+            Input::Measurements => {
+                if list_options || self.protocol.is_some() || self.joint_log.is_some() {
+                    bail!(
+                        "--protocol, --joint-log, --naming, --name-table and --units are for recordings and point lists; a measurement file gives its poses and angles itself (its angle_deg column)"
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reads the point list at `path` and places its points as `take` says; the points the
+/// naming left out are listed as a warning.
+pub fn read_points(path: &Path, take: &TakeArgs) -> Result<Measurements> {
+    take.check_for(&Input::PointList)?;
+    let limits = Limits::default();
+    let naming = match &take.name_table {
+        Some(table) => Naming::Table(read_name_table(table, &limits)?),
+        None => Naming::Rule(match &take.naming {
+            Some(rule) => rule.clone(),
+            None => DEFAULT_NAMING.parse()?,
+        }),
+    };
+    let unit = take.units.unwrap_or_default();
+    let list = read_point_list_file(path, &naming, unit, &limits)?;
+    let protocol = take.protocol.clone().unwrap_or_default();
+    let measurements = point_list_measurements(&list, &protocol, path).with_context(|| {
+        format!(
+            "{}: the point list does not fit (--naming or --name-table place the points; --protocol steps=N checks the sweeps)",
+            path.display()
+        )
+    })?;
+    let poses: usize = measurements.joints.iter().map(|j| j.poses.len()).sum();
+    let joints: Vec<String> = measurements
+        .joints
+        .iter()
+        .map(|j| format!("{} ({} poses)", j.joint, j.poses.len()))
+        .collect();
+    println!(
+        "{}: laser-tracker point list in {unit}, {} points placed: {poses} poses of {} markers, joints {}",
+        path.display(),
+        list.rows.len(),
+        measurements.marker_names.len(),
+        joints.join(", ")
+    );
+    if !list.unplaced.is_empty() {
+        const SHOWN: usize = 5;
+        let names: Vec<String> = list
+            .unplaced
+            .iter()
+            .take(SHOWN)
+            .map(|p| format!("'{}' (line {})", p.name, p.line))
+            .collect();
+        let more = list.unplaced.len().saturating_sub(SHOWN);
+        eprintln!(
+            "warning: {} point(s) the naming does not place were left out: {}{}",
+            list.unplaced.len(),
+            names.join(", "),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        );
+    }
+    Ok(measurements)
+}
+
+/// The naming rule of a point list where none is given.
+const DEFAULT_NAMING: &str = "J{joint}_P{pose}_{marker}";
 
 /// `joints=3,4,5,6,steps=6,step-deg=10,home-deg=0,0,0,0,30,0`: a field without `=` adds to
 /// the list of the key before it.
@@ -131,14 +291,12 @@ fn protocol(text: &str) -> Result<TakeProtocol, String> {
             }
         }
     }
-    if protocol.step_deg.is_some() && protocol.joints.is_none() {
-        return Err("step-deg needs joints=...: which joint each sweep turns".into());
-    }
     Ok(protocol)
 }
 
 /// Reads the recording at `path` as `take` says.
 pub fn read(path: &Path, take: &TakeArgs) -> Result<Recording> {
+    take.check_for(&Input::Recording)?;
     let (_, recording) = read_recording(path, take.format, &Limits::default())?;
     println!(
         "{}: {}, {} frames of {} markers at {} Hz",
@@ -179,6 +337,34 @@ pub fn measure(path: &Path, recording: &Recording, take: &TakeArgs) -> Result<Ta
 
 pub fn run(args: ImportArgs) -> Result<ExitCode> {
     refuse_overwrite([args.output.as_path()], args.force)?;
+    let input = args
+        .take
+        .input(&args.recording, Input::PointList, Input::Recording);
+    match input {
+        Input::Measurements => bail!(
+            "{} is already an axiscal measurement file (joint, pose, marker, x, y, z): solve it as it is",
+            args.recording.display()
+        ),
+        Input::PointList => {
+            if args.frames {
+                bail!("--frames writes a recording's frames: a point list has none");
+            }
+            let measurements = read_points(&args.recording, &args.take)?;
+            let comment = format!(
+                "Imported by axiscal {} from the point list {}.",
+                env!("CARGO_PKG_VERSION"),
+                args.recording.display()
+            );
+            write_atomic(
+                &args.output,
+                measurements_csv(&measurements, &comment).as_bytes(),
+                args.force,
+            )?;
+            println!("wrote {}", args.output.display());
+            return Ok(ExitCode::SUCCESS);
+        }
+        Input::Recording => {}
+    }
     let recording = read(&args.recording, &args.take)?;
     if args.frames {
         if args.take.protocol.is_some() || args.take.joint_log.is_some() {
@@ -195,7 +381,7 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
         );
         write_atomic(
             &args.output,
-            measurements_csv(&measured, &comment).as_bytes(),
+            measurements_csv(&measured.measurements, &comment).as_bytes(),
             args.force,
         )?;
     }
@@ -215,7 +401,8 @@ mod tests {
         assert_eq!(p.home_deg, [0.0, 0.0, 0.0, 0.0, 30.0, 0.0]);
         assert!(protocol("3,4").is_err());
         assert!(protocol("joints=3,steps=2,3").is_err());
-        assert!(protocol("step-deg=10").is_err());
+        // A point list's names give the joints; a recording's refusal is in tests/import.rs.
+        assert_eq!(protocol("step-deg=10").unwrap().step_deg, Some(10.0));
         assert!(protocol("joints=0").is_err());
         assert!(protocol("speed=1").is_err());
     }

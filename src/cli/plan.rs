@@ -8,16 +8,18 @@ use axiscal::experiment::paper;
 use axiscal::experiment::plan::{Experiment, plan, render_plans};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
-use axiscal::robot::load_urdf_or_bundled;
+use axiscal::robot::load_model_or_bundled;
 use clap::Args;
 
-use super::args::{ProtocolArgs, at_least_one, positive};
+use super::args::{ProtocolArgs, XacroArgs, at_least_one, positive};
 
 #[derive(Args)]
 pub struct PlanArgs {
-    /// Robot model (URDF); the bundled Motoman AID 810 by default.
+    /// Robot model (URDF, or a xacro template); the bundled Motoman AID 810 by default.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
+    #[command(flatten)]
+    xacro: XacroArgs,
     /// Marker sets to compare: bundled names (t-bracket, flat-plate, cube) or marker-set files.
     #[arg(
         long,
@@ -44,7 +46,7 @@ pub struct PlanArgs {
 pub fn run(args: PlanArgs) -> Result<ExitCode> {
     refuse_overwrite(args.output.as_deref(), args.force)?;
     let protocol = args.protocol.protocol();
-    let model = load_urdf_or_bundled(args.model.as_deref())?;
+    let model = load_model_or_bundled(args.model.as_deref(), &args.xacro.inputs())?;
     let experiment = Experiment {
         joints: protocol.joints,
         home_deg: protocol.home_deg,

@@ -11,7 +11,7 @@ use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::render::Renderer;
 use clap::Args;
 
-use super::args::{choice, exaggeration, field_of_view, finite, package, triple_f32};
+use super::args::{XacroArgs, choice, exaggeration, field_of_view, finite, triple_f32};
 use super::print_warning;
 
 /// What a figure shows and from where: shared by `render` and `view`.
@@ -20,16 +20,14 @@ pub struct SceneArgs {
     /// A report from `solve --model`, or a folder `axiscal demo` wrote (without one, the robot
     /// alone).
     pub report: Option<PathBuf>,
-    /// Robot model (URDF); the bundled Motoman AID 810 by default.
+    /// Robot model (URDF, or a xacro template); the bundled Motoman AID 810 by default.
     #[arg(long, value_name = "FILE.urdf")]
     pub model: Option<PathBuf>,
+    #[command(flatten)]
+    pub xacro: XacroArgs,
     /// The measurements to draw; by default the file the report names.
     #[arg(long, value_name = "MEASUREMENTS.csv")]
     pub measurements: Option<PathBuf>,
-    /// Where a ROS package of the model's meshes is (package://NAME/...); repeatable. The
-    /// folders of ROS_PACKAGE_PATH are searched after these.
-    #[arg(long, value_name = "NAME=DIR", value_parser = package)]
-    pub package_path: Vec<(String, PathBuf)>,
     /// Layers to draw.
     #[arg(
         long,
@@ -73,7 +71,7 @@ impl SceneArgs {
             report: self.report.clone(),
             model: self.model.clone(),
             measurements: self.measurements.clone(),
-            packages: self.package_path.clone(),
+            xacro: self.xacro.inputs(),
         }
     }
 

@@ -13,12 +13,13 @@ use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joi
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::io::recordings::{c3d_bytes, trc_text};
-use axiscal::robot::{Chain, aid810, load_urdf};
+use axiscal::robot::{Chain, aid810, load_model};
 use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use super::args::{
-    ProtocolArgs, at_least_one, finite, gain_error, non_negative, positive, probability, triple,
+    ProtocolArgs, XacroArgs, at_least_one, finite, gain_error, non_negative, positive, probability,
+    triple,
 };
 
 fn correlation(text: &str) -> Result<f64, String> {
@@ -96,9 +97,12 @@ pub struct SimulateArgs {
     /// The robot, as DH parameters.
     #[arg(long, value_enum, default_value = "table2")]
     robot: SimulatedRobot,
-    /// Simulate this URDF robot exactly instead (the markers go on their set's frame link).
+    /// Simulate this URDF robot (or xacro template) exactly instead (the markers go on their
+    /// set's frame link).
     #[arg(long, value_name = "FILE.urdf", conflicts_with = "robot")]
     model: Option<PathBuf>,
+    #[command(flatten)]
+    xacro: XacroArgs,
     /// Seed of the random DH errors of --robot random.
     #[arg(long, default_value_t = 1)]
     dh_seed: u64,
@@ -171,7 +175,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     let protocol = args.protocol.protocol();
     let (robot, truth_dh) = match &args.model {
         Some(path) => {
-            let model = load_urdf(path)?;
+            let model = load_model(path, &args.xacro.inputs())?;
             let dh = model_truth(&model, &protocol.home_deg);
             let described = model.source.display().to_string();
             (

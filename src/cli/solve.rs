@@ -11,35 +11,19 @@ use axiscal::calibration::{
 use axiscal::io::measurements::read_measurements;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::io::recordings::Format;
-use axiscal::io::recordings::detect::{DETECT_BYTES, detect};
 use axiscal::robot::dh::DhOptions;
-use axiscal::robot::{XacroInputs, YamlStyle, load_model, load_urdf};
+use axiscal::robot::{YamlStyle, load_model, load_urdf};
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
 
-use super::args::{choice, finite, non_negative, package, positive, xacro_arg};
-use super::import::{self, TakeArgs};
-
-/// Whether `path` holds a recording (C3D, TRC, Motive, Vicon) rather than a measurement CSV;
-/// anything else, a file that cannot be read included, goes to the measurement reader, which
-/// says what is wrong with it.
-fn is_recording(path: &std::path::Path) -> bool {
-    use std::io::Read;
-    let mut head = Vec::new();
-    let read = std::fs::File::open(path)
-        .and_then(|file| file.take(DETECT_BYTES as u64).read_to_end(&mut head));
-    read.is_ok()
-        && matches!(
-            detect(&head),
-            Format::C3d | Format::Trc | Format::Motive | Format::Vicon
-        )
-}
+use super::args::{XacroArgs, choice, finite, non_negative, positive};
+use super::import::{self, Input, TakeArgs};
 
 #[derive(Args)]
 pub struct SolveArgs {
     /// Measurement CSV: columns joint,pose,marker,x,y,z (mm), optional sample,angle_deg,
-    /// effective_samples; or a recording (C3D, TRC, Motive, Vicon CSV), imported in memory as
-    /// `import` would (see --protocol).
+    /// effective_samples; or a recording (C3D, TRC, Motive, Vicon CSV) or a point list
+    /// (--naming, --name-table or --format point-list), imported in memory as `import` would.
     measurements: PathBuf,
     #[command(flatten)]
     take: TakeArgs,
@@ -57,13 +41,8 @@ pub struct SolveArgs {
     /// process): print its DH table beside the calibrated one, with differences.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
-    /// An arg of a xacro --model, as xacro takes it (repeat for more).
-    #[arg(long, value_name = "NAME:=VALUE", value_parser = xacro_arg)]
-    xacro_arg: Vec<(String, String)>,
-    /// Where a package of a xacro --model's $(find NAME) is (repeat for more); otherwise a
-    /// folder of that name holding the template or beside one that does.
-    #[arg(long, value_name = "NAME=DIR", value_parser = package)]
-    package_path: Vec<(String, PathBuf)>,
+    #[command(flatten)]
+    xacro: XacroArgs,
     /// Home configuration (deg, comma-separated, joint 1 first) at which the axes were measured;
     /// by default each joint's angle_deg in its pose 0, others 0.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
@@ -129,16 +108,30 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
     if args.export_yaml.is_some() && args.model.is_none() {
         bail!("--export-yaml needs the nominal model: pass --model FILE.urdf");
     }
-    let measurements = if args.take.format.is_some() || is_recording(&args.measurements) {
-        let recording = import::read(&args.measurements, &args.take)?;
-        import::measure(&args.measurements, &recording, &args.take)?.measurements
-    } else {
-        read_measurements(&args.measurements)?
+    let measurements = match args.take.input(
+        &args.measurements,
+        Input::Measurements,
+        Input::Measurements,
+    ) {
+        Input::Recording => {
+            let recording = import::read(&args.measurements, &args.take)?;
+            import::measure(&args.measurements, &recording, &args.take)?.measurements
+        }
+        Input::PointList => import::read_points(&args.measurements, &args.take)?,
+        Input::Measurements => {
+            args.take.check_for(&Input::Measurements)?;
+            read_measurements(&args.measurements).map_err(|error| {
+            let error = anyhow::Error::from(error);
+            match import::content_format(&args.measurements) {
+                Some(Format::PointList) => error.context(
+                    "neither a measurement file nor a recording (a laser tracker's point list is read with --naming RULE, --name-table FILE or --format point-list)",
+                ),
+                _ => error,
+            }
+            })?
+        }
     };
-    let xacro = XacroInputs {
-        args: args.xacro_arg.clone(),
-        packages: args.package_path.clone(),
-    };
+    let xacro = args.xacro.inputs();
     let model = args
         .model
         .as_deref()

@@ -94,7 +94,10 @@ fn render_command(paths: &axiscal::figure::sources::SourcePaths, shown: &Shown) 
     if let Some(m) = &paths.measurements {
         args.extend(["--measurements".into(), path_arg(m)]);
     }
-    for (name, dir) in &paths.packages {
+    for (name, value) in &paths.xacro.args {
+        args.extend(["--xacro-arg".into(), format!("{name}:={value}")]);
+    }
+    for (name, dir) in paths.xacro.packages.explicit() {
         args.extend(["--package-path".into(), format!("{name}={}", dir.display())]);
     }
     let layers: Vec<&str> = shown.layers.iter().map(|l| l.name()).collect();

@@ -31,7 +31,7 @@ pub const FILES: [&str; 5] = [
 ];
 
 /// The paper's Table 2 (calibrated), as printed: joint, then a, b, alpha; `None` for its
-/// asterisks.
+/// asterisks. It gives no theta.
 pub const PAPER_TABLE_2: [(u32, [Option<f64>; 3]); 3] = [
     (3, [None, None, Some(89.6)]),
     (4, [Some(5.9), Some(962.1), Some(93.7)]),
@@ -128,10 +128,11 @@ fn comparison(reports: &[(Method, Report)], truth: &[DhRow]) -> String {
         out,
         "\nThe paper's tables beside axiscal (estimate +- 1 sigma as reported [error against the simulated truth])"
     );
-    let parameters: [(&str, Parameter, usize); 3] = [
+    let parameters: [(&str, Parameter, usize); 4] = [
         ("a mm", |r| (r.a_mm, r.a_std_mm), 0),
         ("b mm", |r| (r.b_mm, r.b_std_mm), 1),
         ("alpha deg", |r| (r.alpha_deg, r.alpha_std_deg), 2),
+        ("theta deg", |r| (r.theta_deg, r.theta_std_deg), 3),
     ];
     for (joint, table2) in PAPER_TABLE_2 {
         let _ = writeln!(out, "  joint {joint}");
@@ -141,11 +142,12 @@ fn comparison(reports: &[(Method, Report)], truth: &[DhRow]) -> String {
                 .find(|r| r.joint == joint)
                 .and_then(|r| get(r).0);
             let truth_row = truth.iter().find(|r| r.joint == joint);
-            let truth_value = truth_row.and_then(|r| [r.a_mm, r.b_mm, r.alpha_deg][*index]);
+            let truth_value =
+                truth_row.and_then(|r| [r.a_mm, r.b_mm, r.alpha_deg, r.theta_deg][*index]);
             let mut line = format!(
                 "    {name:>9}: Table 1 {:>7}  Table 2 {:>7}  truth {:>8}",
                 cell(nominal_value, 1),
-                cell(table2[*index], 1),
+                cell(table2.get(*index).copied().flatten(), 1),
                 cell(truth_value, 2)
             );
             for (method, report) in reports {
@@ -153,7 +155,7 @@ fn comparison(reports: &[(Method, Report)], truth: &[DhRow]) -> String {
                 let (value, std) = row.map(get).unwrap_or((None, None));
                 let error = value
                     .zip(truth_value)
-                    .map(|(v, t)| if *index == 2 { wrap_deg(v - t) } else { v - t });
+                    .map(|(v, t)| if *index >= 2 { wrap_deg(v - t) } else { v - t });
                 let estimate = match (value, std, error) {
                     (Some(v), Some(s), Some(e)) => format!("{v:>8.2} +-{s:<5.2} [{e:>+6.2}]"),
                     (Some(v), _, _) => format!("{v:>8.2}"),

@@ -41,6 +41,8 @@ pub struct DhBound {
     pub b_std_mm: Option<f64>,
     pub alpha_std_deg: Option<f64>,
     pub beta_std_deg: Option<f64>,
+    /// The joint's zero offset, where its two neighbours define it.
+    pub theta_std_deg: Option<f64>,
 }
 
 /// The bounds for one marker set.
@@ -138,6 +140,7 @@ pub fn plan(
             b_std_mm: std.b_mm,
             alpha_std_deg: std.alpha_deg,
             beta_std_deg: std.beta_deg,
+            theta_std_deg: std.theta_deg,
         })
         .collect();
     Ok(Plan {
@@ -180,7 +183,7 @@ pub fn render_plans(plans: &[Plan], experiment: &Experiment) -> String {
     }
     let _ = writeln!(
         out,
-        "\nDH parameters: a mm, b mm, alpha deg (* = not determined)"
+        "\nDH parameters: a mm, b mm, alpha deg, theta deg (the joint's zero; * = not determined)"
     );
     for (i, row) in plans[0].dh.iter().enumerate() {
         let cells: String = plans
@@ -188,10 +191,11 @@ pub fn render_plans(plans: &[Plan], experiment: &Experiment) -> String {
             .map(|p| {
                 let r = &p.dh[i];
                 format!(
-                    " | {:>6} {:>7} {:>7}",
+                    " | {:>6} {:>7} {:>7} {:>7}",
                     cell(r.a_std_mm, 3),
                     cell(r.b_std_mm, 3),
-                    cell(r.alpha_std_deg, 3)
+                    cell(r.alpha_std_deg, 3),
+                    cell(r.theta_std_deg, 3)
                 )
             })
             .collect();

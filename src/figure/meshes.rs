@@ -2,10 +2,9 @@
 //! `file://` and relative names point, and the meshes themselves, loaded once each.
 //!
 //! urdf-rs's own `package://` expansion needs ROS and panics without it, so names are
-//! resolved here: the packages named explicitly first, then the folders of ROS 1's
-//! `ROS_PACKAGE_PATH`, then ROS 2's `AMENT_PREFIX_PATH` (a package lives in
-//! `PREFIX/share/NAME`), then a package folder beside the URDF. `package:///NAME/...` (three
-//! slashes, which ROS tools accept and TALOS's published URDFs use) means `package://NAME/...`.
+//! resolved here, by a [`PackageFinder`] (given packages, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH,
+//! then folders around the URDF). `package:///NAME/...` (three slashes, which ROS tools
+//! accept and TALOS's published URDFs use) means `package://NAME/...`.
 //!
 //! Files are loaded part by part (mesh-loader's own merge is not used: we merge here, and so
 //! see the parts a file drops).
@@ -16,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::scene::TriangleMesh;
+use crate::robot::PackageFinder;
 
 /// Why a mesh of a URDF visual could not be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -54,45 +54,18 @@ pub struct LoadedMesh {
 /// Finds and loads the mesh files of one URDF.
 pub struct MeshLibrary {
     urdf_folder: PathBuf,
-    packages: Vec<(String, PathBuf)>,
-    package_roots: Vec<PathBuf>,
-    /// ROS 2 install prefixes: package NAME is PREFIX/share/NAME.
-    ament_prefixes: Vec<PathBuf>,
+    packages: PackageFinder,
     loaded: RefCell<HashMap<PathBuf, Result<LoadedMesh, MeshError>>>,
 }
 
-/// The non-empty folders of a colon-separated path variable.
-fn folders(value: Option<&str>) -> Vec<PathBuf> {
-    value
-        .unwrap_or("")
-        .split(':')
-        .filter(|s| !s.is_empty())
-        .map(PathBuf::from)
-        .collect()
-}
-
 impl MeshLibrary {
-    /// For the URDF at `urdf`, with explicit `packages` (NAME, DIR) and `ros_package_path` (the
-    /// value of ROS_PACKAGE_PATH, colon-separated folders that hold packages or are one).
-    pub fn new(
-        urdf: &Path,
-        packages: &[(String, PathBuf)],
-        ros_package_path: Option<&str>,
-    ) -> Self {
+    /// For the URDF at `urdf`, its packages found by `packages`.
+    pub fn new(urdf: &Path, packages: PackageFinder) -> Self {
         MeshLibrary {
             urdf_folder: urdf.parent().map(Path::to_path_buf).unwrap_or_default(),
-            packages: packages.to_vec(),
-            package_roots: folders(ros_package_path),
-            ament_prefixes: Vec::new(),
+            packages,
             loaded: RefCell::new(HashMap::new()),
         }
-    }
-
-    /// Also searches ROS 2's `ament_prefix_path` (the value of AMENT_PREFIX_PATH,
-    /// colon-separated install prefixes), after the ROS_PACKAGE_PATH folders.
-    pub fn with_ament_prefix_path(mut self, ament_prefix_path: Option<&str>) -> Self {
-        self.ament_prefixes = folders(ament_prefix_path);
-        self
     }
 
     /// The file a URDF mesh name points at.
@@ -100,33 +73,8 @@ impl MeshLibrary {
         if let Some(rest) = filename.strip_prefix("package://") {
             let rest = rest.strip_prefix('/').unwrap_or(rest);
             let (package, inside) = rest.split_once('/').unwrap_or((rest, ""));
-            if let Some((_, dir)) = self.packages.iter().find(|(name, _)| name == package) {
+            if let Some(dir) = self.packages.locate(package, &self.urdf_folder) {
                 return Ok(dir.join(inside));
-            }
-            for root in &self.package_roots {
-                for candidate in [root.join(package), root.clone()] {
-                    let named = candidate.file_name().is_some_and(|n| n == package);
-                    if named && candidate.is_dir() {
-                        return Ok(candidate.join(inside));
-                    }
-                }
-            }
-            for prefix in &self.ament_prefixes {
-                let candidate = prefix.join("share").join(package);
-                if candidate.is_dir() {
-                    return Ok(candidate.join(inside));
-                }
-            }
-            // Without ROS, descriptions are often shipped as a folder: the package may sit beside
-            // the URDF, or be the folder above a PACKAGE/urdf/robot.urdf layout.
-            let beside = self.urdf_folder.join(package);
-            if beside.is_dir() {
-                return Ok(beside.join(inside));
-            }
-            if let Some(above) = self.urdf_folder.parent()
-                && above.file_name().is_some_and(|n| n == package)
-            {
-                return Ok(above.join(inside));
             }
             return Err(MeshError::UnknownPackage {
                 package: package.to_string(),

@@ -10,7 +10,7 @@ use super::scene::Scene;
 use super::{FigureError, FigureInputs, Warning, bundled_cube};
 use crate::calibration::report::Report;
 use crate::io::measurements::{Measurements, read_measurements};
-use crate::robot::{RobotModel, load_urdf_or_bundled};
+use crate::robot::{RobotModel, XacroInputs, load_model_or_bundled};
 
 /// Where a figure's inputs are, as the user named them.
 #[derive(Debug, Clone, Default)]
@@ -21,8 +21,8 @@ pub struct SourcePaths {
     pub model: Option<PathBuf>,
     /// The measurements to draw; by default the file the report names.
     pub measurements: Option<PathBuf>,
-    /// ROS packages of the model's meshes, NAME=DIR.
-    pub packages: Vec<(String, PathBuf)>,
+    /// A xacro model's args, and where the model's packages are (its meshes, `$(find)`).
+    pub xacro: XacroInputs,
 }
 
 /// Everything loaded.
@@ -50,7 +50,7 @@ fn read_report(path: &Path) -> Result<Report, FigureError> {
 
 impl Sources {
     pub fn load(paths: &SourcePaths) -> Result<Self, FigureError> {
-        let model = load_urdf_or_bundled(paths.model.as_deref())?;
+        let model = load_model_or_bundled(paths.model.as_deref(), &paths.xacro)?;
         let report_path = match &paths.report {
             Some(p) if p.is_dir() => {
                 let inside = p.join("report.json");
@@ -76,12 +76,7 @@ impl Sources {
             .as_deref()
             .map(read_measurements)
             .transpose()?;
-        let meshes = MeshLibrary::new(
-            &model.source,
-            &paths.packages,
-            std::env::var("ROS_PACKAGE_PATH").ok().as_deref(),
-        )
-        .with_ament_prefix_path(std::env::var("AMENT_PREFIX_PATH").ok().as_deref());
+        let meshes = MeshLibrary::new(&model.source, paths.xacro.packages.clone());
         Ok(Sources {
             model,
             report,

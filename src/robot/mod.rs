@@ -8,6 +8,7 @@ mod base_fit;
 mod chain;
 pub mod dh;
 mod export;
+mod packages;
 mod urdf;
 mod urdf_text;
 mod xacro;
@@ -16,8 +17,9 @@ mod yaml;
 pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_measurement_from_base};
 pub use chain::{Chain, ChainJoint, LinkPoses};
 pub use export::{calibrated_robot, calibrated_urdf_text, exported_robot};
+pub use packages::PackageFinder;
 pub use urdf::{
-    RobotModel, load_model, load_urdf, load_urdf_or_bundled, parse_urdf, pose_to_isometry,
+    RobotModel, load_model, load_model_or_bundled, load_urdf, parse_urdf, pose_to_isometry,
 };
 pub use xacro::{XacroInputs, expand_xacro, is_xacro};
 pub use yaml::{YamlStyle, kinematics_yaml};

@@ -47,10 +47,14 @@ pub fn load_model(path: &Path, xacro: &XacroInputs) -> Result<RobotModel, InputE
     parse_urdf(&text, path)
 }
 
-/// The URDF at `path`, or the bundled Motoman AID 810 when there is none.
-pub fn load_urdf_or_bundled(path: Option<&Path>) -> Result<RobotModel, InputError> {
+/// The model at `path` (a URDF, or a xacro template expanded with `xacro`), or the bundled
+/// Motoman AID 810 when there is none.
+pub fn load_model_or_bundled(
+    path: Option<&Path>,
+    xacro: &XacroInputs,
+) -> Result<RobotModel, InputError> {
     match path {
-        Some(path) => load_urdf(path),
+        Some(path) => load_model(path, xacro),
         None => parse_urdf(AID810_URDF, Path::new(AID810_PATH)),
     }
 }

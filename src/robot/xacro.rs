@@ -1,19 +1,19 @@
 //! xacro descriptions in: `robot.urdf.xacro` expanded in process by xacro-rs (properties,
-//! macros, includes, if/unless, args, `load_yaml`), with `$(find PKG)` resolved through the
-//! package folders given, else a folder of that name holding the file or beside one that does.
+//! macros, includes, if/unless, args, `load_yaml`), with `$(find PKG)` resolved by a
+//! [`PackageFinder`], as meshes' `package://` names are.
 //! The expanded text is then the model's text, which the calibrated URDF edits. Built without
 //! the `xacro` feature, a template is refused with the command that expands it.
 
 use std::path::{Path, PathBuf};
 
+use super::PackageFinder;
 use crate::io::InputError;
 
 /// What a xacro expansion is given: its args (`name:=value`) and where packages are.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct XacroInputs {
     pub args: Vec<(String, String)>,
-    /// Package name and its folder.
-    pub packages: Vec<(String, PathBuf)>,
+    pub packages: PackageFinder,
 }
 
 /// Whether `path` names a xacro template (`.xacro`, as in `robot.urdf.xacro`).
@@ -30,28 +30,9 @@ fn ros_command(path: &Path) -> String {
 /// `$(find PKG)`: the folder of package PKG.
 #[cfg_attr(not(feature = "xacro"), allow(dead_code))]
 struct Find {
-    packages: Vec<(String, PathBuf)>,
+    packages: PackageFinder,
     /// The template's folder: a package holds it, or sits beside one of its ancestors.
     start: PathBuf,
-}
-
-#[cfg_attr(not(feature = "xacro"), allow(dead_code))]
-impl Find {
-    fn locate(&self, package: &str) -> Option<PathBuf> {
-        if let Some((_, dir)) = self.packages.iter().find(|(name, _)| name == package) {
-            return Some(dir.clone());
-        }
-        for dir in self.start.ancestors() {
-            if dir.file_name().is_some_and(|n| n == package) {
-                return Some(dir.to_path_buf());
-            }
-            let beside = dir.join(package);
-            if beside.is_dir() {
-                return Some(beside);
-            }
-        }
-        None
-    }
 }
 
 #[cfg(feature = "xacro")]
@@ -65,10 +46,10 @@ impl xacro_rs::extensions::ExtensionHandler for Find {
             return Ok(None);
         }
         let package = args_raw.trim();
-        match self.locate(package) {
+        match self.packages.locate(package, &self.start) {
             Some(dir) => Ok(Some(dir.display().to_string())),
             None => Err(format!(
-                "package '{package}' not found: it is neither given nor a folder holding or beside the template's folders"
+                "package '{package}' not found: it is neither given (--package-path), nor on ROS_PACKAGE_PATH or AMENT_PREFIX_PATH, nor a folder holding or beside the template's folders"
             )
             .into()),
         }
@@ -138,24 +119,5 @@ mod tests {
             e.to_string().contains("xacro arm.urdf.xacro > robot.urdf"),
             "{e}"
         );
-    }
-
-    #[test]
-    fn packages_are_found_as_given_then_around_the_template() {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let template = dir.path().join("ws/src/arm_description/urdf");
-        std::fs::create_dir_all(&template).expect("dirs");
-        std::fs::create_dir_all(dir.path().join("ws/src/tools")).expect("dirs");
-        let find = Find {
-            packages: vec![("given".to_string(), PathBuf::from("/opt/given"))],
-            start: template.clone(),
-        };
-        assert_eq!(find.locate("given"), Some(PathBuf::from("/opt/given")));
-        assert_eq!(
-            find.locate("arm_description"),
-            Some(dir.path().join("ws/src/arm_description"))
-        );
-        assert_eq!(find.locate("tools"), Some(dir.path().join("ws/src/tools")));
-        assert_eq!(find.locate("nowhere"), None);
     }
 }

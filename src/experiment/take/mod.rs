@@ -8,6 +8,7 @@
 //! effective count, and the solver weighs each mean by it.
 
 mod group;
+mod points;
 pub mod segment;
 pub mod simulate;
 
@@ -15,6 +16,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 use group::group;
+pub use points::point_list_measurements;
 pub use segment::{DroppedFrames, Segmentation, StillOptions, StillPose, segment};
 
 use super::ExperimentError;
@@ -277,41 +279,6 @@ fn to_measurements(
         joints,
         rows: recording.frames() as u64,
     }
-}
-
-/// The measurement CSV of a take: one row per marker per pose, its mean over the still period,
-/// `effective_samples` the independent samples it is worth (see the module's doc).
-pub fn measurements_csv(take: &TakeMeasurements, header_comment: &str) -> String {
-    let m = &take.measurements;
-    let mut out = String::new();
-    for line in header_comment.lines() {
-        let _ = writeln!(out, "# {line}");
-    }
-    out.push_str("joint,pose,marker,angle_deg,effective_samples,x,y,z\n");
-    for joint in &m.joints {
-        for pose in &joint.poses {
-            let angle = pose
-                .commanded_deg
-                .map(|a| a.to_string())
-                .unwrap_or_default();
-            for (marker, observation) in pose.markers.iter().enumerate() {
-                if let Some(o) = observation {
-                    let _ = writeln!(
-                        out,
-                        "{},{},{},{angle},{},{},{},{}",
-                        joint.joint,
-                        pose.pose,
-                        crate::io::recordings::csv_field(&m.marker_names[marker]),
-                        o.effective_samples,
-                        o.position.x,
-                        o.position.y,
-                        o.position.z
-                    );
-                }
-            }
-        }
-    }
-    out
 }
 
 /// The summary table: still poses (times, frames, markers, effective samples, what each was

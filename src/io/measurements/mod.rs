@@ -3,12 +3,14 @@
 //! simulator; both average samples with the one [`SampleMean`].
 
 mod csv;
+mod write;
 
 use std::path::PathBuf;
 
 use nalgebra::Vector3;
 
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
+pub use write::measurements_csv;
 
 /// The averaged position of one marker in one pose.
 #[derive(Debug, Clone, PartialEq)]

@@ -9,9 +9,10 @@ use super::c3d::{C3dError, read_c3d};
 use super::detect::{Format, detect};
 use super::joint_log::JointLog;
 use super::motive::read_motive;
+use super::point_list::{NameTable, Naming, PointList, read_point_list};
 use super::trc::read_trc;
 use super::vicon::read_vicon;
-use super::{Limits, ReadError, Recording};
+use super::{LengthUnit, Limits, ReadError, Recording};
 use crate::io::InputError;
 
 /// The columns of a frames file, one row per point per frame.
@@ -58,6 +59,23 @@ pub fn parse_recording(
 pub fn read_joint_log(path: &Path, limits: &Limits) -> Result<JointLog, InputError> {
     let bytes = read_bytes(path, "joint log")?;
     JointLog::read(&bytes, limits).map_err(|error| text_error(path, error))
+}
+
+/// Reads the tracker point list at `path`, placing its points by `naming`, in `unit`.
+pub fn read_point_list_file(
+    path: &Path,
+    naming: &Naming,
+    unit: LengthUnit,
+    limits: &Limits,
+) -> Result<PointList, InputError> {
+    let bytes = read_bytes(path, "point list")?;
+    read_point_list(&bytes, naming, unit, limits).map_err(|error| text_error(path, error))
+}
+
+/// Reads a point list's name table (`name,joint,pose,marker`) at `path`.
+pub fn read_name_table(path: &Path, limits: &Limits) -> Result<NameTable, InputError> {
+    let bytes = read_bytes(path, "name table")?;
+    NameTable::read(&bytes, limits).map_err(|error| text_error(path, error))
 }
 
 fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {

@@ -24,7 +24,8 @@ mod write;
 
 pub use detect::Format;
 pub use file::{
-    FRAMES_HEADER, csv_field, frames_csv, parse_recording, read_joint_log, read_recording,
+    FRAMES_HEADER, csv_field, frames_csv, parse_recording, read_joint_log, read_name_table,
+    read_point_list_file, read_recording,
 };
 pub(crate) use text::{
     Line, Lines, Separator, check_markers, coordinate, label, number, parse_f64, shown,

@@ -232,7 +232,8 @@ const TABLE_HINT: &str = "a name table has one row per point, name,joint,pose,ma
 
 impl NameTable {
     /// Reads a table of `name,joint,pose,marker` rows (comma, semicolon or tab separated),
-    /// with or without a header naming those columns in any order.
+    /// with or without a header naming those columns in any order (the name column headed as
+    /// a point list's may be: point, label, id, ...).
     pub fn read(bytes: &[u8], limits: &Limits) -> Result<Self, ReadError> {
         let mut lines = Lines::new(bytes, limits)
             .filter(|line| !matches!(line, Ok(line) if line.is_blank() || is_comment(line)));
@@ -252,9 +253,14 @@ impl NameTable {
         let columns = if is_header {
             let mut columns = [0; 4];
             for (slot, wanted) in ["name", "joint", "pose", "marker"].into_iter().enumerate() {
+                // The name column may be headed as a point list heads it (point, label, ...).
+                let is_wanted = |field: &[u8]| {
+                    let field = String::from_utf8_lossy(field.trim_ascii()).to_ascii_lowercase();
+                    field == wanted || (slot == 0 && NAME_HEADERS.contains(&field.as_str()))
+                };
                 columns[slot] = fields
                     .iter()
-                    .position(|field| field.eq_ignore_ascii_case(wanted.as_bytes()))
+                    .position(|field| is_wanted(field))
                     .ok_or_else(|| {
                         first.error(format!("the header has no {wanted} column"), TABLE_HINT)
                     })?;

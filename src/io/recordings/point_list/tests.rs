@@ -176,6 +176,14 @@ fn tables_place_names() {
     let reordered =
         NameTable::read(b"pose,marker,name,joint\n3,B,T9,1\n", &Limits::default()).unwrap();
     assert_eq!(reordered.place("T9").cloned(), placed(1, 3, "B"));
+    let point_headed = NameTable::read(
+        b"Point ID;Joint;Pose;Marker
+SP01;4;2;C
+",
+        &Limits::default(),
+    )
+    .unwrap();
+    assert_eq!(point_headed.place("SP01").cloned(), placed(4, 2, "C"));
 
     let list = read_point_list(
         b"T1 1 2 3\nT2 4 5 6\nT3 7 8 9\n",
