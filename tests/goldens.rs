@@ -14,22 +14,24 @@ use axiscal::figure::framing::{View, frame_camera};
 use axiscal::figure::scene::Layer;
 use axiscal::figure::{FigureInputs, build};
 use axiscal::render::Image;
+use axiscal::render::difference::difference;
 use axiscal::robot::load_urdf;
 use common::{demo, renderer, repo};
 
 const WIDTH: u32 = 800;
 const HEIGHT: u32 = 450;
 
-fn rgb(image: &Image) -> Vec<u8> {
-    image
+fn rgb(image: &Image) -> image::RgbImage {
+    let rgb = image
         .rgba
         .chunks(4)
         .flat_map(|p| [p[0], p[1], p[2]])
-        .collect()
+        .collect();
+    image::RgbImage::from_raw(image.width, image.height, rgb).expect("size")
 }
 
 /// Compares `image` with captures/golden/NAME.png; `threshold` is the largest mean FLIP error.
-fn check(name: &str, image: &Image, threshold: f32) {
+fn check(name: &str, image: &Image, threshold: f64) {
     let folder = repo("captures/golden");
     let golden: PathBuf = folder.join(format!("{name}.png"));
     if std::env::var_os("AXISCAL_REGENERATE_GOLDENS").is_some() {
@@ -46,29 +48,19 @@ fn check(name: &str, image: &Image, threshold: f32) {
             golden.display()
         );
     };
-    let reference = reference.to_rgb8();
-    assert_eq!(
-        reference.dimensions(),
-        (image.width, image.height),
-        "{name}: size"
-    );
-    let error_map = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(image.width, image.height, reference.as_raw()),
-        nv_flip::FlipImageRgb8::with_data(image.width, image.height, &rgb(image)),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    let mean = nv_flip::FlipPool::from_image(&error_map).mean();
+    let d = difference(&reference.to_rgb8(), &rgb(image), 99.9).expect("same size");
+    let mean = d.mean;
     if mean > threshold {
         std::fs::write(
             folder.join(format!("{name}.actual.png")),
             image.to_png().expect("png"),
         )
         .expect("write");
-        let diff = error_map.apply_color_lut(&nv_flip::magma_lut());
-        let diff =
-            image::RgbImage::from_raw(image.width, image.height, diff.to_vec()).expect("size");
-        diff.save(folder.join(format!("{name}.diff.png")))
-            .expect("write");
+        std::fs::write(
+            folder.join(format!("{name}.diff.png")),
+            d.diff_png().expect("png"),
+        )
+        .expect("write");
         panic!(
             "{name}: mean FLIP error {mean:.4} above {threshold}; actual and diff written beside the golden"
         );
@@ -162,10 +154,6 @@ fn a_different_image_fails_the_comparison() {
     let image = renderer()
         .render(&scene, &camera, WIDTH, HEIGHT)
         .expect("renders");
-    let error_map = nv_flip::flip(
-        nv_flip::FlipImageRgb8::with_data(WIDTH, HEIGHT, reference.to_rgb8().as_raw()),
-        nv_flip::FlipImageRgb8::with_data(WIDTH, HEIGHT, &rgb(&image)),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
-    assert!(nv_flip::FlipPool::from_image(&error_map).mean() > 0.05);
+    let d = difference(&reference.to_rgb8(), &rgb(&image), 99.9).expect("same size");
+    assert!(d.mean > 0.05, "{}", d.summary());
 }

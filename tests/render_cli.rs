@@ -113,3 +113,21 @@ fn a_render_where_nothing_is_wrong_prints_no_error_line() {
     // twice (Mesa's device-select layer, through libwayland), as the library's own tests,
     // which create their Vulkan instances without the binary's start-up, still do.
 }
+
+#[test]
+fn no_vulkan_driver_is_exit_4_not_bad_input() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("a.png");
+    let missing = dir.path().join("no_such_icd.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(["render", "--width", "64", "--height", "48", "-o"])
+        .arg(&png)
+        .env("VK_ICD_FILENAMES", &missing)
+        .env("VK_DRIVER_FILES", &missing)
+        .output()
+        .expect("runs");
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(4), "{stderr}");
+    assert!(stderr.contains("mesa-vulkan-drivers"), "{stderr}");
+    assert!(!png.exists());
+}

@@ -2,6 +2,7 @@
 //! from a report. The report ([`report`]) is the JSON contract other tools read; [`text`] is
 //! the table people read.
 
+pub mod compare;
 pub mod report;
 pub mod text;
 

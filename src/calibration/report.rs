@@ -250,6 +250,26 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
+/// Reads a report that `solve -o` wrote; a file that is not one is an error at its line.
+pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
+    use crate::io::InputError;
+    const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        InputError::new(
+            path,
+            format!("cannot read the report: {e}"),
+            "check the path",
+        )
+    })?;
+    serde_json::from_str(&text).map_err(|e| {
+        let located = InputError::new(path, format!("not an axiscal report: {e}"), HINT);
+        match e.line() {
+            0 => located,
+            line => located.at_line(line as u64),
+        }
+    })
+}
+
 /// A 4 x 4 matrix as rows, the report's row-major layout.
 pub fn rows_of(m: &nalgebra::Matrix4<f64>) -> [[f64; 4]; 4] {
     std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))

@@ -2,6 +2,7 @@
 //! The library knows nothing of it; this is the only place flags are named.
 
 mod args;
+mod compare;
 mod demo;
 mod import;
 mod plan;
@@ -55,11 +56,20 @@ enum Command {
     #[cfg(feature = "render")]
     #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
+    /// Compare two images by FLIP, as `render --check` does; exits 3 when they differ
+    /// beyond --max-flip.
+    #[cfg(feature = "render")]
+    #[command(allow_negative_numbers = true)]
+    DiffImage(render::DiffImageArgs),
     /// A window on the same figure: orbit, pan and zoom, toggle layers, turn joints, take
     /// screenshots; reloads when the files change. H in the window lists the keys.
     #[cfg(feature = "viewer")]
     #[command(allow_negative_numbers = true)]
     View(view::ViewArgs),
+    /// Has the robot changed? Two reports compared joint by joint against both covariances;
+    /// exits 3 when a joint changed beyond its uncertainty.
+    #[command(allow_negative_numbers = true)]
+    Compare(compare::CompareArgs),
     /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
     /// for several marker sets side by side.
     #[command(allow_negative_numbers = true)]
@@ -67,9 +77,13 @@ enum Command {
 }
 
 /// Exit codes: bad input (usage errors included) is 1; a partial result (a joint could not
-/// be solved, the others are written) 2; an interrupted run 130.
+/// be solved, the others are written) 2; a regression found (`compare`, `render --check`,
+/// `diff-image`) 3; an environment that cannot run the command (no Vulkan adapter, no
+/// display) 4; an interrupted run 130.
 const BAD_INPUT: u8 = 1;
 pub const PARTIAL: u8 = 2;
+pub const REGRESSION: u8 = 3;
+const ENVIRONMENT: u8 = 4;
 pub const INTERRUPTED: u8 = 130;
 
 /// Parses the command line and runs the command.
@@ -91,10 +105,13 @@ pub fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Import(args) => import::run(args),
         Command::Plan(args) => plan::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Demo(args) => demo::run(args),
         Command::Study(args) => study::run(args),
         #[cfg(feature = "render")]
         Command::Render(args) => render::run(args),
+        #[cfg(feature = "render")]
+        Command::DiffImage(args) => render::diff_image(args),
         #[cfg(feature = "viewer")]
         Command::View(args) => view::run(args),
     };
@@ -105,9 +122,49 @@ pub fn main() -> ExitCode {
             if let Some(hint) = flag_hint(&error) {
                 eprintln!("  hint: {hint}");
             }
-            ExitCode::from(BAD_INPUT)
+            ExitCode::from(if is_environment(&error) {
+                ENVIRONMENT
+            } else {
+                BAD_INPUT
+            })
         }
     }
+}
+
+/// Whether `error` says this machine cannot run the command (no GPU adapter or device, no
+/// display), rather than that the input is bad.
+fn is_environment(error: &anyhow::Error) -> bool {
+    #[cfg(feature = "render")]
+    {
+        use axiscal::render::RenderError;
+        let render = |e: &RenderError| {
+            matches!(
+                e,
+                RenderError::NoAdapter { .. } | RenderError::NoDevice { .. }
+            )
+        };
+        if error
+            .chain()
+            .any(|e| e.downcast_ref::<RenderError>().is_some_and(render))
+        {
+            return true;
+        }
+        #[cfg(feature = "viewer")]
+        {
+            use axiscal::viewer::ViewerError;
+            if error.chain().any(|e| {
+                e.downcast_ref::<ViewerError>().is_some_and(|v| match v {
+                    ViewerError::NoDisplay | ViewerError::Display { .. } => true,
+                    ViewerError::Render(r) => render(r),
+                    _ => false,
+                })
+            }) {
+                return true;
+            }
+        }
+    }
+    let _ = error;
+    false
 }
 
 /// Which flag to try, for the library's errors that have one.

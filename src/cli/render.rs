@@ -3,12 +3,13 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
 use axiscal::figure::framing::{View, frame_camera};
 use axiscal::figure::scene::{Camera, Layer};
 use axiscal::figure::sources::{SourcePaths, Sources};
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::render::Renderer;
+use axiscal::render::difference::{difference, read_rgb};
 use clap::Args;
 
 use super::args::{XacroArgs, choice, exaggeration, field_of_view, finite, triple_f32};
@@ -105,13 +106,121 @@ pub struct RenderArgs {
     /// Write the PNG here.
     #[arg(short, long, value_name = "FIG.png")]
     output: PathBuf,
-    /// Overwrite an existing output file.
+    /// Then compare the figure with this golden image; exit 3 when it changed (see
+    /// --max-flip). A missing golden is an error (--update writes it).
+    #[arg(long, value_name = "GOLDEN.png")]
+    check: Option<PathBuf>,
+    #[command(flatten)]
+    comparison: CheckArgs,
+    /// Write the figure as the --check golden instead of comparing with it.
+    #[arg(long, requires = "check")]
+    update: bool,
+    /// Overwrite existing output files (the figure, the diff).
     #[arg(long)]
     force: bool,
 }
 
+/// How two images are compared: shared by `render --check` and `diff-image`.
+#[derive(Args)]
+pub struct CheckArgs {
+    /// The largest FLIP error (0 identical, 1 most different) allowed at --flip-percentile.
+    #[arg(long, default_value_t = 0.01, value_parser = flip_error)]
+    pub max_flip: f64,
+    /// The percentile of the pixels' FLIP errors that decides: a small change moves a high
+    /// percentile, not the mean.
+    #[arg(long, default_value_t = 99.9, value_parser = percentile)]
+    pub flip_percentile: f64,
+    /// Write FLIP's error map here (black: the same; yellow: most different).
+    #[arg(long, value_name = "DIFF.png")]
+    pub diff: Option<PathBuf>,
+}
+
+fn flip_error(text: &str) -> Result<f64, String> {
+    match finite(text)? {
+        v if (0.0..=1.0).contains(&v) => Ok(v),
+        v => Err(format!("a FLIP error is within 0 and 1, not {v}")),
+    }
+}
+
+fn percentile(text: &str) -> Result<f64, String> {
+    match finite(text)? {
+        v if v > 0.0 && v <= 100.0 => Ok(v),
+        v => Err(format!("a percentile is above 0 and at most 100, not {v}")),
+    }
+}
+
+impl CheckArgs {
+    /// Compares `test` with `reference`, prints the result, writes the diff when asked, and
+    /// says whether the images count as the same.
+    pub fn check(
+        &self,
+        reference: &image::RgbImage,
+        test: &image::RgbImage,
+        force: bool,
+    ) -> Result<bool> {
+        let d = difference(reference, test, self.flip_percentile)?;
+        println!("{}", d.summary());
+        if let Some(path) = &self.diff {
+            write_atomic(path, &d.diff_png()?, force)?;
+            println!("FLIP error map written to {}", path.display());
+        }
+        let same = d.at_percentile <= self.max_flip;
+        println!(
+            "{}: the {}th percentile {:.4} is {} --max-flip {}",
+            if same { "same" } else { "CHANGED" },
+            self.flip_percentile,
+            d.at_percentile,
+            if same { "within" } else { "above" },
+            self.max_flip
+        );
+        Ok(same)
+    }
+}
+
+#[derive(Args)]
+pub struct DiffImageArgs {
+    /// The reference image (PNG).
+    reference: PathBuf,
+    /// The image to check against it, of the same size.
+    test: PathBuf,
+    #[command(flatten)]
+    comparison: CheckArgs,
+    /// Overwrite an existing diff image.
+    #[arg(long)]
+    force: bool,
+}
+
+/// `axiscal diff-image`: exit 3 when the images differ beyond --max-flip.
+pub fn diff_image(args: DiffImageArgs) -> Result<ExitCode> {
+    refuse_overwrite(args.comparison.diff.as_deref(), args.force)?;
+    let reference = read_rgb(&args.reference)?;
+    let test = read_rgb(&args.test)?;
+    Ok(if args.comparison.check(&reference, &test, args.force)? {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(super::REGRESSION)
+    })
+}
+
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
-    refuse_overwrite([args.output.as_path()], args.force)?;
+    refuse_overwrite(
+        std::iter::once(args.output.as_path()).chain(args.comparison.diff.as_deref()),
+        args.force,
+    )?;
+    if args.comparison.diff.is_some() && (args.check.is_none() || args.update) {
+        bail!(
+            "--diff writes the difference from a golden: pass --check GOLDEN.png, without --update"
+        );
+    }
+    if let Some(golden) = &args.check
+        && !args.update
+        && !golden.is_file()
+    {
+        bail!(
+            "the golden {} does not exist: a missing golden is never created silently; write it with --update and look at it",
+            golden.display()
+        );
+    }
     let figure = &args.scene;
     let explicit_camera = figure.explicit_camera()?;
     let sources = Sources::load(&figure.paths())?;
@@ -143,7 +252,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     camera.check()?;
     let renderer = Renderer::new()?;
     let image = renderer.render(&scene, &camera, args.width, args.height)?;
-    write_atomic(&args.output, &image.to_png()?, args.force)?;
+    let png = image.to_png()?;
+    write_atomic(&args.output, &png, args.force)?;
     println!(
         "{} x {} figure written to {} ({})",
         args.width,
@@ -151,5 +261,29 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         args.output.display(),
         renderer.adapter()
     );
-    Ok(ExitCode::SUCCESS)
+    let Some(golden) = &args.check else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    if args.update {
+        // Asked for by name: the golden is replaced.
+        write_atomic(golden, &png, true)?;
+        println!(
+            "golden {} written: look at it before committing it",
+            golden.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let rendered = image::RgbaImage::from_raw(image.width, image.height, image.rgba)
+        .map(|rgba| image::DynamicImage::ImageRgba8(rgba).to_rgb8())
+        .context("the rendered image has the wrong size")?;
+    Ok(
+        if args
+            .comparison
+            .check(&read_rgb(golden)?, &rendered, args.force)?
+        {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(super::REGRESSION)
+        },
+    )
 }

@@ -6,6 +6,7 @@
 //! [`overlay_pass`] (the figure's 2D layout, which [`crate::figure::overlay`] designs).
 //! [`targets`] holds the offscreen images and their readback, [`window`] a window's surface.
 
+pub mod difference;
 pub mod mesh_pass;
 pub mod overlay_pass;
 pub mod pipelines;
@@ -77,6 +78,19 @@ pub enum RenderError {
     Encode { message: String },
     #[error("the bundled font does not load")]
     Font,
+    #[error("{}: cannot read the image: {message}", path.display())]
+    Image {
+        path: std::path::PathBuf,
+        message: String,
+    },
+    #[error(
+        "the images differ in size: {} x {} against {} x {}",
+        reference.0, reference.1, test.0, test.1
+    )]
+    SizeMismatch {
+        reference: (u32, u32),
+        test: (u32, u32),
+    },
 }
 
 /// Where a frame is drawn: multisampled colour and depth of `width` x `height`, resolved into
