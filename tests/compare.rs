@@ -143,6 +143,15 @@ fn a_camera_set_up_anew_is_refused_or_fitted_away() {
         align: true,
         ..CompareOptions::default()
     };
+    // Another robot is refused even with --align.
+    let mut other_robot = new.clone();
+    if let Some(nominal) = other_robot.nominal.as_mut() {
+        nominal.dh[1].a_mm = nominal.dh[1].a_mm.map(|a| a + 5.0);
+    }
+    assert!(matches!(
+        compare(&old, &other_robot, &options),
+        Err(CompareError::DifferentModels { .. })
+    ));
     let c = compare(&old, &new, &options).expect("aligns");
     let alignment = c.alignment.as_ref().expect("an alignment");
     assert_eq!(alignment.joints, [3, 4, 5], "{}", c.text());
