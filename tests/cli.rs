@@ -421,7 +421,8 @@ fn render_writes_a_png_and_explains_a_missing_gpu() {
         .env("WGPU_BACKEND", "gl")
         .output()
         .expect("runs");
-    assert_eq!(out.status.code(), Some(1));
+    // Exit 4: the machine cannot run it, which is not bad input.
+    assert_eq!(out.status.code(), Some(4));
     assert!(
         text(&out.stderr).contains("mesa-vulkan-drivers"),
         "{}",

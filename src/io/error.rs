@@ -66,6 +66,13 @@ pub enum OutputError {
     NotOurs { path: PathBuf },
     #[error("{} is not a file path", path.display())]
     NotAFile { path: PathBuf },
+    /// Something other than a regular file is at the path: a folder, a device, a pipe, a
+    /// socket or a symbolic link. It is never replaced, even with `force`.
+    #[error("{} is not a regular file (a folder, device, pipe or link is never replaced)", path.display())]
+    NotARegularFile { path: PathBuf },
+    /// Two outputs of one run name the same file.
+    #[error("{} is named for two outputs of this run", path.display())]
+    NamedTwice { path: PathBuf },
     #[error("cannot {action} {}: {source}", path.display())]
     Io {
         action: &'static str,

@@ -1,29 +1,71 @@
-//! Writing output files: never over a file without `force`, and never half-written.
+//! Writing output files: never over a file without `force`, never over anything but a regular
+//! file, and never half-written.
+//!
+//! A new file is written to a temporary file in the target's folder, flushed, then put in
+//! place in one step: without `force` by a hard link, which fails if the target appeared in
+//! the meantime (so two runs racing for one new path cannot both win), with `force` by a
+//! rename over the old file. A reader, or a crash, never sees a partial file.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 use std::fs::{self, File};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::error::OutputError;
 
-/// Fails if any of `paths` exists and `force` is not set: checked before a job starts, so a
-/// refused run writes nothing.
+/// Whether something is at `path` (a dangling link included), and if so whether it is a
+/// regular file.
+fn existing(path: &Path) -> Option<bool> {
+    fs::symlink_metadata(path)
+        .ok()
+        .map(|m| m.file_type().is_file())
+}
+
+/// Fails, before a job starts, if one of `paths` is something other than a regular file, if
+/// one exists and `force` is not set, or if two of them name one file: so that a refused run
+/// writes nothing.
 pub fn refuse_overwrite<'a>(
     paths: impl IntoIterator<Item = &'a Path>,
     force: bool,
 ) -> Result<(), OutputError> {
-    match paths.into_iter().find(|p| p.exists()) {
-        Some(path) if !force => Err(OutputError::Exists {
-            path: path.to_path_buf(),
-        }),
-        _ => Ok(()),
+    let mut seen: Vec<PathBuf> = Vec::new();
+    for path in paths {
+        match existing(path) {
+            Some(false) => {
+                return Err(OutputError::NotARegularFile {
+                    path: path.to_path_buf(),
+                });
+            }
+            Some(true) if !force => {
+                return Err(OutputError::Exists {
+                    path: path.to_path_buf(),
+                });
+            }
+            _ => {}
+        }
+        let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+        let same = |other: &PathBuf| {
+            *other == absolute
+                || fs::canonicalize(other)
+                    .ok()
+                    .is_some_and(|o| fs::canonicalize(&absolute).ok().is_some_and(|a| a == o))
+        };
+        if seen.iter().any(same) {
+            return Err(OutputError::NamedTwice {
+                path: path.to_path_buf(),
+            });
+        }
+        seen.push(absolute);
     }
+    Ok(())
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to disk,
-/// then renamed over the target, so a reader (or a crash) never sees a partial file.
-/// An existing file is replaced only with `force`.
+/// Makes each temporary name unique within this process too.
+static TEMPORARIES: AtomicU64 = AtomicU64::new(0);
+
+/// Writes `bytes` to `path` atomically (see the module's doc). An existing file is replaced
+/// only with `force`; anything else at the path never.
 pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), OutputError> {
     refuse_overwrite([path], force)?;
     let folder = match path.parent() {
@@ -43,53 +85,147 @@ pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), Output
         path: path.to_path_buf(),
     })?;
     let temporary = folder.join(format!(
-        ".{}.{}.tmp",
+        ".{}.{}.{}.tmp",
         name.to_string_lossy(),
-        std::process::id()
+        std::process::id(),
+        TEMPORARIES.fetch_add(1, Ordering::Relaxed)
     ));
     let result = (|| {
-        let mut file = File::create(&temporary).map_err(io("create", &temporary))?;
+        let mut file = File::options()
+            .write(true)
+            .create_new(true)
+            .open(&temporary)
+            .map_err(io("create", &temporary))?;
         file.write_all(bytes).map_err(io("write", &temporary))?;
         file.sync_all().map_err(io("flush", &temporary))?;
-        fs::rename(&temporary, path).map_err(io("move the new file into place at", path))
+        drop(file);
+        if force {
+            // Checked again: a folder or device that appeared since is not replaced either.
+            if existing(path) == Some(false) {
+                return Err(OutputError::NotARegularFile {
+                    path: path.to_path_buf(),
+                });
+            }
+            fs::rename(&temporary, path).map_err(io("move the new file into place at", path))
+        } else {
+            publish_new(&temporary, path)
+        }
     })();
-    if result.is_err() {
-        let _ = fs::remove_file(&temporary);
-    }
+    let _ = fs::remove_file(&temporary);
     result
 }
 
-/// An output folder shared with the user: its files that a command wrote are listed in a
-/// manifest inside it, and only those are replaced without `force`.
+/// Puts `temporary` in place at `path`, failing if anything is there by then.
+fn publish_new(temporary: &Path, path: &Path) -> Result<(), OutputError> {
+    match fs::hard_link(temporary, path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(OutputError::Exists {
+            path: path.to_path_buf(),
+        }),
+        // A file system without hard links (some network and FAT mounts): the rename is
+        // still atomic, the check before it is not.
+        Err(_) if existing(path).is_none() => {
+            fs::rename(temporary, path).map_err(|source| OutputError::Io {
+                action: "move the new file into place at",
+                path: path.to_path_buf(),
+                source,
+            })
+        }
+        Err(_) => Err(OutputError::Exists {
+            path: path.to_path_buf(),
+        }),
+    }
+}
+
+/// The first line of an output folder's manifest: what it is and its format.
+const MANIFEST_FORMAT: &str =
+    "axiscal manifest 1: the files axiscal wrote here, with their FNV-1a 64-bit checksums";
+
+/// A checksum that tells a file axiscal wrote from one the user changed or put there since.
+fn checksum(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// The files a manifest lists, with their checksums; `None` when the text is no manifest of
+/// ours.
+fn read_manifest(text: &str) -> Option<BTreeMap<String, u64>> {
+    let mut lines = text.lines();
+    if lines.next()? != MANIFEST_FORMAT {
+        return None;
+    }
+    lines
+        .map(|line| {
+            let (sum, name) = line.split_once(' ')?;
+            Some((name.to_string(), u64::from_str_radix(sum, 16).ok()?))
+        })
+        .collect()
+}
+
+/// An output folder shared with the user: the files a command wrote are listed, with their
+/// checksums, in a manifest inside it, and only those (unchanged since) are replaced
+/// without `force`. A manifest that is not axiscal's is itself the user's file.
 pub struct OwnedFolder {
     folder: PathBuf,
     manifest: &'static str,
-    owned: BTreeSet<String>,
+    owned: BTreeMap<String, u64>,
     force: bool,
     written: Vec<PathBuf>,
 }
 
 impl OwnedFolder {
     /// Opens `folder` for writing the files `names`, refusing (before anything is written)
-    /// if one of them exists and is not listed in `manifest`, unless `force`.
+    /// if one of them exists and is not one this folder's manifest lists with its content as
+    /// written, unless `force`.
     pub fn open(
         folder: &Path,
         manifest: &'static str,
         names: &[String],
         force: bool,
     ) -> Result<Self, OutputError> {
-        let owned: BTreeSet<String> = fs::read_to_string(folder.join(manifest))
-            .map(|t| t.lines().map(str::to_string).collect())
-            .unwrap_or_default();
-        if !force
-            && let Some(name) = names
-                .iter()
-                .find(|n| folder.join(n).exists() && !owned.contains(*n))
-        {
-            return Err(OutputError::NotOurs {
-                path: folder.join(name),
-            });
+        let manifest_path = folder.join(manifest);
+        let owned = match existing(&manifest_path) {
+            None => BTreeMap::new(),
+            Some(false) => {
+                return Err(OutputError::NotARegularFile {
+                    path: manifest_path,
+                });
+            }
+            Some(true) => {
+                let listed = fs::read_to_string(&manifest_path)
+                    .ok()
+                    .as_deref()
+                    .and_then(read_manifest);
+                match listed {
+                    Some(listed) => listed,
+                    None if force => BTreeMap::new(),
+                    None => {
+                        return Err(OutputError::NotOurs {
+                            path: manifest_path,
+                        });
+                    }
+                }
+            }
+        };
+        // Ours only while unchanged: a listed file the user edited is theirs now.
+        let owned: BTreeMap<String, u64> = owned
+            .into_iter()
+            .filter(|(name, sum)| {
+                fs::read(folder.join(name)).is_ok_and(|bytes| checksum(&bytes) == *sum)
+            })
+            .collect();
+        let paths: Vec<PathBuf> = names.iter().map(|n| folder.join(n)).collect();
+        for (name, path) in names.iter().zip(&paths) {
+            match existing(path) {
+                Some(false) => return Err(OutputError::NotARegularFile { path: path.clone() }),
+                Some(true) if !force && !owned.contains_key(name) => {
+                    return Err(OutputError::NotOurs { path: path.clone() });
+                }
+                _ => {}
+            }
         }
+        refuse_overwrite(paths.iter().map(PathBuf::as_path), true)?;
         Ok(OwnedFolder {
             folder: folder.to_path_buf(),
             manifest,
@@ -102,17 +238,119 @@ impl OwnedFolder {
     /// Writes one file atomically and records it as ours.
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<(), OutputError> {
         let path = self.folder.join(name);
-        let ours = self.owned.contains(name);
+        let ours = self.owned.contains_key(name);
         write_atomic(&path, bytes, self.force || ours)?;
-        self.owned.insert(name.to_string());
+        self.owned.insert(name.to_string(), checksum(bytes));
         self.written.push(path);
         Ok(())
     }
 
     /// Records the manifest; returns the files written.
     pub fn finish(self) -> Result<Vec<PathBuf>, OutputError> {
-        let manifest: String = self.owned.iter().map(|n| format!("{n}\n")).collect();
+        let mut manifest = format!("{MANIFEST_FORMAT}\n");
+        for (name, sum) in &self.owned {
+            manifest.push_str(&format!("{sum:016x} {name}\n"));
+        }
         write_atomic(&self.folder.join(self.manifest), manifest.as_bytes(), true)?;
         Ok(self.written)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_new_file_is_never_written_over_one_that_appeared() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("report.json");
+        write_atomic(&path, b"first", false).expect("new");
+        assert!(matches!(
+            write_atomic(&path, b"second", false),
+            Err(OutputError::Exists { .. })
+        ));
+        assert_eq!(fs::read(&path).expect("read"), b"first");
+        write_atomic(&path, b"second", true).expect("forced");
+        assert_eq!(fs::read(&path).expect("read"), b"second");
+        // No temporary is left behind.
+        assert_eq!(fs::read_dir(dir.path()).expect("list").count(), 1);
+    }
+
+    #[test]
+    fn racing_writers_of_one_new_path_have_one_winner() {
+        for round in 0..20 {
+            let dir = tempfile::tempdir().expect("temp dir");
+            let path = dir.path().join("new.json");
+            let winners: usize = std::thread::scope(|scope| {
+                let handles: Vec<_> = (0..4)
+                    .map(|k| {
+                        let path = path.clone();
+                        scope.spawn(move || {
+                            write_atomic(&path, format!("writer {k}").as_bytes(), false).is_ok()
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| usize::from(h.join().expect("joins")))
+                    .sum()
+            });
+            assert_eq!(winners, 1, "round {round}");
+        }
+    }
+
+    #[test]
+    fn folders_links_and_devices_are_never_replaced() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let folder = dir.path().join("out");
+        fs::create_dir(&folder).expect("dir");
+        for force in [false, true] {
+            assert!(matches!(
+                write_atomic(&folder, b"x", force),
+                Err(OutputError::NotARegularFile { .. })
+            ));
+        }
+        let link = dir.path().join("link.json");
+        std::os::unix::fs::symlink(dir.path().join("elsewhere.json"), &link).expect("link");
+        assert!(matches!(
+            write_atomic(&link, b"x", true),
+            Err(OutputError::NotARegularFile { .. })
+        ));
+        assert!(matches!(
+            refuse_overwrite([Path::new("/dev/null")], true),
+            Err(OutputError::NotARegularFile { .. })
+        ));
+        let a = dir.path().join("a.json");
+        let again = dir.path().join("./a.json");
+        assert!(matches!(
+            refuse_overwrite([a.as_path(), again.as_path()], true),
+            Err(OutputError::NamedTwice { .. })
+        ));
+    }
+
+    #[test]
+    fn a_folder_replaces_only_the_files_it_wrote_unchanged() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let names = vec!["a.txt".to_string(), "b.txt".to_string()];
+        let mut out = OwnedFolder::open(dir.path(), ".manifest", &names, false).expect("opens");
+        out.write("a.txt", b"A").expect("writes");
+        out.write("b.txt", b"B").expect("writes");
+        out.finish().expect("finishes");
+        // A second run replaces its own files ...
+        assert!(OwnedFolder::open(dir.path(), ".manifest", &names, false).is_ok());
+        // ... but not one the user edited since,
+        fs::write(dir.path().join("b.txt"), "my notes").expect("edit");
+        assert!(matches!(
+            OwnedFolder::open(dir.path(), ".manifest", &names, false),
+            Err(OutputError::NotOurs { .. })
+        ));
+        // nor any file listed by a manifest that is not ours.
+        fs::write(dir.path().join("b.txt"), "B").expect("restore");
+        fs::write(dir.path().join(".manifest"), "a.txt\nb.txt\n").expect("forge");
+        assert!(matches!(
+            OwnedFolder::open(dir.path(), ".manifest", &names, false),
+            Err(OutputError::NotOurs { path }) if path.ends_with(".manifest")
+        ));
+        assert!(OwnedFolder::open(dir.path(), ".manifest", &names, true).is_ok());
     }
 }
