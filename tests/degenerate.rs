@@ -134,14 +134,72 @@ fn a_swapped_marker_rejects_its_pose_by_name() {
 }
 
 #[test]
-fn a_corrupted_reference_pose_is_an_error_for_the_joint() {
-    let mut m = measure(&t_bracket(), &one_joint(3), 0.3, 5);
+fn a_corrupted_reference_pose_gives_way_to_the_next_consistent_one() {
+    let clean = measure(&t_bracket(), &one_joint(3), 0.3, 5);
+    let mut m = clean.clone();
     if let Some(obs) = m.joints[0].poses[0].markers[2].as_mut() {
         obs.position.x += 25.0; // the marker moved on the bracket after pose 0
     }
-    let e = solve_err(&m);
-    assert!(e.problem.message().contains("reference pose 0"), "{e}");
-    assert!(e.problem.message().contains("L3"), "{e}");
+    let axes = solve_per_pose(
+        &m,
+        RotationEstimator::LeastSquaresPolar,
+        &SolveOptions::default(),
+    )
+    .expect("the other poses agree");
+    assert_eq!(axes[0].reference_pose, 1);
+    let rejected = &axes[0].rejected[0];
+    assert_eq!(rejected.pose, 0, "{:?}", axes[0].rejected);
+    assert!(
+        rejected
+            .reason
+            .contains("the reference pose is the odd one")
+            && rejected.reason.contains("L3")
+            && rejected.reason.contains("pose 1 is the reference instead"),
+        "{}",
+        rejected.reason
+    );
+    // The same axis as from the clean data without pose 0, to rounding.
+    let mut without_pose_0 = clean.clone();
+    without_pose_0.joints[0].poses.remove(0);
+    let expected = solve_per_pose(
+        &without_pose_0,
+        RotationEstimator::LeastSquaresPolar,
+        &SolveOptions::default(),
+    )
+    .expect("solvable");
+    assert!((axes[0].direction - expected[0].direction).norm() < 1e-12);
+    assert!((axes[0].point - expected[0].point).norm() < 1e-9);
+}
+
+#[test]
+fn a_joint_whose_poses_all_disagree_is_an_error_with_every_reason() {
+    let protocol = axiscal::experiment::simulate::Protocol {
+        steps: 2,
+        ..one_joint(4)
+    };
+    let mut m = measure(&t_bracket(), &protocol, 0.1, 8);
+    // A different marker moved in each of the three poses. Most distance changes are then
+    // large, which a noise level estimated from them would take for noise: it is given.
+    for (pose, marker) in [(0, 0), (1, 2), (2, 4)] {
+        if let Some(obs) = m.joints[0].poses[pose].markers[marker].as_mut() {
+            obs.position.y += 15.0;
+        }
+    }
+    let given = SolveOptions {
+        sigma_mm: Some(0.1),
+        ..SolveOptions::default()
+    };
+    let e = solve_per_pose(&m, RotationEstimator::LeastSquaresPolar, &given)
+        .expect_err("no two poses agree");
+    let message = e.problem.message();
+    assert!(
+        message.contains("no two poses agree on the distances"),
+        "{e}"
+    );
+    match &e.problem {
+        axiscal::solver::JointProblem::NotRigid { rejected } => assert_eq!(rejected.len(), 2),
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]

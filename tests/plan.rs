@@ -6,6 +6,7 @@ use axiscal::assets::{AID810_URDF, MARKER_SETS as BUNDLED};
 use axiscal::experiment::plan::{Experiment, plan};
 use axiscal::io::markers::{load_marker_set, parse_marker_set};
 use axiscal::robot::parse_urdf;
+use axiscal::solver::NoiseModel;
 
 fn experiment() -> Experiment {
     Experiment {
@@ -13,7 +14,7 @@ fn experiment() -> Experiment {
         home_deg: vec![0.0, 0.0, 0.0, 0.0, 30.0, 0.0],
         steps: 6,
         step_deg: 10.0,
-        sigma_mm: 0.3,
+        noise: NoiseModel::Isotropic { sigma_mm: 0.3 },
         samples: 1,
     }
 }
@@ -40,7 +41,7 @@ fn bounds_scale_with_noise_samples_and_arc() {
         &model,
         &bracket,
         &Experiment {
-            sigma_mm: 0.1,
+            noise: NoiseModel::Isotropic { sigma_mm: 0.1 },
             samples: 9,
             ..experiment()
         },

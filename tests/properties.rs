@@ -33,6 +33,7 @@ fn observation(position: Vector3<f64>) -> Option<MarkerObservation> {
         samples: 1,
         effective_samples: 1.0,
         spread_mm: 0.0,
+        covariance_mm2: nalgebra::Matrix3::zeros(),
     })
 }
 

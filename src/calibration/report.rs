@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::wrap_deg;
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
-use crate::solver::{AxisEstimate, JointProblem, SolveError, SolveOptions};
+use crate::solver::{
+    AxisEstimate, CovarianceOrigin, JointProblem, NoiseModel, SolveError, SolveOptions,
+};
 
 /// A calibration, as `solve -o` writes it.
 ///
@@ -52,6 +54,83 @@ pub struct ReportOptions {
     pub rigidity_sigmas: f64,
     pub parallel_tol_deg: f64,
     pub intersect_tol_mm: f64,
+    /// The camera noise model the fit and the uncertainties used (absent from reports made
+    /// before noise models: those were isotropic).
+    #[serde(default)]
+    pub noise: NoiseReport,
+}
+
+/// A noise model as the report records it: `model` names it, the fields it uses are set.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct NoiseReport {
+    /// "isotropic", "diagonal" (--sigma-xyz), "covariance" (--noise-cov), "camera"
+    /// (--camera-at) or "from-samples" (--noise from-samples).
+    pub model: String,
+    /// Isotropic: the given sigma per coordinate, mm; null when estimated from the residuals.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_mm: Option<f64>,
+    /// The per-sample covariance in the measurement frame (mm^2), for the fixed models.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covariance_mm2: Option<[[f64; 3]; 3]>,
+    /// The camera model: where the camera is (mm) and its lateral and depth sigmas (mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera_at_mm: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_lateral_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_depth_mm: Option<f64>,
+    /// The RMS of the three principal sigmas (what each axis' `sigma_mm` gives), mm; null
+    /// when estimated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rms_sigma_mm: Option<f64>,
+    /// From the samples: the pooled estimate's degrees of freedom and the relative standard
+    /// deviation of each of its variances, sqrt(2 / dof).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dof: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub variance_relative_std: Option<f64>,
+}
+
+impl NoiseReport {
+    /// The report of the noise `given`, or of an isotropic noise estimated from the residuals.
+    pub fn new(given: Option<&NoiseModel>) -> Self {
+        let Some(model) = given else {
+            return NoiseReport {
+                model: "isotropic".to_string(),
+                ..NoiseReport::default()
+            };
+        };
+        let mut report = NoiseReport {
+            model: model.kind().to_string(),
+            rms_sigma_mm: Some(model.rms_sigma_mm()),
+            ..NoiseReport::default()
+        };
+        match *model {
+            NoiseModel::Isotropic { sigma_mm } => report.sigma_mm = Some(sigma_mm),
+            NoiseModel::Covariance {
+                covariance_mm2,
+                origin,
+            } => {
+                report.covariance_mm2 = Some(std::array::from_fn(|i| {
+                    std::array::from_fn(|j| covariance_mm2[(i, j)])
+                }));
+                if let CovarianceOrigin::FromSamples { dof } = origin {
+                    report.dof = Some(dof);
+                    report.variance_relative_std = Some((2.0 / dof).sqrt());
+                }
+            }
+            NoiseModel::Camera {
+                position_mm,
+                sigma_lateral_mm,
+                sigma_depth_mm,
+            } => {
+                report.camera_at_mm = Some(xyz(&position_mm));
+                report.sigma_lateral_mm = Some(sigma_lateral_mm);
+                report.sigma_depth_mm = Some(sigma_depth_mm);
+            }
+        }
+        report
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,6 +140,10 @@ pub struct AxisReport {
     pub point: [f64; 3],
     pub poses: Vec<PoseReport>,
     pub rejected_poses: Vec<RejectedReport>,
+    /// The pose the others were compared with: 0, unless the rigid-body check found pose 0
+    /// the odd one (its entry in `rejected_poses` says so).
+    #[serde(default)]
+    pub reference_pose: u32,
     pub reference_markers: usize,
     /// Condition number of the centred reference marker cloud.
     pub marker_cloud_condition: f64,
@@ -73,8 +156,9 @@ pub struct AxisReport {
     pub direction_std_deg: Option<f64>,
     /// Expected RMS miss of `point` in the plane normal to the axis, mm.
     pub point_std_mm: Option<f64>,
-    /// Per-sample noise per coordinate behind those figures, mm, and whether it was estimated
-    /// from the residuals (else given with --sigma).
+    /// Per-sample noise per coordinate behind those figures, mm (for a noise model that is not
+    /// isotropic, the RMS of its three principal sigmas; `options.noise` describes the model),
+    /// and whether it was estimated from the residuals (else given).
     pub sigma_mm: Option<f64>,
     pub sigma_estimated: Option<bool>,
     /// The 4 x 4 covariance (row-major): direction tilt (rad) along `covariance_basis[0]` and
@@ -139,7 +223,8 @@ pub struct FailedJointReport {
     pub joint: u32,
     pub reason: String,
     pub hint: String,
-    /// Every pose's reason, where the joint failed because no pose could be used.
+    /// Every pose's reason, where the joint failed because no pose could be used or no two
+    /// agreed.
     #[serde(default)]
     pub rejected_poses: Vec<RejectedReport>,
 }
@@ -147,13 +232,15 @@ pub struct FailedJointReport {
 impl From<&SolveError> for FailedJointReport {
     fn from(e: &SolveError) -> Self {
         let rejected_poses = match &e.problem {
-            JointProblem::NoUsablePose { rejected } => rejected
-                .iter()
-                .map(|r| RejectedReport {
-                    pose: r.pose,
-                    reason: r.reason.clone(),
-                })
-                .collect(),
+            JointProblem::NoUsablePose { rejected } | JointProblem::NotRigid { rejected } => {
+                rejected
+                    .iter()
+                    .map(|r| RejectedReport {
+                        pose: r.pose,
+                        reason: r.reason.clone(),
+                    })
+                    .collect()
+            }
             _ => Vec::new(),
         };
         FailedJointReport {
@@ -314,6 +401,7 @@ impl From<&AxisEstimate> for AxisReport {
                     reason: r.reason.clone(),
                 })
                 .collect(),
+            reference_pose: axis.reference_pose,
             reference_markers: axis.reference_markers,
             marker_cloud_condition: axis.condition,
             marker_cloud_singular_values_mm: axis.singular_values,
@@ -371,6 +459,7 @@ impl ReportOptions {
             rigidity_sigmas: solve.rigidity_sigmas,
             parallel_tol_deg: dh.parallel_tol_deg,
             intersect_tol_mm: dh.intersect_tol_mm,
+            noise: NoiseReport::new(solve.given_noise().as_ref()),
         }
     }
 }

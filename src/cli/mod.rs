@@ -4,6 +4,7 @@
 mod args;
 mod demo;
 mod import;
+mod noise;
 mod plan;
 #[cfg(feature = "render")]
 mod render;

@@ -9,9 +9,11 @@ use axiscal::experiment::plan::{Experiment, plan, render_plans};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::robot::load_urdf_or_bundled;
+use axiscal::solver::NoiseModel;
 use clap::Args;
 
 use super::args::{ProtocolArgs, at_least_one, positive};
+use super::noise::NoiseModelArgs;
 
 #[derive(Args)]
 pub struct PlanArgs {
@@ -30,6 +32,8 @@ pub struct PlanArgs {
     /// Camera noise per coordinate per sample, mm.
     #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = positive)]
     sigma: f64,
+    #[command(flatten)]
+    noise_model: NoiseModelArgs,
     /// Samples averaged per marker per pose.
     #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     samples: usize,
@@ -50,7 +54,9 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         home_deg: protocol.home_deg,
         steps: protocol.steps,
         step_deg: protocol.step_deg,
-        sigma_mm: args.sigma,
+        noise: args.noise_model.model()?.unwrap_or(NoiseModel::Isotropic {
+            sigma_mm: args.sigma,
+        }),
         samples: args.samples,
     };
     let plans = args

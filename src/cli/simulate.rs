@@ -7,7 +7,8 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{
-    Disturbances, MountedRobot, Noise, model_truth, perturb, simulate, table_truth, to_csv, truth,
+    Disturbances, MountedRobot, Noise, model_truth, perturb, simulate_camera, table_truth, to_csv,
+    truth,
 };
 use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
 use axiscal::io::markers::load_marker_set;
@@ -20,6 +21,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use super::args::{
     ProtocolArgs, at_least_one, finite, gain_error, non_negative, positive, probability, triple,
 };
+use super::noise::NoiseModelArgs;
 
 fn correlation(text: &str) -> Result<f64, String> {
     let value = probability(text)?;
@@ -128,6 +130,9 @@ pub struct SimulateArgs {
     /// Camera noise per coordinate (mm); the paper's camera: 0.3.
     #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = non_negative)]
     sigma: f64,
+    /// A camera whose noise is not isotropic, in place of --sigma (not for --take).
+    #[command(flatten)]
+    noise_model: NoiseModelArgs,
     /// Samples per marker per pose; the paper averaged 50.
     #[arg(long, default_value_t = paper::SAMPLES, value_parser = at_least_one)]
     samples: usize,
@@ -217,7 +222,13 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     {
         anyhow::bail!("joint {j} does not exist: the robot has joints 1 to {available}");
     }
+    let camera = args.noise_model.model()?;
     if args.take {
+        if camera.is_some() {
+            anyhow::bail!(
+                "a take's noise is isotropic (--sigma); --sigma-xyz, --noise-cov and --camera-at make measurement files"
+            );
+        }
         let format = take_format(&args.output)?;
         let take = TakeRecording {
             rate_hz: args.rate_hz,
@@ -278,19 +289,28 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         outlier_mm: args.outlier_mm,
         gain_error: args.gain_error,
     };
-    let rows = simulate(
+    let rows = simulate_camera(
         &robot,
         &measurement_from_base,
         &markers.markers,
         &protocol,
         &noise,
+        camera.as_ref(),
         &disturbances,
         args.seed,
     );
+    let noise_words = match &camera {
+        Some(model) => format!(
+            "{} noise of {:.4} mm RMS (principal sigmas)",
+            model.kind(),
+            model.rms_sigma_mm()
+        ),
+        None => format!("sigma {} mm", args.sigma),
+    };
     let names: Vec<String> = markers.markers.iter().map(|(n, _)| n.clone()).collect();
     let comment = format!(
         "Simulated by axiscal {}: the paper's joint-by-joint protocol on {}.\n\
-         {} with {} LEDs, joints {:?} turned {} x {} deg from home {:?} deg, sigma {} mm, {} samples, seed {}.\n\
+         {} with {} LEDs, joints {:?} turned {} x {} deg from home {:?} deg, {}, {} samples, seed {}.\n\
          Millimetres in the measurement frame (the calibration cube's edges).",
         env!("CARGO_PKG_VERSION"),
         robot.described,
@@ -300,7 +320,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         protocol.steps,
         protocol.step_deg,
         protocol.home_deg,
-        args.sigma,
+        noise_words,
         args.samples,
         args.seed
     );

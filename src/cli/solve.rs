@@ -14,11 +14,13 @@ use axiscal::io::recordings::Format;
 use axiscal::io::recordings::detect::{DETECT_BYTES, detect};
 use axiscal::robot::dh::DhOptions;
 use axiscal::robot::{XacroInputs, YamlStyle, load_model, load_urdf};
+use axiscal::solver::noise::pooled_sample_covariance;
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
 
 use super::args::{choice, finite, non_negative, package, positive, xacro_arg};
 use super::import::{self, TakeArgs};
+use super::noise::NoiseModelArgs;
 
 /// Whether `path` holds a recording (C3D, TRC, Motive, Vicon) rather than a measurement CSV;
 /// anything else, a file that cannot be read included, goes to the measurement reader, which
@@ -50,9 +52,17 @@ pub struct SolveArgs {
     #[arg(long, value_enum)]
     robust: Option<Robust>,
     /// Camera noise per coordinate per sample (mm) for the uncertainties; estimated from the
-    /// residuals when not given.
+    /// residuals when not given (nor a noise model below).
     #[arg(long, value_name = "MM", value_parser = positive)]
     sigma: Option<f64>,
+    #[command(flatten)]
+    noise_model: NoiseModelArgs,
+    /// Estimate the noise covariance from the samples' spread, pooled over markers and poses
+    /// (needs two or more samples per marker per pose). It sees only the jitter between
+    /// samples, not what stays the same within a pose; by default the noise is estimated from
+    /// the fit's residuals instead.
+    #[arg(long, value_enum, conflicts_with_all = ["sigma", "sigma_xyz", "noise_cov", "camera_at"])]
+    noise: Option<NoiseEstimate>,
     /// Nominal robot (URDF, or a xacro template such as robot.urdf.xacro, expanded in
     /// process): print its DH table beside the calibrated one, with differences.
     #[arg(long, value_name = "FILE.urdf")]
@@ -109,6 +119,12 @@ pub struct SolveArgs {
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
+enum NoiseEstimate {
+    /// The covariance of the samples about their means, pooled over markers and poses.
+    FromSamples,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
 enum Robust {
     Huber,
     Cauchy,
@@ -144,6 +160,16 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
         .as_deref()
         .map(|path| load_model(path, &xacro))
         .transpose()?;
+    let noise_model = match args.noise {
+        Some(NoiseEstimate::FromSamples) => Some(pooled_sample_covariance(&measurements).with_context(|| {
+            format!(
+                "--noise from-samples: {} does not give a covariance from the samples' spread; it needs two or more samples \
+                 of every marker in every pose (and a spread in every direction)",
+                args.measurements.display()
+            )
+        })?),
+        None => args.noise_model.model()?,
+    };
     let options = CalibrationOptions {
         solve: SolveOptions {
             max_polar_error: args.max_polar_error,
@@ -151,6 +177,7 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
             max_condition: args.max_condition,
             rigidity_sigmas: args.rigidity_sigmas,
             sigma_mm: args.sigma,
+            noise_model,
             uncertainties: true,
         },
         dh: DhOptions {

@@ -5,13 +5,14 @@ use rayon::prelude::*;
 
 use super::paper;
 use super::simulate::{
-    Disturbances, MountedRobot, Noise, Protocol, measurements_from_rows, simulate,
+    Disturbances, MountedRobot, Noise, Protocol, measurements_from_rows, simulate_camera,
 };
 use crate::geometry::{Line, angle_between};
 use crate::io::measurements::Measurements;
 use crate::robot::{Chain, aid810};
 use crate::solver::{
-    AxisCovariance, AxisEstimate, Estimator, SolveError, SolveOptions, cramer_rao_bound, solve,
+    AxisCovariance, AxisEstimate, Estimator, NoiseModel, SolveError, SolveOptions,
+    cramer_rao_bound, solve,
 };
 
 /// A simulated experiment: robot, where it stands, the bracket, the protocol and the camera.
@@ -22,6 +23,8 @@ pub struct Scenario {
     pub markers: Vec<(String, Vector3<f64>)>,
     pub protocol: Protocol,
     pub noise: Noise,
+    /// A camera whose noise is not isotropic, in place of `noise.sigma_mm`.
+    pub camera: Option<NoiseModel>,
     pub disturbances: Disturbances,
 }
 
@@ -40,8 +43,16 @@ impl Scenario {
             markers: paper::bracket(),
             protocol: paper::protocol(),
             noise: paper::noise(paper::MONTE_CARLO_SAMPLES),
+            camera: None,
             disturbances: Disturbances::default(),
         }
+    }
+
+    /// The per-sample noise the data are made with.
+    pub fn noise_model(&self) -> NoiseModel {
+        self.camera.unwrap_or(NoiseModel::Isotropic {
+            sigma_mm: self.noise.sigma_mm,
+        })
     }
 
     /// The true axes (measurement frame) of the measured joints, at home.
@@ -57,12 +68,13 @@ impl Scenario {
 
     /// Measurements for one seed, straight from the simulator (no CSV round trip).
     pub fn measure(&self, seed: u64) -> Measurements {
-        let rows = simulate(
+        let rows = simulate_camera(
             &self.robot,
             &self.measurement_from_base,
             &self.markers,
             &self.protocol,
             &self.noise,
+            self.camera.as_ref(),
             &self.disturbances,
             seed,
         );
@@ -76,6 +88,7 @@ impl Scenario {
                 sigma_mm: 0.0,
                 samples: 1,
             },
+            camera: None,
             disturbances: Disturbances::default(),
             ..self.clone()
         }
@@ -100,7 +113,7 @@ impl Scenario {
                     &angles,
                     &reference,
                     self.noise.samples as f64,
-                    self.noise.sigma_mm,
+                    &self.noise_model(),
                 )
                 .map(|bound| (*joint, bound))
             })

@@ -10,7 +10,7 @@ use crate::geometry::Line;
 use crate::io::markers::MarkerSet;
 use crate::robot::RobotModel;
 use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
-use crate::solver::cramer_rao_bound;
+use crate::solver::{NoiseModel, cramer_rao_bound};
 
 /// A proposed experiment: one joint at a time turned from home while the camera looks.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,8 +19,8 @@ pub struct Experiment {
     pub home_deg: Vec<f64>,
     pub steps: usize,
     pub step_deg: f64,
-    /// Camera noise per coordinate per sample, mm.
-    pub sigma_mm: f64,
+    /// The camera's noise per sample.
+    pub noise: NoiseModel,
     /// Samples averaged per marker per pose.
     pub samples: usize,
 }
@@ -110,7 +110,7 @@ pub fn plan(
             &angles,
             &reference,
             experiment.samples as f64,
-            experiment.sigma_mm,
+            &experiment.noise,
         )
         .ok_or_else(|| ExperimentError::Unobservable {
             joint,
@@ -155,12 +155,13 @@ pub fn render_plans(plans: &[Plan], experiment: &Experiment) -> String {
     let _ = writeln!(
         out,
         "Cramer-Rao bounds (1 sigma; no unbiased estimator does better): joints {:?} turned {} x {} deg from home {:?} deg, \
-         noise {} mm per coordinate, {} sample(s) per pose",
+         {} noise of {} mm per coordinate (RMS of the principal sigmas), {} sample(s) per pose",
         experiment.joints,
         experiment.steps,
         experiment.step_deg,
         experiment.home_deg,
-        experiment.sigma_mm,
+        experiment.noise.kind(),
+        experiment.noise.rms_sigma_mm(),
         experiment.samples
     );
     let header: String = plans

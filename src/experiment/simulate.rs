@@ -12,6 +12,7 @@ use crate::calibration::report::rows_of;
 use crate::io::measurements::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::robot::dh::{DhLink, DhOptions, DhTable, dh_from_axes};
 use crate::robot::{Chain, RobotModel};
+use crate::solver::NoiseModel;
 
 /// The joint-by-joint protocol: each listed joint turns from `home_deg` in `steps` steps of
 /// `step_deg` while the others stay locked at home.
@@ -118,6 +119,32 @@ pub fn simulate(
     disturbances: &Disturbances,
     seed: u64,
 ) -> Vec<SimulatedRow> {
+    simulate_camera(
+        robot,
+        measurement_from_base,
+        markers,
+        protocol,
+        noise,
+        None,
+        disturbances,
+        seed,
+    )
+}
+
+/// [`simulate`] with a camera whose noise is not isotropic: each sample's noise drawn from
+/// `camera`'s covariance at the marker's true position instead of `noise.sigma_mm` (its
+/// `samples` still apply). `None` is [`simulate`], draw for draw.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_camera(
+    robot: &MountedRobot,
+    measurement_from_base: &Isometry3<f64>,
+    markers: &[(String, Vector3<f64>)],
+    protocol: &Protocol,
+    noise: &Noise,
+    camera: Option<&NoiseModel>,
+    disturbances: &Disturbances,
+    seed: u64,
+) -> Vec<SimulatedRow> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let gaussian = Normal::new(0.0, noise.sigma_mm.max(0.0)).expect("a non-negative sigma");
     let unit = Normal::new(0.0, 1.0).expect("unit normal");
@@ -134,9 +161,18 @@ pub fn simulate(
             let mount = measurement_from_base * robot.mount_pose(&q);
             for (marker, (_, local)) in markers.iter().enumerate() {
                 let truth = mount * Point3::from(*local);
+                // The square root of the camera's covariance there (a zero one has none).
+                let root = camera.map(|c| {
+                    c.covariance_at(&truth.coords)
+                        .cholesky()
+                        .map_or_else(nalgebra::Matrix3::zeros, |l| l.l())
+                });
                 for sample in 0..noise.samples {
-                    let mut position =
-                        truth.coords + Vector3::from_fn(|_, _| gaussian.sample(&mut rng));
+                    let mut position = truth.coords
+                        + match &root {
+                            Some(root) => root * Vector3::from_fn(|_, _| unit.sample(&mut rng)),
+                            None => Vector3::from_fn(|_, _| gaussian.sample(&mut rng)),
+                        };
                     // Drawn only when asked for, so that undisturbed files stay the same.
                     if disturbances.outlier_rate > 0.0
                         && rng.random::<f64>() < disturbances.outlier_rate

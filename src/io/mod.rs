@@ -5,6 +5,7 @@
 mod error;
 pub mod markers;
 pub mod measurements;
+pub mod noise;
 pub mod output;
 pub mod recordings;
 

@@ -3,13 +3,15 @@
 //! measurement noise pushed through that Jacobian to first order.
 //!
 //! This is the uncertainty of that estimator itself, larger than the Cramer-Rao bound the
-//! maximum-likelihood fit reaches; the noise level comes from the maximum-likelihood residuals
-//! (the model both share), or from `--sigma`.
+//! maximum-likelihood fit reaches; the noise comes from the given noise model (each
+//! coordinate's full covariance, so a camera's depth noise counts where it acts), or is
+//! isotropic at the level of the maximum-likelihood residuals (the model both share).
 
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix3x4, Matrix4, Vector3, Vector4};
 
 use super::ml::AxisCovariance;
-use super::per_pose::{RotationEstimator, solve_joint_per_pose};
+use super::noise::NoiseModel;
+use super::per_pose::{RotationEstimator, solve_rigid_joint};
 use super::{AxisEstimate, SolveOptions};
 use crate::geometry::normal_basis;
 use crate::io::measurements::JointMeasurements;
@@ -37,14 +39,15 @@ fn deviation(
     )
 }
 
-/// The delta-method covariance of `estimate` for noise `sigma_mm` per sample per coordinate.
+/// The delta-method covariance of `estimate` under `noise` per sample; `joint` holds the
+/// poses the rigid-body check kept, its reference first.
 pub fn per_pose_covariance(
     joint: &JointMeasurements,
     marker_names: &[String],
     estimator: RotationEstimator,
     options: &SolveOptions,
     estimate: &AxisEstimate,
-    sigma_mm: f64,
+    noise: &NoiseModel,
 ) -> Option<AxisCovariance> {
     let basis = normal_basis(&estimate.direction);
     let mut covariance = Matrix4::zeros();
@@ -54,13 +57,16 @@ pub fn per_pose_covariance(
             let Some(observation) = joint.poses[pose].markers[marker].as_ref() else {
                 continue;
             };
-            let variance = sigma_mm * sigma_mm / observation.effective_samples;
+            let variance =
+                noise.covariance_at(&observation.position) / observation.effective_samples;
+            // Rows: d(deviation)/d(coordinate) for x, y, z.
+            let mut gradients = Matrix3x4::zeros();
             for coordinate in 0..3 {
                 let mut solve_moved = |step: f64| {
                     let mut moved_position = observation.position;
                     moved_position[coordinate] += step;
                     set_position(&mut data, pose, marker, moved_position);
-                    let moved = solve_joint_per_pose(&data, marker_names, estimator, options).ok();
+                    let moved = solve_rigid_joint(&data, estimator, options).ok();
                     set_position(&mut data, pose, marker, observation.position);
                     moved.map(|m| {
                         deviation(
@@ -73,9 +79,9 @@ pub fn per_pose_covariance(
                     })
                 };
                 let (plus, minus) = (solve_moved(STEP_MM)?, solve_moved(-STEP_MM)?);
-                let gradient = (plus - minus) / (2.0 * STEP_MM);
-                covariance += gradient * gradient.transpose() * variance;
+                gradients.set_row(coordinate, &((plus - minus) / (2.0 * STEP_MM)).transpose());
             }
+            covariance += gradients.transpose() * variance * gradients;
         }
     }
     Some(AxisCovariance { basis, covariance })

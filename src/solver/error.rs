@@ -27,12 +27,8 @@ pub enum JointProblem {
         singular_values: [f64; 3],
         max_condition: f64,
     },
-    /// The reference pose disagrees with the others on inter-marker distances.
-    ReferenceNotRigid {
-        markers: Vec<String>,
-        largest_change_mm: f64,
-        noise_mm: f64,
-    },
+    /// No two poses agree on the inter-marker distances.
+    NotRigid { rejected: Vec<RejectedPose> },
     /// Every pose was rejected.
     NoUsablePose { rejected: Vec<RejectedPose> },
     /// The per-pose directions sum to zero.
@@ -69,20 +65,12 @@ impl JointProblem {
                  (ratio of the two largest above max_condition {max_condition}); a rotation about that line is not observable",
                 s[0], s[1], s[2]
             ),
-            JointProblem::ReferenceNotRigid {
-                markers,
-                largest_change_mm,
-                noise_mm,
-            } => format!(
-                "in the reference pose 0, {}",
-                rigidity_reason(markers, *largest_change_mm, *noise_mm)
+            JointProblem::NotRigid { rejected } => format!(
+                "no two poses agree on the distances between the markers:\n    {}",
+                pose_reasons(rejected)
             ),
             JointProblem::NoUsablePose { rejected } => {
-                let reasons: Vec<String> = rejected
-                    .iter()
-                    .map(|r| format!("pose {}: {}", r.pose, r.reason))
-                    .collect();
-                format!("no pose could be used:\n    {}", reasons.join("\n    "))
+                format!("no pose could be used:\n    {}", pose_reasons(rejected))
             }
             JointProblem::DirectionsCancel => "the per-pose axis directions cancel out".to_string(),
             JointProblem::SingularAxisPoint => "the axis point system is singular".to_string(),
@@ -99,8 +87,8 @@ impl JointProblem {
             JointProblem::FlatCloud { .. } | JointProblem::LineCloud { .. } => {
                 "use a bracket with depth, like the paper's bent T-bracket, or raise the max_condition limit if you accept the noise"
             }
-            JointProblem::ReferenceNotRigid { .. } => {
-                "check the marker labels of pose 0 against the other poses; the bracket must not move on the flange"
+            JointProblem::NotRigid { .. } => {
+                "check the marker labels of every pose; the bracket must not move on the flange; a camera that sees depth worse than across needs its noise model (the rigidity check scales each distance by it)"
             }
             JointProblem::NoUsablePose { .. } => {
                 "see the reasons above; each joint needs pose 0 and at least one pose turned from it"
@@ -118,11 +106,27 @@ impl JointProblem {
     }
 }
 
+fn pose_reasons(rejected: &[RejectedPose]) -> String {
+    rejected
+        .iter()
+        .map(|r| format!("pose {}: {}", r.pose, r.reason))
+        .collect::<Vec<_>>()
+        .join("\n    ")
+}
+
 /// Why distances between markers show a swapped or moved marker.
-pub(crate) fn rigidity_reason(markers: &[String], largest_change_mm: f64, noise_mm: f64) -> String {
+pub(crate) fn rigidity_reason(
+    markers: &[String],
+    largest_change_mm: f64,
+    change_std_mm: f64,
+    disagrees_with: usize,
+    compared_with: usize,
+) -> String {
     format!(
-        "distances from marker(s) {} differ from the other poses by up to {largest_change_mm:.3} mm (noise level {noise_mm:.3} mm): \
+        "distances from marker(s) {} differ from {disagrees_with} of the {compared_with} consistent poses by up to \
+         {largest_change_mm:.3} mm ({:.1} times that change's standard deviation of {change_std_mm:.3} mm under the noise model): \
          a swapped, moved or misidentified marker",
-        markers.join(", ")
+        markers.join(", "),
+        largest_change_mm / change_std_mm.max(f64::MIN_POSITIVE)
     )
 }

@@ -1,7 +1,9 @@
 //! Maximum-likelihood fit of one revolute axis over all poses and markers of a joint.
 //!
-//! Model (METHOD.md): x_jk = R(e, phi_k) (p_j - s) + s, with phi_0 = 0, under isotropic
-//! Gaussian noise whose variance is sigma^2 / (samples averaged). Unknowns: the axis (2 for the
+//! Model (METHOD.md): x_jk = R(e, phi_k) (p_j - s) + s, with phi_0 = 0, under Gaussian noise
+//! whose covariance is the camera's per-sample one divided by the samples averaged: every
+//! residual is weighed by its inverse (whitened), so a camera that sees depth worse than across
+//! counts each direction for what it is worth. Unknowns: the axis (2 for the
 //! direction, 2 for where it crosses the plane normal to it), the angles phi_1..phi_n and the
 //! marker positions p_j in the reference pose. Levenberg-Marquardt with the analytic Jacobian;
 //! as in bundle adjustment, each marker's three coordinates form their own block, eliminated by
@@ -11,6 +13,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 
 use super::checks::median_in_place;
+use super::noise::NoiseModel;
 use crate::geometry::{normal_basis, rotation_about};
 
 /// One averaged marker position: marker `marker` seen in pose `pose` (indices into the fit's
@@ -20,8 +23,16 @@ pub struct Observation {
     pub pose: usize,
     pub marker: usize,
     pub position: Vector3<f64>,
-    /// Samples averaged into `position`: its weight.
-    pub samples: f64,
+    /// The inverse covariance of `position` (samples averaged over the per-sample covariance),
+    /// in units of the fit's noise scale: its weight.
+    pub information: Matrix3<f64>,
+}
+
+impl Observation {
+    /// The residual's length in standard deviations (at noise scale 1).
+    fn whitened_norm(&self, residual: &Vector3<f64>) -> f64 {
+        residual.dot(&(self.information * residual)).max(0.0).sqrt()
+    }
 }
 
 /// Where the iteration starts: an axis and each pose's angle (radians; `angles[0]` is 0).
@@ -32,7 +43,8 @@ pub struct MlStart {
     pub angles: Vec<f64>,
 }
 
-/// Robust losses on the 3D residual of one observation, in units of its standard deviation.
+/// Robust losses on the whitened 3D residual of one observation (its length in standard
+/// deviations under the observation's own covariance).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RobustLoss {
     Huber,
@@ -91,9 +103,11 @@ pub struct MlFit {
     pub residuals: Vec<Vector3<f64>>,
     /// Robust weight per observation (1 without a robust loss).
     pub weights: Vec<f64>,
-    /// Per-sample noise per coordinate, mm: given, or estimated from the residuals.
-    pub sigma_mm: f64,
-    pub sigma_estimated: bool,
+    /// The noise relative to the observations' information: 1 when their covariance was
+    /// given, else estimated from the residuals (then a per-sample sigma in mm, for unit
+    /// information per sample).
+    pub scale: f64,
+    pub scale_estimated: bool,
     /// Residual degrees of freedom: coordinates observed minus unknowns.
     pub dof: usize,
     pub covariance: AxisCovariance,
@@ -128,7 +142,10 @@ impl State {
         observations
             .iter()
             .zip(weights)
-            .map(|(o, w)| w * self.residual(&rotations, o).norm_squared())
+            .map(|(o, w)| {
+                let r = self.residual(&rotations, o);
+                w * r.dot(&(o.information * r))
+            })
             .sum()
     }
 }
@@ -138,9 +155,9 @@ struct Reduced {
     /// Schur complement over the global unknowns (axis 4, then angles 1..n).
     schur: DMatrix<f64>,
     rhs: DVector<f64>,
-    /// Per marker: the coupling W_j (globals x 3), the scalar block v_j (its 3 x 3 block is
-    /// v_j I because every d x / d p_j is a rotation) and the marker gradient b_j.
-    couplings: Vec<(DMatrix<f64>, f64, Vector3<f64>)>,
+    /// Per marker: the coupling W_j (globals x 3), the inverse of its damped 3 x 3 block
+    /// V_j = sum R^T Info R (`None` for a marker no observation sees) and the gradient b_j.
+    couplings: Vec<(DMatrix<f64>, Option<Matrix3<f64>>, Vector3<f64>)>,
 }
 
 /// The normal equations at `state`, damped by `lambda` (Marquardt: diagonal scaled by 1 + lambda).
@@ -156,10 +173,17 @@ fn reduced_system(
     let rotations = state.rotations();
     let mut u = DMatrix::<f64>::zeros(globals, globals);
     let mut b = DVector::<f64>::zeros(globals);
-    let mut couplings: Vec<(DMatrix<f64>, f64, Vector3<f64>)> = (0..state.markers.len())
-        .map(|_| (DMatrix::zeros(globals, 3), 0.0, Vector3::zeros()))
+    let mut blocks: Vec<(DMatrix<f64>, Matrix3<f64>, Vector3<f64>)> = (0..state.markers.len())
+        .map(|_| {
+            (
+                DMatrix::zeros(globals, 3),
+                Matrix3::zeros(),
+                Vector3::zeros(),
+            )
+        })
         .collect();
     let mut columns: [Vector3<f64>; 5] = [Vector3::zeros(); 5];
+    let mut weighted: [Vector3<f64>; 5] = [Vector3::zeros(); 5];
     let mut indices: [usize; 5] = [0, 1, 2, 3, 0];
     for (o, &w) in observations.iter().zip(weights) {
         let r_k = &rotations[o.pose];
@@ -179,40 +203,52 @@ fn reduced_system(
         } else {
             4
         };
+        let information = o.information * w;
+        for a in 0..count {
+            weighted[a] = information * columns[a];
+        }
         for a in 0..count {
             let ia = indices[a];
-            b[ia] += w * columns[a].dot(&residual);
+            b[ia] += weighted[a].dot(&residual);
             for c in a..count {
-                let v = w * columns[a].dot(&columns[c]);
+                let v = weighted[a].dot(&columns[c]);
                 u[(ia, indices[c])] += v;
                 if c != a {
                     u[(indices[c], ia)] += v;
                 }
             }
         }
-        let (coupling, block, gradient) = &mut couplings[o.marker];
+        let (coupling, block, gradient) = &mut blocks[o.marker];
         let rt = r_k.transpose();
         for a in 0..count {
-            let row = rt * columns[a] * w;
+            let row = rt * weighted[a];
             for c in 0..3 {
                 coupling[(indices[a], c)] += row[c];
             }
         }
-        *block += w;
-        *gradient += rt * residual * w;
+        *block += rt * information * r_k;
+        *gradient += rt * (information * residual);
     }
     for i in 0..globals {
         u[(i, i)] *= 1.0 + lambda;
     }
     let mut schur = u;
     let mut rhs = b;
-    for (coupling, block, gradient) in couplings.iter_mut() {
-        *block *= 1.0 + lambda;
-        if *block > 0.0 {
-            schur -= &*coupling * coupling.transpose() / *block;
-            rhs -= &*coupling * *gradient / *block;
-        }
-    }
+    let couplings = blocks
+        .into_iter()
+        .map(|(coupling, mut block, gradient)| {
+            for i in 0..3 {
+                block[(i, i)] *= 1.0 + lambda;
+            }
+            let inverse = block.try_inverse().filter(|_| block.trace() > 0.0);
+            if let Some(inverse) = &inverse {
+                let coupled = &coupling * inverse;
+                schur -= &coupled * coupling.transpose();
+                rhs -= &coupled * gradient;
+            }
+            (coupling, inverse, gradient)
+        })
+        .collect();
     Reduced {
         schur,
         rhs,
@@ -230,10 +266,10 @@ fn step(state: &State, reduced: &Reduced) -> Option<State> {
     for k in 1..state.angles.len() {
         next.angles[k] += delta[3 + k];
     }
-    for (j, (coupling, block, gradient)) in reduced.couplings.iter().enumerate() {
-        if *block > 0.0 {
+    for (j, (coupling, inverse, gradient)) in reduced.couplings.iter().enumerate() {
+        if let Some(inverse) = inverse {
             let back = coupling.transpose() * &delta;
-            next.markers[j] += (gradient - Vector3::new(back[0], back[1], back[2])) / *block;
+            next.markers[j] += inverse * (gradient - Vector3::new(back[0], back[1], back[2]));
         }
     }
     Some(next)
@@ -276,15 +312,15 @@ fn robust_weight(loss: RobustLoss, u: f64) -> f64 {
 }
 
 /// Fits the axis. Every marker index in `observations` must be below `markers`, every pose
-/// index below `start.angles.len()`. `sigma_mm` is the per-sample noise per coordinate, or
-/// `None` to estimate it from the residuals. Returns `None` when the problem has no unique
-/// solution.
+/// index below `start.angles.len()`. With `known_scale` the observations' information is
+/// absolute (their covariance was given); otherwise it is relative and the noise scale is
+/// estimated from the residuals. Returns `None` when the problem has no unique solution.
 pub fn fit_axis(
     observations: &[Observation],
     markers: usize,
     start: &MlStart,
     options: &MlOptions,
-    sigma_mm: Option<f64>,
+    known_scale: bool,
 ) -> Option<MlFit> {
     let poses = start.angles.len();
     let e = start.direction.try_normalize(1e-12)?;
@@ -308,22 +344,23 @@ pub fn fit_axis(
     let unknowns = 3 + poses + 3 * markers;
     let dof = (3 * observations.len()).checked_sub(unknowns)?;
 
-    let samples: Vec<f64> = observations.iter().map(|o| o.samples).collect();
-    let (mut state, mut iterations) = minimise(state, observations, &samples);
+    let (mut state, mut iterations) = minimise(state, observations, &vec![1.0; observations.len()]);
     let mut robust_weights = vec![1.0; observations.len()];
-    let mut sigma_estimate = None;
+    let mut robust_scale = None;
     if let Some(loss) = options.robust {
         // Iteratively reweighted least squares with a robust scale.
         for _ in 0..30 {
             let rotations = state.rotations();
             let norms: Vec<f64> = observations
                 .iter()
-                .map(|o| state.residual(&rotations, o).norm() * o.samples.sqrt())
+                .map(|o| o.whitened_norm(&state.residual(&rotations, o)))
                 .collect();
-            let scale = sigma_mm
-                .unwrap_or_else(|| median_in_place(&mut norms.clone()) / CHI3_MEDIAN)
-                .max(f64::MIN_POSITIVE);
-            sigma_estimate = Some(scale);
+            let scale = if known_scale {
+                1.0
+            } else {
+                (median_in_place(&mut norms.clone()) / CHI3_MEDIAN).max(f64::MIN_POSITIVE)
+            };
+            robust_scale = Some(scale);
             let next: Vec<f64> = norms
                 .iter()
                 .map(|n| robust_weight(loss, n / scale))
@@ -334,12 +371,7 @@ pub fn fit_axis(
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             robust_weights = next;
-            let weights: Vec<f64> = samples
-                .iter()
-                .zip(&robust_weights)
-                .map(|(s, w)| s * w)
-                .collect();
-            let (refit, more) = minimise(state, observations, &weights);
+            let (refit, more) = minimise(state, observations, &robust_weights);
             state = refit;
             iterations += more;
             if change < 1e-6 {
@@ -347,24 +379,14 @@ pub fn fit_axis(
             }
         }
     }
-    let weights: Vec<f64> = samples
-        .iter()
-        .zip(&robust_weights)
-        .map(|(s, w)| s * w)
-        .collect();
-    let (sigma_mm, sigma_estimated) = match sigma_mm {
-        Some(sigma) => (sigma, false),
-        None => match sigma_estimate {
-            Some(robust) => (robust, true),
-            None if dof > 0 => (
-                (state.cost(observations, &weights) / dof as f64).sqrt(),
-                true,
-            ),
-            None => (0.0, true),
-        },
+    let scale = match (known_scale, robust_scale) {
+        (true, _) => 1.0,
+        (false, Some(robust)) => robust,
+        (false, None) if dof > 0 => (state.cost(observations, &robust_weights) / dof as f64).sqrt(),
+        (false, None) => 0.0,
     };
     let (covariance, angle_covariance) =
-        global_covariance(&state, observations, &weights, sigma_mm)?;
+        global_covariance(&state, observations, &robust_weights, scale)?;
     let point = state.s - state.e * state.s.dot(&state.e);
     let rotations = state.rotations();
     let residuals = observations
@@ -380,23 +402,30 @@ pub fn fit_axis(
         markers: state.markers,
         residuals,
         weights: robust_weights,
-        sigma_mm,
-        sigma_estimated,
+        scale,
+        scale_estimated: !known_scale,
         dof,
         iterations,
     })
 }
 
-/// The Cramer-Rao bound of the axis for noise `sigma_mm` per sample: the covariance an
-/// unbiased estimator cannot beat, sigma^2 (J^T J)^-1 at the true parameters, before anything
-/// is measured. `true_markers` are the reference-pose positions, `angles` the true angles.
+/// Whether a fitted observation lies beyond `sigmas` standard deviations of its model, under
+/// its own covariance times `scale`^2.
+pub fn is_outlier(o: &Observation, residual: &Vector3<f64>, scale: f64, sigmas: f64) -> bool {
+    o.whitened_norm(residual) > sigmas * scale
+}
+
+/// The Cramer-Rao bound of the axis under `noise` (per sample, `samples` averaged per pose):
+/// the covariance an unbiased estimator cannot beat, (J^T Info J)^-1 at the true parameters,
+/// before anything is measured. `true_markers` are the reference-pose positions, `angles` the
+/// true angles. `None` where the model's covariance is singular or the axis unobservable.
 pub fn cramer_rao_bound(
     direction: &Vector3<f64>,
     point: &Vector3<f64>,
     angles: &[f64],
     true_markers: &[Vector3<f64>],
     samples: f64,
-    sigma_mm: f64,
+    noise: &NoiseModel,
 ) -> Option<AxisCovariance> {
     let e = direction.try_normalize(1e-12)?;
     let state = State {
@@ -406,33 +435,30 @@ pub fn cramer_rao_bound(
         markers: true_markers.to_vec(),
     };
     let rotations = state.rotations();
-    let observations: Vec<Observation> = (0..angles.len())
-        .flat_map(|k| {
-            let rotations = &rotations;
-            true_markers
-                .iter()
-                .enumerate()
-                .map(move |(j, p)| Observation {
-                    pose: k,
-                    marker: j,
-                    position: rotations[k] * (p - point) + point,
-                    samples,
-                })
-        })
-        .collect();
-    let weights: Vec<f64> = observations.iter().map(|o| o.samples).collect();
-    axis_covariance(&state, &observations, &weights, sigma_mm)
+    let mut observations = Vec::with_capacity(angles.len() * true_markers.len());
+    for (k, rotation) in rotations.iter().enumerate() {
+        for (j, p) in true_markers.iter().enumerate() {
+            let position = rotation * (p - point) + point;
+            observations.push(Observation {
+                pose: k,
+                marker: j,
+                position,
+                information: noise.covariance_at(&position).try_inverse()? * samples,
+            });
+        }
+    }
+    axis_covariance(&state, &observations, &vec![1.0; observations.len()], 1.0)
 }
 
-/// sigma^2 (J^T J)^-1 of the axis unknowns at `state`, with the position part moved from s to
+/// scale^2 (J^T Info J)^-1 of the axis unknowns at `state`, with the position part moved from s to
 /// the axis point nearest the origin (a distance t along e: the shift there is ds + t de).
 fn axis_covariance(
     state: &State,
     observations: &[Observation],
     weights: &[f64],
-    sigma_mm: f64,
+    scale: f64,
 ) -> Option<AxisCovariance> {
-    global_covariance(state, observations, weights, sigma_mm).map(|(axis, _)| axis)
+    global_covariance(state, observations, weights, scale).map(|(axis, _)| axis)
 }
 
 /// The covariance of the axis (as [`axis_covariance`]) and of the angles of poses 1..n
@@ -441,10 +467,10 @@ fn global_covariance(
     state: &State,
     observations: &[Observation],
     weights: &[f64],
-    sigma_mm: f64,
+    scale: f64,
 ) -> Option<(AxisCovariance, DMatrix<f64>)> {
     let reduced = reduced_system(state, observations, weights, 0.0);
-    let inverse = reduced.schur.cholesky()?.inverse() * (sigma_mm * sigma_mm);
+    let inverse = reduced.schur.cholesky()?.inverse() * (scale * scale);
     let at_s = Matrix4::from_fn(|i, j| inverse[(i, j)]);
     let t = -state.s.dot(&state.e);
     let mut shift = Matrix4::identity();

@@ -11,6 +11,7 @@ mod error;
 mod estimator;
 pub mod lsq;
 mod ml;
+pub mod noise;
 pub mod per_pose;
 pub mod polar;
 pub mod rotation;
@@ -22,6 +23,7 @@ use nalgebra::{Matrix3, Vector3};
 pub use error::{JointProblem, SolveError};
 pub use estimator::Method;
 pub use ml::{AxisCovariance, MlOptions, RobustLoss, cramer_rao_bound};
+pub use noise::{CovarianceOrigin, NoiseModel};
 pub use per_pose::RotationEstimator;
 
 use crate::geometry::rotation_about;
@@ -41,8 +43,11 @@ pub struct SolveOptions {
     /// deviations across poses marks a swapped or moved marker.
     pub rigidity_sigmas: f64,
     /// Per-sample camera noise per coordinate (mm) for the uncertainties; estimated from the
-    /// maximum-likelihood residuals when `None`.
+    /// maximum-likelihood residuals when `None` (and no `noise_model` is given).
     pub sigma_mm: Option<f64>,
+    /// A camera noise that is not isotropic (per axis, a full covariance, a camera model or
+    /// pooled from the samples): when set it replaces `sigma_mm`, and the fit whitens by it.
+    pub noise_model: Option<NoiseModel>,
     /// Whether the per-pose methods compute their (delta-method) covariances, a re-solve per
     /// measured coordinate; Monte Carlo studies that only need the estimates turn this off.
     pub uncertainties: bool,
@@ -56,8 +61,19 @@ impl Default for SolveOptions {
             max_condition: per_pose::FLAT_CONDITION,
             rigidity_sigmas: 8.0,
             sigma_mm: None,
+            noise_model: None,
             uncertainties: true,
         }
+    }
+}
+
+impl SolveOptions {
+    /// The noise given, if any: `noise_model`, else an isotropic `sigma_mm`; `None` when the
+    /// noise is to be estimated from the residuals.
+    pub fn given_noise(&self) -> Option<NoiseModel> {
+        self.noise_model.or(self
+            .sigma_mm
+            .map(|sigma_mm| NoiseModel::Isotropic { sigma_mm }))
     }
 }
 
@@ -112,6 +128,9 @@ pub struct AxisEstimate {
     pub point: Vector3<f64>,
     pub poses: Vec<PoseFit>,
     pub rejected: Vec<RejectedPose>,
+    /// The pose the others were compared with: pose 0, unless the rigid-body check found it
+    /// the odd one (its entry in `rejected` says so).
+    pub reference_pose: u32,
     /// Markers seen in the reference pose.
     pub reference_markers: usize,
     /// Condition number of the centred reference marker cloud (1 for an isotropic cloud).
@@ -181,7 +200,8 @@ fn joint_gain(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisUncertainty {
     pub covariance: AxisCovariance,
-    /// Per-sample noise per coordinate the covariance assumes, mm.
+    /// Per-sample noise per coordinate the covariance assumes, mm (for a model that is not
+    /// isotropic, the RMS of its three principal sigmas).
     pub sigma_mm: f64,
     /// Whether `sigma_mm` was estimated from the residuals (otherwise given).
     pub sigma_estimated: bool,
@@ -263,22 +283,30 @@ fn solve_joint_per_pose_with_uncertainty(
     rotation: RotationEstimator,
     options: &SolveOptions,
 ) -> Result<AxisEstimate, SolveError> {
+    let rigid = per_pose::rigid_poses(joint, names, options)?;
     let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
     if !options.uncertainties {
         return Ok(estimate);
     }
-    let sigma = match options.sigma_mm {
-        Some(sigma) => Some((sigma, false)),
+    let noise = match options.given_noise() {
+        Some(noise) => Some((noise, false)),
         None => solve_joint_ml(joint, names, options, &MlOptions::default())
             .ok()
             .and_then(|ml| ml.uncertainty)
-            .map(|u| (u.sigma_mm, true)),
+            .map(|u| {
+                (
+                    NoiseModel::Isotropic {
+                        sigma_mm: u.sigma_mm,
+                    },
+                    true,
+                )
+            }),
     };
-    estimate.uncertainty = sigma.and_then(|(sigma_mm, sigma_estimated)| {
-        delta::per_pose_covariance(joint, names, rotation, options, &estimate, sigma_mm).map(
+    estimate.uncertainty = noise.and_then(|(noise, sigma_estimated)| {
+        delta::per_pose_covariance(&rigid.joint, names, rotation, options, &estimate, &noise).map(
             |covariance| AxisUncertainty {
                 covariance,
-                sigma_mm,
+                sigma_mm: noise.rms_sigma_mm(),
                 sigma_estimated,
             },
         )
@@ -291,6 +319,8 @@ fn solve_joint_per_pose_with_uncertainty(
 pub const OUTLIER_SIGMAS: f64 = 5.0;
 
 /// One joint by maximum likelihood, started from (and using the poses accepted by) Kabsch.
+/// Every residual is whitened by its observation's covariance under the given noise model
+/// (isotropic, with the scale estimated from the residuals, when none is given).
 pub fn solve_joint_ml(
     joint: &JointMeasurements,
     marker_names: &[String],
@@ -299,7 +329,13 @@ pub fn solve_joint_ml(
 ) -> Result<AxisEstimate, SolveError> {
     let start =
         per_pose::solve_joint_per_pose(joint, marker_names, RotationEstimator::Kabsch, options)?;
-    let used: Vec<&Pose> = std::iter::once(&joint.poses[0])
+    let reference = joint
+        .poses
+        .iter()
+        .find(|p| p.pose == start.reference_pose)
+        .expect("the reference is one of the joint's poses");
+    let noise = options.given_noise();
+    let used: Vec<&Pose> = std::iter::once(reference)
         .chain(
             start
                 .poses
@@ -323,7 +359,11 @@ pub fn solve_joint_ml(
                         pose: k,
                         marker: local,
                         position: o.position,
-                        samples: o.effective_samples,
+                        information: noise.map_or_else(Matrix3::identity, |n| {
+                            n.covariance_at(&o.position)
+                                .try_inverse()
+                                .unwrap_or_else(Matrix3::zeros)
+                        }) * o.effective_samples,
                     })
                 })
         })
@@ -341,7 +381,7 @@ pub fn solve_joint_ml(
         seen_twice.len(),
         &initial,
         ml,
-        options.sigma_mm,
+        noise.is_some(),
     )
     .ok_or(SolveError {
         joint: joint.joint,
@@ -371,7 +411,7 @@ pub fn solve_joint_ml(
         .iter()
         .zip(fit.weights.iter().zip(&fit.residuals))
         .filter(|(o, (_, r))| {
-            ml.robust.is_some() && r.norm() * o.samples.sqrt() > OUTLIER_SIGMAS * fit.sigma_mm
+            ml.robust.is_some() && ml::is_outlier(o, r, fit.scale, OUTLIER_SIGMAS)
         })
         .map(|(o, (w, r))| Outlier {
             pose: used[o.pose].pose,
@@ -403,8 +443,8 @@ pub fn solve_joint_ml(
         gain,
         uncertainty: Some(AxisUncertainty {
             covariance: fit.covariance,
-            sigma_mm: fit.sigma_mm,
-            sigma_estimated: fit.sigma_estimated,
+            sigma_mm: noise.map_or(fit.scale, |n| n.rms_sigma_mm()),
+            sigma_estimated: fit.scale_estimated,
         }),
         outliers,
         ..start

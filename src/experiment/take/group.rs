@@ -190,7 +190,7 @@ mod tests {
             frames: at * 100..at * 100 + 50,
             positions,
             seen: vec![50; 4],
-            spread_mm: vec![0.0; 4],
+            covariance_mm2: vec![nalgebra::Matrix3::zeros(); 4],
             correlation_frames: 1.0,
         }
     }

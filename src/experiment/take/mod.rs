@@ -258,7 +258,8 @@ fn to_measurements(
                                     position,
                                     samples: still.seen[marker],
                                     effective_samples: still.effective_samples(marker),
-                                    spread_mm: still.spread_mm[marker],
+                                    spread_mm: still.covariance_mm2[marker].trace().max(0.0).sqrt(),
+                                    covariance_mm2: still.covariance_mm2[marker],
                                 })
                             })
                             .collect(),

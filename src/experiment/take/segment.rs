@@ -4,7 +4,7 @@
 //! threshold on frame-to-frame motion could not tell slow motion from rest (at 240 Hz a marker
 //! 150 mm from an axis turning at 10 deg/s moves 0.1 mm a frame).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::io::recordings::Recording;
 
@@ -48,8 +48,9 @@ pub struct StillPose {
     pub positions: Vec<Option<Vector3<f64>>>,
     /// Each marker's frames seen.
     pub seen: Vec<usize>,
-    /// Each marker's RMS distance from its mean, mm.
-    pub spread_mm: Vec<f64>,
+    /// Each marker's covariance about its mean over the frames, mm^2 (its trace is the RMS
+    /// distance from the mean, squared).
+    pub covariance_mm2: Vec<Matrix3<f64>>,
     /// The integrated autocorrelation time of the noise, frames (1 for independent frames): a
     /// mean of n frames is worth n / this independent samples.
     pub correlation_frames: f64,
@@ -356,27 +357,34 @@ fn still_pose(recording: &Recording, frames: std::ops::Range<usize>, threshold: 
         .zip(&seen)
         .map(|(sum, &n)| (n > 0).then(|| sum / n as f64))
         .collect();
-    let mut spread = vec![0.0; markers];
+    let mut scatter = vec![Matrix3::zeros(); markers];
     for index in frames.clone() {
         for (marker, point) in frame(recording, index).iter().enumerate() {
             if let Some(mean) = positions[marker]
                 && usable(marker, point)
             {
-                spread[marker] += (Vector3::from(*point) - mean).norm_squared();
+                let deviation = Vector3::from(*point) - mean;
+                scatter[marker] += deviation * deviation.transpose();
             }
         }
     }
-    let spread_mm = spread
+    let covariance_mm2 = scatter
         .iter()
         .zip(&seen)
-        .map(|(sum, &n)| if n > 0 { (sum / n as f64).sqrt() } else { 0.0 })
+        .map(|(sum, &n)| {
+            if n > 0 {
+                sum / n as f64
+            } else {
+                Matrix3::zeros()
+            }
+        })
         .collect();
     let correlation_frames = correlation_frames(recording, &frames, &positions, &usable);
     StillPose {
         frames,
         positions,
         seen,
-        spread_mm,
+        covariance_mm2,
         correlation_frames,
     }
 }

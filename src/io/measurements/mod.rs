@@ -6,7 +6,7 @@ mod csv;
 
 use std::path::PathBuf;
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
 
@@ -23,6 +23,9 @@ pub struct MarkerObservation {
     pub effective_samples: f64,
     /// RMS distance of the samples from their mean, mm (0 for a single sample).
     pub spread_mm: f64,
+    /// The samples' covariance about their mean (weighted, divided by the weight), mm^2: what
+    /// `--noise from-samples` pools. Its trace is `spread_mm` squared.
+    pub covariance_mm2: Matrix3<f64>,
 }
 
 /// The running mean and spread of one marker's samples in one pose (Welford: one pass, no
@@ -32,7 +35,7 @@ pub struct SampleMean {
     count: usize,
     weight: f64,
     mean: Vector3<f64>,
-    sum_sq_dev: f64,
+    scatter: Matrix3<f64>,
 }
 
 impl Default for SampleMean {
@@ -41,7 +44,7 @@ impl Default for SampleMean {
             count: 0,
             weight: 0.0,
             mean: Vector3::zeros(),
-            sum_sq_dev: 0.0,
+            scatter: Matrix3::zeros(),
         }
     }
 }
@@ -57,16 +60,21 @@ impl SampleMean {
         self.weight += weight;
         let delta = p - self.mean;
         self.mean += delta * (weight / self.weight);
-        self.sum_sq_dev += weight * delta.dot(&(p - self.mean));
+        self.scatter += delta * (p - self.mean).transpose() * weight;
     }
 
     /// The observation, or `None` before any sample.
     pub fn observation(&self) -> Option<MarkerObservation> {
-        (self.count > 0).then(|| MarkerObservation {
-            position: self.mean,
-            samples: self.count,
-            effective_samples: self.weight,
-            spread_mm: (self.sum_sq_dev / self.weight).sqrt(),
+        (self.count > 0).then(|| {
+            // Welford's outer products are symmetric only up to rounding.
+            let covariance = (self.scatter + self.scatter.transpose()) / (2.0 * self.weight);
+            MarkerObservation {
+                position: self.mean,
+                samples: self.count,
+                effective_samples: self.weight,
+                spread_mm: covariance.trace().max(0.0).sqrt(),
+                covariance_mm2: covariance,
+            }
         })
     }
 }
@@ -130,6 +138,13 @@ mod tests {
         assert!((o.position - Vector3::new(3.0, 0.0, 1e6)).norm() < 1e-9);
         // Deviations -2, -1, 0, 3: mean square 14 / 4.
         assert!((o.spread_mm - (14.0f64 / 4.0).sqrt()).abs() < 1e-12);
+        assert!((o.covariance_mm2[(0, 0)] - 14.0 / 4.0).abs() < 1e-12);
+        assert!(
+            o.covariance_mm2
+                .iter()
+                .enumerate()
+                .all(|(i, v)| i == 0 || *v == 0.0)
+        );
         assert_eq!(o.effective_samples, 4.0);
     }
 

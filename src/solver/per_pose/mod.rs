@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::checks::{centred, cloud_singular_values, condition_number, rigidity_check};
+use super::checks::{SeenMarker, centred, cloud_singular_values, condition_number, rigidity_check};
 use super::error::{JointProblem, SolveError, rigidity_reason};
 use super::lsq::ThinQr;
 use super::polar::polar_decomposition;
@@ -227,10 +227,116 @@ struct ReferenceSubset {
     flat: bool,
 }
 
-/// One joint through the per-pose pipeline.
+/// A joint's poses after the rigid-body check: the consistent ones, the reference first.
+#[derive(Debug, Clone)]
+pub(crate) struct RigidPoses {
+    pub joint: JointMeasurements,
+    /// The poses left out, and why.
+    pub rejected: Vec<RejectedPose>,
+    /// Robust noise level of inter-marker distances across poses, mm.
+    pub distance_noise_mm: f64,
+}
+
+/// The rigid-body check of a joint (see [`rigidity_check`]): each distance tested against its
+/// own variance under the noise model (`options`' given one, or isotropic with a scale
+/// estimated from the changes). Poses that disagree are left out with their reason; a
+/// reference that is the odd one is replaced by the first consistent pose, which is said in
+/// its reason. Fails only when fewer than two poses agree.
+pub(crate) fn rigid_poses(
+    joint: &JointMeasurements,
+    marker_names: &[String],
+    options: &SolveOptions,
+) -> Result<RigidPoses, SolveError> {
+    let noise = options.given_noise();
+    let clouds: Vec<Vec<Option<SeenMarker>>> = joint
+        .poses
+        .iter()
+        .map(|pose| {
+            pose.markers
+                .iter()
+                .map(|o| {
+                    o.as_ref().map(|o| SeenMarker {
+                        position: o.position,
+                        covariance: noise
+                            .map_or_else(Matrix3::identity, |n| n.covariance_at(&o.position))
+                            / o.effective_samples,
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let report = rigidity_check(&clouds, options.rigidity_sigmas, noise.is_some());
+    let mut rejected: Vec<RejectedPose> = report
+        .violations
+        .iter()
+        .map(|v| {
+            let why = rigidity_reason(
+                &marker_list(marker_names, &v.markers),
+                v.largest_change_mm,
+                v.change_std_mm,
+                v.disagrees_with,
+                v.compared_with,
+            );
+            let reason = if v.pose_index == 0 {
+                format!(
+                    "the reference pose is the odd one: {why}; pose {} is the reference instead",
+                    joint.poses[report.reference].pose
+                )
+            } else {
+                why
+            };
+            RejectedPose {
+                pose: joint.poses[v.pose_index].pose,
+                reason,
+            }
+        })
+        .collect();
+    rejected.sort_by_key(|r| r.pose);
+    if report.consistent.len() < 2 {
+        return Err(SolveError {
+            joint: joint.joint,
+            problem: JointProblem::NotRigid { rejected },
+        });
+    }
+    Ok(RigidPoses {
+        joint: JointMeasurements {
+            joint: joint.joint,
+            poses: report
+                .consistent
+                .iter()
+                .map(|&k| joint.poses[k].clone())
+                .collect(),
+        },
+        rejected,
+        distance_noise_mm: report.noise_mm,
+    })
+}
+
+/// One joint through the per-pose pipeline, after the rigid-body check.
 pub fn solve_joint_per_pose(
     joint: &JointMeasurements,
     marker_names: &[String],
+    estimator: RotationEstimator,
+    options: &SolveOptions,
+) -> Result<AxisEstimate, SolveError> {
+    let rigid = rigid_poses(joint, marker_names, options)?;
+    let mut estimate = solve_rigid_joint(&rigid.joint, estimator, options).map_err(|mut e| {
+        if let JointProblem::NoUsablePose { rejected } = &mut e.problem {
+            rejected.extend(rigid.rejected.iter().cloned());
+            rejected.sort_by_key(|r| r.pose);
+        }
+        e
+    })?;
+    estimate.rejected.extend(rigid.rejected);
+    estimate.rejected.sort_by_key(|r| r.pose);
+    estimate.distance_noise_mm = rigid.distance_noise_mm;
+    Ok(estimate)
+}
+
+/// One joint through the per-pose pipeline, its poses taken as rigid (`poses[0]` the
+/// reference).
+pub(crate) fn solve_rigid_joint(
+    joint: &JointMeasurements,
     estimator: RotationEstimator,
     options: &SolveOptions,
 ) -> Result<AxisEstimate, SolveError> {
@@ -245,7 +351,6 @@ pub fn solve_joint_per_pose(
             needed: min_markers,
         }));
     }
-    let position = |pose: &Pose, id: usize| pose.markers[id].as_ref().map(|o| o.position);
     let (_, reference_cloud) = centred_markers(reference, &reference_ids);
     let singular_values = cloud_singular_values(&reference_cloud);
     let condition = condition_number(&singular_values);
@@ -262,49 +367,13 @@ pub fn solve_joint_per_pose(
             },
         }));
     }
-
-    // Rigid-body check over all poses, restricted to the reference markers.
-    let clouds: Vec<Vec<Option<Vector3<f64>>>> = joint
-        .poses
-        .iter()
-        .map(|pose| reference_ids.iter().map(|&id| position(pose, id)).collect())
-        .collect();
-    let rigidity = rigidity_check(&clouds, options.rigidity_sigmas);
     let mut rejected: Vec<RejectedPose> = Vec::new();
-    let mut bad_pose = vec![false; joint.poses.len()];
-    for violation in &rigidity.violations {
-        let ids: Vec<usize> = violation
-            .markers
-            .iter()
-            .map(|&i| reference_ids[i])
-            .collect();
-        let markers = marker_list(marker_names, &ids);
-        if violation.pose_index == 0 && joint.poses.len() > 2 {
-            return Err(fail(JointProblem::ReferenceNotRigid {
-                markers,
-                largest_change_mm: violation.largest_change_mm,
-                noise_mm: rigidity.noise_mm,
-            }));
-        }
-        let what = rigidity_reason(&markers, violation.largest_change_mm, rigidity.noise_mm);
-        let index = violation.pose_index.max(1);
-        if !bad_pose[index] {
-            bad_pose[index] = true;
-            rejected.push(RejectedPose {
-                pose: joint.poses[index].pose,
-                reason: what,
-            });
-        }
-    }
 
     let reference_command = reference.commanded_deg;
     // One QR per distinct set of markers in common with the reference; usually just one.
     let mut factorisations: HashMap<Vec<usize>, Option<ReferenceSubset>> = HashMap::new();
     let mut fits: Vec<PoseFit> = Vec::new();
-    for (index, pose) in joint.poses.iter().enumerate().skip(1) {
-        if bad_pose[index] {
-            continue;
-        }
+    for pose in joint.poses.iter().skip(1) {
         let reject = |reason: String| RejectedPose {
             pose: pose.pose,
             reason,
@@ -429,10 +498,11 @@ pub fn solve_joint_per_pose(
         point,
         poses: fits,
         rejected,
+        reference_pose: reference.pose,
         reference_markers: reference_ids.len(),
         condition,
         singular_values,
-        distance_noise_mm: rigidity.noise_mm,
+        distance_noise_mm: 0.0,
         samples: summarize_samples(joint),
         uncertainty: None,
         outliers: Vec::new(),
