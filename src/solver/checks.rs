@@ -46,7 +46,8 @@ pub struct SeenMarker {
 pub struct RigidityViolation {
     /// Index of the pose (into the slice given to [`rigidity_check`]).
     pub pose_index: usize,
-    /// The markers most involved, as indices into the marker list.
+    /// The fewest markers that every failing distance involves (one moved marker, or both of a
+    /// swapped pair), as indices into the marker list, increasing.
     pub markers: Vec<usize>,
     /// The largest change of a distance from a consistent pose, mm ...
     pub largest_change_mm: f64,
@@ -219,23 +220,19 @@ pub fn rigidity_check(
                 .iter()
                 .filter(|&&l| !failures[k][l].is_empty())
                 .count();
-            let mut count = vec![0usize; markers];
+            let mut failing = Vec::new();
             let (mut largest, mut largest_std) = (0.0, 0.0);
             for &l in &consistent {
                 for &(pair, change, std) in &failures[k][l] {
-                    count[pairs[pair].0] += 1;
-                    count[pairs[pair].1] += 1;
+                    failing.push(pairs[pair]);
                     if change > largest {
                         (largest, largest_std) = (change, std);
                     }
                 }
             }
-            let most = count.iter().copied().max().unwrap_or(0);
             RigidityViolation {
                 pose_index: k,
-                markers: (0..markers)
-                    .filter(|&j| most > 0 && count[j] == most)
-                    .collect(),
+                markers: covering_markers(failing, markers),
                 largest_change_mm: largest,
                 change_std_mm: largest_std,
                 disagrees_with,
@@ -250,6 +247,26 @@ pub fn rigidity_check(
         consistent,
         violations,
     }
+}
+
+/// A small set of markers that every failing pair involves, picked greedily: the marker in
+/// the most pairs not yet covered, until every pair is.
+fn covering_markers(mut failing: Vec<(usize, usize)>, markers: usize) -> Vec<usize> {
+    let mut cover = Vec::new();
+    while !failing.is_empty() {
+        let mut count = vec![0usize; markers];
+        for &(j, l) in &failing {
+            count[j] += 1;
+            count[l] += 1;
+        }
+        let most = (0..markers)
+            .max_by_key(|&j| (count[j], std::cmp::Reverse(j)))
+            .expect("a failing pair has markers");
+        cover.push(most);
+        failing.retain(|&(j, l)| j != most && l != most);
+    }
+    cover.sort_unstable();
+    cover
 }
 
 /// The median (0 for no values); sorts `values`.
@@ -398,7 +415,8 @@ mod tests {
         let report = rigidity_check(&across, 5.0, true);
         assert_eq!(report.violations.len(), 1, "{report:?}");
         assert_eq!(report.violations[0].pose_index, 1);
-        assert_eq!(report.violations[0].markers, vec![0, 2]);
+        // One failing distance: either of its markers explains it, and the first is named.
+        assert_eq!(report.violations[0].markers, vec![0]);
         assert!((report.violations[0].change_std_mm - 0.4).abs() < 1e-9);
     }
 }
