@@ -10,7 +10,7 @@ use axiscal::io::measurements::{Measurements, parse_measurements};
 use axiscal::solver::checks::centred;
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::per_pose::fit_rotation;
-use axiscal::solver::{Estimator, MlOptions, RotationEstimator, SolveOptions, solve};
+use axiscal::solver::{Estimator, MlOptions, NoiseModel, RotationEstimator, SolveOptions, solve};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Rotation3, Unit, Vector3};
 
@@ -161,9 +161,35 @@ fn maximum_likelihood(c: &mut Criterion) {
             .all(Result::is_ok),
         "every trial solves"
     );
+    // A camera 2.5 m away, 0.2 mm across and 0.8 mm along each line of sight: every
+    // residual whitened by its own covariance.
+    let camera = NoiseModel::Camera {
+        position_mm: Vector3::new(400.0, 2800.0, 400.0),
+        sigma_lateral_mm: 0.2,
+        sigma_depth_mm: 0.8,
+    };
+    let camera_options = SolveOptions {
+        noise_model: Some(camera),
+        ..options
+    };
+    let camera_joint = Measurements {
+        joints: vec![
+            Scenario {
+                camera: Some(camera),
+                ..scenario.clone()
+            }
+            .measure(1)
+            .joints[3]
+                .clone(),
+        ],
+        ..one_joint.clone()
+    };
     let mut group = c.benchmark_group("ml");
     group.bench_function("one_joint_7_poses_12_markers", |b| {
         b.iter(|| solve(black_box(&one_joint), ml, &options).expect("solvable"))
+    });
+    group.bench_function("one_joint_7_poses_12_markers_camera_noise", |b| {
+        b.iter(|| solve(black_box(&camera_joint), ml, &camera_options).expect("solvable"))
     });
     group.sample_size(10);
     group.bench_function("monte_carlo_200_trials_6_joints", |b| {

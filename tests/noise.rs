@@ -114,22 +114,10 @@ fn ml_over_bound(trials: u64) -> Vec<(u32, f64, f64)> {
         .collect()
 }
 
+/// 2,000 trials: the bound within 5% (400 would only show it within 10%). 2.4 s in a debug
+/// build of this crate (opt-level 2).
 #[test]
-fn the_whitened_fit_reaches_the_anisotropic_bound() {
-    for (joint, direction, point) in ml_over_bound(400) {
-        println!("joint {joint}: ml / bound: direction {direction:.3}, position {point:.3}");
-        assert!(
-            (0.9..1.1).contains(&direction),
-            "joint {joint}: {direction}"
-        );
-        assert!((0.9..1.1).contains(&point), "joint {joint}: {point}");
-    }
-}
-
-/// The longer run behind the README's figure: `cargo test --release --test noise -- --ignored`.
-#[test]
-#[ignore = "2,000 trials: run with --ignored (about 10 s in release)"]
-fn the_whitened_fit_is_within_5_percent_of_the_bound_over_2000_trials() {
+fn the_whitened_fit_is_within_5_percent_of_the_anisotropic_bound() {
     for (joint, direction, point) in ml_over_bound(2000) {
         println!("joint {joint}: ml / bound: direction {direction:.3}, position {point:.3}");
         assert!(
