@@ -178,9 +178,10 @@ fn no_false_alarm_in_200_trials_with_or_without_the_model() {
         }
         println!("{name}: {aborted} aborted joints, {rejected} poses left out in 200 trials");
         assert_eq!(aborted, 0, "{name}");
-        if name == "model" {
-            assert_eq!(rejected, 0, "the model predicts every distance's spread");
-        }
+        assert_eq!(
+            rejected, 0,
+            "{name}: no distance change beyond its own spread"
+        );
     }
 }
 

@@ -48,7 +48,15 @@ pub fn report_text(report: &Report) -> String {
         {
             let _ = writeln!(
                 out,
-                "  uncertainty: direction {d:.4} deg, point {p:.3} mm (1 sigma; noise {sigma:.3} mm per sample, {})",
+                "  uncertainty: direction {d:.4} deg, point {p:.3} mm (1 sigma; noise {sigma:.3} mm per sample{}, {})",
+                if report.options.noise.model == "isotropic" {
+                    String::new()
+                } else {
+                    format!(
+                        " RMS of the principal sigmas of the {} model",
+                        report.options.noise.model
+                    )
+                },
                 if axis.sigma_estimated == Some(true) {
                     "estimated from the residuals"
                 } else {
