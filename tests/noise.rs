@@ -215,3 +215,46 @@ fn a_really_swapped_pair_is_still_caught() {
         }
     }
 }
+
+#[test]
+fn noise_free_camera_data_give_the_truth_to_rounding() {
+    let exact = Scenario {
+        camera: Some(NoiseModel::Camera {
+            position_mm: Vector3::new(400.0, 2800.0, 400.0),
+            sigma_lateral_mm: 0.0,
+            sigma_depth_mm: 0.0,
+        }),
+        ..Scenario::paper()
+    };
+    let m = exact.measure(1);
+    let axes = solve(&m, ML, &given(Some(camera()))).expect("solves");
+    for error in axis_errors(&axes, &exact.true_axes()) {
+        assert!(error.direction_deg.to_radians() < 1e-9, "{error:?}");
+        assert!(error.point_mm < 1e-9, "{error:?}");
+    }
+}
+
+#[test]
+fn an_isotropic_covariance_is_the_given_sigma() {
+    let m = scenario().measure(11);
+    let sigma = given(None);
+    let sigma = SolveOptions {
+        sigma_mm: Some(0.3),
+        ..sigma
+    };
+    let covariance = given(Some(NoiseModel::diagonal([0.3, 0.3, 0.3])));
+    for estimator in [ML, Estimator::PerPose(RotationEstimator::Kabsch)] {
+        let a = solve(&m, estimator, &sigma).expect("solves");
+        let b = solve(&m, estimator, &covariance).expect("solves");
+        for (a, b) in a.iter().zip(&b) {
+            assert!((a.direction - b.direction).norm() < 1e-12);
+            assert!((a.point - b.point).norm() < 1e-9);
+            let (ua, ub) = (a.uncertainty.expect("std"), b.uncertainty.expect("std"));
+            assert!(
+                (ua.covariance.covariance - ub.covariance.covariance).amax()
+                    < 1e-12 * ua.covariance.covariance.amax()
+            );
+            assert!((ua.sigma_mm - ub.sigma_mm).abs() < 1e-15);
+        }
+    }
+}
