@@ -155,10 +155,12 @@ struct Reduced {
     /// Schur complement over the global unknowns (axis 4, then angles 1..n).
     schur: DMatrix<f64>,
     rhs: DVector<f64>,
-    /// Per marker: the coupling W_j (globals x 3), the inverse of its damped 3 x 3 block
-    /// V_j = sum R^T Info R (`None` for a marker no observation sees) and the gradient b_j.
-    couplings: Vec<(DMatrix<f64>, Option<Matrix3<f64>>, Vector3<f64>)>,
+    couplings: Vec<MarkerBlock>,
 }
+
+/// Per marker: the coupling W_j (globals x 3), the inverse of its damped 3 x 3 block
+/// V_j = sum R^T Info R (`None` for a marker no observation sees) and the gradient b_j.
+type MarkerBlock = (DMatrix<f64>, Option<Matrix3<f64>>, Vector3<f64>);
 
 /// The normal equations at `state`, damped by `lambda` (Marquardt: diagonal scaled by 1 + lambda).
 fn reduced_system(
