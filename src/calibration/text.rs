@@ -53,7 +53,7 @@ pub fn report_text(report: &Report) -> String {
                     String::new()
                 } else {
                     format!(
-                        " RMS of the principal sigmas of the {} model",
+                        ", the RMS of the principal sigmas of the {} model",
                         report.options.noise.model
                     )
                 },
