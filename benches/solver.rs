@@ -191,6 +191,11 @@ fn maximum_likelihood(c: &mut Criterion) {
     group.bench_function("one_joint_7_poses_12_markers_camera_noise", |b| {
         b.iter(|| solve(black_box(&camera_joint), ml, &camera_options).expect("solvable"))
     });
+    // The same data fitted as if the noise were isotropic, as before noise models.
+    group.bench_function(
+        "one_joint_7_poses_12_markers_camera_noise_isotropic_fit",
+        |b| b.iter(|| solve(black_box(&camera_joint), ml, &options).expect("solvable")),
+    );
     group.sample_size(10);
     group.bench_function("monte_carlo_200_trials_6_joints", |b| {
         b.iter(|| run_trials(black_box(&scenario), ml, &options, 200, 1))
