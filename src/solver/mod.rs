@@ -283,11 +283,12 @@ fn solve_joint_per_pose_with_uncertainty(
     rotation: RotationEstimator,
     options: &SolveOptions,
 ) -> Result<AxisEstimate, SolveError> {
-    let rigid = per_pose::rigid_poses(joint, names, options)?;
     let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
     if !options.uncertainties {
         return Ok(estimate);
     }
+    // The poses the estimate used, for the delta method's re-solves.
+    let rigid = per_pose::rigid_poses(joint, names, options)?;
     let noise = match options.given_noise() {
         Some(noise) => Some((noise, false)),
         None => solve_joint_ml(joint, names, options, &MlOptions::default())

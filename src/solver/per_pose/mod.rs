@@ -502,6 +502,7 @@ pub(crate) fn solve_rigid_joint(
         reference_markers: reference_ids.len(),
         condition,
         singular_values,
+        // The rigid-body check's, which [`solve_joint_per_pose`] sets.
         distance_noise_mm: 0.0,
         samples: summarize_samples(joint),
         uncertainty: None,
