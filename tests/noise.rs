@@ -76,6 +76,11 @@ fn reported_uncertainties_match_the_spread_under_camera_noise() {
     for (name, estimator, trials) in [
         ("ml", ML, 400),
         ("kabsch", Estimator::PerPose(RotationEstimator::Kabsch), 400),
+        (
+            "paper",
+            Estimator::PerPose(RotationEstimator::LeastSquaresPolar),
+            400,
+        ),
     ] {
         for s in spread(estimator, &given(Some(camera())), trials) {
             let direction = s.reported_direction_deg / s.direction_deg;
