@@ -263,3 +263,38 @@ fn plan_takes_the_noise_models() {
         }
     }
 }
+
+#[test]
+fn noise_from_samples_of_a_take_counts_its_correlated_frames_for_what_they_are_worth() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let take = dir.path().join("take.c3d");
+    let out = axiscal(&["simulate", "--take", "-o", path(&take), "--seed", "2"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let report = dir.path().join("report.json");
+    let out = axiscal(&[
+        "solve",
+        path(&take),
+        "--protocol",
+        "joints=3,4,5,6,steps=6,step-deg=10,home-deg=0,0,0,0,30,0",
+        "--noise",
+        "from-samples",
+        "-o",
+        path(&report),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let noise = json(&report)["options"]["noise"].clone();
+    // 4 joints x 7 poses x 5 markers of about 500 frames correlated 0.8 from one to the
+    // next, each pose worth about 60 independent samples: about 140 x 59 degrees of freedom.
+    let dof = noise["dof"].as_f64().expect("dof");
+    assert!((7000.0..9000.0).contains(&dof), "{dof}");
+    let relative = noise["variance_relative_std"].as_f64().expect("std");
+    for i in 0..3 {
+        // The take's 0.3 mm per frame, and a little more, most likely frames at the ends of a
+        // still period where the robot still creeps (independent frames read the same).
+        let variance = noise["covariance_mm2"][i][i].as_f64().expect("variance");
+        assert!(
+            variance > 0.09 * (1.0 - 4.0 * relative) && variance < 0.09 * 1.2,
+            "{variance}"
+        );
+    }
+}

@@ -33,7 +33,8 @@ fn observation(position: Vector3<f64>) -> Option<MarkerObservation> {
         samples: 1,
         effective_samples: 1.0,
         spread_mm: 0.0,
-        covariance_mm2: nalgebra::Matrix3::zeros(),
+        sample_covariance_mm2: nalgebra::Matrix3::zeros(),
+        covariance_dof: 0.0,
     })
 }
 

@@ -76,7 +76,8 @@ impl CovarianceProblem {
 }
 
 /// The per-sample covariance pooled over every marker of every pose from the samples' spread
-/// about their means, with its degrees of freedom (samples minus means). It sees only the
+/// about their means, each observation weighed by its degrees of freedom (samples minus one;
+/// effective samples minus one for a take's correlated frames), with their sum. It sees only the
 /// jitter between samples, not what stays the same within a pose. `None` unless every
 /// observation averages at least two samples and the pooled matrix is a covariance.
 pub fn pooled_sample_covariance(measurements: &Measurements) -> Option<NoiseModel> {
@@ -91,9 +92,8 @@ pub fn pooled_sample_covariance(measurements: &Measurements) -> Option<NoiseMode
         if observation.samples < 2 {
             return None;
         }
-        let weight = observation.effective_samples;
-        scatter += observation.covariance_mm2 * weight;
-        dof += weight * (1.0 - 1.0 / observation.samples as f64);
+        scatter += observation.sample_covariance_mm2 * observation.covariance_dof;
+        dof += observation.covariance_dof;
     }
     if dof <= 0.0 {
         return None;

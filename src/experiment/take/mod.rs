@@ -259,7 +259,9 @@ fn to_measurements(
                                     samples: still.seen[marker],
                                     effective_samples: still.effective_samples(marker),
                                     spread_mm: still.covariance_mm2[marker].trace().max(0.0).sqrt(),
-                                    covariance_mm2: still.covariance_mm2[marker],
+                                    sample_covariance_mm2: still.frame_covariance_mm2(marker),
+                                    covariance_dof: (still.effective_samples(marker) - 1.0)
+                                        .max(0.0),
                                 })
                             })
                             .collect(),

@@ -57,6 +57,17 @@ pub struct StillPose {
 }
 
 impl StillPose {
+    /// The covariance of one frame of marker `marker`, unbiased: correlated frames spread less
+    /// about their mean than independent ones, by 1 - 1 / (effective samples).
+    pub fn frame_covariance_mm2(&self, marker: usize) -> Matrix3<f64> {
+        let effective = self.effective_samples(marker);
+        if effective > 1.0 {
+            self.covariance_mm2[marker] / (1.0 - 1.0 / effective)
+        } else {
+            Matrix3::zeros()
+        }
+    }
+
     /// How many independent samples the mean of marker `marker` is worth.
     pub fn effective_samples(&self, marker: usize) -> f64 {
         (self.seen[marker] as f64 / self.correlation_frames).max(1.0)

@@ -23,9 +23,11 @@ pub struct MarkerObservation {
     pub effective_samples: f64,
     /// RMS distance of the samples from their mean, mm (0 for a single sample).
     pub spread_mm: f64,
-    /// The samples' covariance about their mean (weighted, divided by the weight), mm^2: what
-    /// `--noise from-samples` pools. Its trace is `spread_mm` squared.
-    pub covariance_mm2: Matrix3<f64>,
+    /// The covariance of one sample (of unit weight) estimated, unbiased, from these samples'
+    /// spread about their mean, mm^2, with `covariance_dof` degrees of freedom (0, and a zero
+    /// matrix, for a single sample): what `--noise from-samples` pools.
+    pub sample_covariance_mm2: Matrix3<f64>,
+    pub covariance_dof: f64,
 }
 
 /// The running mean and spread of one marker's samples in one pose (Welford: one pass, no
@@ -67,13 +69,21 @@ impl SampleMean {
     pub fn observation(&self) -> Option<MarkerObservation> {
         (self.count > 0).then(|| {
             // Welford's outer products are symmetric only up to rounding.
-            let covariance = (self.scatter + self.scatter.transpose()) / (2.0 * self.weight);
+            let scatter = (self.scatter + self.scatter.transpose()) / 2.0;
+            // A row worth w samples has the variance of one sample over w, so the weighted
+            // scatter over count - 1 is the per-sample covariance.
+            let dof = (self.count - 1) as f64;
             MarkerObservation {
                 position: self.mean,
                 samples: self.count,
                 effective_samples: self.weight,
-                spread_mm: covariance.trace().max(0.0).sqrt(),
-                covariance_mm2: covariance,
+                spread_mm: (scatter.trace() / self.weight).max(0.0).sqrt(),
+                sample_covariance_mm2: if dof > 0.0 {
+                    scatter / dof
+                } else {
+                    Matrix3::zeros()
+                },
+                covariance_dof: dof,
             }
         })
     }
@@ -138,9 +148,11 @@ mod tests {
         assert!((o.position - Vector3::new(3.0, 0.0, 1e6)).norm() < 1e-9);
         // Deviations -2, -1, 0, 3: mean square 14 / 4.
         assert!((o.spread_mm - (14.0f64 / 4.0).sqrt()).abs() < 1e-12);
-        assert!((o.covariance_mm2[(0, 0)] - 14.0 / 4.0).abs() < 1e-12);
+        // The unbiased per-sample variance: 14 / 3.
+        assert!((o.sample_covariance_mm2[(0, 0)] - 14.0 / 3.0).abs() < 1e-12);
+        assert_eq!(o.covariance_dof, 3.0);
         assert!(
-            o.covariance_mm2
+            o.sample_covariance_mm2
                 .iter()
                 .enumerate()
                 .all(|(i, v)| i == 0 || *v == 0.0)
