@@ -5,6 +5,7 @@ mod args;
 mod compare;
 mod demo;
 mod import;
+mod noise;
 mod plan;
 #[cfg(feature = "render")]
 mod render;

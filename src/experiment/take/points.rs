@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::{TakeProtocol, take_error};
 use crate::experiment::ExperimentError;
-use crate::io::measurements::{JointMeasurements, MarkerObservation, Measurements, Pose};
+use crate::io::measurements::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::recordings::point_list::PointList;
 
 /// One pose's points as listed: its first line, and each marker id with its position.
@@ -74,12 +74,9 @@ pub fn point_list_measurements(
         });
         let mut markers = vec![None; marker_names.len()];
         for (id, position) in points {
-            markers[id] = Some(MarkerObservation {
-                position: position.into(),
-                samples: 1,
-                effective_samples: 1.0,
-                spread_mm: 0.0,
-            });
+            let mut sample = SampleMean::default();
+            sample.add(&position.into());
+            markers[id] = sample.observation();
         }
         let pose = Pose {
             pose,
