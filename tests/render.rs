@@ -210,6 +210,7 @@ mod figures {
             &scenario.markers,
             &plan,
             &noise,
+            None,
             1,
         );
         let names: Vec<String> = scenario.markers.iter().map(|(n, _)| n.clone()).collect();

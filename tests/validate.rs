@@ -14,7 +14,7 @@ use axiscal::experiment::simulate::{
 };
 use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::measurements::parse_validation;
-use axiscal::robot::{Chain, RobotModel, aid810, load_urdf_or_bundled, parse_urdf};
+use axiscal::robot::{Chain, RobotModel, XacroInputs, aid810, load_model_or_bundled, parse_urdf};
 use nalgebra::{Point3, Vector3};
 
 /// One simulated calibration and validation of `robot` against the bundled nominal model.
@@ -25,7 +25,7 @@ struct Run {
 }
 
 fn run(robot: &MountedRobot, protocol: &Protocol, samples: usize, seed: u64) -> Run {
-    let model = load_urdf_or_bundled(None).expect("the bundled model");
+    let model = load_model_or_bundled(None, &XacroInputs::default()).expect("the bundled model");
     let measurement_from_base = paper::measurement_from_base();
     let markers = paper::bracket();
     let noise = Noise {
@@ -57,8 +57,15 @@ fn run(robot: &MountedRobot, protocol: &Protocol, samples: usize, seed: u64) -> 
         repeats: 1,
         gain_error: 0.0,
     };
-    let validation_rows =
-        simulate_validation(robot, &measurement_from_base, &markers, &plan, &noise, seed);
+    let validation_rows = simulate_validation(
+        robot,
+        &measurement_from_base,
+        &markers,
+        &plan,
+        &noise,
+        None,
+        seed,
+    );
     let names: Vec<String> = markers.iter().map(|(n, _)| n.clone()).collect();
     let csv = validation_csv(&validation_rows, &names, "test", 6);
     let data = parse_validation(csv.as_bytes(), Path::new("validation.csv")).expect("reads");
@@ -161,7 +168,7 @@ fn on_a_random_dh_robot_the_errors_are_what_the_truth_and_the_covariances_say() 
 /// A URDF robot that is not the nominal one: the bundled model calibrated on a random-DH
 /// robot, written out as URDF and simulated exactly, every joint calibrated and moved.
 fn urdf_truth() -> RobotModel {
-    let model = load_urdf_or_bundled(None).expect("the bundled model");
+    let model = load_model_or_bundled(None, &XacroInputs::default()).expect("the bundled model");
     let table = perturb(&aid810::nominal(), 1.0, 0.5, 11);
     let robot =
         MountedRobot::new(Chain::from_dh(&table), "flange", "random".to_string()).expect("flange");
@@ -293,7 +300,7 @@ fn a_joint_measured_from_elsewhere_and_an_uncalibrated_joint_are_said() {
         noise: paper::noise(paper::SAMPLES),
         ..Scenario::paper()
     };
-    let model = load_urdf_or_bundled(None).expect("the bundled model");
+    let model = load_model_or_bundled(None, &XacroInputs::default()).expect("the bundled model");
     let mut measurements = scenario.measure(1);
     // Joint 6 measured after the robot moved 30 mm: its pose 0 is another home.
     let shift = Vector3::new(30.0, 0.0, 0.0);

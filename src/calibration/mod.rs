@@ -3,6 +3,7 @@
 //! the table people read; [`validation`] compares the calibrated and nominal models' predictions
 //! with markers measured at general configurations.
 
+pub mod compare;
 mod home;
 pub mod report;
 pub mod text;

@@ -8,16 +8,20 @@ use axiscal::experiment::paper;
 use axiscal::experiment::plan::{Experiment, plan, render_plans};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
-use axiscal::robot::load_urdf_or_bundled;
+use axiscal::robot::load_model_or_bundled;
+use axiscal::solver::NoiseModel;
 use clap::Args;
 
-use super::args::{ProtocolArgs, at_least_one, positive};
+use super::args::{ProtocolArgs, XacroArgs, at_least_one, positive};
+use super::noise::NoiseModelArgs;
 
 #[derive(Args)]
 pub struct PlanArgs {
-    /// Robot model (URDF); the bundled Motoman AID 810 by default.
+    /// Robot model (URDF, or a xacro template); the bundled Motoman AID 810 by default.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
+    #[command(flatten)]
+    xacro: XacroArgs,
     /// Marker sets to compare: bundled names (t-bracket, flat-plate, cube) or marker-set files.
     #[arg(
         long,
@@ -30,6 +34,8 @@ pub struct PlanArgs {
     /// Camera noise per coordinate per sample, mm.
     #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = positive)]
     sigma: f64,
+    #[command(flatten)]
+    noise_model: NoiseModelArgs,
     /// Samples averaged per marker per pose.
     #[arg(long, default_value_t = 1, value_parser = at_least_one)]
     samples: usize,
@@ -44,13 +50,15 @@ pub struct PlanArgs {
 pub fn run(args: PlanArgs) -> Result<ExitCode> {
     refuse_overwrite(args.output.as_deref(), args.force)?;
     let protocol = args.protocol.protocol();
-    let model = load_urdf_or_bundled(args.model.as_deref())?;
+    let model = load_model_or_bundled(args.model.as_deref(), &args.xacro.inputs())?;
     let experiment = Experiment {
         joints: protocol.joints,
         home_deg: protocol.home_deg,
         steps: protocol.steps,
         step_deg: protocol.step_deg,
-        sigma_mm: args.sigma,
+        noise: args.noise_model.model()?.unwrap_or(NoiseModel::Isotropic {
+            sigma_mm: args.sigma,
+        }),
         samples: args.samples,
     };
     let plans = args

@@ -7,20 +7,23 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{
-    Disturbances, MountedRobot, Noise, model_truth, perturb, simulate, table_truth, to_csv, truth,
+    Disturbances, MountedRobot, Noise, model_truth, perturb, simulate_camera, table_truth, to_csv,
+    truth,
 };
 use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
 use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::io::recordings::{c3d_bytes, trc_text};
-use axiscal::robot::{Chain, aid810, load_urdf, load_urdf_or_bundled};
+use axiscal::robot::{Chain, XacroInputs, aid810, load_model, load_model_or_bundled};
 use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use super::args::{
-    ProtocolArgs, at_least_one, finite, gain_error, non_negative, positive, probability, triple,
+    ProtocolArgs, XacroArgs, at_least_one, finite, gain_error, non_negative, positive, probability,
+    triple,
 };
+use super::noise::NoiseModelArgs;
 
 fn correlation(text: &str) -> Result<f64, String> {
     let value = probability(text)?;
@@ -97,9 +100,12 @@ pub struct SimulateArgs {
     /// The robot, as DH parameters.
     #[arg(long, value_enum, default_value = "table2")]
     robot: SimulatedRobot,
-    /// Simulate this URDF robot exactly instead (the markers go on their set's frame link).
+    /// Simulate this URDF robot (or xacro template) exactly instead (the markers go on their
+    /// set's frame link).
     #[arg(long, value_name = "FILE.urdf", conflicts_with = "robot")]
     model: Option<PathBuf>,
+    #[command(flatten)]
+    xacro: XacroArgs,
     /// Seed of the random DH errors of --robot random.
     #[arg(long, default_value_t = 1)]
     dh_seed: u64,
@@ -129,6 +135,9 @@ pub struct SimulateArgs {
     /// Camera noise per coordinate (mm); the paper's camera: 0.3.
     #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = non_negative)]
     sigma: f64,
+    /// A camera whose noise is not isotropic, in place of --sigma (not for --take).
+    #[command(flatten)]
+    noise_model: NoiseModelArgs,
     /// Samples per marker per pose; the paper averaged 50.
     #[arg(long, default_value_t = paper::SAMPLES, value_parser = at_least_one)]
     samples: usize,
@@ -198,7 +207,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     let protocol = args.protocol.protocol();
     let (robot, truth_dh, limits_deg) = match &args.model {
         Some(path) => {
-            let model = load_urdf(path)?;
+            let model = load_model(path, &args.xacro.inputs())?;
             let dh = model_truth(&model, &protocol.home_deg);
             let described = model.source.display().to_string();
             let limits = model.limits_deg();
@@ -233,7 +242,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
             };
             let dh = table_truth(&table);
             // The DH robots are AID 810s: the bundled model's limits are theirs.
-            let limits = load_urdf_or_bundled(None)?.limits_deg();
+            let limits = load_model_or_bundled(None, &XacroInputs::default())?.limits_deg();
             (
                 MountedRobot::new(Chain::from_dh(&table), &markers.frame, described)?,
                 dh,
@@ -249,7 +258,13 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
     {
         anyhow::bail!("joint {j} does not exist: the robot has joints 1 to {available}");
     }
+    let camera = args.noise_model.model()?;
     if args.take {
+        if camera.is_some() {
+            anyhow::bail!(
+                "a take's noise is isotropic (--sigma); --sigma-xyz, --noise-cov and --camera-at make measurement files"
+            );
+        }
         let format = take_format(&args.output)?;
         let take = TakeRecording {
             rate_hz: args.rate_hz,
@@ -310,19 +325,28 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         outlier_mm: args.outlier_mm,
         gain_error: args.gain_error,
     };
-    let rows = simulate(
+    let rows = simulate_camera(
         &robot,
         &measurement_from_base,
         &markers.markers,
         &protocol,
         &noise,
+        camera.as_ref(),
         &disturbances,
         args.seed,
     );
+    let noise_words = match &camera {
+        Some(model) => format!(
+            "{} noise of {:.4} mm RMS (principal sigmas)",
+            model.kind(),
+            model.rms_sigma_mm()
+        ),
+        None => format!("sigma {} mm", args.sigma),
+    };
     let names: Vec<String> = markers.markers.iter().map(|(n, _)| n.clone()).collect();
     let comment = format!(
         "Simulated by axiscal {}: the paper's joint-by-joint protocol on {}.\n\
-         {} with {} LEDs, joints {:?} turned {} x {} deg from home {:?} deg, sigma {} mm, {} samples, seed {}.\n\
+         {} with {} LEDs, joints {:?} turned {} x {} deg from home {:?} deg, {}, {} samples, seed {}.\n\
          Millimetres in the measurement frame (the calibration cube's edges).",
         env!("CARGO_PKG_VERSION"),
         robot.described,
@@ -332,7 +356,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         protocol.steps,
         protocol.step_deg,
         protocol.home_deg,
-        args.sigma,
+        noise_words,
         args.samples,
         args.seed
     );
@@ -354,18 +378,18 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
             &markers.markers,
             &plan,
             &noise,
+            camera.as_ref(),
             args.seed,
         );
         let comment = format!(
             "Validation poses simulated by axiscal {} for {}: {count} random configurations of joints {:?} within the model's limits\n\
-             (the others at home {:?} deg), each measured {} time(s), same robot, base, {} and noise (sigma {} mm, {} samples, seed {}).",
+             (the others at home {:?} deg), each measured {} time(s), same robot, base, {} and noise ({noise_words}, {} samples, seed {}).",
             env!("CARGO_PKG_VERSION"),
             args.output.display(),
             protocol.joints,
             protocol.home_deg,
             args.validation_repeats,
             markers.name,
-            args.sigma,
             args.samples,
             args.seed
         );

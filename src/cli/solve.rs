@@ -11,35 +11,21 @@ use axiscal::calibration::{
 use axiscal::io::measurements::read_measurements;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::io::recordings::Format;
-use axiscal::io::recordings::detect::{DETECT_BYTES, detect};
 use axiscal::robot::dh::DhOptions;
-use axiscal::robot::{XacroInputs, YamlStyle, load_model, load_urdf};
+use axiscal::robot::{YamlStyle, load_model, load_urdf};
+use axiscal::solver::noise::pooled_sample_covariance;
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
 
-use super::args::{choice, finite, non_negative, package, positive, xacro_arg};
-use super::import::{self, TakeArgs};
-
-/// Whether `path` holds a recording (C3D, TRC, Motive, Vicon) rather than a measurement CSV;
-/// anything else, a file that cannot be read included, goes to the measurement reader, which
-/// says what is wrong with it.
-fn is_recording(path: &std::path::Path) -> bool {
-    use std::io::Read;
-    let mut head = Vec::new();
-    let read = std::fs::File::open(path)
-        .and_then(|file| file.take(DETECT_BYTES as u64).read_to_end(&mut head));
-    read.is_ok()
-        && matches!(
-            detect(&head),
-            Format::C3d | Format::Trc | Format::Motive | Format::Vicon
-        )
-}
+use super::args::{XacroArgs, choice, finite, non_negative, positive};
+use super::import::{self, Input, TakeArgs};
+use super::noise::NoiseModelArgs;
 
 #[derive(Args)]
 pub struct SolveArgs {
     /// Measurement CSV: columns joint,pose,marker,x,y,z (mm), optional sample,angle_deg,
-    /// effective_samples; or a recording (C3D, TRC, Motive, Vicon CSV), imported in memory as
-    /// `import` would (see --protocol).
+    /// effective_samples; or a recording (C3D, TRC, Motive, Vicon CSV) or a point list
+    /// (--naming, --name-table or --format point-list), imported in memory as `import` would.
     measurements: PathBuf,
     #[command(flatten)]
     take: TakeArgs,
@@ -50,20 +36,23 @@ pub struct SolveArgs {
     #[arg(long, value_enum)]
     robust: Option<Robust>,
     /// Camera noise per coordinate per sample (mm) for the uncertainties; estimated from the
-    /// residuals when not given.
+    /// residuals when not given (nor a noise model below).
     #[arg(long, value_name = "MM", value_parser = positive)]
     sigma: Option<f64>,
+    #[command(flatten)]
+    noise_model: NoiseModelArgs,
+    /// Estimate the noise covariance from the samples' spread, pooled over markers and poses
+    /// (needs two or more samples per marker per pose). It sees only the jitter between
+    /// samples, not what stays the same within a pose; by default the noise is estimated from
+    /// the fit's residuals instead.
+    #[arg(long, value_enum, conflicts_with_all = ["sigma", "sigma_xyz", "noise_cov", "camera_at"])]
+    noise: Option<NoiseEstimate>,
     /// Nominal robot (URDF, or a xacro template such as robot.urdf.xacro, expanded in
     /// process): print its DH table beside the calibrated one, with differences.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
-    /// An arg of a xacro --model, as xacro takes it (repeat for more).
-    #[arg(long, value_name = "NAME:=VALUE", value_parser = xacro_arg)]
-    xacro_arg: Vec<(String, String)>,
-    /// Where a package of a xacro --model's $(find NAME) is (repeat for more); otherwise a
-    /// folder of that name holding the template or beside one that does.
-    #[arg(long, value_name = "NAME=DIR", value_parser = package)]
-    package_path: Vec<(String, PathBuf)>,
+    #[command(flatten)]
+    xacro: XacroArgs,
     /// Home configuration (deg, comma-separated, joint 1 first) at which the axes were measured;
     /// by default each joint's angle_deg in its pose 0, others 0.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
@@ -109,6 +98,12 @@ pub struct SolveArgs {
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
+enum NoiseEstimate {
+    /// The covariance of the samples about their means, pooled over markers and poses.
+    FromSamples,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
 enum Robust {
     Huber,
     Cauchy,
@@ -129,21 +124,45 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
     if args.export_yaml.is_some() && args.model.is_none() {
         bail!("--export-yaml needs the nominal model: pass --model FILE.urdf");
     }
-    let measurements = if args.take.format.is_some() || is_recording(&args.measurements) {
-        let recording = import::read(&args.measurements, &args.take)?;
-        import::measure(&args.measurements, &recording, &args.take)?.measurements
-    } else {
-        read_measurements(&args.measurements)?
+    let measurements = match args.take.input(
+        &args.measurements,
+        Input::Measurements,
+        Input::Measurements,
+    ) {
+        Input::Recording => {
+            let recording = import::read(&args.measurements, &args.take)?;
+            import::measure(&args.measurements, &recording, &args.take)?.measurements
+        }
+        Input::PointList => import::read_points(&args.measurements, &args.take)?,
+        Input::Measurements => {
+            args.take.check_for(&Input::Measurements)?;
+            read_measurements(&args.measurements).map_err(|error| {
+            let error = anyhow::Error::from(error);
+            match import::content_format(&args.measurements) {
+                Some(Format::PointList) => error.context(
+                    "neither a measurement file nor a recording (a laser tracker's point list is read with --naming RULE, --name-table FILE or --format point-list)",
+                ),
+                _ => error,
+            }
+            })?
+        }
     };
-    let xacro = XacroInputs {
-        args: args.xacro_arg.clone(),
-        packages: args.package_path.clone(),
-    };
+    let xacro = args.xacro.inputs();
     let model = args
         .model
         .as_deref()
         .map(|path| load_model(path, &xacro))
         .transpose()?;
+    let noise_model = match args.noise {
+        Some(NoiseEstimate::FromSamples) => Some(pooled_sample_covariance(&measurements).with_context(|| {
+            format!(
+                "--noise from-samples: {} does not give a covariance from the samples' spread; it needs two or more samples \
+                 of every marker in every pose (and a spread in every direction)",
+                args.measurements.display()
+            )
+        })?),
+        None => args.noise_model.model()?,
+    };
     let options = CalibrationOptions {
         solve: SolveOptions {
             max_polar_error: args.max_polar_error,
@@ -151,6 +170,7 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
             max_condition: args.max_condition,
             rigidity_sigmas: args.rigidity_sigmas,
             sigma_mm: args.sigma,
+            noise_model,
             uncertainties: true,
         },
         dh: DhOptions {

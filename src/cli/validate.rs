@@ -10,7 +10,7 @@ use axiscal::calibration::validation::{validate, validation_text};
 use axiscal::io::InputError;
 use axiscal::io::measurements::read_validation;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
-use axiscal::robot::{RobotModel, load_urdf, load_urdf_or_bundled};
+use axiscal::robot::{RobotModel, XacroInputs, load_model_or_bundled, load_urdf};
 use clap::Args;
 
 #[derive(Args)]
@@ -66,7 +66,7 @@ fn nominal_model(given: Option<&Path>, report: &Report) -> Result<RobotModel> {
     if path.exists() {
         return Ok(load_urdf(path)?);
     }
-    let bundled = load_urdf_or_bundled(None)?;
+    let bundled = load_model_or_bundled(None, &XacroInputs::default())?;
     if bundled.source == path {
         return Ok(bundled);
     }

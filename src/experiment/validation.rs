@@ -2,12 +2,13 @@
 //! robot, for the same truth, base pose, bracket and camera as its calibration file, written
 //! as the validation CSV that `validate` reads.
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::simulate::{MountedRobot, Noise};
+use crate::solver::NoiseModel;
 
 /// Which configurations to measure: `count` of them, each measured `repeats` times (ISO 9283
 /// repeats a pose to give its repeatability).
@@ -53,20 +54,24 @@ pub fn configurations(plan: &ValidationPlan, joints: usize, seed: u64) -> Vec<Ve
     out
 }
 
-/// Measures the markers at every configuration of `plan`, with the camera's noise; its own
-/// random stream, so that the same seed as the calibration gives independent noise.
+/// Measures the markers at every configuration of `plan`, with the camera's noise (`camera`'s
+/// covariance at each marker where given, as [`super::simulate::simulate_camera`] draws it,
+/// else `noise.sigma_mm`); its own random stream, so that the same seed as the calibration
+/// gives independent noise.
 pub fn simulate_validation(
     robot: &MountedRobot,
     measurement_from_base: &Isometry3<f64>,
     markers: &[(String, Vector3<f64>)],
     plan: &ValidationPlan,
     noise: &Noise,
+    camera: Option<&NoiseModel>,
     seed: u64,
 ) -> Vec<ValidationRow> {
     let n = robot.chain.len();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1);
     let gaussian = Normal::new(0.0, noise.sigma_mm.max(0.0)).expect("a non-negative sigma");
+    let unit = Normal::new(0.0, 1.0).expect("unit normal");
     let mut rows = Vec::new();
     for (pose, commanded) in configurations(plan, n, seed).into_iter().enumerate() {
         let q: Vec<f64> = commanded
@@ -80,13 +85,22 @@ pub fn simulate_validation(
         let mount = measurement_from_base * robot.mount_pose(&q);
         for (marker, (_, local)) in markers.iter().enumerate() {
             let truth = mount * Point3::from(*local);
+            let root = camera.map(|c| {
+                c.covariance_at(&truth.coords)
+                    .cholesky()
+                    .map_or_else(Matrix3::zeros, |l| l.l())
+            });
             for sample in 0..noise.samples {
+                let error = match &root {
+                    Some(root) => root * Vector3::from_fn(|_, _| unit.sample(&mut rng)),
+                    None => Vector3::from_fn(|_, _| gaussian.sample(&mut rng)),
+                };
                 rows.push(ValidationRow {
                     pose: pose as u32,
                     marker,
                     sample: sample as u32,
                     q_deg: commanded.clone(),
-                    position: truth.coords + Vector3::from_fn(|_, _| gaussian.sample(&mut rng)),
+                    position: truth.coords + error,
                 });
             }
         }

@@ -5,15 +5,17 @@
 
 mod csv;
 mod validation;
+mod write;
 
 use std::path::PathBuf;
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
 pub use validation::{
     MAX_ANGLE_DEG, MAX_JOINTS, ValidationData, ValidationPose, parse_validation, read_validation,
 };
+pub use write::measurements_csv;
 
 /// The averaged position of one marker in one pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +30,11 @@ pub struct MarkerObservation {
     pub effective_samples: f64,
     /// RMS distance of the samples from their mean, mm (0 for a single sample).
     pub spread_mm: f64,
+    /// The covariance of one sample (of unit weight) estimated, unbiased, from these samples'
+    /// spread about their mean, mm^2, with `covariance_dof` degrees of freedom (0, and a zero
+    /// matrix, for a single sample): what `--noise from-samples` pools.
+    pub sample_covariance_mm2: Matrix3<f64>,
+    pub covariance_dof: f64,
 }
 
 /// The running mean and spread of one marker's samples in one pose (Welford: one pass, no
@@ -37,7 +44,7 @@ pub struct SampleMean {
     count: usize,
     weight: f64,
     mean: Vector3<f64>,
-    sum_sq_dev: f64,
+    scatter: Matrix3<f64>,
 }
 
 impl Default for SampleMean {
@@ -46,7 +53,7 @@ impl Default for SampleMean {
             count: 0,
             weight: 0.0,
             mean: Vector3::zeros(),
-            sum_sq_dev: 0.0,
+            scatter: Matrix3::zeros(),
         }
     }
 }
@@ -62,16 +69,29 @@ impl SampleMean {
         self.weight += weight;
         let delta = p - self.mean;
         self.mean += delta * (weight / self.weight);
-        self.sum_sq_dev += weight * delta.dot(&(p - self.mean));
+        self.scatter += delta * (p - self.mean).transpose() * weight;
     }
 
     /// The observation, or `None` before any sample.
     pub fn observation(&self) -> Option<MarkerObservation> {
-        (self.count > 0).then(|| MarkerObservation {
-            position: self.mean,
-            samples: self.count,
-            effective_samples: self.weight,
-            spread_mm: (self.sum_sq_dev / self.weight).sqrt(),
+        (self.count > 0).then(|| {
+            // Welford's outer products are symmetric only up to rounding.
+            let scatter = (self.scatter + self.scatter.transpose()) / 2.0;
+            // A row worth w samples has the variance of one sample over w, so the weighted
+            // scatter over count - 1 is the per-sample covariance.
+            let dof = (self.count - 1) as f64;
+            MarkerObservation {
+                position: self.mean,
+                samples: self.count,
+                effective_samples: self.weight,
+                spread_mm: (scatter.trace() / self.weight).max(0.0).sqrt(),
+                sample_covariance_mm2: if dof > 0.0 {
+                    scatter / dof
+                } else {
+                    Matrix3::zeros()
+                },
+                covariance_dof: dof,
+            }
         })
     }
 }
@@ -135,6 +155,15 @@ mod tests {
         assert!((o.position - Vector3::new(3.0, 0.0, 1e6)).norm() < 1e-9);
         // Deviations -2, -1, 0, 3: mean square 14 / 4.
         assert!((o.spread_mm - (14.0f64 / 4.0).sqrt()).abs() < 1e-12);
+        // The unbiased per-sample variance: 14 / 3.
+        assert!((o.sample_covariance_mm2[(0, 0)] - 14.0 / 3.0).abs() < 1e-12);
+        assert_eq!(o.covariance_dof, 3.0);
+        assert!(
+            o.sample_covariance_mm2
+                .iter()
+                .enumerate()
+                .all(|(i, v)| i == 0 || *v == 0.0)
+        );
         assert_eq!(o.effective_samples, 4.0);
     }
 
