@@ -433,7 +433,8 @@ fn without_a_display_the_viewer_says_what_to_do() {
         .env_remove("WAYLAND_SOCKET")
         .output()
         .expect("runs");
-    assert_eq!(out.status.code(), Some(1));
+    // Exit 4: this machine cannot run it, which is not bad input.
+    assert_eq!(out.status.code(), Some(4));
     let stderr = text(&out.stderr);
     assert!(
         stderr.contains("no display")
@@ -450,7 +451,7 @@ fn without_a_display_the_viewer_says_what_to_do() {
         .env_remove("WAYLAND_SOCKET")
         .output()
         .expect("runs");
-    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert_eq!(out.status.code(), Some(4), "{}", text(&out.stderr));
     let stderr = text(&out.stderr);
     assert!(
         stderr.contains("cannot open the display") && stderr.contains(":4242"),
