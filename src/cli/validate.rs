@@ -5,13 +5,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use axiscal::calibration::report::Report;
+use axiscal::calibration::report::{Report, read_report};
 use axiscal::calibration::validation::{validate, validation_text};
-use axiscal::io::InputError;
 use axiscal::io::measurements::read_validation;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
-use axiscal::robot::{RobotModel, XacroInputs, load_model_or_bundled, load_urdf};
+use axiscal::robot::{RobotModel, XacroInputs, load_model, load_model_or_bundled};
 use clap::Args;
+
+use super::args::XacroArgs;
 
 #[derive(Args)]
 pub struct ValidateArgs {
@@ -20,9 +21,11 @@ pub struct ValidateArgs {
     /// Validation CSV: pose,marker,x,y,z (mm) and q1_deg,q2_deg,... (every joint's commanded
     /// angle), optional sample.
     validation: PathBuf,
-    /// The nominal robot (URDF); by default the model the report names.
+    /// The nominal robot (URDF, or a xacro template); by default the model the report names.
     #[arg(long, value_name = "FILE.urdf")]
     model: Option<PathBuf>,
+    #[command(flatten)]
+    xacro: XacroArgs,
     /// Write the validation (every error, per pose and overall, and every prediction) as JSON.
     #[arg(short, long, value_name = "VALIDATION.json")]
     output: Option<PathBuf>,
@@ -35,36 +38,17 @@ pub struct ValidateArgs {
     force: bool,
 }
 
-/// Reads a report, naming the line and column where it is not one.
-fn read_report(path: &Path) -> Result<Report, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot read the report: {e}"),
-            "check the path",
-        )
-    })?;
-    serde_json::from_str(&text).map_err(|e| {
-        InputError::new(
-            path,
-            format!("not an axiscal report: {e}"),
-            "give the JSON that `axiscal solve -o` writes",
-        )
-        .at_line(e.line() as u64)
-    })
-}
-
 /// The nominal model: given, or the one the report was solved with.
-fn nominal_model(given: Option<&Path>, report: &Report) -> Result<RobotModel> {
+fn nominal_model(given: Option<&Path>, xacro: &XacroInputs, report: &Report) -> Result<RobotModel> {
     if let Some(path) = given {
-        return Ok(load_urdf(path)?);
+        return Ok(load_model(path, xacro)?);
     }
     let Some(nominal) = &report.nominal else {
         bail!("the report was solved without a nominal model; pass --model FILE.urdf");
     };
     let path = Path::new(&nominal.model);
     if path.exists() {
-        return Ok(load_urdf(path)?);
+        return Ok(load_model(path, xacro)?);
     }
     let bundled = load_model_or_bundled(None, &XacroInputs::default())?;
     if bundled.source == path {
@@ -91,7 +75,7 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode> {
         args.force,
     )?;
     let report = read_report(&args.report)?;
-    let model = nominal_model(args.model.as_deref(), &report)?;
+    let model = nominal_model(args.model.as_deref(), &args.xacro.inputs(), &report)?;
     let data = read_validation(&args.validation)?;
     let validation = validate(&report, &model, &data, &args.report.display().to_string())?;
     #[cfg(feature = "plots")]
