@@ -135,6 +135,16 @@ fn infinity_is_refused() {
 fn bad_indices_and_angles_are_refused() {
     let e = parse_err(b"joint,pose,marker,x,y,z\nfour,0,A,1,2,3\n");
     assert_eq!(e.column.as_deref(), Some("joint"));
+    // Joint 0 and joint numbers no arm has (4294967295 once allocated 34 GB) are refused.
+    for joint in ["0", "65", "4294967295"] {
+        let e = parse_err(format!("joint,pose,marker,x,y,z\n{joint},0,A,1,2,3\n").as_bytes());
+        assert_eq!(
+            (e.line, e.column.as_deref()),
+            (Some(2), Some("joint")),
+            "{e}"
+        );
+        assert!(e.to_string().contains("numbered 1 to 64"), "{e}");
+    }
     let e = parse_err(b"joint,pose,marker,x,y,z\n1,-1,A,1,2,3\n");
     assert_eq!(e.column.as_deref(), Some("pose"));
     let e = parse_err(b"joint,pose,marker,sample,x,y,z\n1,0,A,1.5,1,2,3\n");

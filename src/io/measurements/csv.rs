@@ -107,6 +107,18 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
         rows += 1;
         let field = |column: usize| text_field(&record, column, &names, path, line);
         let joint = parse_index(field(columns.joint)?, path, line, "joint")?;
+        if joint == 0 || joint as usize > super::validation::MAX_JOINTS {
+            return Err(InputError::new(
+                path,
+                format!(
+                    "joint {joint}: joints are numbered 1 to {} from the base",
+                    super::validation::MAX_JOINTS
+                ),
+                "number the joints as the robot's revolute joints, 1 for the one at the base",
+            )
+            .at_line(line)
+            .in_column("joint"));
+        }
         let pose = parse_index(field(columns.pose)?, path, line, "pose")?;
         let marker_name = field(columns.marker)?;
         if marker_name.is_empty() {
