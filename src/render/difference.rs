@@ -84,13 +84,7 @@ impl ImageDifference {
                 message: "the diff buffer has the wrong size".to_string(),
             },
         )?;
-        let mut png = std::io::Cursor::new(Vec::new());
-        image
-            .write_to(&mut png, image::ImageFormat::Png)
-            .map_err(|e| RenderError::Encode {
-                message: e.to_string(),
-            })?;
-        Ok(png.into_inner())
+        super::targets::encode_png(&image)
     }
 
     /// One line for people: mean, percentile, max, and how many pixels changed noticeably.

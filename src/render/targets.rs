@@ -33,13 +33,7 @@ impl Image {
                 message: "the image buffer has the wrong size".to_string(),
             },
         )?;
-        let mut png = std::io::Cursor::new(Vec::new());
-        image
-            .write_to(&mut png, image::ImageFormat::Png)
-            .map_err(|e| RenderError::Encode {
-                message: e.to_string(),
-            })?;
-        Ok(png.into_inner())
+        encode_png(&image)
     }
 }
 
@@ -191,4 +185,18 @@ pub fn read_back(
         height,
         rgba,
     })
+}
+
+/// Any RGB or RGBA image as PNG bytes.
+pub(crate) fn encode_png<P>(image: &image::ImageBuffer<P, Vec<u8>>) -> Result<Vec<u8>, RenderError>
+where
+    P: image::PixelWithColorType<Subpixel = u8>,
+{
+    let mut png = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|e| RenderError::Encode {
+            message: e.to_string(),
+        })?;
+    Ok(png.into_inner())
 }
