@@ -134,14 +134,7 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
             Some(c) => parse_index(field(c)?, path, line, "sample")?,
             None => 0,
         };
-        let mut xyz = [0.0; 3];
-        let mut present = true;
-        for (axis, &c) in columns.xyz.iter().enumerate() {
-            match parse_coordinate(field(c)?, path, line, REQUIRED_COLUMNS[3 + axis])? {
-                Some(v) => xyz[axis] = v,
-                None => present = false,
-            }
-        }
+        let point = parse_point(field, columns.xyz, path, line)?;
         let weight = match columns.weight {
             Some(c) => parse_weight(field(c)?, path, line)?,
             None => 1.0,
@@ -219,8 +212,8 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
         last_marker = marker;
         let acc = &mut accumulators[slot];
         acc.rows.push((sample, line));
-        if present {
-            acc.mean.add_weighted(&Vector3::from(xyz), weight);
+        if let Some(point) = point {
+            acc.mean.add_weighted(&point, weight);
         } else {
             acc.missing += 1;
         }
@@ -401,6 +394,26 @@ pub(super) fn parse_index(
         .at_line(line)
         .in_column(column)
     })
+}
+
+/// A row's point from its x, y and z columns (`field` gives a column's text), mm; `None`
+/// where any coordinate is empty or NaN (an occluded marker). Every coordinate is checked,
+/// in order, even after an empty one.
+pub(super) fn parse_point<'a>(
+    field: impl Fn(usize) -> Result<&'a str, InputError>,
+    xyz: [usize; 3],
+    path: &Path,
+    line: u64,
+) -> Result<Option<Vector3<f64>>, InputError> {
+    let mut point = Vector3::zeros();
+    let mut present = true;
+    for (axis, &c) in xyz.iter().enumerate() {
+        match parse_coordinate(field(c)?, path, line, REQUIRED_COLUMNS[3 + axis])? {
+            Some(v) => point[axis] = v,
+            None => present = false,
+        }
+    }
+    Ok(present.then_some(point))
 }
 
 /// A coordinate in mm; `None` for an occluded marker (empty field or NaN).

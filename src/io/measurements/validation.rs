@@ -8,10 +8,8 @@ use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use nalgebra::Vector3;
-
 use super::csv::{
-    check_field_count, header_names, parse_coordinate, parse_index, read_record, text_field,
+    check_field_count, header_names, parse_index, parse_point, read_record, text_field,
 };
 use super::{MarkerObservation, SampleMean};
 use crate::io::InputError;
@@ -217,14 +215,7 @@ pub fn parse_validation<R: Read>(reader: R, path: &Path) -> Result<ValidationDat
             Some(c) => parse_index(field(c)?, path, line, "sample")?,
             None => 0,
         };
-        let mut xyz = [0.0; 3];
-        let mut present = true;
-        for (axis, &c) in columns.xyz.iter().enumerate() {
-            match parse_coordinate(field(c)?, path, line, ["x", "y", "z"][axis])? {
-                Some(v) => xyz[axis] = v,
-                None => present = false,
-            }
-        }
+        let point = parse_point(field, columns.xyz, path, line)?;
         let q_deg = columns
             .q
             .iter()
@@ -278,8 +269,8 @@ pub fn parse_validation<R: Read>(reader: R, path: &Path) -> Result<ValidationDat
             return Err(InputError::new(path, what, hint).at_line(line));
         }
         acc.rows.insert(sample, line);
-        if present {
-            acc.mean.add(&Vector3::from(xyz));
+        if let Some(point) = point {
+            acc.mean.add(&point);
         }
     }
     if poses.is_empty() {
