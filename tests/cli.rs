@@ -258,6 +258,7 @@ fn the_demo_writes_its_folder_and_only_overwrites_its_own_files() {
         "calibrated.urdf",
         "validation.csv",
         "validation.json",
+        "report.html",
     ] {
         assert!(out_dir.join(name).is_file(), "{name}");
     }
@@ -352,7 +353,7 @@ fn the_study_writes_its_tables_plots_and_findings() {
         assert!(out_dir.join(name).is_file(), "{name}");
     }
     // The plots come with the plots feature, and only then.
-    for name in ["bracket.png", "arc_deg.png"] {
+    for name in ["bracket.png", "arc_deg.png", "bracket.svg", "arc_deg.svg"] {
         assert_eq!(
             out_dir.join(name).is_file(),
             cfg!(feature = "plots"),

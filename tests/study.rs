@@ -90,13 +90,13 @@ fn every_marker_count_level_is_a_3d_cloud() {
 
 #[cfg(feature = "plots")]
 #[test]
-fn study_plots_draw_every_estimator() {
+fn study_plots_draw_every_estimator_as_png_and_svg() {
     use axiscal::experiment::plots::{HEIGHT, WIDTH, plot_factor};
     use axiscal::solver::Method;
     let records = run_study(&[Factor::Samples], 5, 1, &|| {}, &AtomicBool::new(false))
         .expect("runs")
         .expect("not cancelled");
-    let png =
+    let (png, svg) =
         plot_factor(&summarize(&records), "samples", "samples averaged per pose").expect("plots");
     let image = image::load_from_memory(&png).expect("a PNG").to_rgb8();
     assert_eq!(image.dimensions(), (WIDTH, HEIGHT));
@@ -110,5 +110,52 @@ fn study_plots_draw_every_estimator() {
             "{}: {count} pixels of its colour",
             method.name()
         );
+    }
+
+    // The SVG is the same plot: XML of the same size, with one marker per estimator, level
+    // and panel in the estimator's colour, and the levels, axes and legend as text.
+    let doc = roxmltree::Document::parse(&svg).expect("the SVG parses as XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    assert_eq!(root.attribute("width"), Some(WIDTH.to_string().as_str()));
+    assert_eq!(root.attribute("height"), Some(HEIGHT.to_string().as_str()));
+    let levels = ["1", "5", "20", "50"];
+    for method in Method::ALL {
+        let [r, g, b] = method.colour();
+        let colour = format!("#{r:02X}{g:02X}{b:02X}");
+        let markers = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some(colour.as_str()))
+            .count();
+        assert_eq!(markers, levels.len() * 2, "{}: markers", method.name());
+    }
+    assert_eq!(
+        doc.descendants()
+            .filter(|n| n.has_tag_name("circle"))
+            .count(),
+        levels.len() * 2 * Method::ALL.len(),
+        "no other markers"
+    );
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    let count = |s: &str| texts.iter().filter(|t| **t == s).count();
+    for label in levels {
+        // Each level labels the x axis of both panels.
+        assert_eq!(count(label), 2, "level {label} in {texts:?}");
+    }
+    for text in [
+        "samples",
+        "RMS direction error, deg",
+        "RMS axis position error, mm",
+    ] {
+        assert_eq!(count(text), 1, "{text} in {texts:?}");
+    }
+    assert_eq!(count("samples averaged per pose"), 2, "{texts:?}");
+    for method in Method::ALL {
+        assert_eq!(count(method.name()), 1, "legend {}", method.name());
     }
 }

@@ -373,17 +373,30 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 
 /// Reads a report that `solve -o` wrote; a file that is not one is an error at its line.
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
+    read_json(
+        path,
+        "report",
+        "pass a report that `axiscal solve -o REPORT.json` wrote",
+    )
+}
+
+/// Reads one of axiscal's JSON outputs (`what`: "report", ...); a file that is not one is an
+/// error at its line, with `hint`.
+pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
+    path: &std::path::Path,
+    what: &str,
+    hint: &str,
+) -> Result<T, crate::io::InputError> {
     use crate::io::InputError;
-    const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
     let text = std::fs::read_to_string(path).map_err(|e| {
         InputError::new(
             path,
-            format!("cannot read the report: {e}"),
+            format!("cannot read the {what}: {e}"),
             "check the path",
         )
     })?;
     serde_json::from_str(&text).map_err(|e| {
-        let located = InputError::new(path, format!("not an axiscal report: {e}"), HINT);
+        let located = InputError::new(path, format!("not an axiscal {what}: {e}"), hint);
         match e.line() {
             0 => located,
             line => located.at_line(line as u64),

@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use super::report::Report;
+use super::report::{DhReport, Report};
 
 /// A table cell: the value, or the paper's asterisk where it is undetermined.
 pub fn cell(value: Option<f64>, decimals: usize) -> String {
@@ -10,11 +10,125 @@ pub fn cell(value: Option<f64>, decimals: usize) -> String {
 }
 
 /// A value with its standard deviation when there is one: "962.24 +-0.41".
-fn cell_std(value: Option<f64>, std: Option<f64>, decimals: usize) -> String {
+pub fn cell_std(value: Option<f64>, std: Option<f64>, decimals: usize) -> String {
     match (value, std) {
         (Some(v), Some(s)) => format!("{v:.decimals$} +-{s:.decimals$}"),
         _ => cell(value, decimals),
     }
+}
+
+/// A DH parameter as the tables show it: its symbol and unit, and where a report's row holds
+/// its value and its standard deviation. The text table and the HTML report read the rows
+/// through these, so that they show the same numbers.
+pub struct DhParameter {
+    pub symbol: &'static str,
+    pub unit: &'static str,
+    pub value: fn(&DhReport) -> Option<f64>,
+    pub std: fn(&DhReport) -> Option<f64>,
+}
+
+/// Every DH parameter a report gives, in the tables' order.
+pub const DH_PARAMETERS: [DhParameter; 5] = [
+    DhParameter {
+        symbol: "a",
+        unit: "mm",
+        value: |r| r.a_mm,
+        std: |r| r.a_std_mm,
+    },
+    DhParameter {
+        symbol: "b",
+        unit: "mm",
+        value: |r| r.b_mm,
+        std: |r| r.b_std_mm,
+    },
+    DhParameter {
+        symbol: "alpha",
+        unit: "deg",
+        value: |r| r.alpha_deg,
+        std: |r| r.alpha_std_deg,
+    },
+    DhParameter {
+        symbol: "beta",
+        unit: "deg",
+        value: |r| r.beta_deg,
+        std: |r| r.beta_std_deg,
+    },
+    DhParameter {
+        symbol: "theta",
+        unit: "deg",
+        value: |r| r.theta_deg,
+        std: |r| r.theta_std_deg,
+    },
+];
+
+/// The parameters of the table with a nominal model: a, b, alpha and theta. A nominal model
+/// has no beta (Hayati's parameter for the calibrated axes that came out parallel), so beta
+/// only shows in the table of a report without one; its notes say where it was used.
+pub const NOMINAL_TABLE_PARAMETERS: [&DhParameter; 4] = [
+    &DH_PARAMETERS[0],
+    &DH_PARAMETERS[1],
+    &DH_PARAMETERS[2],
+    &DH_PARAMETERS[4],
+];
+
+/// Decimals of the calibrated values in a table without a nominal model.
+pub const ALONE_DECIMALS: usize = 3;
+/// Beside a nominal model: the data sheet's values to 0.1, the calibration and the differences
+/// to 0.01 (the size of their sigmas).
+pub const NOMINAL_DECIMALS: usize = 1;
+pub const CALIBRATED_DECIMALS: usize = 2;
+
+/// One joint's row of the DH table: the calibrated row, and beside a nominal model its
+/// nominal row and the difference (calibrated minus nominal).
+pub struct DhLine<'a> {
+    pub calibrated: &'a DhReport,
+    pub nominal: Option<&'a DhReport>,
+    pub difference: Option<&'a DhReport>,
+}
+
+impl DhLine<'_> {
+    pub fn joint(&self) -> u32 {
+        self.calibrated.joint
+    }
+
+    /// The calibrated value with its standard deviation: "962.24 +-0.41".
+    pub fn calibrated_cell(&self, p: &DhParameter, decimals: usize) -> String {
+        cell_std(
+            (p.value)(self.calibrated),
+            (p.std)(self.calibrated),
+            decimals,
+        )
+    }
+
+    pub fn nominal_value(&self, p: &DhParameter) -> Option<f64> {
+        self.nominal.and_then(p.value)
+    }
+
+    pub fn difference_value(&self, p: &DhParameter) -> Option<f64> {
+        self.difference.and_then(p.value)
+    }
+}
+
+/// The report's DH rows, each with its nominal row and difference where it has them.
+pub fn dh_lines(report: &Report) -> Vec<DhLine<'_>> {
+    fn find(rows: Option<&[DhReport]>, joint: u32) -> Option<&DhReport> {
+        rows?.iter().find(|r| r.joint == joint)
+    }
+    let nominal = report.nominal.as_ref();
+    report
+        .dh
+        .iter()
+        .map(|row| DhLine {
+            calibrated: row,
+            nominal: find(nominal.map(|n| n.dh.as_slice()), row.joint),
+            difference: find(nominal.map(|n| n.difference.as_slice()), row.joint),
+        })
+        .collect()
+}
+
+/// A pose's polar error as the tables show it: "-" for the methods without one.
+pub fn polar_cell(error: Option<f64>) -> String {
+    error.map_or_else(|| "-".to_string(), |e| format!("{e:.2e}"))
 }
 
 /// The report as text: axes, poses, rejections, and the DH table(s).
@@ -97,8 +211,7 @@ pub fn report_text(report: &Report) -> String {
                 pose.pose,
                 pose.angle_deg,
                 cell(pose.commanded_deg, 3),
-                pose.polar_error
-                    .map_or_else(|| "-".to_string(), |e| format!("{e:.2e}")),
+                polar_cell(pose.polar_error),
                 pose.rms_residual_mm,
                 pose.markers
             );
@@ -122,6 +235,15 @@ pub fn report_text(report: &Report) -> String {
         out,
         "\nDenavit-Hartenberg parameters (* = not determined by the measured axes)"
     );
+    // Right-aligned cells of the given widths, as one run of columns.
+    let columns = |cells: Vec<String>, widths: &[usize]| {
+        cells
+            .iter()
+            .zip(widths)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
     match &report.nominal {
         None => {
             let _ = writeln!(
@@ -129,17 +251,12 @@ pub fn report_text(report: &Report) -> String {
                 "  {:>5} {:>18} {:>18} {:>18} {:>18} {:>18}",
                 "joint", "a mm", "b mm", "alpha deg", "beta deg", "theta deg"
             );
-            for row in &report.dh {
-                let _ = writeln!(
-                    out,
-                    "  {:>5} {:>18} {:>18} {:>18} {:>18} {:>18}",
-                    row.joint,
-                    cell_std(row.a_mm, row.a_std_mm, 3),
-                    cell_std(row.b_mm, row.b_std_mm, 3),
-                    cell_std(row.alpha_deg, row.alpha_std_deg, 3),
-                    cell_std(row.beta_deg, row.beta_std_deg, 3),
-                    cell_std(row.theta_deg, row.theta_std_deg, 3)
-                );
+            for line in dh_lines(report) {
+                let cells = DH_PARAMETERS
+                    .iter()
+                    .map(|p| line.calibrated_cell(p, ALONE_DECIMALS))
+                    .collect();
+                let _ = writeln!(out, "  {:>5} {}", line.joint(), columns(cells, &[18; 5]));
             }
         }
         Some(nominal) => {
@@ -161,25 +278,33 @@ pub fn report_text(report: &Report) -> String {
                 "dalpha",
                 "dtheta"
             );
-            for row in &report.dh {
-                let nom = nominal.dh.iter().find(|n| n.joint == row.joint);
-                let diff = nominal.difference.iter().find(|n| n.joint == row.joint);
+            for line in dh_lines(report) {
+                let parameters = NOMINAL_TABLE_PARAMETERS;
                 let _ = writeln!(
                     out,
-                    "  {:>5} | {:>8} {:>8} {:>8} {:>8} | {:>14} {:>16} {:>14} {:>14} | {:>8} {:>8} {:>8} {:>8}",
-                    row.joint,
-                    cell(nom.and_then(|n| n.a_mm), 1),
-                    cell(nom.and_then(|n| n.b_mm), 1),
-                    cell(nom.and_then(|n| n.alpha_deg), 1),
-                    cell(nom.and_then(|n| n.theta_deg), 1),
-                    cell_std(row.a_mm, row.a_std_mm, 2),
-                    cell_std(row.b_mm, row.b_std_mm, 2),
-                    cell_std(row.alpha_deg, row.alpha_std_deg, 2),
-                    cell_std(row.theta_deg, row.theta_std_deg, 2),
-                    cell(diff.and_then(|d| d.a_mm), 2),
-                    cell(diff.and_then(|d| d.b_mm), 2),
-                    cell(diff.and_then(|d| d.alpha_deg), 2),
-                    cell(diff.and_then(|d| d.theta_deg), 2)
+                    "  {:>5} | {} | {} | {}",
+                    line.joint(),
+                    columns(
+                        parameters
+                            .iter()
+                            .map(|p| cell(line.nominal_value(p), NOMINAL_DECIMALS))
+                            .collect(),
+                        &[8; 4]
+                    ),
+                    columns(
+                        parameters
+                            .iter()
+                            .map(|p| line.calibrated_cell(p, CALIBRATED_DECIMALS))
+                            .collect(),
+                        &[14, 16, 14, 14]
+                    ),
+                    columns(
+                        parameters
+                            .iter()
+                            .map(|p| cell(line.difference_value(p), CALIBRATED_DECIMALS))
+                            .collect(),
+                        &[8; 4]
+                    )
                 );
             }
         }

@@ -492,6 +492,36 @@ fn iso9283(
         .collect()
 }
 
+/// ISO 9283 over every configuration measured more than once: the mean and the largest
+/// nominal AP, calibrated AP and RP (mm), in that order; `None` without repeated poses.
+pub fn iso9283_summary(v: &Validation) -> Option<[(f64, f64); 3]> {
+    if v.iso9283.is_empty() {
+        return None;
+    }
+    let column = |get: fn(&Iso9283Pose) -> f64| {
+        let values: Vec<f64> = v.iso9283.iter().map(get).collect();
+        (
+            values.iter().sum::<f64>() / values.len() as f64,
+            values.iter().copied().fold(0.0, f64::max),
+        )
+    };
+    Some([
+        column(|i| i.nominal_ap_mm),
+        column(|i| i.calibrated_ap_mm),
+        column(|i| i.rp_mm),
+    ])
+}
+
+/// Reads a validation that `validate -o` wrote; a file that is not one is an error at its
+/// line.
+pub fn read_validation_json(path: &std::path::Path) -> Result<Validation, crate::io::InputError> {
+    super::report::read_json(
+        path,
+        "validation",
+        "pass a validation that `axiscal validate -o VALIDATION.json` wrote",
+    )
+}
+
 /// The before/after table, for people; with `per_pose`, a line for every pose first.
 pub fn validation_text(v: &Validation, per_pose: bool) -> String {
     let mut out = String::new();
@@ -582,24 +612,17 @@ pub fn validation_text(v: &Validation, per_pose: bool) -> String {
         "  improvement: {:.1} x (nominal RMS / calibrated RMS)",
         o.improvement
     );
-    if !per_pose && !v.iso9283.is_empty() {
-        let column = |get: fn(&Iso9283Pose) -> f64| {
-            let values: Vec<f64> = v.iso9283.iter().map(get).collect();
-            (
-                values.iter().sum::<f64>() / values.len() as f64,
-                values.iter().copied().fold(0.0, f64::max),
-            )
-        };
+    if !per_pose && let Some([nominal, calibrated, rp]) = iso9283_summary(v) {
         let _ = writeln!(
             out,
             "\n  ISO 9283 over {} repeated poses (mean / max, mm): AP nominal {:.3} / {:.3}, AP calibrated {:.3} / {:.3}, RP {:.3} / {:.3}",
             v.iso9283.len(),
-            column(|i| i.nominal_ap_mm).0,
-            column(|i| i.nominal_ap_mm).1,
-            column(|i| i.calibrated_ap_mm).0,
-            column(|i| i.calibrated_ap_mm).1,
-            column(|i| i.rp_mm).0,
-            column(|i| i.rp_mm).1
+            nominal.0,
+            nominal.1,
+            calibrated.0,
+            calibrated.1,
+            rp.0,
+            rp.1
         );
     }
     if per_pose && !v.iso9283.is_empty() {

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
+use axiscal::calibration::html::{HtmlInputs, ValidationSection, report_html};
 use axiscal::experiment::demo::{FILES, MANIFEST};
 use axiscal::io::output::OwnedFolder;
 use axiscal::robot::{XacroInputs, load_model_or_bundled};
@@ -21,6 +22,9 @@ const FIGURES: &[&str] = &[];
 const PLOTS: &[&str] = &["validation_errors.png", "validation_errors.svg"];
 #[cfg(not(feature = "plots"))]
 const PLOTS: &[&str] = &[];
+
+/// The HTML page of the ml report, with the validation and the figures.
+const REPORT_HTML: &str = "report.html";
 
 #[derive(Args)]
 pub struct DemoArgs {
@@ -41,6 +45,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         .iter()
         .chain(FIGURES)
         .chain(PLOTS)
+        .chain(&[REPORT_HTML])
         .map(|n| n.to_string())
         .collect();
     let mut out = OwnedFolder::open(&args.out, MANIFEST, &names, args.force)?;
@@ -62,6 +67,38 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     #[cfg(feature = "plots")]
     let (histogram_png, histogram_svg) =
         axiscal::experiment::plots::error_histograms(&demo.validation)?;
+    let html = {
+        #[cfg(feature = "render")]
+        let figures = figures
+            .iter()
+            .map(|(name, png)| axiscal::calibration::html::Image {
+                caption: name.to_string(),
+                content: axiscal::calibration::html::ImageContent::Encoded {
+                    mime: "image/png",
+                    bytes: png.clone(),
+                },
+            })
+            .collect();
+        #[cfg(not(feature = "render"))]
+        let figures = Vec::new();
+        #[cfg(feature = "plots")]
+        let histogram = Some(axiscal::calibration::html::Image::validation_histogram(
+            histogram_svg.clone(),
+        ));
+        #[cfg(not(feature = "plots"))]
+        let histogram = None;
+        report_html(&HtmlInputs {
+            report: &demo.reports[0].1,
+            report_name: FILES[1],
+            validation: Some(ValidationSection {
+                validation: &demo.validation,
+                name: FILES[6],
+                histogram,
+            }),
+            study: None,
+            figures,
+        })
+    };
     // Write everything only once all of it has been computed.
     for (name, bytes) in &demo.files {
         out.write(name, bytes)?;
@@ -75,6 +112,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         out.write(PLOTS[0], &histogram_png)?;
         out.write(PLOTS[1], histogram_svg.as_bytes())?;
     }
+    out.write(REPORT_HTML, html.as_bytes())?;
     let files = out.finish()?;
     print!("{}", demo.text);
     println!();

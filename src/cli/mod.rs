@@ -9,6 +9,7 @@ mod noise;
 mod plan;
 #[cfg(feature = "render")]
 mod render;
+mod report;
 mod simulate;
 mod solve;
 mod study;
@@ -76,6 +77,10 @@ enum Command {
     /// exits 3 when a joint changed beyond its uncertainty.
     #[command(allow_negative_numbers = true)]
     Compare(compare::CompareArgs),
+    /// One self-contained HTML page of a calibration: the DH table with sigmas, every joint's
+    /// poses and rejections, the base fit, and a validation, a study and figures where given.
+    #[command(allow_negative_numbers = true)]
+    Report(report::ReportArgs),
     /// Before measuring: the Cramer-Rao bound of every axis and DH parameter of an experiment,
     /// for several marker sets side by side.
     #[command(allow_negative_numbers = true)]
@@ -115,6 +120,7 @@ pub fn main() -> ExitCode {
         Command::Demo(args) => demo::run(args),
         Command::Study(args) => study::run(args),
         Command::Validate(args) => validate::run(args),
+        Command::Report(args) => report::run(args),
         #[cfg(feature = "render")]
         Command::Render(args) => render::run(args),
         #[cfg(feature = "render")]

@@ -1,6 +1,6 @@
 //! Plots (plotters, drawn into memory): the study's RMS axis errors of every estimator
-//! against one factor of the experiment (PNG), and a validation's error histograms (PNG and
-//! SVG).
+//! against one factor of the experiment, and a validation's error histograms. Each is drawn
+//! twice by one drawing function, as PNG for the screen and as SVG for papers.
 
 use std::io::Cursor;
 
@@ -62,17 +62,55 @@ fn register() -> Result<(), ExperimentError> {
     })
 }
 
-/// One PNG: RMS direction error (left) and RMS position error (right) against the factor,
-/// one line per estimator, log scale. `rows` are one factor's summary rows.
+/// A plot that draws itself on any plotters backend, so that its PNG and its SVG are one
+/// drawing and cannot drift apart.
+trait Plot {
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>)
+    -> Result<(), ExperimentError>;
+}
+
+/// `plot` drawn as a WIDTH x HEIGHT PNG and as an SVG of the same size.
+fn png_and_svg(plot: &impl Plot) -> Result<(Vec<u8>, String), ExperimentError> {
+    register()?;
+    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    plot.draw(BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area())?;
+    let mut svg = String::new();
+    plot.draw(SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area())?;
+    Ok((png_of(pixels)?, svg))
+}
+
+/// One factor's summary rows, with the plot's title and the factor's axis label.
+struct FactorPlot<'a> {
+    rows: &'a [SummaryRow],
+    title: &'a str,
+    x_label: &'a str,
+}
+
+/// RMS direction error (left) and RMS position error (right) against the factor, one line
+/// per estimator with a marker at each level, log scale: PNG and SVG. `rows` are one
+/// factor's summary rows.
 pub fn plot_factor(
     rows: &[SummaryRow],
     title: &str,
     x_label: &str,
-) -> Result<Vec<u8>, ExperimentError> {
-    register()?;
-    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area();
+) -> Result<(Vec<u8>, String), ExperimentError> {
+    png_and_svg(&FactorPlot {
+        rows,
+        title,
+        x_label,
+    })
+}
+
+impl Plot for FactorPlot<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+    ) -> Result<(), ExperimentError> {
+        let FactorPlot {
+            rows,
+            title,
+            x_label,
+        } = *self;
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(title, ("sans-serif", 22)).map_err(plot_error)?;
         // One legend for both panels, in a strip of its own so that it hides no data.
@@ -171,8 +209,8 @@ pub fn plot_factor(
             }
         }
         root.present().map_err(plot_error)?;
+        Ok(())
     }
-    png_of(pixels)
 }
 
 /// RGB pixels of a WIDTH x HEIGHT plot as PNG.
@@ -193,156 +231,156 @@ const CALIBRATED: RGBColor = RGBColor(242, 71, 5);
 /// A validation's errors as two histograms on one log axis (nominal purple, calibrated
 /// orange), each model's RMS and the calibrated model's expected RMS marked: PNG and SVG.
 pub fn error_histograms(validation: &Validation) -> Result<(Vec<u8>, String), ExperimentError> {
-    register()?;
-    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-    draw_histograms(
-        BitMapBackend::with_buffer(&mut pixels, (WIDTH, HEIGHT)).into_drawing_area(),
-        validation,
-    )?;
-    let mut svg = String::new();
-    draw_histograms(
-        SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area(),
-        validation,
-    )?;
-    Ok((png_of(pixels)?, svg))
+    png_and_svg(&Histograms(validation))
 }
+
+struct Histograms<'a>(&'a Validation);
 
 /// Bins per decade of error.
 const BINS_PER_DECADE: f64 = 12.0;
 
-fn draw_histograms<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    validation: &Validation,
-) -> Result<(), ExperimentError> {
-    let nominal: Vec<f64> = validation
-        .markers
-        .iter()
-        .map(|m| m.nominal_error_mm())
-        .collect();
-    let calibrated: Vec<f64> = validation
-        .markers
-        .iter()
-        .map(|m| m.calibrated_error_mm())
-        .collect();
-    let positive = || {
-        nominal
+impl Plot for Histograms<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+    ) -> Result<(), ExperimentError> {
+        let validation = self.0;
+        let nominal: Vec<f64> = validation
+            .markers
             .iter()
-            .chain(&calibrated)
+            .map(|m| m.nominal_error_mm())
+            .collect();
+        let calibrated: Vec<f64> = validation
+            .markers
+            .iter()
+            .map(|m| m.calibrated_error_mm())
+            .collect();
+        let positive = || {
+            nominal
+                .iter()
+                .chain(&calibrated)
+                .copied()
+                .filter(|e| *e > 0.0)
+        };
+        let low = positive().fold(f64::INFINITY, f64::min).max(1e-6);
+        let high = positive().fold(f64::NEG_INFINITY, f64::max).max(low * 10.0);
+        let (first, last) = (
+            (low.log10() * BINS_PER_DECADE).floor() as i32,
+            (high.log10() * BINS_PER_DECADE).ceil() as i32,
+        );
+        let edge = |i: i32| 10f64.powf(i as f64 / BINS_PER_DECADE);
+        let counts = |errors: &[f64]| {
+            let mut counts = vec![0usize; (last - first).max(1) as usize];
+            for e in errors.iter().filter(|e| **e > 0.0) {
+                let bin = ((e.log10() * BINS_PER_DECADE).floor() as i32 - first)
+                    .clamp(0, counts.len() as i32 - 1);
+                counts[bin as usize] += 1;
+            }
+            counts
+        };
+        let (nominal_counts, calibrated_counts) = (counts(&nominal), counts(&calibrated));
+        let top = nominal_counts
+            .iter()
+            .chain(&calibrated_counts)
             .copied()
-            .filter(|e| *e > 0.0)
-    };
-    let low = positive().fold(f64::INFINITY, f64::min).max(1e-6);
-    let high = positive().fold(f64::NEG_INFINITY, f64::max).max(low * 10.0);
-    let (first, last) = (
-        (low.log10() * BINS_PER_DECADE).floor() as i32,
-        (high.log10() * BINS_PER_DECADE).ceil() as i32,
-    );
-    let edge = |i: i32| 10f64.powf(i as f64 / BINS_PER_DECADE);
-    let counts = |errors: &[f64]| {
-        let mut counts = vec![0usize; (last - first).max(1) as usize];
-        for e in errors.iter().filter(|e| **e > 0.0) {
-            let bin = ((e.log10() * BINS_PER_DECADE).floor() as i32 - first)
-                .clamp(0, counts.len() as i32 - 1);
-            counts[bin as usize] += 1;
-        }
-        counts
-    };
-    let (nominal_counts, calibrated_counts) = (counts(&nominal), counts(&calibrated));
-    let top = nominal_counts
-        .iter()
-        .chain(&calibrated_counts)
-        .copied()
-        .max()
-        .unwrap_or(1) as f64
-        * 1.15;
-    root.fill(&WHITE).map_err(plot_error)?;
-    let o = &validation.overall;
-    let title = format!(
-        "Position errors at {} validation markers: nominal RMS {:.2} mm, calibrated RMS {:.3} mm ({:.0} x better)",
-        o.markers, o.nominal.rms_mm, o.calibrated.rms_mm, o.improvement
-    );
-    let root = root
-        .titled(&title, ("sans-serif", 20))
-        .map_err(plot_error)?;
-    let (x_min, x_max) = (edge(first), edge(last));
-    let mut chart = ChartBuilder::on(&root)
-        .margin(18)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(
-            (x_min..x_max)
-                .log_scale()
-                .with_key_points(key_points(x_min, x_max)),
-            0.0..top,
-        )
-        .map_err(plot_error)?;
-    chart
-        .configure_mesh()
-        .x_desc("position error, mm (log scale)")
-        .y_desc("markers")
-        .x_label_formatter(&|v| significant(*v))
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .light_line_style(RGBColor(238, 238, 238))
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 16))
-        .draw()
-        .map_err(plot_error)?;
-    for (counts, colour, name, rms) in [
-        (&nominal_counts, NOMINAL, "nominal model", o.nominal.rms_mm),
-        (
-            &calibrated_counts,
-            CALIBRATED,
-            "calibrated model",
-            o.calibrated.rms_mm,
-        ),
-    ] {
-        chart
-            .draw_series(
-                counts
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, c)| **c > 0)
-                    .map(|(i, c)| {
-                        let i = first + i as i32;
-                        Rectangle::new(
-                            [(edge(i), 0.0), (edge(i + 1), *c as f64)],
-                            colour.mix(0.6).filled(),
-                        )
-                    }),
-            )
-            .map_err(plot_error)?
-            .label(format!("{name} (RMS {})", significant(rms)))
-            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], colour.filled()));
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(rms, 0.0), (rms, top)],
-                colour.stroke_width(3),
-            )))
+            .max()
+            .unwrap_or(1) as f64
+            * 1.15;
+        root.fill(&WHITE).map_err(plot_error)?;
+        let o = &validation.overall;
+        let title = format!(
+            "Position errors at {} validation markers: nominal RMS {:.2} mm, calibrated RMS {:.3} mm ({:.0} x better)",
+            o.markers, o.nominal.rms_mm, o.calibrated.rms_mm, o.improvement
+        );
+        let root = root
+            .titled(&title, ("sans-serif", 20))
             .map_err(plot_error)?;
-    }
-    if let Some(expected) = o.expected_rms_mm {
+        let (x_min, x_max) = (edge(first), edge(last));
+        let mut chart = ChartBuilder::on(&root)
+            .margin(18)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                (x_min..x_max)
+                    .log_scale()
+                    .with_key_points(key_points(x_min, x_max)),
+                0.0..top,
+            )
+            .map_err(plot_error)?;
         chart
-            .draw_series(DashedLineSeries::new(
-                vec![(expected, 0.0), (expected, top)],
-                8,
-                6,
-                BLACK.stroke_width(2),
-            ))
-            .map_err(plot_error)?
-            .label(format!(
-                "calibrated RMS expected from the covariances ({})",
-                significant(expected)
-            ))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            .configure_mesh()
+            .x_desc("position error, mm (log scale)")
+            .y_desc("markers")
+            .x_label_formatter(&|v| significant(*v))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .light_line_style(RGBColor(238, 238, 238))
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 16))
+            .draw()
+            .map_err(plot_error)?;
+        for (counts, colour, name, rms) in [
+            (&nominal_counts, NOMINAL, "nominal model", o.nominal.rms_mm),
+            (
+                &calibrated_counts,
+                CALIBRATED,
+                "calibrated model",
+                o.calibrated.rms_mm,
+            ),
+        ] {
+            chart
+                .draw_series(
+                    counts
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, c)| **c > 0)
+                        .map(|(i, c)| {
+                            let i = first + i as i32;
+                            Rectangle::new(
+                                [(edge(i), 0.0), (edge(i + 1), *c as f64)],
+                                colour.mix(0.6).filled(),
+                            )
+                        }),
+                )
+                .map_err(plot_error)?
+                .label(format!("{name} (RMS {})", significant(rms)))
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], colour.filled())
+                });
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(rms, 0.0), (rms, top)],
+                    colour.stroke_width(3),
+                )))
+                .map_err(plot_error)?;
+        }
+        if let Some(expected) = o.expected_rms_mm {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(expected, 0.0), (expected, top)],
+                    8,
+                    6,
+                    BLACK.stroke_width(2),
+                ))
+                .map_err(plot_error)?
+                .label(format!(
+                    "calibrated RMS expected from the covariances ({})",
+                    significant(expected)
+                ))
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            // Between the two models' errors, which lie a decade or more apart, so that it
+            // hides neither histogram.
+            .position(SeriesLabelPosition::UpperMiddle)
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font(("sans-serif", 16))
+            .draw()
+            .map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+        Ok(())
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(("sans-serif", 16))
-        .draw()
-        .map_err(plot_error)?;
-    root.present().map_err(plot_error)?;
-    Ok(())
 }

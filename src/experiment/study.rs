@@ -2,6 +2,7 @@
 //! experiment changes (noise, marker count, arc, samples, bracket shape), and the paper's own
 //! claims measured: its software test and its flat-plate experiment.
 
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
@@ -13,7 +14,9 @@ use serde::Serialize;
 
 use super::ExperimentError;
 use super::montecarlo::{Scenario, axis_errors, rms};
+use crate::calibration::html::{Image, ImageContent, StudySection};
 use crate::geometry::{Line, wrap_deg};
+use crate::io::InputError;
 use crate::io::markers::load_marker_set;
 use crate::robot::dh::{DhOptions, DhRow, dh_from_axes};
 use crate::solver::checks::centred;
@@ -497,20 +500,75 @@ pub fn findings(summary: &[SummaryRow], software: &[SoftwareTestRow]) -> String 
 }
 
 /// The files a study writes into its folder: the CSVs, the findings and (where plots are
-/// built in) one PNG per factor.
+/// built in) one plot per factor as PNG and as SVG.
 pub fn file_names(factors: &[Factor]) -> Vec<String> {
-    let mut names: Vec<String> = [
-        "trials.csv",
-        "summary.csv",
-        "software_test.csv",
-        "findings.txt",
-    ]
-    .map(String::from)
-    .to_vec();
+    let mut names: Vec<String> = ["trials.csv", SUMMARY, "software_test.csv", FINDINGS]
+        .map(String::from)
+        .to_vec();
     if cfg!(feature = "plots") {
-        names.extend(factors.iter().map(|f| format!("{}.png", f.name())));
+        for factor in factors {
+            names.extend(plot_names(*factor));
+        }
     }
     names
+}
+
+/// The plot files of one factor: its PNG, then its SVG.
+pub fn plot_names(factor: Factor) -> [String; 2] {
+    ["png", "svg"].map(|extension| format!("{}.{extension}", factor.name()))
+}
+
+/// The findings' file in a study's folder.
+pub const FINDINGS: &str = "findings.txt";
+/// The summary's file: RMS errors per factor, level and estimator.
+pub const SUMMARY: &str = "summary.csv";
+
+/// A study's folder read back for the HTML report: its findings and, where it has them, its
+/// plots (each factor's SVG, else its PNG, in the order of [`Factor::ALL`]). A folder without
+/// the findings and the summary that every study writes is an error naming what is missing.
+pub fn read_study_folder(folder: &Path) -> Result<StudySection, InputError> {
+    const HINT: &str = "pass the folder that `axiscal study --out DIR` wrote";
+    if !folder.is_dir() {
+        return Err(InputError::new(folder, "not a folder", HINT));
+    }
+    let read = |name: &str| {
+        let path = folder.join(name);
+        std::fs::read_to_string(&path).map_err(|e| {
+            InputError::new(&path, format!("cannot read the study's {name}: {e}"), HINT)
+        })
+    };
+    let summary = read(SUMMARY)?;
+    if !summary.starts_with("factor,level,x,estimator,") {
+        return Err(InputError::new(
+            &folder.join(SUMMARY),
+            "not a study's summary (its header is not factor,level,x,estimator,...)",
+            HINT,
+        )
+        .at_line(1));
+    }
+    let findings = read(FINDINGS)?;
+    let mut plots = Vec::new();
+    for factor in Factor::ALL {
+        let [png, svg] = plot_names(factor);
+        for (name, mime) in [(svg, "image/svg+xml"), (png, "image/png")] {
+            let path = folder.join(&name);
+            if !path.is_file() {
+                continue;
+            }
+            let bytes = std::fs::read(&path)
+                .map_err(|e| InputError::new(&path, format!("cannot read the plot: {e}"), HINT))?;
+            plots.push(Image {
+                caption: format!("{name}: RMS axis errors against {}", factor.description()),
+                content: ImageContent::Encoded { mime, bytes },
+            });
+            break;
+        }
+    }
+    Ok(StudySection {
+        folder: folder.display().to_string(),
+        findings,
+        plots,
+    })
 }
 
 /// What a finished study found, as the files of [`file_names`] and the findings' text.
@@ -541,9 +599,9 @@ pub fn results(
     let text = findings(&summary, &software);
     let mut files = vec![
         ("trials.csv".to_string(), csv_of(records)?),
-        ("summary.csv".to_string(), csv_of(&summary)?),
+        (SUMMARY.to_string(), csv_of(&summary)?),
         ("software_test.csv".to_string(), csv_of(&software)?),
-        ("findings.txt".to_string(), text.clone().into_bytes()),
+        (FINDINGS.to_string(), text.clone().into_bytes()),
     ];
     files.extend(plots(factors, trials, &summary)?);
     Ok(StudyResults {
@@ -552,26 +610,27 @@ pub fn results(
     })
 }
 
-/// One PNG per factor: RMS errors of every estimator against the factor's levels.
+/// One plot per factor, PNG and SVG: RMS errors of every estimator against the factor's levels.
 #[cfg(feature = "plots")]
 fn plots(
     factors: &[Factor],
     trials: u64,
     summary: &[SummaryRow],
 ) -> Result<Vec<(String, Vec<u8>)>, ExperimentError> {
-    factors
-        .iter()
-        .map(|factor| {
-            let rows: Vec<SummaryRow> = summary
-                .iter()
-                .filter(|r| r.factor == factor.name())
-                .cloned()
-                .collect();
-            let png =
-                super::plots::plot_factor(&rows, &factor.plot_title(trials), factor.description())?;
-            Ok((format!("{}.png", factor.name()), png))
-        })
-        .collect()
+    let mut files = Vec::new();
+    for factor in factors {
+        let rows: Vec<SummaryRow> = summary
+            .iter()
+            .filter(|r| r.factor == factor.name())
+            .cloned()
+            .collect();
+        let (png, svg) =
+            super::plots::plot_factor(&rows, &factor.plot_title(trials), factor.description())?;
+        let [png_name, svg_name] = plot_names(*factor);
+        files.push((png_name, png));
+        files.push((svg_name, svg.into_bytes()));
+    }
+    Ok(files)
 }
 
 /// Without the plots feature a study writes its CSVs and findings only.
