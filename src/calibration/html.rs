@@ -850,9 +850,21 @@ mod tests {
         })
     }
 
+    /// The page as XML (its `<!DOCTYPE html>` allowed), which it must be.
+    fn parse(html: &str) -> roxmltree::Document<'_> {
+        roxmltree::Document::parse_with_options(
+            html,
+            roxmltree::ParsingOptions {
+                allow_dtd: true,
+                ..roxmltree::ParsingOptions::default()
+            },
+        )
+        .expect("well-formed")
+    }
+
     /// The texts of every element of `html`, which must parse as XML.
     fn texts(html: &str) -> Vec<String> {
-        let doc = roxmltree::Document::parse(html).expect("well-formed");
+        let doc = parse(html);
         assert!(
             doc.descendants().all(|n| !n.has_tag_name("script")),
             "no script element"
@@ -895,7 +907,7 @@ mod tests {
         let holding = texts.iter().filter(|t| t.contains(HOSTILE)).count();
         assert!(holding >= 5, "{holding} texts hold it");
         // The figure's caption is an attribute too, escaped there.
-        let doc = roxmltree::Document::parse(&html).expect("well-formed");
+        let doc = parse(&html);
         let img = doc
             .descendants()
             .find(|n| n.has_tag_name("img"))
@@ -911,7 +923,7 @@ mod tests {
     fn the_dh_table_shows_the_text_tables_numbers_with_sigmas() {
         let report = bundled_report();
         let html = page(&report);
-        let doc = roxmltree::Document::parse(&html).expect("well-formed");
+        let doc = parse(&html);
         let row4 = doc
             .descendants()
             .find(|n| n.attribute("id") == Some("dh-joint-4"))
@@ -934,7 +946,7 @@ mod tests {
         let mut alone = report.clone();
         alone.nominal = None;
         let html = page(&alone);
-        let doc = roxmltree::Document::parse(&html).expect("well-formed");
+        let doc = parse(&html);
         let row4 = doc
             .descendants()
             .find(|n| n.attribute("id") == Some("dh-joint-4"))
