@@ -112,7 +112,7 @@ mod figures {
         demo().scene(exaggerate)
     }
 
-    const ALL: [Layer; 8] = Layer::ALL;
+    const ALL: [Layer; 9] = Layer::ALL;
 
     fn linear_to_srgb(c: Vec3) -> [u8; 3] {
         [srgb(c.x), srgb(c.y), srgb(c.z)]
@@ -402,4 +402,451 @@ fn one_pose_keeps_its_markers_and_everything_else() {
     };
     assert_eq!(brackets(&scene.only_pose(0)), 4 * 5);
     assert_eq!(brackets(&one), 0);
+}
+
+/// Relative luminance (WCAG) of an sRGB pixel.
+fn luminance(p: [u8; 4]) -> f32 {
+    let lin = |c: u8| {
+        let c = c as f32 / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * lin(p[0]) + 0.7152 * lin(p[1]) + 0.0722 * lin(p[2])
+}
+
+/// Labels and the title are legible over anything and never cover each other or what the
+/// scene keeps clear.
+mod legibility {
+    use super::*;
+    use axiscal::figure::overlay::{FigureLayout, PANEL, Rect, figure_layout};
+    use axiscal::figure::scene::{KeepClear, Label};
+    use axiscal::render::text::Atlas;
+
+    fn atlas() -> Atlas {
+        Atlas::new(axiscal::assets::FONT).expect("the bundled font")
+    }
+
+    fn layout(scene: &Scene, camera: &Camera, w: u32, h: u32) -> FigureLayout {
+        let radius = axiscal::render::scene_radius(scene, camera);
+        figure_layout(scene, camera, w, h, radius, &atlas())
+    }
+
+    /// A black wall filling the view, a label anchored in the middle of it and a title.
+    fn dark_scene() -> (Scene, Camera) {
+        let mut scene = Scene::new();
+        scene.add(
+            Geometry::Primitive(Primitive::Cube),
+            Mat4::from_scale(Vec3::new(0.02, 10.0, 10.0)),
+            Vec3::ZERO,
+            Shading::Flat,
+            Layer::Robot,
+        );
+        scene.labels.push(Label {
+            anchor: Vec3::new(0.0, 0.0, 0.0),
+            text: "J5".into(),
+            colour: axiscal::figure::style::LABEL_INK,
+            layer: Layer::Nominal,
+        });
+        scene.title = Some("A title over the dark base".into());
+        let camera = Camera {
+            eye: Vec3::new(2.0, 0.0, 0.0),
+            target: Vec3::ZERO,
+            fov_y_deg: 40.0,
+        };
+        (scene, camera)
+    }
+
+    /// The pixels of the panel's left margin (between its rim and its text) and the darkest
+    /// pixel of its text.
+    fn margin_and_ink(image: &Image, panel: &Rect, text_left: f32) -> (Vec<[u8; 4]>, [u8; 4]) {
+        let (y0, y1) = (panel.min[1].ceil() as u32 + 3, panel.max[1] as u32 - 3);
+        // Just inside the rim: a glyph's hook (J's) may reach left of the text's origin.
+        let x = (panel.min[0] + 2.0).ceil() as u32;
+        assert!((x as f32) < text_left - 2.0);
+        let margin = (y0..y1).map(|y| image.pixel(x, y)).collect();
+        let ink = (y0..y1)
+            .flat_map(|y| (text_left as u32..panel.max[0] as u32 - 3).map(move |x| (x, y)))
+            .map(|(x, y)| image.pixel(x, y))
+            .min_by(|a, b| luminance(*a).total_cmp(&luminance(*b)))
+            .expect("a text area");
+        (margin, ink)
+    }
+
+    #[test]
+    fn labels_and_the_title_sit_on_a_backing_panel_over_a_dark_region() {
+        let (scene, camera) = dark_scene();
+        let (w, h) = (1920, 1080);
+        let image = render(&scene, &camera, w, h);
+        let placed = layout(&scene, &camera, w, h);
+        let [label] = placed.labels.as_slice() else {
+            panic!("one label: {:?}", placed.labels);
+        };
+        // The wall really is dark beside the panel.
+        let beside = image.pixel(label.panel.max[0] as u32 + 30, label.panel.max[1] as u32);
+        assert!(luminance(beside) < 0.01, "{beside:?}");
+        // The panel over black: its own white at its opacity, in linear light.
+        let backing = srgb(PANEL[3]);
+        let (margin, ink) = margin_and_ink(&image, &label.panel, label.origin[0]);
+        for p in &margin {
+            assert!(
+                close(*p, [backing; 3], 3),
+                "{p:?} is not the panel's {backing}"
+            );
+        }
+        let contrast = (luminance(margin[0]) + 0.05) / (luminance(ink) + 0.05);
+        assert!(
+            contrast > 10.0,
+            "label contrast {contrast}: {ink:?} on {:?}",
+            margin[0]
+        );
+
+        // The title: its panel's rows at the bottom centre, and the panel's extent on them.
+        let x = w / 2;
+        let bright = |x: u32, y: u32| luminance(image.pixel(x, y)) > 0.5;
+        let rows: Vec<u32> = (h / 2..h).filter(|&y| bright(x, y)).collect();
+        assert!(
+            rows.len() > 20,
+            "a title panel at the bottom: {} rows",
+            rows.len()
+        );
+        let top = rows[0] + 2;
+        let x0 = (0..x)
+            .rev()
+            .find(|&x| !bright(x, top))
+            .expect("the panel's left edge");
+        let x1 = (x..w)
+            .find(|&x| !bright(x, top))
+            .expect("the panel's right edge");
+        assert!(x1 - x0 > 200, "the panel spans the title: {x0}..{x1}");
+        let darkest = (top..*rows.last().expect("rows"))
+            .flat_map(|y| (x0 + 8..x1 - 8).map(move |x| (x, y)))
+            .map(|(x, y)| image.pixel(x, y))
+            .min_by(|a, b| luminance(*a).total_cmp(&luminance(*b)))
+            .expect("pixels");
+        let contrast = (luminance(image.pixel(x0 + 4, top)) + 0.05) / (luminance(darkest) + 0.05);
+        assert!(contrast > 10.0, "title contrast {contrast}");
+    }
+
+    fn assert_clear(placed: &FigureLayout, what: &str) {
+        for (i, a) in placed.labels.iter().enumerate() {
+            for b in &placed.labels[i + 1..] {
+                assert_eq!(
+                    a.panel.overlap(&b.panel),
+                    0.0,
+                    "{what}: {} and {} overlap",
+                    a.text,
+                    b.text
+                );
+            }
+            for (centre, radius) in &placed.keep_clear {
+                assert!(
+                    !a.panel.touches_disc(*centre, *radius),
+                    "{what}: {} covers a keep-clear point at {centre:?}",
+                    a.text
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn labels_crowded_at_one_point_next_to_a_corner_target_are_spread_apart() {
+        let (mut scene, camera) = dark_scene();
+        scene.labels = (1..=6)
+            .map(|j| Label {
+                anchor: Vec3::new(0.0, 0.0, 0.0),
+                text: format!("J{j}"),
+                colour: axiscal::figure::style::LABEL_INK,
+                layer: Layer::Nominal,
+            })
+            .collect();
+        // A survey target just up and right of the anchor, where the first label would go.
+        scene.keep_clear.push(KeepClear {
+            centre: Vec3::new(0.0, -0.05, 0.05),
+            radius: 0.015,
+            layer: Layer::Cube,
+        });
+        let placed = layout(&scene, &camera, 800, 450);
+        assert_eq!(placed.labels.len(), 6);
+        assert_eq!(placed.keep_clear.len(), 1);
+        assert_clear(&placed, "crowded");
+        // The title's panel too.
+        let title = placed
+            .shapes
+            .iter()
+            .find_map(|s| match s {
+                axiscal::figure::overlay::OverlayShape::Rect { min, max, .. } if min[1] > 300.0 => {
+                    Some(Rect {
+                        min: *min,
+                        max: *max,
+                    })
+                }
+                _ => None,
+            })
+            .expect("the title's panel");
+        for label in &placed.labels {
+            assert_eq!(
+                label.panel.overlap(&title),
+                0.0,
+                "{} on the title",
+                label.text
+            );
+        }
+    }
+
+    #[test]
+    fn the_demo_figures_labels_are_clear_of_each_other_and_the_cube_corners() {
+        use axiscal::figure::framing::{View, frame_camera};
+        let f = crate::common::demo();
+        let figures = axiscal::figure::demo::figures(&f.model, &f.report, &f.measurements);
+        let mut corners = 0;
+        for figure in &figures {
+            let (w, h) = axiscal::figure::demo::SIZE;
+            let placed = layout(&figure.scene, &figure.camera, w, h);
+            corners += placed.keep_clear.len();
+            assert_clear(&placed, figure.name);
+        }
+        assert!(
+            corners >= 8,
+            "the cube's corner targets are kept clear: {corners}"
+        );
+        // The wrist from other cameras too.
+        let scene = f.scene(10.0);
+        for view in [View::Iso, View::Front, View::Side, View::Top] {
+            let camera = frame_camera(&scene, view, &Layer::ALL, 35.0, 16.0 / 9.0);
+            assert_clear(&layout(&scene, &camera, 1280, 720), &format!("{view:?}"));
+        }
+    }
+}
+
+/// The ghost of the calibrated robot: translucent where it is, absent where it is not, and
+/// one layer deep wherever it overlaps itself.
+mod ghost {
+    use super::*;
+    use axiscal::figure::framing::{View, frame_camera};
+    use axiscal::figure::ghost::{add_ghost, ghost_link_poses, ghost_model};
+    use axiscal::figure::style::GHOST_OPACITY;
+    use axiscal::robot::pose_to_isometry;
+
+    const EXAGGERATE: f64 = 40.0;
+
+    fn linear(c: u8) -> f32 {
+        let c = c as f32 / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    }
+
+    /// The demo robot with its ghost at `EXAGGERATE`, the flange's centre on the ghost.
+    fn scene_and_flange() -> (Scene, Vec3) {
+        let f = crate::common::demo();
+        let home = f.report.home_deg().to_vec();
+        let mut scene = f.scene(EXAGGERATE);
+        let warnings = add_ghost(&mut scene, &f.model, &f.report, None, &home, EXAGGERATE);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        let ghost = ghost_model(&f.model, &f.report).expect("a ghost");
+        let link = ghost
+            .urdf
+            .links
+            .iter()
+            .find(|l| l.name == "link_6")
+            .expect("link_6");
+        let flange = pose_to_isometry(&link.visual[0].origin);
+        let at = ghost_link_poses(&f.model, &ghost, &home, EXAGGERATE)("link_6").expect("posed")
+            * flange;
+        let nominal = f.model.chain.poses(&home).get("link_6").expect("posed") * flange;
+        let moved = (at.translation.vector - nominal.translation.vector).norm();
+        assert!(moved > 150.0, "the flange moved {moved} mm");
+        let p = at.translation.vector * 1e-3;
+        (scene, Vec3::new(p.x as f32, p.y as f32, p.z as f32))
+    }
+
+    /// At the measured configuration the ghost's calibrated joints sit on the drawn calibrated
+    /// axes, exaggerated alike: the exaggerated joint-6 link frame's origin is on the line
+    /// the calibrated layer draws for joint 6.
+    #[test]
+    fn the_ghost_is_exaggerated_like_the_calibrated_axes() {
+        let f = crate::common::demo();
+        let home = f.report.home_deg().to_vec();
+        let ghost = ghost_model(&f.model, &f.report).expect("a ghost");
+        let k = 10.0;
+        let scene = f.scene(k);
+        // The calibrated layer's shafts: cylinders, one a calibrated joint, in order.
+        let shafts: Vec<(Vec3, Vec3)> = scene
+            .items
+            .iter()
+            .filter(|i| {
+                i.layer == Layer::Calibrated
+                    && i.geometry == Geometry::Primitive(Primitive::Cylinder)
+            })
+            .map(|i| {
+                (
+                    i.transform.w_axis.truncate(),
+                    i.transform.z_axis.truncate().normalize(),
+                )
+            })
+            .collect();
+        assert_eq!(shafts.len(), f.report.axes.len());
+        let poses = ghost_link_poses(&f.model, &ghost, &home, k);
+        let joints = f.model.chain.joints();
+        for (axis, (centre, direction)) in f.report.axes.iter().zip(&shafts) {
+            let joint = &joints[axis.joint as usize - 1];
+            let child = &f
+                .model
+                .urdf
+                .joints
+                .iter()
+                .find(|j| j.name == joint.name)
+                .expect("joint")
+                .child
+                .link;
+            let frame = poses(child).expect("posed");
+            let origin = frame.translation.vector * 1e-3;
+            let origin = Vec3::new(origin.x as f32, origin.y as f32, origin.z as f32);
+            let off_line = (origin - centre).cross(*direction).length();
+            assert!(
+                off_line < 1e-4,
+                "joint {}: {off_line} m off its drawn axis",
+                axis.joint
+            );
+            let turned = frame.rotation * *joint.axis;
+            let along = Vec3::new(turned.x as f32, turned.y as f32, turned.z as f32);
+            assert!(
+                along.dot(*direction) > 1.0 - 1e-6,
+                "joint {}: {along} vs {direction}",
+                axis.joint
+            );
+        }
+    }
+
+    #[test]
+    fn a_displaced_ghost_link_is_a_blend_of_the_ghost_and_the_background() {
+        let (full, flange) = scene_and_flange();
+        let with = full.filtered(&[Layer::Robot, Layer::Ghost]);
+        let without = full.filtered(&[Layer::Robot]);
+        let camera = frame_camera(&without, View::Iso, &[Layer::Robot], 35.0, 4.0 / 3.0);
+        let (w, h) = (640, 480);
+        let radius = axiscal::render::scene_radius(&with, &camera);
+        assert_eq!(radius, axiscal::render::scene_radius(&without, &camera));
+        let (x, y) = camera.project(flange, w, h, radius).expect("in front");
+        assert!(
+            x > 0.0 && x < w as f32 && y > 0.0 && y < h as f32,
+            "in view: {x}, {y}"
+        );
+        let (x, y) = (x as u32, y as u32);
+        let background = linear_to_srgb(without.background.truncate());
+        let plain = render(&without, &camera, w, h).pixel(x, y);
+        assert!(close(plain, background, 2), "without the ghost: {plain:?}");
+        // The same pixel over two backgrounds: what changes with the background is its share.
+        let mut pixels = Vec::new();
+        for grey in [0.0f32, 1.0] {
+            let mut scene = with.clone();
+            scene.background = glam::Vec4::new(grey, grey, grey, 1.0);
+            pixels.push(render(&scene, &camera, w, h).pixel(x, y));
+        }
+        let (on_black, on_white) = (pixels[0], pixels[1]);
+        let coverage: Vec<f32> = (0..3)
+            .map(|c| 1.0 - (linear(on_white[c]) - linear(on_black[c])))
+            .collect();
+        for a in &coverage {
+            assert!(
+                (GHOST_OPACITY - 0.05..0.8).contains(a),
+                "opacity {coverage:?}: {on_black:?} on black, {on_white:?} on white"
+            );
+        }
+        // Over the figure's own background it is neither the background nor the bare ghost.
+        let tinted = render(&with, &camera, w, h).pixel(x, y);
+        assert!(!close(tinted, background, 20), "{tinted:?}");
+        assert!(tinted[0] > tinted[2] + 25, "orange: {tinted:?}");
+    }
+
+    fn linear_to_srgb(c: Vec3) -> [u8; 3] {
+        [srgb(c.x), srgb(c.y), srgb(c.z)]
+    }
+
+    /// A translucent slab at `x` (m), 1 m tall, facing a camera on the x axis.
+    fn slab(scene: &mut Scene, x: f32, half_width: f32) {
+        scene.add(
+            Geometry::Primitive(Primitive::Cube),
+            Mat4::from_scale_rotation_translation(
+                Vec3::new(0.1, half_width * 2.0, 1.0),
+                glam::Quat::IDENTITY,
+                Vec3::new(x, 0.0, 0.0),
+            ),
+            Vec3::new(0.9, 0.3, 0.05),
+            Shading::Translucent,
+            Layer::Ghost,
+        );
+    }
+
+    #[test]
+    fn where_the_ghost_overlaps_itself_only_its_nearest_surface_is_blended() {
+        let camera = Camera {
+            eye: Vec3::new(4.0, 0.0, 0.0),
+            target: Vec3::ZERO,
+            fov_y_deg: 30.0,
+        };
+        let mut one = Scene::new();
+        one.scale_bar = false;
+        slab(&mut one, 0.5, 0.2);
+        // A wider slab behind it, drawn after and before it.
+        let mut behind = one.clone();
+        slab(&mut behind, -0.5, 0.6);
+        let mut before = Scene::new();
+        before.scale_bar = false;
+        slab(&mut before, -0.5, 0.6);
+        slab(&mut before, 0.5, 0.2);
+        // Two faces in one plane (a cap in a box's face): both reach the nearest depth.
+        let mut coplanar = one.clone();
+        slab(&mut coplanar, 0.5, 0.3);
+        let (w, h) = (320, 240);
+        let (x, y) = (w / 2, h / 2);
+        let single = render(&one, &camera, w, h).pixel(x, y);
+        let background = linear_to_srgb(one.background.truncate());
+        assert!(
+            !close(single, background, 10),
+            "the slab is drawn: {single:?}"
+        );
+        let same_plane = render(&coplanar, &camera, w, h).pixel(x, y);
+        assert!(
+            close(same_plane, [single[0], single[1], single[2]], 1),
+            "{same_plane:?} where one layer gives {single:?}"
+        );
+        for scene in [&behind, &before] {
+            let both = render(scene, &camera, w, h);
+            assert!(
+                close(both.pixel(x, y), [single[0], single[1], single[2]], 1),
+                "{:?} where one layer gives {single:?}",
+                both.pixel(x, y)
+            );
+            // Beside the front slab the back one is seen, blended.
+            let side = both.pixel(x + 45, y);
+            assert!(
+                !close(side, background, 10) && side[0] > side[2],
+                "{side:?}"
+            );
+        }
+        // And an opaque item in front of the ghost hides it.
+        let mut covered = behind.clone();
+        covered.add(
+            Geometry::Primitive(Primitive::Cube),
+            Mat4::from_scale_rotation_translation(
+                Vec3::new(0.05, 0.1, 0.1),
+                glam::Quat::IDENTITY,
+                Vec3::new(1.5, 0.0, 0.0),
+            ),
+            Vec3::new(0.05, 0.2, 0.8),
+            Shading::Flat,
+            Layer::Robot,
+        );
+        let blue = render(&covered, &camera, w, h).pixel(x, y);
+        assert!(
+            close(blue, [srgb(0.05), srgb(0.2), srgb(0.8)], 2),
+            "{blue:?}"
+        );
+    }
 }

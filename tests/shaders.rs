@@ -29,5 +29,5 @@ fn every_shader_validates() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 2, "mesh.wgsl and overlay.wgsl");
+    assert_eq!(checked, 3, "mesh.wgsl, ghost.wgsl and overlay.wgsl");
 }

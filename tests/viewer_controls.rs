@@ -143,6 +143,7 @@ fn letters_toggle_layers_and_digits_pick_presets() {
         ("g", Layer::Grid),
         ("l", Layer::Labels),
         ("e", Layer::Errors),
+        ("o", Layer::Ghost),
     ] {
         s.apply(key(name));
         assert!(!s.layers.contains(&layer), "{name}");

@@ -1,7 +1,9 @@
 //! The demo's figures: the whole arm with both axis sets, a wrist close-up with the deviations
-//! exaggerated ten times, and the marker arcs inside the calibration cube.
+//! exaggerated ten times (the axes and the calibrated robot's translucent ghost), and the
+//! marker arcs inside the calibration cube.
 
 use super::framing::{View, frame_camera};
+use super::ghost::add_ghost;
 use super::scene::{Camera, Layer, Scene};
 use super::{FigureInputs, build, bundled_cube};
 use crate::calibration::report::Report;
@@ -42,8 +44,12 @@ pub fn figures(model: &RobotModel, report: &Report, measurements: &Measurements)
     arm.title = Some("Motoman AID 810: nominal and calibrated joint axes".to_string());
     let arm_camera = frame_camera(&arm, View::Iso, &all, 35.0, aspect);
     let mut wrist = scene_for(10.0);
-    wrist.title =
-        Some("The wrist: deviations from the nominal axes exaggerated ten times".to_string());
+    // Its warnings are the figure's own (a ghost is refused only past a 45 deg tilt).
+    let _ = add_ghost(&mut wrist, model, report, None, &home, 10.0);
+    wrist.title = Some(
+        "The wrist: deviations from the nominal axes, and the calibrated robot (translucent), exaggerated ten times"
+            .to_string(),
+    );
     let wrist_camera = frame_camera(&wrist, View::Wrist, &all, 35.0, aspect);
     let mut markers = scene_for(1.0).filtered(&[Layer::Markers, Layer::Cube, Layer::Calibrated]);
     markers.title =

@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3};
 
 use super::axes::add_axis;
 use super::robot::add_visuals;
-use super::scene::{Geometry, Layer, Primitive, Scene, Shading};
+use super::scene::{Geometry, KeepClear, Layer, Primitive, Scene, Shading};
 use super::style::{FRAME_AXES, GRID};
 use super::{Warning, mm_to_m};
 
@@ -35,14 +35,30 @@ pub fn add_grid(scene: &mut Scene) {
 }
 
 /// The calibration cube's visuals at the measurement frame (`base_from_measurement` in the
-/// robot base frame), with the frame's x, y and z axes.
+/// robot base frame), with the frame's x, y and z axes; its corners' survey targets (its
+/// spheres) are kept clear of labels.
 pub fn add_cube(
     scene: &mut Scene,
     cube: &urdf_rs::Robot,
     base_from_measurement: &Isometry3<f64>,
 ) -> Vec<Warning> {
     let frame = *base_from_measurement;
+    let first = scene.items.len();
     let warnings = add_visuals(scene, cube, &|_| Some(frame), None, Layer::Cube);
+    // The survey targets on its corners: labels are placed clear of them.
+    let targets: Vec<KeepClear> = scene.items[first..]
+        .iter()
+        .filter(|i| i.geometry == Geometry::Primitive(Primitive::Sphere))
+        .map(|i| {
+            let (lo, hi) = i.bounds();
+            KeepClear {
+                centre: (lo + hi) * 0.5,
+                radius: (hi - lo).max_element() * 0.5,
+                layer: Layer::Cube,
+            }
+        })
+        .collect();
+    scene.keep_clear.extend(targets);
     let corner = mm_to_m(&frame.translation.vector);
     for (axis, colour) in [Vector3::x(), Vector3::y(), Vector3::z()]
         .into_iter()

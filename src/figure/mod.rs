@@ -4,7 +4,8 @@
 //! glam f32. Data flow one way: report -> scene; the renderer only draws the result.
 //!
 //! One builder per layer: [`robot`] (visuals), [`axes`] (nominal and calibrated), [`markers`],
-//! [`frame`] (grid and cube), [`errors`] (a validation's misses); [`framing`] places the
+//! [`frame`] (grid and cube), [`errors`] (a validation's misses), [`ghost`] (the calibrated
+//! robot, translucent); [`framing`] places the
 //! camera, [`overlay`] lays out the text.
 
 pub mod axes;
@@ -12,6 +13,7 @@ pub mod demo;
 pub mod errors;
 pub mod frame;
 pub mod framing;
+pub mod ghost;
 pub mod markers;
 pub mod meshes;
 pub mod overlay;
@@ -105,6 +107,8 @@ pub enum Warning {
         "the report of {measurements} has no base_to_measurement (it was solved without the nominal model): its axes and markers are not drawn"
     )]
     NoBaseFit { measurements: String },
+    #[error("the ghost of the calibrated robot is not drawn: {reason}")]
+    GhostNotDrawn { reason: String },
 }
 
 /// What a figure is made of.

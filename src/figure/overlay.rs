@@ -1,5 +1,6 @@
 //! The 2D layer of a figure, laid out in pixels over the 3D drawing: joint labels at their
-//! projected anchors, the legend, the scale bar, the title, and the viewer's text panel. The
+//! projected anchors (placed clear of each other, of the title and legend and of what the
+//! scene keeps clear), the legend, the scale bar, the title, and the viewer's text panel. The
 //! renderer draws the shapes; only the text's width is asked of it ([`TextMetrics`]).
 
 use glam::Vec3;
@@ -112,38 +113,138 @@ fn scale_bar(
     );
 }
 
+/// A rectangle in pixels (x right, y down).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rect {
+    pub min: [f32; 2],
+    pub max: [f32; 2],
+}
+
+impl Rect {
+    fn new(min: [f32; 2], size: [f32; 2]) -> Rect {
+        Rect {
+            min,
+            max: [min[0] + size[0], min[1] + size[1]],
+        }
+    }
+
+    /// The area this and `other` share (0 when they only touch).
+    pub fn overlap(&self, other: &Rect) -> f32 {
+        let w = self.max[0].min(other.max[0]) - self.min[0].max(other.min[0]);
+        let h = self.max[1].min(other.max[1]) - self.min[1].max(other.min[1]);
+        w.max(0.0) * h.max(0.0)
+    }
+
+    /// Whether the disc of `radius` pixels about `centre` reaches into the rectangle.
+    pub fn touches_disc(&self, centre: [f32; 2], radius: f32) -> bool {
+        let dx = centre[0] - centre[0].clamp(self.min[0], self.max[0]);
+        let dy = centre[1] - centre[1].clamp(self.min[1], self.max[1]);
+        dx * dx + dy * dy < radius * radius
+    }
+
+    /// How much of the rectangle lies outside a `width` x `height` image.
+    fn outside(&self, width: f32, height: f32) -> f32 {
+        let area = (self.max[0] - self.min[0]) * (self.max[1] - self.min[1]);
+        area - self.overlap(&Rect {
+            min: [0.0, 0.0],
+            max: [width, height],
+        })
+    }
+}
+
+/// A joint label where it was placed: its backing panel, and its text's top-left corner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedLabel {
+    pub text: String,
+    pub panel: Rect,
+    pub origin: [f32; 2],
+    pub size: f32,
+}
+
+/// A figure's overlay: the shapes to draw, and where its labels went.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureLayout {
+    pub shapes: Vec<OverlayShape>,
+    pub labels: Vec<PlacedLabel>,
+    /// The keep-clear points of the scene on screen: centre and radius, pixels.
+    pub keep_clear: Vec<([f32; 2], f32)>,
+}
+
+/// What a label's or the title's backing panel is: nearly opaque white, so that dark ink on it
+/// reads the same over a black robot base and over the light background, with a thin grey
+/// rim that shows its edge on white.
+pub const PANEL: [f32; 4] = [1.0, 1.0, 1.0, 0.92];
+const PANEL_RIM: [f32; 4] = [0.25, 0.25, 0.28, 0.45];
+
+/// A backing panel with its rim, `rim` pixels wide, inside `r`.
+fn panel(out: &mut Vec<OverlayShape>, r: &Rect, rim: f32) {
+    rect(out, r.min, r.max, PANEL_RIM);
+    rect(
+        out,
+        [r.min[0] + rim, r.min[1] + rim],
+        [r.max[0] - rim, r.max[1] - rim],
+        PANEL,
+    );
+}
+
+/// Where shapes cover the image: rectangles as they are, text as its line's box.
+fn extents(shapes: &[OverlayShape], metrics: &dyn TextMetrics) -> Vec<Rect> {
+    shapes
+        .iter()
+        .map(|shape| match shape {
+            OverlayShape::Rect { min, max, .. } => Rect {
+                min: *min,
+                max: *max,
+            },
+            OverlayShape::Text {
+                text, origin, size, ..
+            } => Rect::new(*origin, [metrics.width(text, *size), *size]),
+        })
+        .collect()
+}
+
+/// The panel's top-left corners to try for a label of `size` (panel pixels) at `anchor`, in
+/// order of preference: up and right of it (where labels always went), the other diagonals,
+/// beside, above and below; then the same one and two panels further out.
+fn candidates(anchor: [f32; 2], size: [f32; 2], gap: f32) -> Vec<[f32; 2]> {
+    let [x, y] = anchor;
+    let [w, h] = size;
+    (0..3)
+        .flat_map(|ring| {
+            let dx = gap + ring as f32 * (w + gap);
+            let dy = gap + ring as f32 * (h + gap);
+            [
+                [x + dx, y - dy - h],
+                [x - dx - w, y - dy - h],
+                [x + dx, y + dy],
+                [x - dx - w, y + dy],
+                [x + dx, y - h * 0.5],
+                [x - dx - w, y - h * 0.5],
+                [x - w * 0.5, y - dy - h],
+                [x - w * 0.5, y + dy],
+            ]
+        })
+        .collect()
+}
+
 /// The labels, legend, scale bar and title of `scene` seen by `camera` in a `width` x
 /// `height` image; `radius` bounds the scene (see [`Camera::view_projection`]).
-pub fn figure_overlay(
+///
+/// The legend, scale bar and title go where they always go; the title on a backing panel,
+/// since it may sit over anything. Each label then takes the first of its [`candidates`]
+/// that stays inside the image and clear of those, of the labels placed before it and of the
+/// scene's keep-clear points (a cube's survey targets); when none is, the one that covers
+/// least. Labels sit on backing panels too.
+pub fn figure_layout(
     scene: &Scene,
     camera: &Camera,
     width: u32,
     height: u32,
     radius: f32,
     metrics: &dyn TextMetrics,
-) -> Vec<OverlayShape> {
+) -> FigureLayout {
     let scale = height as f32 / 1080.0;
     let mut out = Vec::new();
-    for label in &scene.labels {
-        if let Some((x, y)) = camera.project(label.anchor, width, height, radius) {
-            let size = LABEL_PX * scale;
-            let w = metrics.width(&label.text, size);
-            let origin = [x + 8.0 * scale, y - size - 6.0 * scale];
-            rect(
-                &mut out,
-                [origin[0] - 4.0 * scale, origin[1] - 2.0 * scale],
-                [origin[0] + w + 4.0 * scale, origin[1] + size + 4.0 * scale],
-                [1.0, 1.0, 1.0, 0.75],
-            );
-            text(
-                &mut out,
-                &label.text,
-                origin,
-                size,
-                label.colour.extend(1.0).to_array(),
-            );
-        }
-    }
     if !scene.legend.is_empty() {
         let size = LEGEND_PX * scale;
         let line = size * 1.45;
@@ -186,18 +287,88 @@ pub fn figure_overlay(
     if let Some(title) = &scene.title {
         let size = TITLE_PX * scale;
         let w = metrics.width(title, size);
+        let origin = [
+            (width as f32 - w) * 0.5,
+            height as f32 - size - 16.0 * scale,
+        ];
+        let pad = [12.0 * scale, 6.0 * scale];
+        panel(
+            &mut out,
+            &Rect {
+                min: [origin[0] - pad[0], origin[1] - pad[1]],
+                max: [origin[0] + w + pad[0], origin[1] + size + pad[1] * 1.5],
+            },
+            1.5 * scale,
+        );
+        text(&mut out, title, origin, size, ink());
+    }
+    let mut taken = extents(&out, metrics);
+    let keep_clear: Vec<([f32; 2], f32)> = scene
+        .keep_clear
+        .iter()
+        .filter_map(|k| {
+            let centre = camera.project(k.centre, width, height, radius)?;
+            let edge =
+                camera.project(k.centre + camera.right() * k.radius, width, height, radius)?;
+            let r = ((edge.0 - centre.0).powi(2) + (edge.1 - centre.1).powi(2)).sqrt();
+            Some(([centre.0, centre.1], r + 4.0 * scale))
+        })
+        .collect();
+    let mut labels = Vec::new();
+    for label in &scene.labels {
+        let Some((x, y)) = camera.project(label.anchor, width, height, radius) else {
+            continue;
+        };
+        let size = LABEL_PX * scale;
+        let pad = [5.0 * scale, 3.0 * scale];
+        let box_size = [
+            metrics.width(&label.text, size) + 2.0 * pad[0],
+            size + 2.5 * pad[1],
+        ];
+        let cost = |r: &Rect| {
+            let covered: f32 = taken.iter().map(|t| t.overlap(r)).sum();
+            let targets = keep_clear
+                .iter()
+                .filter(|(c, radius)| r.touches_disc(*c, *radius))
+                .count();
+            covered + r.outside(width as f32, height as f32) + targets as f32 * 1e6
+        };
+        let tried: Vec<(Rect, f32)> = candidates([x, y], box_size, 8.0 * scale)
+            .into_iter()
+            .map(|min| {
+                let r = Rect::new(min, box_size);
+                (r, cost(&r))
+            })
+            .collect();
+        let Some((chosen, _)) = tried
+            .iter()
+            .find(|(_, c)| *c == 0.0)
+            .or_else(|| tried.iter().min_by(|a, b| a.1.total_cmp(&b.1)))
+        else {
+            continue;
+        };
+        let chosen = *chosen;
+        taken.push(chosen);
+        labels.push(PlacedLabel {
+            text: label.text.clone(),
+            panel: chosen,
+            origin: [chosen.min[0] + pad[0], chosen.min[1] + pad[1]],
+            size,
+        });
+        panel(&mut out, &chosen, 1.5 * scale);
         text(
             &mut out,
-            title,
-            [
-                (width as f32 - w) * 0.5,
-                height as f32 - size - 16.0 * scale,
-            ],
+            &label.text,
+            [chosen.min[0] + pad[0], chosen.min[1] + pad[1]],
             size,
-            ink(),
+            label.colour.extend(1.0).to_array(),
         );
     }
-    out
+    FigureLayout {
+        shapes: out,
+        labels,
+        keep_clear,
+    }
 }
 
 /// The text panel at the top right: one line each, on a white backing.

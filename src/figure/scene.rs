@@ -74,10 +74,12 @@ pub enum Layer {
     Grid,
     Labels,
     Errors,
+    Ghost,
 }
 
 impl Layer {
-    pub const ALL: [Layer; 8] = [
+    /// Every layer. `render` and `view` show all but the ghost unless told (`--show`).
+    pub const ALL: [Layer; 9] = [
         Layer::Robot,
         Layer::Nominal,
         Layer::Calibrated,
@@ -86,6 +88,7 @@ impl Layer {
         Layer::Grid,
         Layer::Labels,
         Layer::Errors,
+        Layer::Ghost,
     ];
 }
 
@@ -101,6 +104,7 @@ impl crate::Choice for Layer {
             Layer::Grid => "grid",
             Layer::Labels => "labels",
             Layer::Errors => "errors",
+            Layer::Ghost => "ghost",
         }
     }
     fn description(self) -> &'static str {
@@ -115,6 +119,9 @@ impl crate::Choice for Layer {
             Layer::Errors => {
                 "a validation's markers, with the nominal and calibrated predictions' misses (--validation)"
             }
+            Layer::Ghost => {
+                "the calibrated robot (the exported URDF), translucent over the nominal one, its deviations scaled by --exaggerate"
+            }
         }
     }
 }
@@ -126,6 +133,9 @@ pub enum Shading {
     Lit,
     /// The colour as it is: for lines and markers that must match a legend exactly.
     Flat,
+    /// Lit and see-through: drawn after everything opaque, only its surface nearest the
+    /// camera, blended at [`super::style::GHOST_OPACITY`] (the ghost of the calibrated robot).
+    Translucent,
 }
 
 /// One thing drawn in the world.
@@ -182,6 +192,16 @@ pub struct Label {
     /// Linear RGB.
     pub colour: Vec3,
     /// The layer of what the label names.
+    pub layer: Layer,
+}
+
+/// A small thing in the world that labels must not cover (a survey target on a cube corner),
+/// kept clear while its layer is shown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeepClear {
+    pub centre: Vec3,
+    /// Metres.
+    pub radius: f32,
     pub layer: Layer,
 }
 
@@ -285,6 +305,8 @@ pub struct Scene {
     pub items: Vec<Item>,
     pub labels: Vec<Label>,
     pub legend: Vec<LegendEntry>,
+    /// What labels are placed clear of, besides each other, the legend and the title.
+    pub keep_clear: Vec<KeepClear>,
     pub title: Option<String>,
     /// Linear RGBA; alpha 0 gives a transparent background.
     pub background: Vec4,
@@ -351,6 +373,7 @@ impl Scene {
             items: self.items.iter().filter(|i| keep(i)).cloned().collect(),
             labels,
             legend,
+            keep_clear: self.keep_clear.clone(),
             title: self.title.clone(),
             background: self.background,
             wrist: self.wrist,
@@ -384,7 +407,9 @@ impl Scene {
             .filter(|e| layers.contains(&e.layer))
             .cloned()
             .collect();
-        self.keeping(|i| layers.contains(&i.layer), labels, legend)
+        let mut scene = self.keeping(|i| layers.contains(&i.layer), labels, legend);
+        scene.keep_clear.retain(|k| layers.contains(&k.layer));
+        scene
     }
 
     /// The bounding box of the framed items on `layers`.

@@ -147,7 +147,7 @@ impl Sources {
     /// The whole figure at joint angles `q_deg` with deviations scaled by `exaggerate`, and
     /// warnings for what could not be drawn.
     pub fn scene(&self, q_deg: &[f64], exaggerate: f64) -> (Scene, Vec<Warning>) {
-        let (mut scene, warnings) = super::build(&FigureInputs {
+        let (mut scene, mut warnings) = super::build(&FigureInputs {
             model: &self.model,
             report: self.report.as_ref(),
             measurements: self.measurements.as_ref(),
@@ -166,6 +166,16 @@ impl Sources {
             (&self.validation, base_from_measurement)
         {
             super::errors::add_errors(&mut scene, validation, &base_from_measurement, exaggerate);
+        }
+        if let Some(report) = &self.report {
+            warnings.extend(super::ghost::add_ghost(
+                &mut scene,
+                &self.model,
+                report,
+                Some(&self.meshes),
+                q_deg,
+                exaggerate,
+            ));
         }
         (scene, warnings)
     }

@@ -4,6 +4,10 @@ use glam::Vec3;
 
 pub const NOMINAL: Vec3 = Vec3::new(0.3, 0.04, 0.55);
 pub const CALIBRATED: Vec3 = Vec3::new(0.95, 0.28, 0.02);
+/// The ghost of the calibrated robot: the calibrated axes' orange, so that the legend needs
+/// no new hue, and how much of it covers what is behind (its nearest surface only).
+pub const GHOST: Vec3 = CALIBRATED;
+pub const GHOST_OPACITY: f32 = 0.45;
 pub const PERPENDICULAR: Vec3 = Vec3::new(0.08, 0.08, 0.09);
 pub const GRID: Vec3 = Vec3::new(0.55, 0.57, 0.6);
 /// Links whose URDF gives no colour.

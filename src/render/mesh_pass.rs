@@ -1,5 +1,5 @@
 //! The 3D pass: every item of a scene as an instance of a unit primitive or of a user mesh,
-//! lit by the frame's light. A scene's buffers are built once ([`DrawData`]) and drawn from
+//! lit by the frame's light; the opaque items first, then the translucent ones (the ghost). A scene's buffers are built once ([`DrawData`]) and drawn from
 //! any camera; user meshes are uploaded once and kept while any scene still holds them, so a
 //! rebuilt or filtered scene draws the copies already on the GPU.
 
@@ -11,6 +11,7 @@ use glam::{Mat3, Mat4};
 use wgpu::util::DeviceExt;
 
 use crate::figure::scene::{Geometry, Item, Primitive, Scene, Shading, TriangleMesh};
+use crate::figure::style::GHOST_OPACITY;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -102,6 +103,14 @@ impl MeshCache {
 /// The GPU buffers of one scene's items, built once by [`super::Renderer::prepare`] and drawn
 /// from any camera: a window redraws them on every mouse move without uploading anything.
 pub struct DrawData {
+    opaque: Batch,
+    /// The [`Shading::Translucent`] items (the ghost), drawn after the opaque ones.
+    translucent: Batch,
+}
+
+/// Items drawn by one pair of pipelines.
+#[derive(Default)]
+struct Batch {
     /// Instances grouped by primitive, in a fixed order so that the same scene always draws
     /// the same way (ties in depth go to the first drawn).
     instances: Vec<(Primitive, wgpu::Buffer, u32)>,
@@ -119,29 +128,28 @@ fn instance(item: &Item) -> InstanceData {
     } else {
         Mat3::ZERO
     };
+    // mesh.wgsl reads alpha as lit (1) or flat (0), ghost.wgsl as the opacity.
+    let alpha = match item.shading {
+        Shading::Lit => 1.0,
+        Shading::Flat => 0.0,
+        Shading::Translucent => GHOST_OPACITY,
+    };
     InstanceData {
         model: item.transform.to_cols_array_2d(),
         normal: normal.to_cols_array_2d(),
-        colour: item
-            .colour
-            .extend(if item.shading == Shading::Lit {
-                1.0
-            } else {
-                0.0
-            })
-            .to_array(),
+        colour: item.colour.extend(alpha).to_array(),
     }
 }
 
-/// Uploads the items of `scene`; meshes come from (and go into) `cache`.
-pub(super) fn prepare(device: &wgpu::Device, cache: &Mutex<MeshCache>, scene: &Scene) -> DrawData {
+/// Uploads `items`; meshes come from (and go into) `cache`.
+fn batch<'a>(
+    device: &wgpu::Device,
+    cache: &mut MeshCache,
+    items: impl Iterator<Item = &'a Item>,
+) -> Batch {
     let mut grouped: BTreeMap<Primitive, Vec<InstanceData>> = BTreeMap::new();
     let mut meshes = Vec::new();
-    // A poisoned cache only lost an upload count: keep drawing.
-    let mut cache = cache
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner());
-    for item in &scene.items {
+    for item in items {
         let data = instance(item);
         match &item.geometry {
             Geometry::Primitive(p) => grouped.entry(*p).or_default().push(data),
@@ -156,7 +164,6 @@ pub(super) fn prepare(device: &wgpu::Device, cache: &Mutex<MeshCache>, scene: &S
             }
         }
     }
-    cache.evict_unused();
     let instances = grouped
         .iter()
         .map(|(p, data)| {
@@ -168,22 +175,49 @@ pub(super) fn prepare(device: &wgpu::Device, cache: &Mutex<MeshCache>, scene: &S
             (*p, buffer, data.len() as u32)
         })
         .collect();
-    DrawData { instances, meshes }
+    Batch { instances, meshes }
 }
 
-/// Draws `data` into `pass`: the primitives with `primitive_pipeline` (back faces culled),
-/// then the user's meshes with `mesh_pipeline` (two-sided).
-pub(super) fn record(
+/// Uploads the items of `scene`; meshes come from (and go into) `cache`.
+pub(super) fn prepare(device: &wgpu::Device, cache: &Mutex<MeshCache>, scene: &Scene) -> DrawData {
+    // A poisoned cache only lost an upload count: keep drawing.
+    let mut cache = cache
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let translucent = |i: &&Item| i.shading == Shading::Translucent;
+    let data = DrawData {
+        opaque: batch(
+            device,
+            &mut cache,
+            scene.items.iter().filter(|i| !translucent(i)),
+        ),
+        translucent: batch(device, &mut cache, scene.items.iter().filter(translucent)),
+    };
+    cache.evict_unused();
+    data
+}
+
+/// The pipelines [`record`] draws with.
+pub(super) struct MeshPipelines<'a> {
+    /// Back faces culled, for the unit primitives.
+    pub primitive: &'a wgpu::RenderPipeline,
+    /// Two-sided, for the user's meshes.
+    pub mesh: &'a wgpu::RenderPipeline,
+    /// The translucent items into depth only (see [`super::pipelines`]).
+    pub ghost_depth: &'a wgpu::RenderPipeline,
+    /// Their colour, blended where their depth is the nearest.
+    pub ghost_colour: &'a wgpu::RenderPipeline,
+}
+
+fn draw_batch(
     pass: &mut wgpu::RenderPass,
-    data: &DrawData,
+    batch: &Batch,
     primitives: &HashMap<Primitive, GpuMesh>,
     primitive_pipeline: &wgpu::RenderPipeline,
     mesh_pipeline: &wgpu::RenderPipeline,
-    frame: &wgpu::BindGroup,
 ) {
     pass.set_pipeline(primitive_pipeline);
-    pass.set_bind_group(0, frame, &[]);
-    for (primitive, buffer, count) in &data.instances {
+    for (primitive, buffer, count) in &batch.instances {
         let mesh = &primitives[primitive];
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
         pass.set_vertex_buffer(1, buffer.slice(..));
@@ -191,11 +225,36 @@ pub(super) fn record(
         pass.draw_indexed(0..mesh.count, 0, 0..*count);
     }
     pass.set_pipeline(mesh_pipeline);
-    for (mesh, instance) in &data.meshes {
+    for (mesh, instance) in &batch.meshes {
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
         pass.set_vertex_buffer(1, instance.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..mesh.count, 0, 0..1);
+    }
+}
+
+/// Draws `data` into `pass`: the opaque primitives (back faces culled), the opaque user
+/// meshes (two-sided), then the translucent items twice, into depth and then their colour.
+pub(super) fn record(
+    pass: &mut wgpu::RenderPass,
+    data: &DrawData,
+    primitives: &HashMap<Primitive, GpuMesh>,
+    pipelines: &MeshPipelines,
+    frame: &wgpu::BindGroup,
+) {
+    pass.set_bind_group(0, frame, &[]);
+    draw_batch(
+        pass,
+        &data.opaque,
+        primitives,
+        pipelines.primitive,
+        pipelines.mesh,
+    );
+    if data.translucent.instances.is_empty() && data.translucent.meshes.is_empty() {
+        return;
+    }
+    for pipeline in [pipelines.ghost_depth, pipelines.ghost_colour] {
+        draw_batch(pass, &data.translucent, primitives, pipeline, pipeline);
     }
 }
 

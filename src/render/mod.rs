@@ -2,7 +2,8 @@
 //! glyph atlas and the GPU copies of the user's meshes, drawing a figure's [`Scene`] into an
 //! offscreen image or a window (4x MSAA, sRGB). On these machines it runs on Mesa's lavapipe.
 //!
-//! A frame is two passes, each in its own module: [`mesh_pass`] (the 3D items) and
+//! A frame is two passes, each in its own module: [`mesh_pass`] (the 3D items, opaque then
+//! translucent) and
 //! [`overlay_pass`] (the figure's 2D layout, which [`crate::figure::overlay`] designs).
 //! [`targets`] holds the offscreen images and their readback, [`window`] a window's surface.
 
@@ -22,12 +23,12 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::assets::FONT;
-use crate::figure::overlay::{OverlayShape, PanelLine, figure_overlay, panel_overlay};
+use crate::figure::overlay::{OverlayShape, PanelLine, figure_layout, panel_overlay};
 use crate::figure::scene::{Camera, Layer, Primitive, Scene};
 pub use mesh_pass::DrawData;
-use mesh_pass::{GpuMesh, MeshCache, frame_uniform, upload_mesh};
+use mesh_pass::{GpuMesh, MeshCache, MeshPipelines, frame_uniform, upload_mesh};
 use pipelines::PipelineCache;
-pub use pipelines::{MESH_SHADER, OVERLAY_SHADER};
+pub use pipelines::{GHOST_SHADER, MESH_SHADER, OVERLAY_SHADER};
 pub use targets::Image;
 use targets::{COLOUR_FORMAT, Targets, read_back};
 use text::Atlas;
@@ -346,7 +347,7 @@ impl Renderer {
             ],
         });
         let mut shapes: Vec<OverlayShape> =
-            figure_overlay(scene, camera, width, height, radius, &self.atlas);
+            figure_layout(scene, camera, width, height, radius, &self.atlas).shapes;
         shapes.extend(panel_overlay(panel, width, height, &self.atlas));
         let overlay = overlay_pass::vertices(&shapes, &self.atlas);
         let overlay_buffer = (!overlay.is_empty()).then(|| {
@@ -382,7 +383,10 @@ impl Renderer {
                     load: wgpu::LoadOp::Clear(1.0),
                     store: wgpu::StoreOp::Discard,
                 }),
-                stencil_ops: None,
+                stencil_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0),
+                    store: wgpu::StoreOp::Discard,
+                }),
             }),
             timestamp_writes: None,
             occlusion_query_set: None,
@@ -392,8 +396,12 @@ impl Renderer {
             &mut pass,
             data,
             &self.primitives,
-            &pipelines.primitive,
-            &pipelines.mesh,
+            &MeshPipelines {
+                primitive: &pipelines.primitive,
+                mesh: &pipelines.mesh,
+                ghost_depth: &pipelines.ghost_depth,
+                ghost_colour: &pipelines.ghost_colour,
+            },
             &frame_bind_group,
         );
         if let Some(buffer) = &overlay_buffer {

@@ -1,5 +1,5 @@
-//! The two pipelines of every frame, for each colour format drawn into: the lit mesh pass and
-//! the text overlay. Shaders and layouts are made once with the renderer; pipelines on first
+//! The pipelines of every frame, for each colour format drawn into: the lit mesh pass, the
+//! translucent ghost (see [`Pipelines::ghost_colour`]) and the text overlay. Shaders and layouts are made once with the renderer; pipelines on first
 //! use of a format (offscreen images are `Rgba8UnormSrgb`, window surfaces often
 //! `Bgra8UnormSrgb`), then kept.
 
@@ -11,8 +11,9 @@ use super::overlay_pass::OverlayVertex;
 use super::targets::DEPTH_FORMAT;
 use super::{RenderError, SAMPLES};
 
-/// The WGSL of the two pipelines, validated by naga in the tests.
+/// The WGSL of the pipelines, validated by naga in the tests.
 pub const MESH_SHADER: &str = include_str!("../../shaders/mesh.wgsl");
+pub const GHOST_SHADER: &str = include_str!("../../shaders/ghost.wgsl");
 pub const OVERLAY_SHADER: &str = include_str!("../../shaders/overlay.wgsl");
 
 /// The pipelines drawing into one colour format.
@@ -22,12 +23,32 @@ pub(super) struct Pipelines {
     /// Back faces culled, for the unit primitives (wound outward, counter-clockwise): half the
     /// triangles never reach the rasteriser, which on lavapipe is most of a frame's time.
     pub primitive: wgpu::RenderPipeline,
+    /// The translucent items' depth, no colour: the first half of [`Pipelines::ghost_colour`].
+    pub ghost_depth: wgpu::RenderPipeline,
+    /// The translucent items (the ghost of the calibrated robot), drawn after everything
+    /// opaque: depth tested, depth not written, alpha blended.
+    ///
+    /// Only the ghost's surface nearest the camera is blended, once: `ghost_depth` first
+    /// writes the ghost's nearest depth (tested against the opaque scene), and this pipeline
+    /// then blends only the fragments at exactly that depth (`Equal`; the vertex position is
+    /// `@invariant`, so both passes compute the same depth), each sample once (the stencil
+    /// counts it: two ghost faces in one plane reach that depth both). A ghost is read as one tinted
+    /// skin over the nominal robot, and this draws exactly that, whatever the order of its
+    /// triangles. The alternatives were worse here: sorting back to front (per item or per
+    /// triangle) must be redone whenever the camera moves, where a prepared scene is drawn
+    /// from any camera without an upload (the viewer redraws on every mouse move), and it
+    /// still blends a link's far side through its near side and every interpenetrating link
+    /// twice, so the ghost's opacity would vary with how many of its own layers a pixel sees;
+    /// weighted blended order-independent transparency needs two more multisampled targets and
+    /// a composite pass, and blends those layers too, approximately.
+    pub ghost_colour: wgpu::RenderPipeline,
     pub overlay: wgpu::RenderPipeline,
 }
 
 /// Shader modules, bind group layouts, and the pipelines built so far.
 pub(super) struct PipelineCache {
     mesh_module: wgpu::ShaderModule,
+    ghost_module: wgpu::ShaderModule,
     overlay_module: wgpu::ShaderModule,
     /// The mesh pass binds the frame's uniforms.
     pub frame_bind_layout: wgpu::BindGroupLayout,
@@ -100,6 +121,7 @@ impl PipelineCache {
         };
         PipelineCache {
             mesh_module: module("mesh.wgsl", MESH_SHADER),
+            ghost_module: module("ghost.wgsl", GHOST_SHADER),
             overlay_module: module("overlay.wgsl", OVERLAY_SHADER),
             mesh_layout: layout("mesh", &frame_bind_layout),
             overlay_layout: layout("overlay", &overlay_bind_layout),
@@ -128,12 +150,23 @@ impl PipelineCache {
             6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
         ];
         let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-        let mesh_pipeline = |cull_mode| {
+        // The 3D pipelines differ in shader, culling, depth and blending.
+        struct Kind<'a> {
+            label: &'a str,
+            module: &'a wgpu::ShaderModule,
+            cull_mode: Option<wgpu::Face>,
+            depth_write: bool,
+            depth_compare: wgpu::CompareFunction,
+            blend: Option<wgpu::BlendState>,
+            write_mask: wgpu::ColorWrites,
+            stencil: wgpu::StencilState,
+        }
+        let pipeline_3d = |kind: Kind| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("mesh"),
+                label: Some(kind.label),
                 layout: Some(&self.mesh_layout),
                 vertex: wgpu::VertexState {
-                    module: &self.mesh_module,
+                    module: kind.module,
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
                     buffers: &[
@@ -150,33 +183,77 @@ impl PipelineCache {
                     ],
                 },
                 primitive: wgpu::PrimitiveState {
-                    cull_mode,
+                    cull_mode: kind.cull_mode,
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: wgpu::StencilState::default(),
+                    depth_write_enabled: Some(kind.depth_write),
+                    depth_compare: Some(kind.depth_compare),
+                    stencil: kind.stencil,
                     bias: wgpu::DepthBiasState::default(),
                 }),
                 multisample,
                 fragment: Some(wgpu::FragmentState {
-                    module: &self.mesh_module,
+                    module: kind.module,
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
+                        blend: kind.blend,
+                        write_mask: kind.write_mask,
                     })],
                 }),
                 multiview_mask: None,
                 cache: None,
             })
         };
-        let mesh = mesh_pipeline(None);
-        let primitive = mesh_pipeline(Some(wgpu::Face::Back));
+        let opaque = |label, cull_mode| Kind {
+            label,
+            module: &self.mesh_module,
+            cull_mode,
+            depth_write: true,
+            depth_compare: wgpu::CompareFunction::Less,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+            stencil: wgpu::StencilState::default(),
+        };
+        let mesh = pipeline_3d(opaque("mesh", None));
+        let primitive = pipeline_3d(opaque("primitive", Some(wgpu::Face::Back)));
+        // Two-sided: the nearest surface is wanted whichever way a triangle is wound.
+        let ghost_depth = pipeline_3d(Kind {
+            label: "ghost depth",
+            module: &self.ghost_module,
+            cull_mode: None,
+            depth_write: true,
+            depth_compare: wgpu::CompareFunction::Less,
+            blend: None,
+            write_mask: wgpu::ColorWrites::empty(),
+            stencil: wgpu::StencilState::default(),
+        });
+        // A sample blends while its stencil is 0 (the pass clears it, the reference is 0) and
+        // marks itself blended.
+        let once = wgpu::StencilFaceState {
+            compare: wgpu::CompareFunction::Equal,
+            fail_op: wgpu::StencilOperation::Keep,
+            depth_fail_op: wgpu::StencilOperation::Keep,
+            pass_op: wgpu::StencilOperation::IncrementClamp,
+        };
+        let ghost_colour = pipeline_3d(Kind {
+            label: "ghost colour",
+            module: &self.ghost_module,
+            cull_mode: None,
+            depth_write: false,
+            depth_compare: wgpu::CompareFunction::Equal,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+            stencil: wgpu::StencilState {
+                front: once,
+                back: once,
+                read_mask: 0xff,
+                write_mask: 0xff,
+            },
+        });
         let overlay_attributes =
             wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32x4];
         let overlay = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -217,6 +294,8 @@ impl PipelineCache {
         let pipelines = Arc::new(Pipelines {
             mesh,
             primitive,
+            ghost_depth,
+            ghost_colour,
             overlay,
         });
         built.insert(format, pipelines.clone());

@@ -5,7 +5,9 @@ use super::{RenderError, SAMPLES};
 
 /// Offscreen images are sRGB RGBA, saved as they come back.
 pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Depth with a stencil: the ghost's colour pass marks each sample it blends, so that two of
+/// its surfaces at one depth (a cylinder's cap in a box's face) blend there once.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
 
 /// An RGBA8 image, sRGB, rows top to bottom.
 #[derive(Debug, Clone, PartialEq)]

@@ -113,7 +113,7 @@ pub const HELP: &[&str] = &[
     "arrows orbit; shift+arrows pan; + and - zoom",
     "1 iso  2 front  3 side  4 top  5 wrist (framed)",
     "r robot  n nominal  c calibrated  m markers",
-    "b cube  g grid  l labels  e errors",
+    "b cube  g grid  l labels  e errors  o ghost",
     ", and . markers of one pose / all poses",
     "] and [ exaggerate deviations x2 / /2",
     "j and shift+j select a joint",
@@ -221,6 +221,7 @@ impl ViewState {
             'g' => Some(Layer::Grid),
             'l' => Some(Layer::Labels),
             'e' => Some(Layer::Errors),
+            'o' => Some(Layer::Ghost),
             _ => None,
         };
         if let Some(layer) = layer {
