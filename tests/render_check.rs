@@ -92,7 +92,8 @@ fn moved_points(before: &Path, after: &Path) -> Vec<Vec3> {
     assert_eq!(a.items.len(), b.items.len());
     let mut points = Vec::new();
     for (x, y) in a.items.iter().zip(&b.items) {
-        if x.transform == y.transform {
+        // The figure is drawn with the default layers: without the ghost, which moves too.
+        if x.transform == y.transform || x.layer == Layer::Ghost {
             continue;
         }
         assert_eq!(x.layer, Layer::Calibrated, "only the calibrated axis moves");

@@ -131,3 +131,61 @@ fn no_vulkan_driver_is_exit_4_not_bad_input() {
     assert!(stderr.contains("mesa-vulkan-drivers"), "{stderr}");
     assert!(!png.exists());
 }
+
+/// `--show ...,ghost` draws the calibrated robot over the nominal one: the figure changes
+/// where the ghost tints it, and nearly everywhere it changes towards the ghost's orange
+/// (the rest is the legend's new line).
+#[test]
+fn show_ghost_tints_the_figure_where_the_calibrated_robot_is() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = dir.path().join("report.json");
+    let out = axiscal(&[
+        "solve",
+        "tests/data/aid810_wrist.csv",
+        "--model",
+        "models/motoman_aid810.urdf",
+        "-o",
+        report.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let figure = |name: &str, show: &str| {
+        let png = dir.path().join(name);
+        let mut args = vec!["render", report.to_str().expect("utf-8")];
+        args.extend([
+            "--camera",
+            "wrist",
+            "--exaggerate",
+            "10",
+            "--show",
+            show,
+            "--width",
+            "320",
+            "--height",
+            "180",
+            "-o",
+        ]);
+        args.push(png.to_str().expect("utf-8"));
+        let out = axiscal(&args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        image::open(&png).expect("a PNG").to_rgb8()
+    };
+    let without = figure("robot.png", "robot");
+    let with = figure("ghost.png", "robot,ghost");
+    let changed: Vec<_> = without
+        .pixels()
+        .zip(with.pixels())
+        .filter(|(a, b)| a != b)
+        .map(|(a, b)| (a.0, b.0))
+        .collect();
+    assert!(changed.len() > 300, "{} pixels changed", changed.len());
+    let warmth = |p: [u8; 3]| p[0] as i32 - p[2] as i32;
+    let warmer = changed
+        .iter()
+        .filter(|(a, b)| warmth(*b) > warmth(*a))
+        .count();
+    assert!(
+        warmer * 10 > changed.len() * 8,
+        "{warmer} of {} changed pixels turned towards orange",
+        changed.len()
+    );
+}

@@ -77,6 +77,14 @@ pub fn add_ghost(
     q_deg: &[f64],
     exaggerate: f64,
 ) -> Vec<Warning> {
+    let placed = report
+        .nominal
+        .as_ref()
+        .is_some_and(|n| n.measurement_from_base.is_some());
+    if !placed {
+        // Nothing calibrated can be placed, and `build` already said so.
+        return Vec::new();
+    }
     let ghost = match ghost_model(model, report) {
         Ok(ghost) => ghost,
         Err(warning) => return vec![warning],
