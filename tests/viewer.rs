@@ -8,6 +8,10 @@ use std::process::{Child, Command, Output, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 
+use axiscal::figure::pick::pick;
+use axiscal::figure::scene::{Camera, Layer};
+use axiscal::figure::sources::{SourcePaths, Sources};
+
 /// The largest mean FLIP error allowed between a window's frame and `render`'s PNG. They are
 /// the same draw into a different surface format, so they agree to rounding.
 const SAME_PICTURE_FLIP: f32 = 0.005;
@@ -241,6 +245,44 @@ fn flip_against_render(stdout: &str, shown: &Path, png: &Path) -> f32 {
     flip(shown, png)
 }
 
+/// The camera of a printed render command.
+fn camera(words: &[String]) -> Camera {
+    Camera {
+        eye: vec3(words, "--eye"),
+        target: vec3(words, "--target"),
+        fov_y_deg: argument(words, "--fov").parse().expect("a number"),
+    }
+}
+
+/// A pixel left of `max_x` on a calibrated axis of `report`, seen by `camera` at `size`, and
+/// its joint: a point most of the way to an axis' tip, away from where the wrist's axes cross.
+fn axis_pixel(report: &Path, camera: &Camera, size: (u32, u32), max_x: f32) -> ((f32, f32), u32) {
+    let sources = Sources::load(&SourcePaths {
+        report: Some(report.to_path_buf()),
+        ..Default::default()
+    })
+    .expect("the report loads");
+    let (scene, _) = sources.scene(&sources.home_deg(), 1.0);
+    let scene = scene.filtered(&Layer::ALL);
+    for axis in scene.joint_axes.iter().rev() {
+        if axis.layer != Layer::Calibrated {
+            continue;
+        }
+        for share in [0.85, 0.75, 0.65] {
+            let point = axis.from + (axis.to - axis.from) * share;
+            let Some((x, y)) = camera.project(point, size.0, size.1, 10.0) else {
+                continue;
+            };
+            let inside = x > 10.0 && x < max_x && y > 10.0 && y < size.1 as f32 - 10.0;
+            // The library's own pick agrees: no other axis passes there.
+            if inside && pick(&scene, camera, size, (x, y)) == Some(axis.joint) {
+                return ((x.round(), y.round()), axis.joint);
+            }
+        }
+    }
+    panic!("no calibrated axis is in view alone");
+}
+
 /// The nominal axes' purple as the renderer writes it (linear 0.3, 0.04, 0.55, flat).
 const NOMINAL_SRGB: [u8; 3] = [149, 56, 196];
 
@@ -362,6 +404,100 @@ fn scripted_input_orbits_toggles_a_layer_and_screenshots() {
         stderr.contains("orbit.txt:2:") && stderr.contains("'ten' is not a number"),
         "{stderr}"
     );
+}
+
+/// Clicking an axis selects its joint; the panels are drawn over the scene in the window but
+/// stay out of a screenshot unless it asks for them.
+#[test]
+fn a_scripted_click_picks_a_joint_and_the_panels_stay_out_of_screenshots() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let size = (800, 450);
+    let start = dir.path().join("start.png");
+    let words = render_arguments(&window_frame(&display, &report, 1, size, &start), &start);
+    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 800.0);
+    let script = dir.path().join("pick.txt");
+    std::fs::write(
+        &script,
+        format!(
+            "click {x} {y}\nclick 3 3      # the background\nscreenshot scene.png\n\
+             screenshot panels.png panels\n"
+        ),
+    )
+    .expect("write");
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--width", "800", "--height", "450", "--script"])
+        .arg(&script)
+        .output()
+        .expect("runs");
+    let stdout = succeeded(&out);
+    assert!(
+        stdout.contains(&format!("picked J{joint} at ({x}, {y})")),
+        "{stdout}"
+    );
+    assert!(stdout.contains("picked nothing at (3, 3)"), "{stdout}");
+    let scene = dir.path().join("scene.png");
+    let error = flip_against_render(&stdout, &scene, &dir.path().join("render.png"));
+    assert!(error <= SAME_PICTURE_FLIP, "mean FLIP {error}");
+    // With the panels: the same picture on the left, the side panel over it on the right.
+    let a = image::open(&scene).expect("a PNG").to_rgb8();
+    let b = image::open(dir.path().join("panels.png"))
+        .expect("a PNG")
+        .to_rgb8();
+    let differing = |xs: std::ops::Range<u32>| {
+        xs.flat_map(|x| (0..size.1).map(move |y| (x, y)))
+            .filter(|&(x, y)| a.get_pixel(x, y) != b.get_pixel(x, y))
+            .count()
+    };
+    assert_eq!(differing(0..300), 0, "the panel is on the right only");
+    assert!(
+        differing(500..800) > 20_000,
+        "the panel covers the right of the window"
+    );
+}
+
+/// The orbit benchmark (BENCHMARKS.md): the demo's full figure at 1280 x 720, panels hidden,
+/// turned once around in 300 scripted frames. Prints the median frame rate; at least 60 on
+/// lavapipe. Run it alone, in release: `cargo test --release --test viewer -- --ignored orbit`.
+#[test]
+#[ignore = "a benchmark: run alone, in release, on an otherwise idle machine"]
+fn orbit_benchmark_300_frames_at_1280x720() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let demo = dir.path().join("demo");
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["demo", "--out"])
+        .arg(&demo)
+        .output()
+        .expect("demo runs");
+    succeeded(&out);
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&demo)
+        .args(["--no-panels", "--script", "benches/orbit_300.txt"])
+        .output()
+        .expect("the viewer runs");
+    let stdout = succeeded(&out);
+    println!("{stdout}");
+    let fps: f64 = stdout
+        .lines()
+        .find_map(|l| {
+            let (_, rest) = l.split_once("ms, ")?;
+            rest.split_once(" frames per second;")?.0.parse().ok()
+        })
+        .unwrap_or_else(|| panic!("no median frame rate in {stdout}"));
+    assert!(stdout.contains("1280 x 720"), "{stdout}");
+    assert!(
+        stdout.contains("300 frames at 1x MSAA while the camera moved"),
+        "{stdout}"
+    );
+    assert!(fps >= 60.0, "median {fps} frames per second while orbiting");
 }
 
 #[test]
@@ -547,4 +683,74 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
         })
         .unwrap_or_else(|| panic!("no frame count in {rest}"));
     assert!((6..=7).contains(&frames), "drew {frames} frames");
+}
+
+/// A real mouse click (xdotool) on an axis selects its joint, shown in the title bar; a click
+/// on the side panel is the panel's, and picks nothing.
+#[test]
+fn x11_clicks_pick_axes_and_the_panel_keeps_its_own() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let size = (1280, 720);
+    let first = dir.path().join("start.png");
+    let words = render_arguments(&window_frame(&display, &report, 1, size, &first), &first);
+    // Left of the side panel (360 points wide).
+    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 880.0);
+    let mut viewer = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    let mut stdout = BufReader::new(viewer.stdout.take().expect("piped"));
+    let mut line = String::new();
+    while !line.contains("window on") {
+        line.clear();
+        assert!(
+            stdout.read_line(&mut line).expect("reads") > 0,
+            "the viewer ended before opening its window"
+        );
+    }
+    let xdotool = |args: &[&str]| {
+        let out = display
+            .command_on("xdotool")
+            .args(args)
+            .output()
+            .expect("xdotool runs");
+        assert!(
+            out.status.success(),
+            "xdotool {args:?}: {}",
+            text(&out.stderr)
+        );
+        text(&out.stdout)
+    };
+    let window = xdotool(&["search", "--sync", "--name", "axiscal view"]);
+    let window = window.lines().next().expect("the window").to_string();
+    xdotool(&["windowfocus", "--sync", &window]);
+    std::thread::sleep(Duration::from_millis(500));
+    // On the panel, then on the axis.
+    for (px, py) in [(1260, 400), (x as i32, y as i32)] {
+        xdotool(&[
+            "mousemove",
+            "--window",
+            &window,
+            &px.to_string(),
+            &py.to_string(),
+        ]);
+        std::thread::sleep(Duration::from_millis(200));
+        xdotool(&["click", "1"]);
+        std::thread::sleep(Duration::from_millis(400));
+    }
+    let title = xdotool(&["getwindowname", &window]);
+    assert!(title.contains(&format!("(J{joint} ")), "title: {title}");
+    xdotool(&["key", "q"]);
+    let status = viewer.wait().expect("exits");
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut stdout, &mut rest).expect("reads");
+    assert!(status.success(), "{rest}");
+    let picks: Vec<&str> = rest.lines().filter(|l| l.starts_with("picked")).collect();
+    assert_eq!(picks.len(), 1, "only the click on the axis picks: {rest}");
+    assert!(picks[0].starts_with(&format!("picked J{joint} at")), "{rest}");
 }

@@ -1,10 +1,12 @@
 //! The viewer's keys and mouse, without a window: each input's effect on the camera and the
-//! figure, checked against the geometry it promises; and the scripted-input format.
+//! figure, checked against the geometry it promises; the scripted-input format; and which
+//! joint a click picks, for a known camera.
 
 use std::path::Path;
 
 use axiscal::figure::framing::View;
-use axiscal::figure::scene::{Camera, Layer};
+use axiscal::figure::pick::{JointAxis, pick};
+use axiscal::figure::scene::{Camera, Layer, Scene};
 use axiscal::viewer::controls::{Button, Effect, Input, Key, ViewState};
 use axiscal::viewer::script::{Step, parse};
 use glam::Vec3;
@@ -25,6 +27,7 @@ fn state() -> ViewState {
         home_deg: vec![0.0, 0.0, 0.0, 0.0, 30.0, 0.0],
         joint: 0,
         help: false,
+        panels: true,
     }
 }
 
@@ -211,6 +214,33 @@ fn joints_are_selected_and_turned_and_go_home() {
 }
 
 #[test]
+fn a_click_asks_to_pick_and_selecting_a_joint_takes_only_the_models_joints() {
+    let mut s = state();
+    assert_eq!(
+        s.apply(Input::Click { x: 10.0, y: 20.5 }),
+        Effect::Pick { x: 10.0, y: 20.5 }
+    );
+    assert_eq!(s, state(), "a click alone changes nothing");
+    assert_eq!(s.select(5), Effect::Redraw);
+    assert_eq!(s.joint, 4);
+    assert!(s.status().starts_with("J5 "), "{}", s.status());
+    // Joints the model does not have (0, or beyond its six) select nothing.
+    assert_eq!(s.select(0), Effect::None);
+    assert_eq!(s.select(7), Effect::None);
+    assert_eq!(s.joint, 4);
+}
+
+#[test]
+fn p_toggles_the_panels_and_shift_s_screenshots_the_window() {
+    let mut s = state();
+    assert_eq!(s.apply(key("p")), Effect::Redraw);
+    assert!(!s.panels);
+    s.apply(key("p"));
+    assert!(s.panels);
+    assert_eq!(s.apply(shifted("s")), Effect::WindowScreenshot);
+}
+
+#[test]
 fn help_screenshot_and_quit_keys() {
     let mut s = state();
     assert_eq!(s.apply(key("h")), Effect::Redraw);
@@ -235,7 +265,9 @@ fn scripts_parse_and_bad_lines_say_where() {
          scroll -1\n\
          wait 2\n\
          \n\
-         screenshot shot.png\n",
+         screenshot shot.png\n\
+         click 640 360.5\n\
+         screenshot all.png panels\n",
         path,
     )
     .expect("a valid script");
@@ -252,6 +284,8 @@ fn scripts_parse_and_bad_lines_say_where() {
             Step::Input(Input::Scroll { lines: -1.0 }),
             Step::Wait(2),
             Step::Screenshot("/scripts/shot.png".into()),
+            Step::Input(Input::Click { x: 640.0, y: 360.5 }),
+            Step::ScreenshotWithPanels("/scripts/all.png".into()),
         ]
     );
     for (text, line, says) in [
@@ -263,6 +297,8 @@ fn scripts_parse_and_bad_lines_say_where() {
         ("key a ctrl\n", 1, "only 'shift'"),
         ("wait 1 2\n", 1, "one word too many"),
         ("screenshot\n", 1, "needs a file"),
+        ("screenshot a.png all\n", 1, "only 'panels'"),
+        ("click 10\n", 1, "the click's Y"),
     ] {
         let error = parse(text, path).expect_err(text).to_string();
         assert!(
@@ -271,4 +307,86 @@ fn scripts_parse_and_bad_lines_say_where() {
         );
         assert!(error.contains("hint:"), "{error}");
     }
+}
+
+// Picking: the ray through a pixel against the axes, with a known camera.
+
+fn axis(joint: u32, from: Vec3, to: Vec3) -> JointAxis {
+    JointAxis {
+        joint,
+        from,
+        to,
+        radius: 0.004,
+        layer: Layer::Nominal,
+    }
+}
+
+fn scene() -> Scene {
+    Scene {
+        joint_axes: vec![
+            axis(1, Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.4)),
+            axis(2, Vec3::new(0.3, -0.2, 0.5), Vec3::new(0.3, 0.2, 0.5)),
+            // Parallel to joint 2, half a metre further along x.
+            axis(3, Vec3::new(0.8, -0.2, 0.5), Vec3::new(0.8, 0.2, 0.5)),
+        ],
+        ..Scene::new()
+    }
+}
+
+const CAMERA: Camera = Camera {
+    eye: Vec3::new(-2.0, -0.5, 0.6),
+    target: Vec3::new(0.3, 0.0, 0.3),
+    fov_y_deg: 35.0,
+};
+const SIZE: (u32, u32) = (1280, 720);
+
+fn pixel(point: Vec3) -> (f32, f32) {
+    CAMERA.project(point, SIZE.0, SIZE.1, 3.0).expect("in front")
+}
+
+#[test]
+fn the_ray_through_a_projected_point_passes_through_it() {
+    let point = Vec3::new(0.1, 0.3, 0.7);
+    let (x, y) = pixel(point);
+    let (origin, direction) = CAMERA.ray(x, y, SIZE.0, SIZE.1);
+    let along = (point - origin).dot(direction);
+    assert!((origin + direction * along).distance(point) < 1e-5);
+}
+
+#[test]
+fn a_click_on_an_axis_picks_its_joint_and_empty_space_none() {
+    let scene = scene();
+    // Points on each axis, projected: each picks its own joint.
+    for (joint, point) in [
+        (1, Vec3::new(0.0, 0.0, 0.3)),
+        (2, Vec3::new(0.3, 0.1, 0.5)),
+        (3, Vec3::new(0.8, -0.15, 0.5)),
+    ] {
+        assert_eq!(pick(&scene, &CAMERA, SIZE, pixel(point)), Some(joint));
+    }
+    // A few pixels beside an axis still picks it; far beside it nothing.
+    let (x, y) = pixel(Vec3::new(0.0, 0.0, 0.2));
+    assert_eq!(pick(&scene, &CAMERA, SIZE, (x + 4.0, y)), Some(1));
+    assert_eq!(pick(&scene, &CAMERA, SIZE, (x + 40.0, y)), None);
+    assert_eq!(pick(&scene, &CAMERA, SIZE, (5.0, 5.0)), None);
+    // Beyond an axis' end is empty space too.
+    let (x, y) = pixel(Vec3::new(0.0, 0.0, 0.6));
+    assert_eq!(pick(&scene, &CAMERA, SIZE, (x, y)), None);
+    // Hidden layers cannot be picked.
+    let hidden = scene.filtered(&[Layer::Calibrated]);
+    assert_eq!(pick(&hidden, &CAMERA, SIZE, pixel(Vec3::new(0.0, 0.0, 0.3))), None);
+}
+
+#[test]
+fn where_two_axes_overlap_on_screen_the_nearer_wins() {
+    // From straight along x, joint 2 hides joint 3.
+    let camera = Camera {
+        eye: Vec3::new(-2.0, 0.0, 0.5),
+        target: Vec3::new(0.5, 0.0, 0.5),
+        fov_y_deg: 35.0,
+    };
+    let (x, y) = camera
+        .project(Vec3::new(0.3, 0.1, 0.5), SIZE.0, SIZE.1, 3.0)
+        .expect("in front");
+    assert_eq!(pick(&scene(), &camera, SIZE, (x, y)), Some(2));
 }

@@ -30,6 +30,9 @@ pub struct ViewArgs {
     /// Play the key and mouse events of this file, one a frame, then exit.
     #[arg(long, value_name = "EVENTS.txt", conflicts_with = "frames")]
     script: Option<PathBuf>,
+    /// Start with the side panel hidden (P shows it): for timing the scene alone.
+    #[arg(long)]
+    no_panels: bool,
     /// Where the screenshot key (S) writes its numbered PNGs.
     #[arg(long, value_name = "DIR", default_value = ".")]
     screenshot_dir: PathBuf,
@@ -74,6 +77,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         frames: args.frames,
         screenshot: args.screenshot,
         script,
+        panels: !args.no_panels,
         screenshot_dir: args.screenshot_dir,
         force: args.force,
         render_command: Box::new(move |shown| render_command(&command_paths, shown)),

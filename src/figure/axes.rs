@@ -6,6 +6,7 @@ use glam::{Mat4, Quat, Vec3};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::mm_to_m;
+use super::pick::JointAxis;
 use super::scene::{Geometry, Label, Layer, LegendEntry, Primitive, Scene, Shading, along};
 use super::style::{
     AXIS_LENGTH_M, CALIBRATED, CALIBRATED_RADIUS_M, LABEL_INK, NOMINAL, NOMINAL_RADIUS_M,
@@ -15,7 +16,8 @@ use crate::calibration::report::Report;
 use crate::geometry::{Line, feet_of_common_perpendicular};
 use crate::robot::RobotModel;
 
-/// An axis as a shaft centred on `centre` along `direction` with an arrowhead at its positive end.
+/// An axis as a shaft centred on `centre` along `direction` with an arrowhead at its positive
+/// end; returns the segment it covers, from the shaft's start to the arrowhead's tip.
 pub fn add_axis(
     scene: &mut Scene,
     centre: Vec3,
@@ -24,7 +26,7 @@ pub fn add_axis(
     radius: f32,
     colour: Vec3,
     layer: Layer,
-) {
+) -> (Vec3, Vec3) {
     let d = direction.normalize_or_zero();
     let (from, to) = (centre - d * length * 0.5, centre + d * length * 0.5);
     scene.add(
@@ -46,6 +48,7 @@ pub fn add_axis(
         Shading::Flat,
         layer,
     );
+    (from, to + d * head * 3.5)
 }
 
 /// The nominal axes at their joints, labelled J1..Jn.
@@ -53,7 +56,7 @@ pub fn add_nominal(scene: &mut Scene, model: &RobotModel, nominal_axes: &[(u32, 
     for (joint, line) in nominal_axes {
         let centre = mm_to_m(&line.point);
         let direction = mm_to_m(&line.direction) * 1e3;
-        add_axis(
+        let (from, to) = add_axis(
             scene,
             centre,
             direction,
@@ -62,6 +65,13 @@ pub fn add_nominal(scene: &mut Scene, model: &RobotModel, nominal_axes: &[(u32, 
             NOMINAL,
             Layer::Nominal,
         );
+        scene.joint_axes.push(JointAxis {
+            joint: *joint,
+            from,
+            to,
+            radius: NOMINAL_RADIUS_M,
+            layer: Layer::Nominal,
+        });
         scene.labels.push(Label {
             anchor: centre + direction * (AXIS_LENGTH_M * 0.5 + 0.06),
             text: format!("J{joint}"),
@@ -131,7 +141,7 @@ pub fn add_calibrated(
             Some(origin) => line.nearest_point(&origin),
             None => line.point,
         };
-        add_axis(
+        let (from, to) = add_axis(
             scene,
             mm_to_m(&centre),
             mm_to_m(&line.direction) * 1e3,
@@ -140,6 +150,13 @@ pub fn add_calibrated(
             CALIBRATED,
             Layer::Calibrated,
         );
+        scene.joint_axes.push(JointAxis {
+            joint: axis.joint,
+            from,
+            to,
+            radius: CALIBRATED_RADIUS_M,
+            layer: Layer::Calibrated,
+        });
         calibrated_lines.push((axis.joint, line, centre));
     }
     // The wrist close-up: around where the last three calibrated axes pass their joints.

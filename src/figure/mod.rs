@@ -5,7 +5,7 @@
 //!
 //! One builder per layer: [`robot`] (visuals), [`axes`] (nominal and calibrated), [`markers`],
 //! [`frame`] (grid and cube), [`errors`] (a validation's misses); [`framing`] places the
-//! camera, [`overlay`] lays out the text.
+//! camera, [`overlay`] lays out the text, [`pick`] finds the joint axis under a pixel.
 
 pub mod axes;
 pub mod demo;
@@ -15,6 +15,7 @@ pub mod framing;
 pub mod markers;
 pub mod meshes;
 pub mod overlay;
+pub mod pick;
 pub mod robot;
 pub mod scene;
 pub mod sources;

@@ -1,8 +1,6 @@
 //! The 2D layer of a figure, laid out in pixels over the 3D drawing: joint labels at their
-//! projected anchors, the legend, the scale bar, the title, and the viewer's text panel. The
+//! projected anchors, the legend, the scale bar and the title. The
 //! renderer draws the shapes; only the text's width is asked of it ([`TextMetrics`]).
-
-use glam::Vec3;
 
 use super::scene::{Camera, Scene};
 use super::style::{LABEL_PX, LEGEND_PX, TEXT_INK, TITLE_PX};
@@ -28,15 +26,6 @@ pub enum OverlayShape {
         size: f32,
         colour: [f32; 4],
     },
-}
-
-/// A line of the text panel at the top right (the viewer's help and messages). Offscreen
-/// figures have none.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PanelLine {
-    pub text: String,
-    /// Linear RGB.
-    pub colour: Vec3,
 }
 
 fn ink() -> [f32; 4] {
@@ -195,47 +184,6 @@ pub fn figure_overlay(
             ],
             size,
             ink(),
-        );
-    }
-    out
-}
-
-/// The text panel at the top right: one line each, on a white backing.
-pub fn panel_overlay(
-    panel: &[PanelLine],
-    width: u32,
-    height: u32,
-    metrics: &dyn TextMetrics,
-) -> Vec<OverlayShape> {
-    let mut out = Vec::new();
-    if panel.is_empty() {
-        return out;
-    }
-    // Never below a readable size, even in a small window.
-    let scale = (height as f32 / 1080.0).max(0.6);
-    let size = LEGEND_PX * scale;
-    let line = size * 1.4;
-    let widest = panel
-        .iter()
-        .map(|l| metrics.width(&l.text, size))
-        .fold(0.0, f32::max);
-    let pad = 12.0 * scale;
-    let x1 = width as f32 - 18.0 * scale;
-    let x0 = (x1 - widest - 2.0 * pad).max(0.0);
-    let y0 = 18.0 * scale;
-    rect(
-        &mut out,
-        [x0, y0],
-        [x1, y0 + line * panel.len() as f32 + 2.0 * pad],
-        [1.0, 1.0, 1.0, 0.9],
-    );
-    for (i, entry) in panel.iter().enumerate() {
-        text(
-            &mut out,
-            &entry.text,
-            [x0 + pad, y0 + pad + line * i as f32],
-            size,
-            entry.colour.extend(1.0).to_array(),
         );
     }
     out

@@ -292,6 +292,8 @@ pub struct Scene {
     pub wrist: Option<(Vec3, Vec3)>,
     /// Whether to draw a scale bar (true for length at the camera target).
     pub scale_bar: bool,
+    /// The joint axes as drawn (nominal and calibrated), for picking them with the mouse.
+    pub joint_axes: Vec<super::pick::JointAxis>,
 }
 
 impl Scene {
@@ -334,16 +336,19 @@ impl Scene {
     pub fn only_pose(&self, pose: usize) -> Scene {
         self.keeping(
             |i| i.pose.is_none_or(|p| p == pose),
+            |_| true,
             self.labels.clone(),
             self.legend.clone(),
         )
     }
 
-    /// The scene with only the items `keep` accepts, and these labels and legend; the rest
+    /// The scene with only the items `keep` and joint axes `keep_axis` accept, and these labels
+    /// and legend; the rest
     /// as it is (items are not cloned before they are filtered).
     fn keeping(
         &self,
         keep: impl Fn(&Item) -> bool,
+        keep_axis: impl Fn(&super::pick::JointAxis) -> bool,
         labels: Vec<Label>,
         legend: Vec<LegendEntry>,
     ) -> Scene {
@@ -355,6 +360,12 @@ impl Scene {
             background: self.background,
             wrist: self.wrist,
             scale_bar: self.scale_bar,
+            joint_axes: self
+                .joint_axes
+                .iter()
+                .filter(|a| keep_axis(a))
+                .cloned()
+                .collect(),
         }
     }
 
@@ -384,7 +395,12 @@ impl Scene {
             .filter(|e| layers.contains(&e.layer))
             .cloned()
             .collect();
-        self.keeping(|i| layers.contains(&i.layer), labels, legend)
+        self.keeping(
+            |i| layers.contains(&i.layer),
+            |a| layers.contains(&a.layer),
+            labels,
+            legend,
+        )
     }
 
     /// The bounding box of the framed items on `layers`.

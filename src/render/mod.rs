@@ -1,6 +1,7 @@
 //! The renderer: one long-lived wgpu device owning its pipelines, the unit primitives, the
 //! glyph atlas and the GPU copies of the user's meshes, drawing a figure's [`Scene`] into an
-//! offscreen image or a window (4x MSAA, sRGB). On these machines it runs on Mesa's lavapipe.
+//! offscreen image or a window (4x MSAA, sRGB; a window 1x while its camera moves). On these
+//! machines it runs on Mesa's lavapipe.
 //!
 //! A frame is two passes, each in its own module: [`mesh_pass`] (the 3D items) and
 //! [`overlay_pass`] (the figure's 2D layout, which [`crate::figure::overlay`] designs).
@@ -22,7 +23,7 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::assets::FONT;
-use crate::figure::overlay::{OverlayShape, PanelLine, figure_overlay, panel_overlay};
+use crate::figure::overlay::{OverlayShape, figure_overlay};
 use crate::figure::scene::{Camera, Layer, Primitive, Scene};
 pub use mesh_pass::DrawData;
 use mesh_pass::{GpuMesh, MeshCache, frame_uniform, upload_mesh};
@@ -32,7 +33,7 @@ pub use targets::Image;
 use targets::{COLOUR_FORMAT, Targets, read_back};
 use text::Atlas;
 
-/// lavapipe offers 1 or 4 samples.
+/// Samples per pixel of every figure and of a window's still frame (lavapipe offers 1 or 4).
 pub const SAMPLES: u32 = 4;
 
 /// The environment variable a program sets, before any thread starts and before its first
@@ -93,13 +94,15 @@ pub enum RenderError {
     },
 }
 
-/// Where a frame is drawn: multisampled colour and depth of `width` x `height`, resolved into
-/// `resolve` (an offscreen texture or a window's surface texture) of `format`.
+/// Where a frame is drawn: `width` x `height` of `format`, into `resolve` (an offscreen texture
+/// or a window's surface texture): with `msaa`, drawn at [`SAMPLES`] per pixel there and
+/// resolved into it; without, drawn straight into it at one sample (a moving window's frames).
+/// `depth` has as many samples as the colour drawn into.
 pub struct FrameTarget<'a> {
     pub format: wgpu::TextureFormat,
     pub width: u32,
     pub height: u32,
-    pub msaa: &'a wgpu::TextureView,
+    pub msaa: Option<&'a wgpu::TextureView>,
     pub depth: &'a wgpu::TextureView,
     pub resolve: &'a wgpu::TextureView,
 }
@@ -262,12 +265,11 @@ impl Renderer {
             &data,
             scene,
             camera,
-            &[],
             &FrameTarget {
                 format: COLOUR_FORMAT,
                 width,
                 height,
-                msaa: &targets.msaa_view,
+                msaa: Some(&targets.msaa_view),
                 depth: &targets.depth_view,
                 resolve: &targets.resolved_view,
             },
@@ -288,17 +290,17 @@ impl Renderer {
     }
 
     /// Records one frame of `data` (prepared from `scene`, whose labels, legend and title are
-    /// drawn over it) seen by `camera`, with the text `panel` at the top right, into `target`.
+    /// drawn over it) seen by `camera` into `target`.
     pub fn draw(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         data: &DrawData,
         scene: &Scene,
         camera: &Camera,
-        panel: &[PanelLine],
         target: &FrameTarget,
     ) -> Result<(), RenderError> {
-        let pipelines = self.pipelines.get(&self.device, target.format)?;
+        let samples = if target.msaa.is_some() { SAMPLES } else { 1 };
+        let pipelines = self.pipelines.get(&self.device, target.format, samples)?;
         let (width, height) = (target.width, target.height);
         let radius = scene_radius(scene, camera);
         let view_proj = camera.view_projection(width, height, radius);
@@ -345,9 +347,8 @@ impl Renderer {
                 },
             ],
         });
-        let mut shapes: Vec<OverlayShape> =
+        let shapes: Vec<OverlayShape> =
             figure_overlay(scene, camera, width, height, radius, &self.atlas);
-        shapes.extend(panel_overlay(panel, width, height, &self.atlas));
         let overlay = overlay_pass::vertices(&shapes, &self.atlas);
         let overlay_buffer = (!overlay.is_empty()).then(|| {
             self.device
@@ -363,9 +364,9 @@ impl Renderer {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target.msaa,
+                view: target.msaa.unwrap_or(target.resolve),
                 depth_slice: None,
-                resolve_target: Some(target.resolve),
+                resolve_target: target.msaa.map(|_| target.resolve),
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(wgpu::Color {
                         r: b.x as f64,
@@ -373,7 +374,12 @@ impl Renderer {
                         b: b.z as f64,
                         a: b.w as f64,
                     }),
-                    store: wgpu::StoreOp::Discard,
+                    // The samples are resolved; a frame drawn without them is its own result.
+                    store: if target.msaa.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {

@@ -1,7 +1,8 @@
-//! The two pipelines of every frame, for each colour format drawn into: the lit mesh pass and
-//! the text overlay. Shaders and layouts are made once with the renderer; pipelines on first
-//! use of a format (offscreen images are `Rgba8UnormSrgb`, window surfaces often
-//! `Bgra8UnormSrgb`), then kept.
+//! The two pipelines of every frame, for each colour format and sample count drawn into: the
+//! lit mesh pass and the text overlay. Shaders and layouts are made once with the renderer;
+//! pipelines on first use of a format and sample count (offscreen images are `Rgba8UnormSrgb`
+//! at 4 samples, window surfaces often `Bgra8UnormSrgb`, at 1 sample while the camera moves),
+//! then kept.
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -9,13 +10,13 @@ use std::sync::{Arc, Mutex};
 use super::mesh_pass::{InstanceData, MeshVertex};
 use super::overlay_pass::OverlayVertex;
 use super::targets::DEPTH_FORMAT;
-use super::{RenderError, SAMPLES};
+use super::RenderError;
 
 /// The WGSL of the two pipelines, validated by naga in the tests.
 pub const MESH_SHADER: &str = include_str!("../../shaders/mesh.wgsl");
 pub const OVERLAY_SHADER: &str = include_str!("../../shaders/overlay.wgsl");
 
-/// The pipelines drawing into one colour format.
+/// The pipelines drawing into one colour format at one sample count.
 pub(super) struct Pipelines {
     /// Two-sided, for the user's meshes, whose winding cannot be trusted.
     pub mesh: wgpu::RenderPipeline,
@@ -35,7 +36,7 @@ pub(super) struct PipelineCache {
     pub overlay_bind_layout: wgpu::BindGroupLayout,
     mesh_layout: wgpu::PipelineLayout,
     overlay_layout: wgpu::PipelineLayout,
-    built: Mutex<HashMap<wgpu::TextureFormat, Arc<Pipelines>>>,
+    built: Mutex<HashMap<(wgpu::TextureFormat, u32), Arc<Pipelines>>>,
 }
 
 impl PipelineCache {
@@ -109,18 +110,19 @@ impl PipelineCache {
         }
     }
 
-    /// The pipelines drawing into `format`, built on first use.
+    /// The pipelines drawing into `format` with `samples` per pixel, built on first use.
     pub fn get(
         &self,
         device: &wgpu::Device,
         format: wgpu::TextureFormat,
+        samples: u32,
     ) -> Result<Arc<Pipelines>, RenderError> {
         let mut built = self.built.lock().map_err(|_| RenderError::Poisoned)?;
-        if let Some(p) = built.get(&format) {
+        if let Some(p) = built.get(&(format, samples)) {
             return Ok(p.clone());
         }
         let multisample = wgpu::MultisampleState {
-            count: SAMPLES,
+            count: samples,
             ..Default::default()
         };
         let instance_attributes = wgpu::vertex_attr_array![
@@ -219,7 +221,7 @@ impl PipelineCache {
             primitive,
             overlay,
         });
-        built.insert(format, pipelines.clone());
+        built.insert((format, samples), pipelines.clone());
         Ok(pipelines)
     }
 }

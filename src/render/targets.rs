@@ -64,7 +64,8 @@ impl Targets {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
-        let (msaa_view, depth_view) = multisampled_views(device, COLOUR_FORMAT, width, height);
+        let (msaa_view, depth_view) = frame_views(device, COLOUR_FORMAT, width, height, SAMPLES);
+        let msaa_view = msaa_view.expect("4 samples have a multisampled colour");
         Targets {
             width,
             height,
@@ -92,13 +93,16 @@ pub fn padded_row(width: u32) -> u32 {
     (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
 }
 
-/// The multisampled colour and depth textures of a frame.
-pub fn multisampled_views(
+/// The colour and depth textures of a frame of `samples` per pixel: with several, the
+/// multisampled colour to resolve from; with one there is none (the frame is drawn straight
+/// into its final texture), only the depth.
+pub fn frame_views(
     device: &wgpu::Device,
     format: wgpu::TextureFormat,
     width: u32,
     height: u32,
-) -> (wgpu::TextureView, wgpu::TextureView) {
+    samples: u32,
+) -> (Option<wgpu::TextureView>, wgpu::TextureView) {
     let target = |label, format| {
         device
             .create_texture(&wgpu::TextureDescriptor {
@@ -109,7 +113,7 @@ pub fn multisampled_views(
                     depth_or_array_layers: 1,
                 },
                 mip_level_count: 1,
-                sample_count: SAMPLES,
+                sample_count: samples,
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -117,24 +121,21 @@ pub fn multisampled_views(
             })
             .create_view(&Default::default())
     };
-    (target("msaa colour", format), target("depth", DEPTH_FORMAT))
+    (
+        (samples > 1).then(|| target("msaa colour", format)),
+        target("depth", DEPTH_FORMAT),
+    )
 }
 
-/// Submits `encoder` with a copy of `texture` (RGBA8 or BGRA8) into `readback` (rows
-/// `padded_row(width)` bytes apart) and returns the pixels as RGBA.
-pub fn read_back(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    mut encoder: wgpu::CommandEncoder,
+/// Records a copy of `texture` (RGBA8 or BGRA8) into `readback` (rows `padded_row(width)`
+/// bytes apart), to be read by [`map_readback`] once submitted: what is recorded after it in
+/// the same encoder (the viewer's panels) is not in the copy.
+pub fn copy_to_readback(
+    encoder: &mut wgpu::CommandEncoder,
     texture: &wgpu::Texture,
     readback: &wgpu::Buffer,
-) -> Result<Image, RenderError> {
+) {
     let (width, height) = (texture.width(), texture.height());
-    let padded = padded_row(width);
-    let bgra = matches!(
-        texture.format(),
-        wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
-    );
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -146,7 +147,7 @@ pub fn read_back(
             buffer: readback,
             layout: wgpu::TexelCopyBufferLayout {
                 offset: 0,
-                bytes_per_row: Some(padded),
+                bytes_per_row: Some(padded_row(width)),
                 rows_per_image: Some(height),
             },
         },
@@ -156,7 +157,33 @@ pub fn read_back(
             depth_or_array_layers: 1,
         },
     );
+}
+
+/// Submits `encoder` with a copy of `texture` into `readback` and returns the pixels as RGBA.
+pub fn read_back(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    mut encoder: wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+    readback: &wgpu::Buffer,
+) -> Result<Image, RenderError> {
+    copy_to_readback(&mut encoder, texture, readback);
     queue.submit([encoder.finish()]);
+    map_readback(device, texture, readback)
+}
+
+/// Waits for the submitted copy of `texture` in `readback` and returns its pixels as RGBA.
+pub fn map_readback(
+    device: &wgpu::Device,
+    texture: &wgpu::Texture,
+    readback: &wgpu::Buffer,
+) -> Result<Image, RenderError> {
+    let (width, height) = (texture.width(), texture.height());
+    let padded = padded_row(width);
+    let bgra = matches!(
+        texture.format(),
+        wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+    );
     let slice = readback.slice(..);
     slice.map_async(wgpu::MapMode::Read, |_| {});
     device

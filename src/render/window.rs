@@ -1,16 +1,51 @@
 //! Drawing into a window: a wgpu surface configured for the window's size, with its own
-//! multisampled targets, resolved straight into the surface texture. Frames are the same
-//! [`Renderer::draw`] as offscreen images, so a window shows what `axiscal render` writes.
+//! targets: multisampled ones resolved straight into the surface texture for still frames,
+//! and a single-sampled depth for frames drawn while the camera moves (straight into the
+//! surface, a quarter of the rasteriser's work on lavapipe). Frames are the same
+//! [`Renderer::draw`] as offscreen images, so a still window shows what `axiscal render`
+//! writes. Whatever is drawn over the scene afterwards (the viewer's panels) goes into the
+//! same frame through [`Overlay`].
 
-use super::targets::{multisampled_views, read_back, readback_buffer};
-use super::{DrawData, FrameTarget, Image, RenderError, Renderer};
-use crate::figure::overlay::PanelLine;
+use super::targets::{copy_to_readback, frame_views, map_readback, readback_buffer};
+use super::{DrawData, FrameTarget, Image, RenderError, Renderer, SAMPLES};
 use crate::figure::scene::{Camera, Scene};
 
 fn surface_error(message: &str) -> RenderError {
     RenderError::Surface {
         message: message.to_string(),
     }
+}
+
+/// Drawn over the scene into a window's frame, after it (the viewer's panels).
+pub trait Overlay {
+    /// Records the drawing into `target`, the frame's surface texture (one sample, its
+    /// contents kept), of `size` pixels.
+    fn record(
+        &mut self,
+        renderer: &Renderer,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+    );
+}
+
+/// How a frame is drawn and what of it comes back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FrameKind {
+    /// At [`SAMPLES`] per pixel (the still frame, `render`'s picture) or at one (while the
+    /// camera moves).
+    pub multisampled: bool,
+    /// Read the frame back: the scene alone, or with the overlay too.
+    pub capture: Option<Capture>,
+}
+
+/// What a read-back frame holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Capture {
+    /// The scene as `render` draws it, without the overlay.
+    Scene,
+    /// The frame as the window shows it, overlay included.
+    Window,
 }
 
 /// What became of a frame.
@@ -29,8 +64,22 @@ pub struct WindowSurface {
     view_format: wgpu::TextureFormat,
     /// Whether frames can be copied out of the surface (for screenshots of the window).
     copyable: bool,
+    /// The still frame's multisampled colour and depth.
     msaa: wgpu::TextureView,
     depth: wgpu::TextureView,
+    /// The moving frames' depth, one sample, made on the first such frame of this size.
+    moving_depth: Option<wgpu::TextureView>,
+}
+
+/// The multisampled colour and depth of a still frame.
+fn still_views(
+    renderer: &Renderer,
+    format: wgpu::TextureFormat,
+    width: u32,
+    height: u32,
+) -> (wgpu::TextureView, wgpu::TextureView) {
+    let (msaa, depth) = frame_views(renderer.device(), format, width, height, SAMPLES);
+    (msaa.expect("several samples have a multisampled colour"), depth)
 }
 
 impl WindowSurface {
@@ -84,8 +133,7 @@ impl WindowSurface {
             },
         };
         surface.configure(renderer.device(), &config);
-        let (msaa, depth) =
-            multisampled_views(renderer.device(), view_format, config.width, config.height);
+        let (msaa, depth) = still_views(renderer, view_format, config.width, config.height);
         Ok(WindowSurface {
             surface,
             config,
@@ -93,12 +141,18 @@ impl WindowSurface {
             copyable,
             msaa,
             depth,
+            moving_depth: None,
         })
     }
 
     /// How frames reach the screen, e.g. "Mailbox".
     pub fn present_mode(&self) -> wgpu::PresentMode {
         self.config.present_mode
+    }
+
+    /// The sRGB format frames are drawn in (what an [`Overlay`] draws into).
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.view_format
     }
 
     pub fn size(&self) -> (u32, u32) {
@@ -114,24 +168,26 @@ impl WindowSurface {
         self.config.width = width.min(max);
         self.config.height = height.min(max);
         self.surface.configure(renderer.device(), &self.config);
-        (self.msaa, self.depth) = multisampled_views(
-            renderer.device(),
+        (self.msaa, self.depth) = still_views(
+            renderer,
             self.view_format,
             self.config.width,
             self.config.height,
         );
+        self.moving_depth = None;
     }
 
-    /// Draws and presents one frame. With `capture`, also returns the frame as it was sent to
-    /// the window (where the surface can be read back).
+    /// Draws and presents one frame of `kind`, with `overlay` over it. With a capture, also
+    /// returns the frame as it was sent to the window, with or without the overlay (where the
+    /// surface can be read back).
     pub fn present(
         &mut self,
         renderer: &Renderer,
         data: &DrawData,
         scene: &Scene,
         camera: &Camera,
-        panel: &[PanelLine],
-        capture: bool,
+        overlay: Option<&mut dyn Overlay>,
+        kind: FrameKind,
     ) -> Result<Presented, RenderError> {
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame)
@@ -163,6 +219,14 @@ impl WindowSurface {
             ..Default::default()
         });
         let (width, height) = self.size();
+        let (msaa, depth) = if kind.multisampled {
+            (Some(&self.msaa), &self.depth)
+        } else {
+            let depth = self.moving_depth.get_or_insert_with(|| {
+                frame_views(renderer.device(), self.view_format, width, height, 1).1
+            });
+            (None, &*depth)
+        };
         let mut encoder = renderer
             .device()
             .create_command_encoder(&Default::default());
@@ -171,29 +235,32 @@ impl WindowSurface {
             data,
             scene,
             camera,
-            panel,
             &FrameTarget {
                 format: self.view_format,
                 width,
                 height,
-                msaa: &self.msaa,
-                depth: &self.depth,
+                msaa,
+                depth,
                 resolve: &view,
             },
         )?;
-        let image = if capture && self.copyable {
-            let readback = readback_buffer(renderer.device(), width, height);
-            Some(read_back(
-                renderer.device(),
-                renderer.queue(),
-                encoder,
-                &frame.texture,
-                &readback,
-            )?)
-        } else {
-            renderer.queue().submit([encoder.finish()]);
-            None
+        let readback = (kind.capture.is_some() && self.copyable)
+            .then(|| readback_buffer(renderer.device(), width, height));
+        // The copy is recorded where the capture asks: before the overlay, or after it.
+        let copy = |encoder: &mut wgpu::CommandEncoder, when: Capture| {
+            if let (Some(buffer), true) = (&readback, kind.capture == Some(when)) {
+                copy_to_readback(encoder, &frame.texture, buffer);
+            }
         };
+        copy(&mut encoder, Capture::Scene);
+        if let Some(overlay) = overlay {
+            overlay.record(renderer, &mut encoder, &view, (width, height));
+        }
+        copy(&mut encoder, Capture::Window);
+        renderer.queue().submit([encoder.finish()]);
+        let image = readback
+            .map(|buffer| map_readback(renderer.device(), &frame.texture, &buffer))
+            .transpose()?;
         renderer.queue().present(frame);
         Ok(Presented::Shown(image))
     }

@@ -75,10 +75,16 @@ pub enum Input {
     Scroll {
         lines: f32,
     },
+    /// A left click (pressed and released without dragging) at pixel (x, y) of the view:
+    /// selects the joint whose axis is there.
+    Click {
+        x: f32,
+        y: f32,
+    },
 }
 
 /// What the window has to do after an input.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Effect {
     /// Nothing changed.
     None,
@@ -92,6 +98,10 @@ pub enum Effect {
     Frame(View),
     /// Write the PNG `render` would write for this camera and size.
     Screenshot,
+    /// Write the window's next frame as it shows it, panels included.
+    WindowScreenshot,
+    /// Select the joint whose axis is under this pixel (the window knows the scene).
+    Pick { x: f32, y: f32 },
     Quit,
 }
 
@@ -119,7 +129,9 @@ pub const HELP: &[&str] = &[
     "j and shift+j select a joint",
     "pageup and pagedown turn it 5 deg (shift: 0.5)",
     "home: all joints back to the measured pose",
-    "s or f12 screenshot   h or f1 this help   q or esc quit",
+    "click an axis: select its joint; p show or hide the panels",
+    "s or f12 screenshot (shift+s: the window, panels too)",
+    "h or f1 this help   q or esc quit",
 ];
 
 /// Everything the inputs change.
@@ -140,6 +152,8 @@ pub struct ViewState {
     /// The selected joint, an index into `q_deg`.
     pub joint: usize,
     pub help: bool,
+    /// The side panel (calibration tables, layers, sliders, files) is shown.
+    pub panels: bool,
 }
 
 impl ViewState {
@@ -161,7 +175,19 @@ impl ViewState {
                 self.zoom(ZOOM_STEP.powf(lines));
                 Effect::Redraw
             }
+            Input::Click { x, y } => Effect::Pick { x, y },
             Input::Key { key, shift } => self.key(key, shift),
+        }
+    }
+
+    /// Selects joint `number` (1 at the base) of the model, if it has it.
+    pub fn select(&mut self, number: u32) -> Effect {
+        match (number as usize).checked_sub(1) {
+            Some(index) if index < self.q_deg.len() => {
+                self.joint = index;
+                Effect::Redraw
+            }
+            _ => Effect::None,
         }
     }
 
@@ -275,7 +301,12 @@ impl ViewState {
                 };
                 Effect::Redraw
             }
+            's' if shift => Effect::WindowScreenshot,
             's' => Effect::Screenshot,
+            'p' => {
+                self.panels = !self.panels;
+                Effect::Redraw
+            }
             'h' => self.toggle_help(),
             'q' => Effect::Quit,
             _ => Effect::None,

@@ -1,10 +1,12 @@
 //! `axiscal view`: a window on the same renderer as `axiscal render`. The scene is built from
 //! the report, measurements and model exactly as a figure is, uploaded once, and drawn again
 //! only when something changes. [`controls`] is what the keys and mouse do, without a window;
-//! [`script`] reads scripted input into the same inputs; [`app`] is the window itself.
+//! [`script`] reads scripted input into the same inputs; [`app`] is the window itself, and
+//! `panels` its egui side panel.
 
 mod app;
 pub mod controls;
+mod panels;
 pub mod script;
 
 use std::path::{Path, PathBuf};
@@ -78,6 +80,8 @@ pub struct ViewOptions {
     pub screenshot: Option<PathBuf>,
     /// Scripted input, played one step a frame; the viewer exits after the last.
     pub script: Option<Vec<Step>>,
+    /// Start with the side panel shown (P toggles it).
+    pub panels: bool,
     pub screenshot_dir: PathBuf,
     /// Replace existing files named by `screenshot` or the script.
     pub force: bool,

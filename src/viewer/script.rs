@@ -7,7 +7,9 @@
 //! drag left 120 -40    # the mouse moved 120 px right, 40 px up with the left button held
 //! scroll 2             # two wheel lines towards the screen (zoom in)
 //! wait 3               # three frames with no input
-//! screenshot out.png   # the window's frame as it is now, to a PNG
+//! click 640 360        # a left click at that pixel: selects the joint whose axis is there
+//! screenshot out.png   # the window's frame as it is now (the scene alone), to a PNG
+//! screenshot all.png panels   # the same with the panels over it
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -21,8 +23,11 @@ use super::controls::{Button, Input, Key};
 pub enum Step {
     Input(Input),
     Wait(u32),
-    /// Relative paths are relative to the script's folder.
+    /// The still frame (waiting for the camera to settle), the scene alone, as `render`
+    /// draws it. Relative paths are relative to the script's folder.
     Screenshot(PathBuf),
+    /// The same with the panels drawn over it, as the window shows it.
+    ScreenshotWithPanels(PathBuf),
 }
 
 fn number<T: std::str::FromStr>(
@@ -108,6 +113,10 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Step>, InputError> {
             "scroll" => Step::Input(Input::Scroll {
                 lines: number(path, line, words.next(), "the wheel lines")?,
             }),
+            "click" => Step::Input(Input::Click {
+                x: number(path, line, words.next(), "the click's X in pixels")?,
+                y: number(path, line, words.next(), "the click's Y in pixels")?,
+            }),
             "wait" => Step::Wait(number(path, line, words.next(), "the frames to wait")?),
             "screenshot" => {
                 let file = words.next().ok_or_else(|| {
@@ -118,13 +127,24 @@ pub fn parse(text: &str, path: &Path) -> Result<Vec<Step>, InputError> {
                     )
                     .at_line(line)
                 })?;
-                Step::Screenshot(folder.join(file))
+                match words.next() {
+                    None => Step::Screenshot(folder.join(file)),
+                    Some("panels") => Step::ScreenshotWithPanels(folder.join(file)),
+                    Some(other) => {
+                        return Err(InputError::new(
+                            path,
+                            format!("'{other}' after the file: only 'panels' may follow it"),
+                            "write `screenshot FILE.png` or `screenshot FILE.png panels`",
+                        )
+                        .at_line(line));
+                    }
+                }
             }
             other => {
                 return Err(InputError::new(
                     path,
                     format!("'{other}' is not a script command"),
-                    "use key, drag, scroll, wait or screenshot",
+                    "use key, drag, scroll, click, wait or screenshot",
                 )
                 .at_line(line));
             }

@@ -6,7 +6,9 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow};
 use winit::keyboard::{Key as WinitKey, NamedKey};
 use winit::window::WindowId;
 
-use super::App;
+use std::time::Instant;
+
+use super::{App, CLICK_SLOP_PX};
 use crate::viewer::controls::{Button, Input, Key};
 
 fn key_of(key: &WinitKey) -> Option<Key> {
@@ -39,6 +41,9 @@ impl ApplicationHandler for App {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        if self.to_panels(&event) {
+            return;
+        }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
@@ -75,6 +80,21 @@ impl ApplicationHandler for App {
                     ElementState::Pressed => button.or(self.held),
                     ElementState::Released => None,
                 };
+                match (state, button) {
+                    (ElementState::Pressed, Some(Button::Left)) => self.pressed_travel = Some(0.0),
+                    (ElementState::Released, Some(Button::Left)) => {
+                        // Pressed and released without dragging: a click, which picks.
+                        if let (Some(travel), Some((x, y))) =
+                            (self.pressed_travel.take(), self.cursor)
+                            && travel < CLICK_SLOP_PX
+                            && self.options.script.is_none()
+                        {
+                            let (x, y) = (x as f32, y as f32);
+                            self.handle(Input::Click { x, y }, event_loop);
+                        }
+                    }
+                    _ => {}
+                }
             }
             WindowEvent::CursorMoved { position, .. } => {
                 let now = (position.x, position.y);
@@ -82,6 +102,9 @@ impl ApplicationHandler for App {
                     && self.options.script.is_none()
                 {
                     let (dx, dy) = ((now.0 - last.0) as f32, (now.1 - last.1) as f32);
+                    if let Some(travel) = &mut self.pressed_travel {
+                        *travel += f64::from(dx.abs() + dy.abs());
+                    }
                     self.handle(Input::Drag { button, dx, dy }, event_loop);
                 }
                 self.cursor = Some(now);
@@ -100,10 +123,67 @@ impl ApplicationHandler for App {
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         self.poll_files();
+        let still_due = self.still_frame_due();
+        if still_due.is_some_and(|due| Instant::now() >= due) {
+            // The camera has settled: the still frame, at 4x MSAA.
+            self.request_redraw();
+        }
         event_loop.set_control_flow(if self.automated() {
             ControlFlow::Poll
         } else {
-            ControlFlow::WaitUntil(self.next_poll)
+            ControlFlow::WaitUntil(still_due.map_or(self.next_poll, |due| due.min(self.next_poll)))
         });
+    }
+}
+
+impl App {
+    /// Gives a window event to the panels first (not in scripted runs, which drive the viewer
+    /// alone); true when they took it (the pointer is over a panel, a slider is held). The
+    /// keys stay the viewer's: the panels are worked with the mouse, and a checkbox clicked
+    /// last must not swallow the next key. A mouse move redraws only where it can change a
+    /// panel (over one, or just off one), so that moving the mouse over the figure draws
+    /// nothing.
+    fn to_panels(&mut self, event: &WindowEvent) -> bool {
+        if self.options.script.is_some()
+            || !self.panels_active()
+            || matches!(
+                event,
+                WindowEvent::RedrawRequested | WindowEvent::KeyboardInput { .. }
+            )
+        {
+            return false;
+        }
+        let Some(gpu) = &mut self.gpu else {
+            return false;
+        };
+        let (consumed, repaint) = gpu.panels.on_event(&gpu.window, event);
+        let matters = match event {
+            WindowEvent::CursorMoved { position, .. } => {
+                consumed
+                    || gpu.panels.covers(&gpu.window, (position.x, position.y))
+                    || self
+                        .cursor
+                        .is_some_and(|c| gpu.panels.covers(&gpu.window, c))
+            }
+            _ => true,
+        };
+        if repaint && matters {
+            gpu.window.request_redraw();
+        }
+        if !consumed {
+            return false;
+        }
+        // The panel has the pointer: keep track of it, but neither orbit nor click.
+        match event {
+            WindowEvent::CursorMoved { position, .. } => {
+                self.cursor = Some((position.x, position.y));
+            }
+            WindowEvent::MouseInput { .. } => {
+                self.held = None;
+                self.pressed_travel = None;
+            }
+            _ => {}
+        }
+        true
     }
 }

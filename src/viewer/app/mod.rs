@@ -1,36 +1,47 @@
 //! The window's event loop: the scene, its upload, the camera and the inputs, redrawn only
-//! when something changes (an input, a resize, or one of the files on disk). [`events`]
-//! turns winit's events into the viewer's inputs.
+//! when something changes (an input, a resize, or one of the files on disk). While the camera
+//! moves, frames are drawn at one sample per pixel; once it has been still for [`SETTLE`],
+//! one more frame is drawn at four, which is `render`'s picture. [`events`] turns winit's
+//! events into the viewer's inputs, after the panels have had their say.
 
 mod events;
 
 use std::collections::{HashSet, VecDeque};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 use glam::Vec3;
 use winit::event_loop::{ActiveEventLoop, OwnedDisplayHandle};
 use winit::keyboard::ModifiersState;
 use winit::window::Window;
 
-use super::controls::{Button, Effect, HELP, Input, ViewState};
+use super::controls::{Button, Effect, Input, ViewState};
+use super::panels::{FileState, PanelView, Panels};
 use super::script::Step;
 use super::{Shown, ViewOptions, ViewerError};
 use crate::figure::framing::{View, frame_camera};
-use crate::figure::overlay::PanelLine;
+use crate::figure::pick::pick;
 use crate::figure::scene::{Camera, Scene};
 use crate::figure::sources::{Sources, Stamp, stamp};
-use crate::figure::style::{ALERT, TEXT_INK};
 use crate::io::output::{refuse_overwrite, write_atomic};
-use crate::render::window::{Presented, WindowSurface};
+use crate::render::window::{Capture, FrameKind, Overlay, Presented, WindowSurface};
 use crate::render::{DrawData, Image, Renderer};
 
 /// How often the files are looked at for changes.
 const POLL_INTERVAL: Duration = Duration::from_millis(500);
 
-/// The window with its surface and renderer (dropped in this order).
+/// How long the camera must have been still before the frame is drawn with 4x MSAA again.
+/// While it moves, frames are drawn at 1x: on lavapipe a quarter of the samples to rasterise
+/// and no resolve, which is what keeps an orbit smooth.
+pub const SETTLE: Duration = Duration::from_millis(150);
+
+/// A mouse press that moves less than this many pixels before its release is a click.
+const CLICK_SLOP_PX: f64 = 3.0;
+
+/// The window with its panels, surface and renderer (dropped in this order).
 struct Gpu {
+    panels: Panels,
     surface: WindowSurface,
     renderer: Renderer,
     window: Arc<Window>,
@@ -49,17 +60,26 @@ pub(super) struct App {
     printed_warnings: HashSet<String>,
     watched: Vec<(PathBuf, Stamp)>,
     next_poll: Instant,
-    /// A reload that failed: shown until the files are right again.
-    reload_error: Option<String>,
+    /// When the files were loaded, how often since, and a reload that failed (shown until the
+    /// files are right again).
+    files: FileState,
     /// An error that ends the viewer.
     failure: Option<ViewerError>,
     cursor: Option<(f64, f64)>,
     held: Option<Button>,
+    /// How far the mouse has moved since the left button went down, in pixels: a click when
+    /// it is released within [`CLICK_SLOP_PX`].
+    pressed_travel: Option<f64>,
+    /// When the camera last moved, until the still frame after it is drawn.
+    moved_at: Option<Instant>,
+    /// The next frame goes to this file as the window shows it, panels included (shift+S).
+    window_capture: Option<PathBuf>,
     modifiers: ModifiersState,
     steps: VecDeque<Step>,
     waiting: u32,
     frames_drawn: u32,
-    frame_ends: Vec<Instant>,
+    /// When each frame was done, and whether it was drawn at 4x MSAA (still) or 1x (moving).
+    frame_ends: Vec<(Instant, bool)>,
     title: String,
 }
 
@@ -86,6 +106,7 @@ impl App {
             home_deg,
             joint: 0,
             help: false,
+            panels: options.panels,
         };
         let steps = options.script.clone().unwrap_or_default().into();
         let mut app = App {
@@ -107,10 +128,17 @@ impl App {
             draw: None,
             printed_warnings: HashSet::new(),
             next_poll: Instant::now() + POLL_INTERVAL,
-            reload_error: None,
+            files: FileState {
+                loaded_at: SystemTime::now(),
+                reloads: 0,
+                error: None,
+            },
             failure: None,
             cursor: None,
             held: None,
+            pressed_travel: None,
+            moved_at: None,
+            window_capture: None,
             modifiers: ModifiersState::default(),
             steps,
             waiting: 0,
@@ -200,8 +228,56 @@ impl App {
     }
 
     fn handle(&mut self, input: Input, event_loop: &ActiveEventLoop) {
+        let camera = self.state.camera;
         let effect = self.state.apply(input);
         self.follow(effect, event_loop);
+        if self.state.camera != camera {
+            self.moved_at = Some(Instant::now());
+        }
+    }
+
+    /// Whether the camera moved within the last [`SETTLE`]: frames are drawn at 1x MSAA.
+    fn moving(&self) -> bool {
+        self.moved_at.is_some_and(|t| t.elapsed() < SETTLE)
+    }
+
+    /// When the still frame is due, if the camera has moved since the last one.
+    pub(super) fn still_frame_due(&self) -> Option<Instant> {
+        self.moved_at.map(|t| t + SETTLE)
+    }
+
+    /// Whether egui runs: for the side panel, the help, or a failed reload.
+    fn panels_active(&self) -> bool {
+        self.state.panels || self.state.help || self.files.error.is_some()
+    }
+
+    /// Runs the panels (when shown) over the state; what they changed is drawn in this frame.
+    fn run_panels(&mut self) {
+        if !self.panels_active() {
+            return;
+        }
+        let Some(gpu) = &mut self.gpu else {
+            return;
+        };
+        let before = self.state.clone();
+        let again = gpu.panels.run(
+            &gpu.window,
+            &mut PanelView {
+                state: &mut self.state,
+                sources: &self.sources,
+                files: &self.files,
+            },
+        );
+        if again {
+            gpu.window.request_redraw();
+        }
+        if self.state.q_deg != before.q_deg || self.state.exaggerate != before.exaggerate {
+            self.rebuild();
+        } else if self.state.layers != before.layers {
+            self.refilter();
+        } else if self.state != before {
+            self.update_title();
+        }
     }
 
     fn follow(&mut self, effect: Effect, event_loop: &ActiveEventLoop) {
@@ -220,6 +296,22 @@ impl App {
                 }
                 return;
             }
+            Effect::WindowScreenshot => {
+                self.window_capture = Some(self.next_numbered_path());
+            }
+            Effect::Pick { x, y } => {
+                match pick(&self.shown, &self.state.camera, self.state.size, (x, y)) {
+                    Some(joint) => {
+                        println!("picked J{joint} at ({x}, {y})");
+                        self.state.select(joint);
+                        self.update_title();
+                    }
+                    None => {
+                        println!("picked nothing at ({x}, {y})");
+                        return;
+                    }
+                }
+            }
             Effect::Quit => {
                 event_loop.exit();
                 return;
@@ -236,14 +328,19 @@ impl App {
         };
         let (w, h) = gpu.surface.size();
         let image = gpu.renderer.render(&self.shown, &self.state.camera, w, h)?;
-        let dir = &self.options.screenshot_dir;
-        let path = (1..)
-            .map(|n| dir.join(format!("axiscal-view-{n:03}.png")))
-            .find(|p| !p.exists())
-            .expect("some number is free");
+        let path = self.next_numbered_path();
         write_atomic(&path, &image.to_png()?, false)?;
         self.announce(&path, (w, h));
         Ok(())
+    }
+
+    /// The next free `axiscal-view-NNN.png` in the screenshot folder.
+    fn next_numbered_path(&self) -> PathBuf {
+        let dir = &self.options.screenshot_dir;
+        (1..)
+            .map(|n| dir.join(format!("axiscal-view-{n:03}.png")))
+            .find(|p| !p.exists())
+            .expect("some number is free")
     }
 
     fn announce(&self, path: &Path, size: (u32, u32)) {
@@ -260,37 +357,6 @@ impl App {
         println!("the same figure: {}", (self.options.render_command)(&shown));
     }
 
-    /// The panel: the help when asked for, and a failed reload until it is fixed.
-    fn panel(&self) -> Vec<PanelLine> {
-        let mut lines = Vec::new();
-        if self.state.help {
-            lines.extend(HELP.iter().map(|text| PanelLine {
-                text: text.to_string(),
-                colour: TEXT_INK,
-            }));
-            let status = self.state.status();
-            if !status.is_empty() {
-                lines.push(PanelLine {
-                    text: status,
-                    colour: TEXT_INK,
-                });
-            }
-        }
-        if let Some(error) = &self.reload_error {
-            lines.push(PanelLine {
-                text: "reload failed (the last good files are shown):".into(),
-                colour: ALERT,
-            });
-            for text in wrap(error, 80).into_iter().take(6) {
-                lines.push(PanelLine {
-                    text,
-                    colour: ALERT,
-                });
-            }
-        }
-        lines
-    }
-
     /// Looks at the files; reloads everything when one changed.
     fn poll_files(&mut self) {
         let now = Instant::now();
@@ -298,7 +364,7 @@ impl App {
             return;
         }
         self.next_poll = now + POLL_INTERVAL;
-        let mut changed = self.reload_error.is_some();
+        let mut changed = self.files.error.is_some();
         for (path, seen) in &mut self.watched {
             let current = stamp(path);
             if current != *seen {
@@ -311,7 +377,9 @@ impl App {
         }
         match Sources::load(&self.options.paths) {
             Ok(sources) => {
-                let was_failing = self.reload_error.take().is_some();
+                let was_failing = self.files.error.take().is_some();
+                self.files.reloads += 1;
+                self.files.loaded_at = SystemTime::now();
                 let files = sources.watched();
                 self.sources = sources;
                 // Newly named files (a report naming other measurements) are watched too.
@@ -340,9 +408,9 @@ impl App {
             }
             Err(e) => {
                 let text = e.to_string();
-                if self.reload_error.as_ref() != Some(&text) {
+                if self.files.error.as_ref() != Some(&text) {
                     eprintln!("reload failed, showing the last good files: {text}");
-                    self.reload_error = Some(text);
+                    self.files.error = Some(text);
                 } else {
                     return;
                 }
@@ -351,23 +419,31 @@ impl App {
         self.request_redraw();
     }
 
-    /// Plays the script's next step; returns a path when this frame is to be captured.
-    fn play_step(&mut self, event_loop: &ActiveEventLoop) -> Option<PathBuf> {
+    /// Plays the script's next step; returns a path when this frame is to be captured. A
+    /// screenshot waits for the still frame: while the camera moves it stays the next step.
+    fn play_step(&mut self, event_loop: &ActiveEventLoop) -> Option<(PathBuf, Capture)> {
         if self.waiting > 0 {
             self.waiting -= 1;
             return None;
         }
-        match self.steps.pop_front()? {
+        let step = self.steps.pop_front()?;
+        let capture = match step {
             Step::Input(input) => {
                 self.handle(input, event_loop);
-                None
+                return None;
             }
             Step::Wait(frames) => {
                 self.waiting = frames;
-                None
+                return None;
             }
-            Step::Screenshot(path) => Some(path),
+            Step::Screenshot(ref path) => (path.clone(), Capture::Scene),
+            Step::ScreenshotWithPanels(ref path) => (path.clone(), Capture::Window),
+        };
+        if self.moving() {
+            self.steps.push_front(step);
+            return None;
         }
+        Some(capture)
     }
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop) -> Result<(), ViewerError> {
@@ -377,30 +453,50 @@ impl App {
         }
         let last_frame = self.options.frames == Some(self.frames_drawn + 1);
         if last_frame {
-            capture = self.options.screenshot.clone();
+            capture = self.options.screenshot.clone().map(|p| (p, Capture::Scene));
         }
-        let panel = self.panel();
+        let numbered = capture.is_none() && self.window_capture.is_some();
+        if numbered {
+            capture = self.window_capture.take().map(|p| (p, Capture::Window));
+        }
+        // The panels first: what they change (a slider, a checkbox) is in this very frame.
+        self.run_panels();
+        let multisampled = !self.moving();
+        let overlay_on = self.panels_active();
         let Some(gpu) = &mut self.gpu else {
             return Ok(());
         };
         let Some(draw) = &self.draw else {
             return Ok(());
         };
-        if let Some(path) = &capture {
-            refuse_overwrite([path.as_path()], self.options.force)?;
+        if let Some((path, _)) = &capture {
+            refuse_overwrite([path.as_path()], self.options.force && !numbered)?;
         }
+        let overlay: Option<&mut dyn Overlay> = if overlay_on {
+            Some(&mut gpu.panels)
+        } else {
+            None
+        };
         let presented = gpu.surface.present(
             &gpu.renderer,
             draw,
             &self.shown,
             &self.state.camera,
-            &panel,
-            capture.is_some(),
+            overlay,
+            FrameKind {
+                multisampled,
+                capture: capture.as_ref().map(|(_, kind)| *kind),
+            },
         )?;
         let Presented::Shown(image) = presented else {
-            // Nothing reached the window: a script's screenshot waits for the next frame.
-            if let (Some(path), false) = (capture, last_frame) {
-                self.steps.push_front(Step::Screenshot(path));
+            // Nothing reached the window: a screenshot waits for the next frame.
+            match capture {
+                Some((path, _)) if numbered => self.window_capture = Some(path),
+                Some((path, kind)) if !last_frame => self.steps.push_front(match kind {
+                    Capture::Scene => Step::Screenshot(path),
+                    Capture::Window => Step::ScreenshotWithPanels(path),
+                }),
+                _ => {}
             }
             if self.automated() {
                 self.request_redraw();
@@ -408,8 +504,11 @@ impl App {
             return Ok(());
         };
         self.frames_drawn += 1;
-        self.frame_ends.push(Instant::now());
-        if let Some(path) = capture {
+        self.frame_ends.push((Instant::now(), multisampled));
+        if multisampled {
+            self.moved_at = None;
+        }
+        if let Some((path, _)) = capture {
             let size = gpu.surface.size();
             let image: Image = match image {
                 Some(image) => image,
@@ -421,7 +520,7 @@ impl App {
                         .render(&self.shown, &self.state.camera, size.0, size.1)?
                 }
             };
-            write_atomic(&path, &image.to_png()?, self.options.force)?;
+            write_atomic(&path, &image.to_png()?, self.options.force && !numbered)?;
             self.announce(&path, size);
         }
         let script_done =
@@ -444,6 +543,7 @@ impl App {
         if let Some(error) = self.failure {
             return Err(error);
         }
+        let moving = self.frame_ends.iter().filter(|(_, still)| !still).count();
         if !self.automated() {
             // Frames come on demand here: their count shows what drew, a rate would not.
             println!("drew {} frames", self.frames_drawn);
@@ -452,20 +552,25 @@ impl App {
             let mut gaps: Vec<f64> = self
                 .frame_ends
                 .windows(2)
-                .map(|w| (w[1] - w[0]).as_secs_f64() * 1e3)
+                .map(|w| (w[1].0 - w[0].0).as_secs_f64() * 1e3)
                 .collect();
             let total: f64 = gaps.iter().sum();
             gaps.sort_by(f64::total_cmp);
             let (w, h) = self.state.size;
+            let median = gaps[gaps.len() / 2];
             println!(
-                "drew {} frames at {w} x {h}: {:.1} frames per second after the first (median frame {:.1} ms, \
-                 slowest {:.1} ms)",
+                "drew {} frames at {w} x {h}: {:.1} frames per second after the first (median frame {median:.1} ms, \
+                 {:.1} frames per second; slowest {:.1} ms)",
                 self.frames_drawn,
                 gaps.len() as f64 / total * 1e3,
-                gaps[gaps.len() / 2],
+                1e3 / median,
                 gaps[gaps.len() - 1],
             );
         }
+        println!(
+            "{moving} frames at 1x MSAA while the camera moved, {} still at 4x",
+            self.frame_ends.len() - moving
+        );
         Ok(())
     }
 
@@ -496,6 +601,7 @@ impl App {
         let renderer = Renderer::for_surface(&instance, &surface)?;
         let size = window.inner_size();
         let surface = WindowSurface::new(&renderer, surface, size.width, size.height)?;
+        let panels = Panels::new(&window, &renderer, surface.format());
         self.state.size = surface.size();
         println!(
             "{} x {} window on {}, {:?} presentation; press H for the keys",
@@ -505,6 +611,7 @@ impl App {
             surface.present_mode()
         );
         self.gpu = Some(Gpu {
+            panels,
             surface,
             renderer,
             window,
@@ -513,23 +620,4 @@ impl App {
         self.request_redraw();
         Ok(())
     }
-}
-
-/// `text` broken into lines of at most about `width` characters, at spaces.
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines = Vec::new();
-    for paragraph in text.lines() {
-        let mut line = String::new();
-        for word in paragraph.split_whitespace() {
-            if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
-                lines.push(std::mem::take(&mut line));
-            }
-            if !line.is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
-        }
-        lines.push(line);
-    }
-    lines
 }

@@ -1,0 +1,532 @@
+//! The viewer's panels, in egui: the calibration's numbers (the DH table nominal against
+//! calibrated with sigmas, each joint's residuals and rejected poses, the selected joint's
+//! axis), the layers, the exaggeration and every joint's angle as controls, and the files'
+//! reload state. egui 0.38 is the release on wgpu 30 and winit 0.30, so the panels are drawn
+//! by egui-wgpu on the renderer's own device, into the window's frame after the scene
+//! ([`Overlay`]); captures of the scene leave them out. [`show`] is the panels' content;
+//! [`Panels`] runs egui and paints it.
+
+use std::time::SystemTime;
+
+use egui::{Color32, RichText, Ui};
+use winit::window::Window;
+
+use super::controls::{HELP, ViewState};
+use crate::Choice;
+use crate::calibration::report::{DhReport, Report};
+use crate::figure::EXAGGERATION;
+use crate::figure::scene::Layer;
+use crate::figure::sources::Sources;
+use crate::figure::style::ALERT;
+use crate::render::Renderer;
+use crate::render::window::Overlay;
+
+/// How wide the side panel starts, in points.
+const PANEL_WIDTH: f32 = 360.0;
+
+/// What the files on disk are doing, for the panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileState {
+    /// When the files on screen were loaded.
+    pub loaded_at: SystemTime,
+    /// How often they were reloaded since the viewer started.
+    pub reloads: u32,
+    /// A reload that failed: the last good files stay on screen until it is fixed.
+    pub error: Option<String>,
+}
+
+/// Everything the panels show and change.
+pub struct PanelView<'a> {
+    pub state: &'a mut ViewState,
+    pub sources: &'a Sources,
+    pub files: &'a FileState,
+}
+
+/// A linear RGB style colour as egui's (sRGB) colour.
+fn colour(linear: glam::Vec3) -> Color32 {
+    egui::Rgba::from_rgb(linear.x, linear.y, linear.z).into()
+}
+
+/// The time of day (UTC) of `time`, hh:mm:ss.
+fn clock(time: SystemTime) -> String {
+    let seconds = time
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+        % 86_400;
+    format!(
+        "{:02}:{:02}:{:02} UTC",
+        seconds / 3600,
+        seconds / 60 % 60,
+        seconds % 60
+    )
+}
+
+/// `value` with `decimals`, "-" where there is none.
+fn number(value: Option<f64>, decimals: usize) -> String {
+    value.map_or_else(|| "-".to_string(), |v| format!("{v:.decimals$}"))
+}
+
+/// `value` +- `sigma`, as the report gives them.
+fn with_sigma(value: Option<f64>, sigma: Option<f64>, decimals: usize) -> String {
+    match (value, sigma) {
+        (Some(v), Some(s)) => format!("{v:.decimals$} ±{s:.decimals$}"),
+        (v, _) => number(v, decimals),
+    }
+}
+
+/// The panels' content: the side panel when shown, the help window when asked for, and a
+/// failed reload even with the panels hidden.
+pub fn show(ui: &mut Ui, view: &mut PanelView) {
+    let ctx = ui.ctx().clone();
+    if view.state.help {
+        egui::Window::new("Keys")
+            .collapsible(false)
+            .resizable(false)
+            .default_pos([16.0, 16.0])
+            .show(&ctx, |ui| {
+                for line in HELP {
+                    ui.label(*line);
+                }
+            });
+    }
+    if !view.state.panels {
+        if let Some(error) = &view.files.error {
+            egui::Window::new("Reload failed")
+                .collapsible(false)
+                .anchor(egui::Align2::RIGHT_TOP, [-16.0, 16.0])
+                .show(&ctx, |ui| reload_error(ui, error));
+        }
+        return;
+    }
+    egui::Panel::right("axiscal panels")
+        .resizable(true)
+        .default_size(PANEL_WIDTH)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| side_panel(ui, view));
+        });
+}
+
+fn reload_error(ui: &mut Ui, error: &str) {
+    ui.colored_label(
+        colour(ALERT),
+        "reload failed (the last good files are shown):",
+    );
+    ui.colored_label(colour(ALERT), error);
+}
+
+fn side_panel(ui: &mut Ui, view: &mut PanelView) {
+    let sources = view.sources;
+    let report = sources.report.as_ref();
+    ui.heading(match (&sources.report_path, report) {
+        (Some(path), Some(report)) => format!(
+            "{} ({})",
+            path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned()
+            ),
+            report.method
+        ),
+        _ => format!("{} (no report)", sources.model.urdf.name),
+    });
+    egui::CollapsingHeader::new("Files")
+        .default_open(true)
+        .show(ui, |ui| files(ui, sources, view.files));
+    egui::CollapsingHeader::new("View")
+        .default_open(true)
+        .show(ui, |ui| layers_and_exaggeration(ui, view.state));
+    egui::CollapsingHeader::new("Joints")
+        .default_open(true)
+        .show(ui, |ui| joints(ui, view.state, sources));
+    if let Some(report) = report {
+        let joint = view.state.joint as u32 + 1;
+        egui::CollapsingHeader::new(format!("Selected joint J{joint}"))
+            .default_open(true)
+            .show(ui, |ui| selected_joint(ui, report, joint));
+        egui::CollapsingHeader::new("DH table: nominal and calibrated (±1 sigma)")
+            .default_open(true)
+            .show(ui, |ui| dh_table(ui, report, joint));
+        egui::CollapsingHeader::new("Residuals per joint")
+            .default_open(true)
+            .show(ui, |ui| residuals(ui, report, view.state));
+    }
+}
+
+fn files(ui: &mut Ui, sources: &Sources, files: &FileState) {
+    let mut row = |what: &str, path: Option<&std::path::Path>| {
+        ui.label(format!(
+            "{what}: {}",
+            path.map_or_else(|| "-".to_string(), |p| p.display().to_string())
+        ));
+    };
+    row("report", sources.report_path.as_deref());
+    row("measurements", sources.measurements_path.as_deref());
+    row("validation", sources.validation_path.as_deref());
+    if sources.model.source.is_file() {
+        row("model", Some(&sources.model.source));
+    } else {
+        ui.label(format!("model: {} (bundled)", sources.model.urdf.name));
+    }
+    ui.label(format!(
+        "loaded at {}{}; watched twice a second",
+        clock(files.loaded_at),
+        match files.reloads {
+            0 => String::new(),
+            1 => ", reloaded once".to_string(),
+            n => format!(", reloaded {n} times"),
+        }
+    ));
+    if let Some(error) = &files.error {
+        reload_error(ui, error);
+    }
+}
+
+fn layers_and_exaggeration(ui: &mut Ui, state: &mut ViewState) {
+    egui::Grid::new("layers").num_columns(2).show(ui, |ui| {
+        for (i, layer) in Layer::ALL.into_iter().enumerate() {
+            let mut shown = state.layers.contains(&layer);
+            if ui
+                .checkbox(&mut shown, layer.name())
+                .on_hover_text(layer.description())
+                .changed()
+            {
+                if shown {
+                    state.layers.push(layer);
+                } else {
+                    state.layers.retain(|l| *l != layer);
+                }
+            }
+            if i % 2 == 1 {
+                ui.end_row();
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("deviations x");
+        ui.add(
+            egui::Slider::new(
+                &mut state.exaggerate,
+                *EXAGGERATION.start()..=*EXAGGERATION.end(),
+            )
+            .logarithmic(true),
+        );
+    });
+    ui.label(match state.pose {
+        Some(p) => format!("markers of pose {p} only (. and , step)"),
+        None => "markers of all poses (. and , step through them)".to_string(),
+    });
+}
+
+fn joints(ui: &mut Ui, state: &mut ViewState, sources: &Sources) {
+    let names = sources.model.chain.joints();
+    egui::Grid::new("joints").num_columns(2).show(ui, |ui| {
+        for (i, q) in state.q_deg.iter_mut().enumerate() {
+            let name = names.get(i).map_or("", |j| j.name.as_str());
+            if ui
+                .selectable_label(state.joint == i, format!("J{}", i + 1))
+                .on_hover_text(name)
+                .clicked()
+            {
+                state.joint = i;
+            }
+            ui.add(egui::Slider::new(q, -180.0..=180.0).suffix(" deg"));
+            ui.end_row();
+        }
+    });
+    if ui
+        .add_enabled(
+            state.q_deg != state.home_deg,
+            egui::Button::new("back to the measured pose"),
+        )
+        .clicked()
+    {
+        state.q_deg = state.home_deg.clone();
+    }
+}
+
+fn selected_joint(ui: &mut Ui, report: &Report, joint: u32) {
+    if let Some(failed) = report.failed_joints.iter().find(|f| f.joint == joint) {
+        ui.colored_label(
+            colour(ALERT),
+            format!("not calibrated: {}", failed.reason),
+        );
+        ui.label(failed.hint.as_str());
+        rejected(ui, &failed.rejected_poses);
+        return;
+    }
+    let Some(axis) = report.axes.iter().find(|a| a.joint == joint) else {
+        ui.label("not measured");
+        return;
+    };
+    let [dx, dy, dz] = axis.direction;
+    let [px, py, pz] = axis.point;
+    ui.label(format!(
+        "direction ({dx:.5}, {dy:.5}, {dz:.5}){}",
+        axis.direction_std_deg
+            .map_or_else(String::new, |s| format!(" ±{s:.4} deg"))
+    ));
+    ui.label(format!(
+        "point ({px:.2}, {py:.2}, {pz:.2}) mm{}",
+        axis.point_std_mm
+            .map_or_else(String::new, |s| format!(" ±{s:.3} mm"))
+    ));
+    ui.label(format!(
+        "noise sigma {} mm{}; {} outliers",
+        number(axis.sigma_mm, 3),
+        if axis.sigma_estimated == Some(true) {
+            " (estimated)"
+        } else {
+            ""
+        },
+        axis.outliers.len()
+    ));
+    egui::Grid::new("poses").striped(true).show(ui, |ui| {
+        for title in ["pose", "angle deg", "polar error", "RMS mm", "markers"] {
+            ui.strong(title);
+        }
+        ui.end_row();
+        for pose in &axis.poses {
+            ui.label(pose.pose.to_string());
+            ui.label(format!("{:.3}", pose.angle_deg));
+            ui.label(number(pose.polar_error, 5));
+            ui.label(format!("{:.3}", pose.rms_residual_mm));
+            ui.label(pose.markers.to_string());
+            ui.end_row();
+        }
+    });
+    rejected(ui, &axis.rejected_poses);
+}
+
+fn rejected(ui: &mut Ui, poses: &[crate::calibration::report::RejectedReport]) {
+    if poses.is_empty() {
+        ui.label("no pose rejected");
+    }
+    for pose in poses {
+        ui.colored_label(
+            colour(ALERT),
+            format!("pose {} rejected: {}", pose.pose, pose.reason),
+        );
+    }
+}
+
+fn dh_table(ui: &mut Ui, report: &Report, selected: u32) {
+    let nominal = report.nominal.as_ref().map_or(&[][..], |n| &n.dh[..]);
+    egui::Grid::new("dh").striped(true).show(ui, |ui| {
+        for title in ["", "a mm", "b mm", "alpha deg", "theta deg"] {
+            ui.strong(title);
+        }
+        ui.end_row();
+        let row = |ui: &mut Ui, label: RichText, dh: &DhReport, sigmas: bool| {
+            ui.label(label);
+            let s = |sigma: Option<f64>| sigma.filter(|_| sigmas);
+            ui.label(with_sigma(dh.a_mm, s(dh.a_std_mm), 2));
+            ui.label(with_sigma(dh.b_mm, s(dh.b_std_mm), 2));
+            ui.label(with_sigma(dh.alpha_deg, s(dh.alpha_std_deg), 3));
+            ui.label(with_sigma(dh.theta_deg, s(dh.theta_std_deg), 3));
+            ui.end_row();
+        };
+        for dh in &report.dh {
+            let name = RichText::new(format!("J{}", dh.joint));
+            let name = if dh.joint == selected {
+                name.strong()
+            } else {
+                name
+            };
+            if let Some(n) = nominal.iter().find(|n| n.joint == dh.joint) {
+                row(ui, name.clone().weak(), n, false);
+                row(ui, RichText::new("  calibrated"), dh, true);
+            } else {
+                row(ui, name, dh, true);
+            }
+        }
+    });
+    if nominal.is_empty() {
+        ui.label("no nominal table: the report was solved without --model");
+    }
+}
+
+fn residuals(ui: &mut Ui, report: &Report, state: &mut ViewState) {
+    egui::Grid::new("residuals").striped(true).show(ui, |ui| {
+        for title in ["joint", "poses", "rejected", "worst RMS mm", "outliers"] {
+            ui.strong(title);
+        }
+        ui.end_row();
+        for axis in &report.axes {
+            let index = axis.joint as usize - 1;
+            if ui
+                .selectable_label(state.joint == index, format!("J{}", axis.joint))
+                .clicked()
+                && index < state.q_deg.len()
+            {
+                state.joint = index;
+            }
+            ui.label(axis.poses.len().to_string());
+            ui.label(axis.rejected_poses.len().to_string());
+            let worst = axis
+                .poses
+                .iter()
+                .map(|p| p.rms_residual_mm)
+                .fold(0.0, f64::max);
+            ui.label(format!("{worst:.3}"));
+            ui.label(axis.outliers.len().to_string());
+            ui.end_row();
+        }
+        for failed in &report.failed_joints {
+            ui.label(format!("J{}", failed.joint));
+            ui.colored_label(colour(ALERT), "failed");
+            ui.label(failed.rejected_poses.len().to_string());
+            ui.end_row();
+        }
+    });
+}
+
+/// One egui pass, tessellated, waiting to be painted into the next frame.
+struct Pass {
+    primitives: Vec<egui::ClippedPrimitive>,
+    textures: egui::TexturesDelta,
+    pixels_per_point: f32,
+}
+
+/// egui's context, its window input, and its painter on the renderer's device.
+pub struct Panels {
+    ctx: egui::Context,
+    input: egui_winit::State,
+    painter: egui_wgpu::Renderer,
+    pass: Option<Pass>,
+}
+
+impl Panels {
+    /// Panels for `window`, painted by `renderer` into frames of `format`.
+    pub fn new(window: &Window, renderer: &Renderer, format: wgpu::TextureFormat) -> Self {
+        let ctx = egui::Context::default();
+        // The bundled DejaVu Sans, the figures' font, for all text (egui's own fonts are a
+        // feature left out).
+        let mut fonts = egui::FontDefinitions::empty();
+        fonts.font_data.insert(
+            "DejaVu Sans".into(),
+            std::sync::Arc::new(egui::FontData::from_static(crate::assets::FONT)),
+        );
+        for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+            fonts
+                .families
+                .insert(family, vec!["DejaVu Sans".to_string()]);
+        }
+        ctx.set_fonts(fonts);
+        ctx.set_theme(egui::Theme::Light);
+        let input = egui_winit::State::new(
+            ctx.clone(),
+            egui::ViewportId::ROOT,
+            window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(renderer.max_side() as usize),
+        );
+        let painter = egui_wgpu::Renderer::new(
+            renderer.device(),
+            format,
+            egui_wgpu::RendererOptions {
+                msaa_samples: 1,
+                depth_stencil_format: None,
+                dithering: false,
+                predictable_texture_filtering: false,
+            },
+        );
+        Panels {
+            ctx,
+            input,
+            painter,
+            pass: None,
+        }
+    }
+
+    /// Passes a window event to egui: whether egui took it (the pointer is over a panel, a
+    /// slider is being dragged), and whether the panels must be drawn again for it.
+    pub fn on_event(&mut self, window: &Window, event: &winit::event::WindowEvent) -> (bool, bool) {
+        let response = self.input.on_window_event(window, event);
+        (response.consumed, response.repaint)
+    }
+
+    /// Whether pixel (`x`, `y`) of the window is over a panel, as last drawn.
+    pub fn covers(&self, window: &Window, (x, y): (f64, f64)) -> bool {
+        let scale = window.scale_factor();
+        self.ctx
+            .layer_id_at(egui::pos2((x / scale) as f32, (y / scale) as f32))
+            .is_some()
+    }
+
+    /// Runs one egui pass over `view`, to be painted into the next frame; returns whether egui
+    /// asks to be run again at once (an animation, a layout settling).
+    pub fn run(&mut self, window: &Window, view: &mut PanelView) -> bool {
+        let input = self.input.take_egui_input(window);
+        let output = self.ctx.run_ui(input, |ui| show(ui, view));
+        self.input
+            .handle_platform_output(window, output.platform_output);
+        let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
+        // Texture changes of a pass never painted (the panels were hidden) still count.
+        let mut textures = self.pass.take().map(|p| p.textures).unwrap_or_default();
+        textures.append(output.textures_delta);
+        self.pass = Some(Pass {
+            primitives,
+            textures,
+            pixels_per_point: output.pixels_per_point,
+        });
+        output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .is_some_and(|v| v.repaint_delay.is_zero())
+    }
+}
+
+impl Overlay for Panels {
+    fn record(
+        &mut self,
+        renderer: &Renderer,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        (width, height): (u32, u32),
+    ) {
+        let Some(pass) = self.pass.take() else {
+            return;
+        };
+        let (device, queue) = (renderer.device(), renderer.queue());
+        for (id, deltas) in &pass.textures.set {
+            for delta in deltas {
+                self.painter.update_texture(device, queue, *id, delta);
+            }
+        }
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [width, height],
+            pixels_per_point: pass.pixels_per_point,
+        };
+        // Only paint callbacks record command buffers of their own; the panels have none.
+        let callbacks =
+            self.painter
+                .update_buffers(device, queue, encoder, &pass.primitives, &screen);
+        if !callbacks.is_empty() {
+            queue.submit(callbacks);
+        }
+        let mut render_pass = encoder
+            .begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("panels"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            })
+            .forget_lifetime();
+        self.painter
+            .render(&mut render_pass, &pass.primitives, &screen);
+        drop(render_pass);
+        for id in &pass.textures.free {
+            self.painter.free_texture(id);
+        }
+    }
+}
