@@ -453,9 +453,9 @@ fn a_scripted_click_picks_a_joint_and_the_panels_stay_out_of_screenshots() {
             .filter(|&(x, y)| a.get_pixel(x, y) != b.get_pixel(x, y))
             .count()
     };
-    assert_eq!(differing(0..300), 0, "the panel is on the right only");
+    assert_eq!(differing(0..150), 0, "the panel is on the right only");
     assert!(
-        differing(500..800) > 20_000,
+        differing(650..800) > 20_000,
         "the panel covers the right of the window"
     );
 }
@@ -695,8 +695,8 @@ fn x11_clicks_pick_axes_and_the_panel_keeps_its_own() {
     let size = (1280, 720);
     let first = dir.path().join("start.png");
     let words = render_arguments(&window_frame(&display, &report, 1, size, &first), &first);
-    // Left of the side panel (360 points wide).
-    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 880.0);
+    // Left of the side panel (about 500 pixels wide with the demo's tables).
+    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 700.0);
     let mut viewer = display
         .axiscal()
         .arg("view")
@@ -752,5 +752,8 @@ fn x11_clicks_pick_axes_and_the_panel_keeps_its_own() {
     assert!(status.success(), "{rest}");
     let picks: Vec<&str> = rest.lines().filter(|l| l.starts_with("picked")).collect();
     assert_eq!(picks.len(), 1, "only the click on the axis picks: {rest}");
-    assert!(picks[0].starts_with(&format!("picked J{joint} at")), "{rest}");
+    assert!(
+        picks[0].starts_with(&format!("picked J{joint} at")),
+        "{rest}"
+    );
 }

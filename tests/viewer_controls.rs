@@ -341,7 +341,9 @@ const CAMERA: Camera = Camera {
 const SIZE: (u32, u32) = (1280, 720);
 
 fn pixel(point: Vec3) -> (f32, f32) {
-    CAMERA.project(point, SIZE.0, SIZE.1, 3.0).expect("in front")
+    CAMERA
+        .project(point, SIZE.0, SIZE.1, 3.0)
+        .expect("in front")
 }
 
 #[test]
@@ -374,7 +376,10 @@ fn a_click_on_an_axis_picks_its_joint_and_empty_space_none() {
     assert_eq!(pick(&scene, &CAMERA, SIZE, (x, y)), None);
     // Hidden layers cannot be picked.
     let hidden = scene.filtered(&[Layer::Calibrated]);
-    assert_eq!(pick(&hidden, &CAMERA, SIZE, pixel(Vec3::new(0.0, 0.0, 0.3))), None);
+    assert_eq!(
+        pick(&hidden, &CAMERA, SIZE, pixel(Vec3::new(0.0, 0.0, 0.3))),
+        None
+    );
 }
 
 #[test]

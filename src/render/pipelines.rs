@@ -7,10 +7,10 @@
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
+use super::RenderError;
 use super::mesh_pass::{InstanceData, MeshVertex};
 use super::overlay_pass::OverlayVertex;
 use super::targets::DEPTH_FORMAT;
-use super::RenderError;
 
 /// The WGSL of the two pipelines, validated by naga in the tests.
 pub const MESH_SHADER: &str = include_str!("../../shaders/mesh.wgsl");

@@ -79,7 +79,10 @@ fn still_views(
     height: u32,
 ) -> (wgpu::TextureView, wgpu::TextureView) {
     let (msaa, depth) = frame_views(renderer.device(), format, width, height, SAMPLES);
-    (msaa.expect("several samples have a multisampled colour"), depth)
+    (
+        msaa.expect("several samples have a multisampled colour"),
+        depth,
+    )
 }
 
 impl WindowSurface {

@@ -101,7 +101,10 @@ pub enum Effect {
     /// Write the window's next frame as it shows it, panels included.
     WindowScreenshot,
     /// Select the joint whose axis is under this pixel (the window knows the scene).
-    Pick { x: f32, y: f32 },
+    Pick {
+        x: f32,
+        y: f32,
+    },
     Quit,
 }
 

@@ -245,10 +245,7 @@ fn joints(ui: &mut Ui, state: &mut ViewState, sources: &Sources) {
 
 fn selected_joint(ui: &mut Ui, report: &Report, joint: u32) {
     if let Some(failed) = report.failed_joints.iter().find(|f| f.joint == joint) {
-        ui.colored_label(
-            colour(ALERT),
-            format!("not calibrated: {}", failed.reason),
-        );
+        ui.colored_label(colour(ALERT), format!("not calibrated: {}", failed.reason));
         ui.label(failed.hint.as_str());
         rejected(ui, &failed.rejected_poses);
         return;
