@@ -671,8 +671,10 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
     let screenshot = image::open(dir.path().join("axiscal-view-001.png")).expect("a PNG");
     assert_eq!((screenshot.width(), screenshot.height()), (800, 450));
     assert_eq!(argument(&words, "--width"), "800");
-    // The first frame or two, then one for each of Right, Right, n, the drag and the resize;
-    // moving the mouse without a button, s and q draw nothing.
+    // The first frame or two, then one for each of Right, Right, n, the drag and the resize,
+    // and a still frame at 4x MSAA 150 ms after a move (Right, Right and the drag: each may
+    // be overtaken by the next key 150 ms later); moving the mouse without a button over the
+    // figure, s and q draw nothing.
     let frames: u32 = rest
         .lines()
         .find_map(|l| {
@@ -682,7 +684,7 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
                 .ok()
         })
         .unwrap_or_else(|| panic!("no frame count in {rest}"));
-    assert!((6..=7).contains(&frames), "drew {frames} frames");
+    assert!((7..=12).contains(&frames), "drew {frames} frames");
 }
 
 /// A real mouse click (xdotool) on an axis selects its joint, shown in the title bar; a click

@@ -141,8 +141,8 @@ impl App {
     /// alone); true when they took it (the pointer is over a panel, a slider is held). The
     /// keys stay the viewer's: the panels are worked with the mouse, and a checkbox clicked
     /// last must not swallow the next key. A mouse move redraws only where it can change a
-    /// panel (over one, or just off one), so that moving the mouse over the figure draws
-    /// nothing.
+    /// panel (over one, or just off one), and a press or the wheel only over one, so that
+    /// working the figure with the mouse draws no frame for the panels.
     fn to_panels(&mut self, event: &WindowEvent) -> bool {
         if self.options.script.is_some()
             || !self.panels_active()
@@ -157,13 +157,14 @@ impl App {
             return false;
         };
         let (consumed, repaint) = gpu.panels.on_event(&gpu.window, event);
+        let over = |at: Option<(f64, f64)>| at.is_some_and(|c| gpu.panels.covers(&gpu.window, c));
         let matters = match event {
             WindowEvent::CursorMoved { position, .. } => {
-                consumed
-                    || gpu.panels.covers(&gpu.window, (position.x, position.y))
-                    || self
-                        .cursor
-                        .is_some_and(|c| gpu.panels.covers(&gpu.window, c))
+                consumed || over(Some((position.x, position.y))) || over(self.cursor)
+            }
+            // A press or the wheel over the figure is the figure's alone.
+            WindowEvent::MouseInput { .. } | WindowEvent::MouseWheel { .. } => {
+                consumed || over(self.cursor)
             }
             _ => true,
         };
