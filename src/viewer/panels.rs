@@ -348,13 +348,12 @@ fn residuals(ui: &mut Ui, report: &Report, state: &mut ViewState) {
         }
         ui.end_row();
         for axis in &report.axes {
-            let index = axis.joint as usize - 1;
+            let index = (axis.joint as usize).checked_sub(1);
             if ui
-                .selectable_label(state.joint == index, format!("J{}", axis.joint))
+                .selectable_label(index == Some(state.joint), format!("J{}", axis.joint))
                 .clicked()
-                && index < state.q_deg.len()
             {
-                state.joint = index;
+                state.select(axis.joint);
             }
             ui.label(axis.poses.len().to_string());
             ui.label(axis.rejected_poses.len().to_string());
