@@ -698,8 +698,8 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
 /// A real mouse click (xdotool) on an axis selects its joint, shown in the title bar; a click
 /// on the side panel is the panel's, and picks nothing.
 #[test]
-#[ignore = "fails: with the panels shown a real click on the figure does not pick (egui appears to \
-            take presses outside its panel); scripted clicks pick"]
+#[ignore = "fails, not yet diagnosed: its click on the axis picks nothing, while the same xdotool \
+            clicks (panel, then an axis) on the demo's figure by hand pick"]
 fn x11_clicks_pick_axes_and_the_panel_keeps_its_own() {
     let display = Display::x11();
     let dir = tempfile::tempdir().expect("temp dir");
