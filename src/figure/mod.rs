@@ -5,8 +5,8 @@
 //!
 //! One builder per layer: [`robot`] (visuals), [`axes`] (nominal and calibrated), [`markers`],
 //! [`frame`] (grid and cube), [`errors`] (a validation's misses), [`ghost`] (the calibrated
-//! robot, translucent); [`framing`] places the
-//! camera, [`overlay`] lays out the text.
+//! robot, translucent); [`framing`] places the camera, [`overlay`] lays out the text, [`pick`]
+//! finds the joint axis under a pixel.
 
 pub mod axes;
 pub mod demo;
@@ -17,6 +17,7 @@ pub mod ghost;
 pub mod markers;
 pub mod meshes;
 pub mod overlay;
+pub mod pick;
 pub mod robot;
 pub mod scene;
 pub mod sources;

@@ -314,6 +314,8 @@ pub struct Scene {
     pub wrist: Option<(Vec3, Vec3)>,
     /// Whether to draw a scale bar (true for length at the camera target).
     pub scale_bar: bool,
+    /// The joint axes as drawn (nominal and calibrated), for picking them with the mouse.
+    pub joint_axes: Vec<super::pick::JointAxis>,
 }
 
 impl Scene {
@@ -356,16 +358,19 @@ impl Scene {
     pub fn only_pose(&self, pose: usize) -> Scene {
         self.keeping(
             |i| i.pose.is_none_or(|p| p == pose),
+            |_| true,
             self.labels.clone(),
             self.legend.clone(),
         )
     }
 
-    /// The scene with only the items `keep` accepts, and these labels and legend; the rest
+    /// The scene with only the items `keep` and joint axes `keep_axis` accept, and these labels
+    /// and legend; the rest
     /// as it is (items are not cloned before they are filtered).
     fn keeping(
         &self,
         keep: impl Fn(&Item) -> bool,
+        keep_axis: impl Fn(&super::pick::JointAxis) -> bool,
         labels: Vec<Label>,
         legend: Vec<LegendEntry>,
     ) -> Scene {
@@ -378,6 +383,12 @@ impl Scene {
             background: self.background,
             wrist: self.wrist,
             scale_bar: self.scale_bar,
+            joint_axes: self
+                .joint_axes
+                .iter()
+                .filter(|a| keep_axis(a))
+                .cloned()
+                .collect(),
         }
     }
 
@@ -407,7 +418,12 @@ impl Scene {
             .filter(|e| layers.contains(&e.layer))
             .cloned()
             .collect();
-        let mut scene = self.keeping(|i| layers.contains(&i.layer), labels, legend);
+        let mut scene = self.keeping(
+            |i| layers.contains(&i.layer),
+            |a| layers.contains(&a.layer),
+            labels,
+            legend,
+        );
         scene.keep_clear.retain(|k| layers.contains(&k.layer));
         scene
     }
