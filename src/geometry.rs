@@ -4,6 +4,8 @@
 
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
+use crate::limits::MAX_ITERATIONS;
+
 /// An infinite line: a joint axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Line {
@@ -79,9 +81,14 @@ pub fn rotation_about(e: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 
 /// The proper rotation nearest `h` = sum of `to_j from_j^T` (Kabsch, Horn): its polar factor
 /// from the SVD, with the sign of the smallest singular direction corrected to det +1.
-/// `None` when the SVD fails or `h` has rank below 2 (the rotation is then not determined).
+/// `None` when `h` is not finite, the SVD does not converge in [`MAX_ITERATIONS`] sweeps (nalgebra's
+/// own loop has no bound, and never ends on a NaN) or `h` has rank below 2 (the rotation is
+/// then not determined).
 pub fn proper_rotation(h: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    let svd = h.svd(true, true);
+    if !h.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let svd = h.try_svd(true, true, f64::EPSILON, MAX_ITERATIONS)?;
     let (u, v_t) = svd.u.zip(svd.v_t)?;
     if svd.singular_values.iter().filter(|s| **s > 0.0).count() < 2 {
         return None;

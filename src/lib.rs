@@ -11,7 +11,8 @@
 //! - [`render`]: wgpu drawing a scene into pixels;
 //! - [`viewer`]: a window on the renderer.
 //!
-//! [`geometry`] is the line and rotation maths every stage shares. The numeric core (`io`,
+//! [`geometry`] is the line and rotation maths every stage shares; [`limits`] holds every
+//! documented bound on what an input may ask for. The numeric core (`io`,
 //! `solver`, `robot`, `calibration`, `experiment`) builds without the `render`, `viewer` and
 //! `plots` features, and knows nothing of rendering or of the command line.
 
@@ -22,6 +23,7 @@ pub mod experiment;
 pub mod figure;
 pub mod geometry;
 pub mod io;
+pub mod limits;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod robot;

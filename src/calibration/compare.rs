@@ -16,6 +16,7 @@ use serde::Serialize;
 
 use super::report::{AxisReport, DhReport, Report};
 use crate::geometry::{angle_between, proper_rotation, wrap_deg};
+use crate::solver::along;
 
 /// How two reports are compared.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -198,15 +199,6 @@ impl Axis {
     fn precision_centre(&self) -> Vector3<f64> {
         self.point + self.direction * best_offset(&self.covariance)
     }
-}
-
-/// The covariance of tilt and shift at a point `t` further along the axis: the shift there is
-/// the shift here plus t times the tilt.
-fn along(covariance: &Matrix4<f64>, t: f64) -> Matrix4<f64> {
-    let mut m = Matrix4::identity();
-    m[(2, 0)] = t;
-    m[(3, 1)] = t;
-    m * covariance * m.transpose()
 }
 
 /// The offset along the axis that minimises the trace of the shift covariance.

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM};
 use crate::geometry::wrap_deg;
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
 use crate::solver::{
@@ -355,7 +356,13 @@ impl NominalReport {
         let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
         Some(nalgebra::Isometry3::from_parts(
             nalgebra::Translation3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
-            nalgebra::UnitQuaternion::from_matrix(&h.fixed_view::<3, 3>(0, 0).into_owned()),
+            // Bounded: `from_matrix` iterates for ever on a matrix it cannot polish (a NaN).
+            nalgebra::UnitQuaternion::from_matrix_eps(
+                &h.fixed_view::<3, 3>(0, 0).into_owned(),
+                f64::EPSILON,
+                crate::limits::MAX_ITERATIONS,
+                nalgebra::UnitQuaternion::identity(),
+            ),
         ))
     }
 }
@@ -382,13 +389,73 @@ pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputErr
             "check the path",
         )
     })?;
-    serde_json::from_str(&text).map_err(|e| {
+    let report: Report = serde_json::from_str(&text).map_err(|e| {
         let located = InputError::new(path, format!("not an axiscal report: {e}"), HINT);
         match e.line() {
             0 => located,
             line => located.at_line(line as u64),
         }
-    })
+    })?;
+    report
+        .check_geometry()
+        .map_err(|problem| InputError::new(path, problem, HINT))?;
+    Ok(report)
+}
+
+impl Report {
+    /// What a figure or a validation builds on, in range (JSON holds no NaN, but any size): the
+    /// axes' points and the home markers within [`MAX_COORDINATE_MM`], unit directions, angles
+    /// within [`MAX_ANGLE_DEG`], and a rigid `base_to_measurement`. A transform of 1e300 used
+    /// to hang the renderer.
+    fn check_geometry(&self) -> Result<(), String> {
+        let in_range = |v: &[f64]| v.iter().all(|c| c.abs() <= MAX_COORDINATE_MM);
+        let angles = |v: &[f64]| v.iter().all(|a| a.abs() <= MAX_ANGLE_DEG);
+        for axis in &self.axes {
+            let norm = nalgebra::Vector3::from(axis.direction).norm();
+            if !in_range(&axis.point) || (norm - 1.0).abs() > 1e-6 {
+                return Err(format!(
+                    "joint {}'s axis is not a unit direction through a point within +-{MAX_COORDINATE_MM:e} mm",
+                    axis.joint
+                ));
+            }
+        }
+        if let Some(home) = &self.home_markers {
+            if !angles(&home.home_deg) {
+                return Err(format!(
+                    "home_markers.home_deg holds an angle beyond +-{MAX_ANGLE_DEG} deg"
+                ));
+            }
+            if let Some(marker) = home.markers.iter().find(|m| !in_range(&m.position)) {
+                return Err(format!(
+                    "home marker {} is beyond +-{MAX_COORDINATE_MM:e} mm",
+                    marker.marker
+                ));
+            }
+        }
+        let Some(nominal) = &self.nominal else {
+            return Ok(());
+        };
+        if !angles(&nominal.home_deg) {
+            return Err(format!(
+                "nominal.home_deg holds an angle beyond +-{MAX_ANGLE_DEG} deg"
+            ));
+        }
+        if let Some(m) = nominal.measurement_from_base {
+            let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
+            let rotation = h.fixed_view::<3, 3>(0, 0);
+            let orthonormal = (rotation.transpose() * rotation - nalgebra::Matrix3::identity())
+                .amax()
+                < 1e-6
+                && rotation.determinant() > 0.0;
+            let translation = [h[(0, 3)], h[(1, 3)], h[(2, 3)]];
+            if !orthonormal || !in_range(&translation) || m[3] != [0.0, 0.0, 0.0, 1.0] {
+                return Err(format!(
+                    "base_to_measurement is not a rigid transform (a rotation, a translation within +-{MAX_COORDINATE_MM:e} mm, last row 0 0 0 1)"
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A 4 x 4 matrix as rows, the report's row-major layout.

@@ -3,6 +3,7 @@
 
 use axiscal::Choice;
 use axiscal::experiment::paper;
+use axiscal::limits;
 use axiscal::experiment::simulate::Protocol;
 use axiscal::robot::{PackageFinder, XacroInputs};
 use clap::Args;
@@ -67,18 +68,66 @@ pub fn gain_error(text: &str) -> Result<f64, String> {
     }
 }
 
-/// A non-zero step.
-pub fn non_zero(text: &str) -> Result<f64, String> {
+/// A finite number within `range` (one of [`axiscal::limits`]), in `unit`.
+fn within(text: &str, range: std::ops::RangeInclusive<f64>, unit: &str) -> Result<f64, String> {
     match number(text)? {
+        v if range.contains(&v) => Ok(v),
+        _ => Err(format!(
+            "it must be within {} to {} {unit}, not {}",
+            range.start(),
+            range.end(),
+            text.trim()
+        )),
+    }
+}
+
+/// An angle in degrees, within +-[`limits::MAX_ANGLE_DEG`] (beyond ten turns it is not degrees).
+pub fn angle_deg(text: &str) -> Result<f64, String> {
+    within(text, -limits::MAX_ANGLE_DEG..=limits::MAX_ANGLE_DEG, "deg")
+}
+
+/// A non-zero step of a joint, degrees, within +-[`limits::MAX_ANGLE_DEG`].
+pub fn step_deg(text: &str) -> Result<f64, String> {
+    match angle_deg(text)? {
         v if v != 0.0 => Ok(v),
         _ => Err("it must not be 0".to_string()),
     }
 }
 
-/// A count of at least 1.
-pub fn at_least_one(text: &str) -> Result<usize, String> {
+/// A length or displacement in mm within the coordinate range, +-[`limits::MAX_COORDINATE_MM`].
+pub fn length_mm(text: &str) -> Result<f64, String> {
+    within(
+        text,
+        -limits::MAX_COORDINATE_MM..=limits::MAX_COORDINATE_MM,
+        "mm",
+    )
+}
+
+/// A spread of a length that may be 0 (a simulated error), mm, up to
+/// [`limits::MAX_NOISE_MM`].
+pub fn noise_mm(text: &str) -> Result<f64, String> {
+    within(text, 0.0..=limits::MAX_NOISE_MM, "mm")
+}
+
+/// A camera's noise, mm: above 0 and up to [`limits::MAX_NOISE_MM`].
+pub fn sigma_mm(text: &str) -> Result<f64, String> {
+    match noise_mm(text)? {
+        v if v > 0.0 => Ok(v),
+        v => Err(format!("it must be above 0, not {v}")),
+    }
+}
+
+/// A spread of an angle that may be 0 (a simulated error), degrees, up to
+/// [`limits::MAX_ANGLE_DEG`].
+pub fn spread_deg(text: &str) -> Result<f64, String> {
+    within(text, 0.0..=limits::MAX_ANGLE_DEG, "deg")
+}
+
+/// A count from 1 to `MAX`, one of the [`axiscal::limits`].
+pub fn count<const MAX: usize>(text: &str) -> Result<usize, String> {
     match text.trim().parse::<usize>() {
         Ok(0) => Err("it must be at least 1".to_string()),
+        Ok(n) if n > MAX => Err(format!("it must be at most {MAX}, not {n}")),
         Ok(n) => Ok(n),
         Err(_) => Err(format!("'{text}' is not a whole number")),
     }
@@ -108,10 +157,32 @@ pub fn exaggeration(text: &str) -> Result<f64, String> {
     }
 }
 
-/// Three comma-separated numbers.
-pub fn triple(text: &str) -> Result<[f64; 3], String> {
-    let values: Vec<f64> = text.split(',').map(number).collect::<Result<_, _>>()?;
+/// Three comma-separated numbers, each checked by `one`.
+fn triple_of(text: &str, one: fn(&str) -> Result<f64, String>) -> Result<[f64; 3], String> {
+    let values: Vec<f64> = text.split(',').map(one).collect::<Result<_, _>>()?;
     <[f64; 3]>::try_from(values).map_err(|v| format!("it takes three numbers, not {}", v.len()))
+}
+
+/// A point X,Y,Z in mm, each within the coordinate range.
+pub fn point_mm(text: &str) -> Result<[f64; 3], String> {
+    triple_of(text, length_mm)
+}
+
+/// Three angles in degrees (roll, pitch, yaw).
+pub fn angles_deg(text: &str) -> Result<[f64; 3], String> {
+    triple_of(text, angle_deg)
+}
+
+/// Three camera noises SX,SY,SZ in mm, each above 0 and up to [`limits::MAX_NOISE_MM`].
+pub fn sigmas_mm(text: &str) -> Result<[f64; 3], String> {
+    triple_of(text, |one| match number(one)? {
+        v if v > 0.0 && v <= limits::MAX_NOISE_MM => Ok(v),
+        _ => Err(format!(
+            "each sigma must be above 0 and at most {} mm, not {}",
+            limits::MAX_NOISE_MM,
+            one.trim()
+        )),
+    })
 }
 
 /// Three comma-separated numbers in single precision (camera positions: the renderer's own
@@ -175,14 +246,14 @@ pub struct ProtocolArgs {
     #[arg(long, value_delimiter = ',', default_values_t = paper::JOINTS)]
     pub joints: Vec<u32>,
     /// Home configuration (deg, joint 1 first).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = finite,
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = angle_deg,
           default_values_t = paper::HOME_DEG)]
     pub home_deg: Vec<f64>,
     /// Steps per joint.
-    #[arg(long, default_value_t = paper::STEPS, value_parser = at_least_one)]
+    #[arg(long, default_value_t = paper::STEPS, value_parser = count::<{ limits::MAX_STEPS }>)]
     pub steps: usize,
     /// Size of each step, degrees.
-    #[arg(long, default_value_t = paper::STEP_DEG, allow_hyphen_values = true, value_parser = non_zero)]
+    #[arg(long, default_value_t = paper::STEP_DEG, allow_hyphen_values = true, value_parser = step_deg)]
     pub step_deg: f64,
 }
 

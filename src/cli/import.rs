@@ -21,7 +21,8 @@ use axiscal::io::recordings::{
 };
 use clap::Args;
 
-use super::args::positive;
+use super::args::{angle_deg, count, positive, step_deg};
+use axiscal::limits;
 
 /// How a take becomes measurements: shared by `import` and `solve`.
 #[derive(Args)]
@@ -246,12 +247,8 @@ fn protocol(text: &str) -> Result<TakeProtocol, String> {
         }
     }
     let mut protocol = TakeProtocol::default();
-    let number = |key: &str, value: &str| {
-        value
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("{key}: '{value}' is not a number"))
+    let angle = |key: &str, value: &str, parse: fn(&str) -> Result<f64, String>| {
+        parse(value).map_err(|e| format!("{key}: {e}"))
     };
     for (key, values) in keys {
         let single = || match values.as_slice() {
@@ -262,26 +259,30 @@ fn protocol(text: &str) -> Result<TakeProtocol, String> {
             "joints" => {
                 let joints = values
                     .iter()
-                    .map(|v| v.parse::<u32>().ok().filter(|&j| j >= 1))
+                    .map(|v| {
+                        v.parse::<u32>()
+                            .ok()
+                            .filter(|&j| j >= 1 && j as usize <= limits::MAX_JOINTS)
+                    })
                     .collect::<Option<Vec<u32>>>()
-                    .ok_or_else(|| format!("joints: {values:?} are not joint numbers 1, 2, ..."))?;
+                    .ok_or_else(|| {
+                        format!(
+                            "joints: {values:?} are not joint numbers 1 to {}",
+                            limits::MAX_JOINTS
+                        )
+                    })?;
                 protocol.joints = Some(joints);
             }
             "steps" => {
-                let steps = single()?;
                 protocol.steps = Some(
-                    steps
-                        .parse()
-                        .ok()
-                        .filter(|&n: &usize| n >= 1)
-                        .ok_or_else(|| format!("steps: '{steps}' is not a count of 1 or more"))?,
+                    count::<{ limits::MAX_STEPS }>(single()?).map_err(|e| format!("steps: {e}"))?,
                 );
             }
-            "step-deg" => protocol.step_deg = Some(number("step-deg", single()?)?),
+            "step-deg" => protocol.step_deg = Some(angle("step-deg", single()?, step_deg)?),
             "home-deg" => {
                 protocol.home_deg = values
                     .iter()
-                    .map(|v| number("home-deg", v))
+                    .map(|v| angle("home-deg", v, angle_deg))
                     .collect::<Result<_, _>>()?;
             }
             _ => {

@@ -8,22 +8,13 @@ use axiscal::io::noise::read_noise_covariance;
 use axiscal::solver::NoiseModel;
 use clap::Args;
 
-use super::args::{positive, triple};
-
-/// Three comma-separated numbers above zero.
-fn positive_triple(text: &str) -> Result<[f64; 3], String> {
-    let values = triple(text)?;
-    match values.iter().find(|v| **v <= 0.0) {
-        Some(v) => Err(format!("each sigma must be above 0, not {v}")),
-        None => Ok(values),
-    }
-}
+use super::args::{point_mm, sigma_mm, sigmas_mm};
 
 #[derive(Args)]
 pub struct NoiseModelArgs {
     /// Noise per sample along the measurement frame's x, y and z, mm (a diagonal covariance),
     /// instead of --sigma.
-    #[arg(long, value_name = "SX,SY,SZ", value_parser = positive_triple,
+    #[arg(long, value_name = "SX,SY,SZ", value_parser = sigmas_mm,
           conflicts_with_all = ["sigma", "noise_cov", "camera_at"])]
     sigma_xyz: Option<[f64; 3]>,
     /// A full per-sample covariance in the measurement frame, mm^2, instead of --sigma: JSON
@@ -32,14 +23,14 @@ pub struct NoiseModelArgs {
     noise_cov: Option<PathBuf>,
     /// A camera at X,Y,Z (mm, measurement frame) instead of --sigma: each observation has
     /// --sigma-depth along its line of sight from there and --sigma-lateral across it.
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = triple,
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = point_mm,
           requires_all = ["sigma_lateral", "sigma_depth"], conflicts_with = "sigma")]
     camera_at: Option<[f64; 3]>,
     /// The camera's noise per sample across the line of sight, mm.
-    #[arg(long, value_name = "MM", value_parser = positive, requires = "camera_at")]
+    #[arg(long, value_name = "MM", value_parser = sigma_mm, requires = "camera_at")]
     sigma_lateral: Option<f64>,
     /// The camera's noise per sample along the line of sight, mm.
-    #[arg(long, value_name = "MM", value_parser = positive, requires = "camera_at")]
+    #[arg(long, value_name = "MM", value_parser = sigma_mm, requires = "camera_at")]
     sigma_depth: Option<f64>,
 }
 

@@ -12,7 +12,8 @@ use axiscal::robot::load_model_or_bundled;
 use axiscal::solver::NoiseModel;
 use clap::Args;
 
-use super::args::{ProtocolArgs, XacroArgs, at_least_one, positive};
+use super::args::{ProtocolArgs, XacroArgs, count, sigma_mm};
+use axiscal::limits;
 use super::noise::NoiseModelArgs;
 
 #[derive(Args)]
@@ -32,12 +33,12 @@ pub struct PlanArgs {
     #[command(flatten)]
     protocol: ProtocolArgs,
     /// Camera noise per coordinate per sample, mm.
-    #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = positive)]
+    #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = sigma_mm)]
     sigma: f64,
     #[command(flatten)]
     noise_model: NoiseModelArgs,
     /// Samples averaged per marker per pose.
-    #[arg(long, default_value_t = 1, value_parser = at_least_one)]
+    #[arg(long, default_value_t = 1, value_parser = count::<{ limits::MAX_SAMPLES }>)]
     samples: usize,
     /// Also write the bounds as JSON.
     #[arg(short, long, value_name = "PLAN.json")]

@@ -12,7 +12,9 @@ use axiscal::render::Renderer;
 use axiscal::render::difference::{difference, read_rgb};
 use clap::Args;
 
-use super::args::{XacroArgs, choice, exaggeration, field_of_view, finite, triple_f32};
+use super::args::{
+    XacroArgs, angle_deg, choice, exaggeration, field_of_view, finite, triple_f32,
+};
 use super::print_warning;
 
 /// What a figure shows and from where: shared by `render` and `view`.
@@ -66,7 +68,7 @@ pub struct SceneArgs {
     /// default the report's home.
     /// Measured axes move with the joints; markers stay where they were measured.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
-          value_parser = finite)]
+          value_parser = angle_deg)]
     pub q_deg: Option<Vec<f64>>,
 }
 

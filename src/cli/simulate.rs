@@ -7,23 +7,66 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{
-    Disturbances, MountedRobot, Noise, model_truth, perturb, simulate_camera, table_truth, to_csv,
+    Disturbances, MountedRobot, Noise, Protocol, model_truth, perturb, simulate_camera, table_truth, to_csv,
     truth,
 };
 use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
 use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
-use axiscal::io::recordings::{c3d_bytes, trc_text};
+use axiscal::io::recordings::{Limits, c3d_bytes, trc_text};
+use axiscal::limits;
 use axiscal::robot::{Chain, XacroInputs, aid810, load_model, load_model_or_bundled};
 use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use super::args::{
-    ProtocolArgs, XacroArgs, at_least_one, finite, gain_error, non_negative, positive, probability,
-    triple,
+    ProtocolArgs, XacroArgs, angles_deg, count, gain_error, length_mm, noise_mm, point_mm, positive,
+    probability, spread_deg,
 };
 use super::noise::NoiseModelArgs;
+
+/// Refuses a file of more than [`limits::MAX_SIMULATED_ROWS`] rows before simulating any.
+fn check_rows(what: &str, rows: u64) -> Result<()> {
+    if rows > limits::MAX_SIMULATED_ROWS {
+        anyhow::bail!(
+            "the {what} file would have {rows} rows, more than the limit of {}: use fewer samples, steps, configurations or repeats",
+            limits::MAX_SIMULATED_ROWS
+        );
+    }
+    Ok(())
+}
+
+/// Refuses a take that `import` would refuse as too long (more frames, or points in all
+/// frames, than its reader's [`Limits`]), before recording any of it: the frames of the
+/// still holds and of the moves between them, as the take's schedule counts them.
+fn check_take_size(args: &SimulateArgs, protocol: &Protocol, markers: u64) -> Result<()> {
+    let still = (args.still_s * args.rate_hz).round().max(1.0);
+    let moving = (protocol.step_deg.abs() / args.speed_deg_s * args.rate_hz).ceil();
+    let joints = protocol.joints.len() as f64;
+    let steps = protocol.steps as f64;
+    // Home, then per joint each step's move and hold, the move back home and its hold.
+    let frames = still * (1.0 + joints * (steps + 1.0)) + joints * 2.0 * steps * moving;
+    let limits = Limits::default();
+    if frames > limits.max_frames as f64 || frames * markers as f64 > limits.max_total_points as f64
+    {
+        anyhow::bail!(
+            "the take would have {frames:.0} frames of {markers} markers, more than a take may have ({} frames, {} points in all): use a shorter --still-s, a lower --rate-hz or a faster --speed-deg-s",
+            limits.max_frames,
+            limits.max_total_points
+        );
+    }
+    Ok(())
+}
+
+/// Decimals per coordinate, 0 to [`limits::MAX_DECIMALS`].
+fn decimals(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if n <= limits::MAX_DECIMALS => Ok(n),
+        Ok(n) => Err(format!("it must be 0 to {}, not {n}", limits::MAX_DECIMALS)),
+        Err(_) => Err(format!("'{text}' is not a whole number")),
+    }
+}
 
 fn correlation(text: &str) -> Result<f64, String> {
     let value = probability(text)?;
@@ -110,10 +153,10 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1)]
     dh_seed: u64,
     /// Standard deviation of the random errors of a and b, mm.
-    #[arg(long, default_value_t = 1.0, value_parser = non_negative)]
+    #[arg(long, default_value_t = 1.0, value_parser = noise_mm)]
     dh_error_mm: f64,
     /// Standard deviation of the random errors of alpha, degrees.
-    #[arg(long, default_value_t = 0.5, value_parser = non_negative)]
+    #[arg(long, default_value_t = 0.5, value_parser = spread_deg)]
     dh_error_deg: f64,
     /// Marker set: a bundled name (t-bracket, flat-plate, cube) or a marker-set file.
     #[arg(long, default_value = paper::BRACKET)]
@@ -123,23 +166,23 @@ pub struct SimulateArgs {
     /// Position of the robot base in the measurement frame, mm (default: the paper-like set-up
     /// of the README).
     #[arg(long, value_name = "X,Y,Z", requires = "base_rpy_deg", allow_hyphen_values = true,
-          value_parser = triple)]
+          value_parser = point_mm)]
     base_xyz: Option<[f64; 3]>,
     /// Orientation of the robot base in the measurement frame: roll, pitch, yaw in degrees.
     #[arg(long, value_name = "R,P,Y", requires = "base_xyz", allow_hyphen_values = true,
-          value_parser = triple)]
+          value_parser = angles_deg)]
     base_rpy_deg: Option<[f64; 3]>,
     /// Random seed: the same seed gives the same file.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Camera noise per coordinate (mm); the paper's camera: 0.3.
-    #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = non_negative)]
+    #[arg(long, default_value_t = paper::SIGMA_MM, value_parser = noise_mm)]
     sigma: f64,
     /// A camera whose noise is not isotropic, in place of --sigma (not for --take).
     #[command(flatten)]
     noise_model: NoiseModelArgs,
     /// Samples per marker per pose; the paper averaged 50.
-    #[arg(long, default_value_t = paper::SAMPLES, value_parser = at_least_one)]
+    #[arg(long, default_value_t = paper::SAMPLES, value_parser = count::<{ limits::MAX_SAMPLES }>)]
     samples: usize,
     /// Probability that a sample is not seen (written with empty coordinates).
     #[arg(long, default_value_t = 0.0, value_parser = probability)]
@@ -148,7 +191,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 0.0, value_parser = probability)]
     outliers: f64,
     /// How far an outlier is displaced, mm.
-    #[arg(long, default_value_t = 20.0, value_parser = finite)]
+    #[arg(long, default_value_t = 20.0, value_parser = length_mm)]
     outlier_mm: f64,
     /// Every turned joint turns this fraction more than commanded (0.003: 0.3%), an encoder's
     /// scale error; the file keeps the commanded angles.
@@ -157,16 +200,16 @@ pub struct SimulateArgs {
     /// Also write this many random configurations (the --joints within the model's limits,
     /// the others at home) as a validation file for `validate`: same robot, base, bracket and
     /// noise.
-    #[arg(long, value_name = "N", conflicts_with = "take", value_parser = at_least_one)]
+    #[arg(long, value_name = "N", conflicts_with = "take", value_parser = count::<{ limits::MAX_POSES }>)]
     validation: Option<usize>,
     /// Where the validation file goes (default: NAME_validation.csv beside -o).
     #[arg(long, value_name = "FILE.csv", requires = "validation")]
     validation_output: Option<PathBuf>,
     /// Measure each validation configuration this many times (ISO 9283 repeatability).
-    #[arg(long, default_value_t = 1, value_parser = at_least_one, requires = "validation")]
+    #[arg(long, default_value_t = 1, value_parser = count::<{ limits::MAX_POSES }>, requires = "validation")]
     validation_repeats: usize,
     /// Decimals written per coordinate.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, value_parser = decimals)]
     decimals: usize,
     /// Overwrite existing output files.
     #[arg(long)]
@@ -259,6 +302,25 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         anyhow::bail!("joint {j} does not exist: the robot has joints 1 to {available}");
     }
     let camera = args.noise_model.model()?;
+    let markers_count = markers.markers.len() as u64;
+    let poses = protocol.joints.len() as u64 * (protocol.steps as u64 + 1);
+    if args.take {
+        check_take_size(&args, &protocol, markers_count)?;
+    } else {
+        let samples = args.samples as u64 * markers_count;
+        check_rows("measurement", poses.saturating_mul(samples))?;
+        if let Some(count) = args.validation {
+            let configurations = count as u64 * args.validation_repeats as u64;
+            if configurations > limits::MAX_POSES as u64 {
+                anyhow::bail!(
+                    "--validation {count} x --validation-repeats {} is {configurations} poses, more than a validation file may have ({})",
+                    args.validation_repeats,
+                    limits::MAX_POSES
+                );
+            }
+            check_rows("validation", configurations.saturating_mul(samples))?;
+        }
+    }
     if args.take {
         if camera.is_some() {
             anyhow::bail!(

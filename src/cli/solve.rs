@@ -17,7 +17,7 @@ use axiscal::solver::noise::pooled_sample_covariance;
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
 
-use super::args::{XacroArgs, choice, finite, non_negative, positive};
+use super::args::{XacroArgs, angle_deg, choice, non_negative, sigma_mm};
 use super::import::{self, Input, TakeArgs};
 use super::noise::NoiseModelArgs;
 
@@ -37,7 +37,7 @@ pub struct SolveArgs {
     robust: Option<Robust>,
     /// Camera noise per coordinate per sample (mm) for the uncertainties; estimated from the
     /// residuals when not given (nor a noise model below).
-    #[arg(long, value_name = "MM", value_parser = positive)]
+    #[arg(long, value_name = "MM", value_parser = sigma_mm)]
     sigma: Option<f64>,
     #[command(flatten)]
     noise_model: NoiseModelArgs,
@@ -56,7 +56,7 @@ pub struct SolveArgs {
     /// Home configuration (deg, comma-separated, joint 1 first) at which the axes were measured;
     /// by default each joint's angle_deg in its pose 0, others 0.
     #[arg(long, value_delimiter = ',', value_name = "DEG,...", allow_hyphen_values = true,
-          value_parser = finite)]
+          value_parser = angle_deg)]
     home_deg: Vec<f64>,
     /// Write the JSON report here.
     #[arg(short, long, value_name = "REPORT.json")]

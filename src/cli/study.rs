@@ -26,7 +26,7 @@ pub struct StudyArgs {
     )]
     factors: Vec<Factor>,
     /// Trials per level of each factor.
-    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=axiscal::limits::MAX_TRIALS))]
     trials: u64,
     /// Seed of the first trial.
     #[arg(long, default_value_t = 1)]

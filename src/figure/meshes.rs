@@ -15,6 +15,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::scene::TriangleMesh;
+use crate::io::xml::too_deep;
+use crate::limits::MAX_XML_DEPTH;
 use crate::robot::PackageFinder;
 
 /// Why a mesh of a URDF visual could not be drawn.
@@ -111,6 +113,23 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
     if !path.is_file() {
         return Err(MeshError::Missing {
             path: path.to_path_buf(),
+        });
+    }
+    // mesh-loader's COLLADA reader (and the roxmltree under it) recurses per element: a file
+    // nested 30,000 deep would overflow the stack, which `catch_unwind` cannot catch.
+    let collada = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("dae"));
+    if collada
+        && let Ok(text) = std::fs::read_to_string(path)
+        && let Some(deep) = too_deep(&text, MAX_XML_DEPTH)
+    {
+        return Err(MeshError::Unreadable {
+            path: path.to_path_buf(),
+            message: format!(
+                "line {}: <{}> is nested more than {MAX_XML_DEPTH} elements deep",
+                deep.line, deep.element
+            ),
         });
     }
     // A broken file must give a warning, never take the program down. The parts are merged

@@ -8,7 +8,7 @@ use std::time::SystemTime;
 use super::meshes::MeshLibrary;
 use super::scene::Scene;
 use super::{FigureError, FigureInputs, Warning, bundled_cube};
-use crate::calibration::report::Report;
+use crate::calibration::report::{Report, read_report};
 use crate::calibration::validation::Validation;
 use crate::io::measurements::{Measurements, read_measurements};
 use crate::robot::{RobotModel, XacroInputs, load_model_or_bundled};
@@ -50,17 +50,6 @@ fn read_validation(path: &Path) -> Result<Validation, FigureError> {
     };
     let text = std::fs::read_to_string(path).map_err(|e| not_one(e.to_string()))?;
     serde_json::from_str(&text).map_err(|e| not_one(e.to_string()))
-}
-
-fn read_report(path: &Path) -> Result<Report, FigureError> {
-    let text = std::fs::read_to_string(path).map_err(|e| FigureError::ReportUnreadable {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    serde_json::from_str(&text).map_err(|e| FigureError::NotAReport {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
 }
 
 impl Sources {

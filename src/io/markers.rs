@@ -11,6 +11,7 @@ use serde::Deserialize;
 
 use crate::assets::MARKER_SETS;
 use crate::io::InputError;
+use crate::limits::{MAX_COORDINATE_MM, MAX_MARKERS};
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -49,12 +50,29 @@ pub fn parse_marker_set(text: &str, path: &Path) -> Result<MarkerSet, InputError
         )
         .at_line(e.line() as u64)
     })?;
+    if file.markers.len() > MAX_MARKERS {
+        return Err(InputError::new(
+            path,
+            format!(
+                "{} markers, more than the limit of {MAX_MARKERS}",
+                file.markers.len()
+            ),
+            "a bracket has a few markers: check the file",
+        ));
+    }
     let mut seen = std::collections::HashSet::new();
     for m in &file.markers {
-        if !m.position_mm.iter().all(|v| v.is_finite()) {
+        if !m
+            .position_mm
+            .iter()
+            .all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE_MM)
+        {
             return Err(InputError::new(
                 path,
-                format!("marker '{}' has a non-finite position", m.name),
+                format!(
+                    "marker '{}' has a position that is not finite or beyond +-{MAX_COORDINATE_MM:e} mm",
+                    m.name
+                ),
                 "give every marker three finite coordinates in mm",
             ));
         }

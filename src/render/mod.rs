@@ -22,6 +22,7 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::assets::FONT;
+use crate::limits::MAX_IMAGE_PIXELS;
 use crate::figure::overlay::{OverlayShape, PanelLine, figure_overlay, panel_overlay};
 use crate::figure::scene::{Camera, Layer, Primitive, Scene};
 pub use mesh_pass::DrawData;
@@ -68,6 +69,21 @@ pub enum RenderError {
     NoDevice { message: String },
     #[error("the image size must be 1 to {max} pixels a side, not {width} x {height}")]
     ImageSize { width: u32, height: u32, max: u32 },
+    #[error(
+        "an image of {width} x {height} is more than the limit of {max_pixels} pixels ({max_mib} MiB of GPU memory for it): render a smaller one"
+    )]
+    ImageMemory {
+        width: u32,
+        height: u32,
+        max_pixels: u64,
+        max_mib: u64,
+    },
+    #[error("the GPU could not allocate a {width} x {height} image: {message}")]
+    Allocation {
+        width: u32,
+        height: u32,
+        message: String,
+    },
     #[error("an earlier frame failed midway on this renderer")]
     Poisoned,
     #[error("{message}")]
@@ -226,6 +242,45 @@ impl Renderer {
         self.device.limits().max_texture_dimension_2d
     }
 
+    /// An image fits: 1 to [`Renderer::max_side`] pixels a side, at most
+    /// [`MAX_IMAGE_PIXELS`] pixels, and its readback within the device's largest buffer.
+    pub fn check_image_size(&self, width: u32, height: u32) -> Result<(), RenderError> {
+        let max = self.max_side();
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::ImageSize { width, height, max });
+        }
+        let readback = u64::from(targets::padded_row(width)) * u64::from(height);
+        let max_pixels = MAX_IMAGE_PIXELS.min(self.device.limits().max_buffer_size / 4);
+        if u64::from(width) * u64::from(height) > max_pixels || readback > self.device.limits().max_buffer_size {
+            return Err(RenderError::ImageMemory {
+                width,
+                height,
+                max_pixels,
+                max_mib: max_pixels * targets::BYTES_PER_PIXEL >> 20,
+            });
+        }
+        Ok(())
+    }
+
+    /// The offscreen targets of a `width` x `height` frame, or the GPU's refusal as an error:
+    /// wgpu reports an allocation that fails (out of memory, or beyond a limit) to an error
+    /// scope, and without one to a handler that panics.
+    fn allocate_targets(&self, width: u32, height: u32) -> Result<Targets, RenderError> {
+        let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let targets = Targets::new(&self.device, width, height);
+        let invalid = pollster::block_on(validation.pop());
+        let out_of_memory = pollster::block_on(memory.pop());
+        match out_of_memory.or(invalid) {
+            None => Ok(targets),
+            Some(error) => Err(RenderError::Allocation {
+                width,
+                height,
+                message: error.to_string(),
+            }),
+        }
+    }
+
     /// How many user meshes have been uploaded to the GPU since the renderer was made (a mesh
     /// shared by rebuilt scenes counts once).
     pub fn mesh_uploads(&self) -> usize {
@@ -243,17 +298,16 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<Image, RenderError> {
-        let max = self.max_side();
-        if width == 0 || height == 0 || width > max || height > max {
-            return Err(RenderError::ImageSize { width, height, max });
-        }
+        self.check_image_size(width, height)?;
         let data = self.prepare(scene);
         let mut cached = self.targets.lock().map_err(|_| RenderError::Poisoned)?;
         if cached
             .as_ref()
             .is_none_or(|t| t.width != width || t.height != height)
         {
-            *cached = Some(Targets::new(&self.device, width, height));
+            // The old targets go first, so that their memory is free for the new ones.
+            *cached = None;
+            *cached = Some(self.allocate_targets(width, height)?);
         }
         let targets = cached.as_ref().expect("created above");
         let mut encoder = self.device.create_command_encoder(&Default::default());

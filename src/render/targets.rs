@@ -77,6 +77,10 @@ impl Targets {
     }
 }
 
+/// GPU memory a pixel of an offscreen frame takes: RGBA8 colour and 32-bit depth at
+/// [`super::SAMPLES`] samples each, the resolved image and its readback.
+pub const BYTES_PER_PIXEL: u64 = 4 * super::SAMPLES as u64 * 2 + 4 + 4;
+
 /// A buffer to copy a `width` x `height` RGBA8 frame into and map.
 pub fn readback_buffer(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {

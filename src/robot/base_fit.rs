@@ -5,7 +5,9 @@
 //! that angles and distances weigh alike, and the distance of the measured axis point from the
 //! mapped nominal axis. Two non-parallel axes fix all six degrees of freedom.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{
+    DMatrix, DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
 
 use crate::geometry::{Line, angle_between, proper_rotation};
 
@@ -43,7 +45,10 @@ fn initial_guess(pairs: &[(Line, Line)]) -> Option<Isometry3<f64>> {
         .iter()
         .map(|(n, m)| m.direction * n.direction.transpose())
         .sum();
-    let rotation = UnitQuaternion::from_matrix(&proper_rotation(&h)?);
+    // Closed form: `from_matrix` iterates without a bound.
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+        proper_rotation(&h)?,
+    ));
     let mut normal = Matrix3::zeros();
     let mut rhs = Vector3::zeros();
     for (n, m) in pairs {

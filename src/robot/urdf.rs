@@ -8,6 +8,8 @@ use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3
 
 use crate::assets::{AID810_PATH, AID810_URDF};
 use crate::io::InputError;
+use crate::io::xml::check_xml_depth;
+use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_JOINTS};
 use crate::robot::chain::{Chain, TreeJoint, TreeLink};
 use crate::robot::xacro::{XacroInputs, expand_xacro, is_xacro};
 
@@ -84,6 +86,7 @@ pub fn load_model_or_bundled(
 
 /// Parses URDF text; `path` names it in errors.
 pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
+    check_xml_depth(text, path)?;
     let urdf = urdf_rs::read_from_string(text).map_err(|e| {
         InputError::new(
             path,
@@ -91,6 +94,7 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
             "the file must be a URDF <robot> with <link> and <joint> elements",
         )
     })?;
+    check_numbers(&urdf, path)?;
     let chain = kinematics(&urdf, path)?;
     Ok(RobotModel {
         source: path.to_path_buf(),
@@ -98,6 +102,51 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
         urdf,
         chain,
     })
+}
+
+/// Every joint origin and axis, and every visual and collision origin, finite and in range:
+/// positions within [`MAX_COORDINATE_MM`], angles within [`MAX_ANGLE_DEG`], axes finite. A NaN
+/// axis would stall the base fit and a NaN origin give a table of nulls.
+fn check_numbers(urdf: &urdf_rs::Robot, path: &Path) -> Result<(), InputError> {
+    let max_m = MAX_COORDINATE_MM / MM_PER_M;
+    let max_rad = MAX_ANGLE_DEG.to_radians();
+    let check_pose = |pose: &urdf_rs::Pose, what: &str| {
+        let bad_xyz = pose.xyz.iter().find(|v| !(v.abs() <= max_m));
+        let bad_rpy = pose.rpy.iter().find(|v| !(v.abs() <= max_rad));
+        match (bad_xyz, bad_rpy) {
+            (None, None) => Ok(()),
+            (Some(v), _) => Err(InputError::new(
+                path,
+                format!("{what} has an <origin xyz> of {v} m, not finite or beyond +-{max_m:e} m"),
+                "give every origin finite coordinates in metres",
+            )),
+            (_, Some(v)) => Err(InputError::new(
+                path,
+                format!("{what} has an <origin rpy> of {v} rad, not finite or beyond +-{max_rad:.1} rad"),
+                "give every origin finite roll, pitch and yaw in radians",
+            )),
+        }
+    };
+    for joint in &urdf.joints {
+        let what = format!("joint '{}'", joint.name);
+        check_pose(&joint.origin, &what)?;
+        if let Some(v) = joint.axis.xyz.iter().find(|v| !v.is_finite()) {
+            return Err(InputError::new(
+                path,
+                format!("{what} has an <axis xyz> holding {v}"),
+                "give the joint an axis of three finite numbers, such as <axis xyz=\"0 0 1\"/>",
+            ));
+        }
+    }
+    for link in &urdf.links {
+        for visual in &link.visual {
+            check_pose(&visual.origin, &format!("a visual of link '{}'", link.name))?;
+        }
+        for collision in &link.collision {
+            check_pose(&collision.origin, &format!("a collision of link '{}'", link.name))?;
+        }
+    }
+    Ok(())
 }
 
 /// A URDF origin (metres, roll-pitch-yaw) as a transform in millimetres.
@@ -191,7 +240,15 @@ fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
         best
     }
     let path_joints = longest(root, &children, 0);
-    if !path_joints.iter().any(|j| is_revolute(j)) {
+    let revolute = path_joints.iter().filter(|j| is_revolute(j)).count();
+    if revolute > MAX_JOINTS {
+        return Err(InputError::new(
+            path,
+            format!("the URDF's chain has {revolute} revolute joints, more than the limit of {MAX_JOINTS}"),
+            "axiscal calibrates arms of up to that many joints: check the model",
+        ));
+    }
+    if revolute == 0 {
         return Err(InputError::new(
             path,
             "the URDF has no revolute joint",

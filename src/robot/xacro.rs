@@ -63,6 +63,11 @@ impl xacro_rs::extensions::ExtensionHandler for Find {
 /// The URDF text that the xacro template at `path` expands to.
 #[cfg(feature = "xacro")]
 pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputError> {
+    // xacro-rs recurses per element: a template nested too deep is refused before it runs (a
+    // file it cannot read is left to its own error).
+    if let Ok(text) = std::fs::read_to_string(path) {
+        crate::io::xml::check_xml_depth(&text, path)?;
+    }
     let start = std::fs::canonicalize(path)
         .ok()
         .and_then(|p| p.parent().map(Path::to_path_buf))

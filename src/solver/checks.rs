@@ -2,6 +2,8 @@
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
+use crate::limits::MAX_ITERATIONS;
+
 /// Centroid of a set of points.
 pub fn centroid(points: &[Vector3<f64>]) -> Vector3<f64> {
     points.iter().sum::<Vector3<f64>>() / points.len() as f64
@@ -18,7 +20,11 @@ pub fn centred(points: &[Vector3<f64>]) -> (Vector3<f64>, Vec<Vector3<f64>>) {
 /// best-fit plane, so near-planar markers show as one small value.
 pub fn cloud_singular_values(centred: &[Vector3<f64>]) -> [f64; 3] {
     let scatter: Matrix3<f64> = centred.iter().map(|r| r * r.transpose()).sum();
-    let eigen = SymmetricEigen::new(scatter);
+    // nalgebra's `new` iterates without a bound (for ever on a NaN): a cloud whose
+    // decomposition does not converge has no extent to report, all NaN.
+    let Some(eigen) = SymmetricEigen::try_new(scatter, f64::EPSILON, MAX_ITERATIONS) else {
+        return [f64::NAN; 3];
+    };
     let mut s: [f64; 3] = std::array::from_fn(|i| eigen.eigenvalues[i].max(0.0).sqrt());
     s.sort_by(|a, b| b.total_cmp(a));
     s

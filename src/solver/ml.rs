@@ -81,12 +81,30 @@ impl AxisCovariance {
             .to_degrees()
     }
 
+    /// The covariance at the axis point a distance `t` along the direction from this one: the
+    /// shift there is the shift here plus `t` times the tilt.
+    pub fn along(&self, t: f64) -> AxisCovariance {
+        AxisCovariance {
+            basis: self.basis,
+            covariance: along(&self.covariance, t),
+        }
+    }
+
     /// sqrt(trace) of the position block: the expected RMS miss of the axis point, mm.
     pub fn point_std_mm(&self) -> f64 {
         (self.covariance[(2, 2)] + self.covariance[(3, 3)])
             .max(0.0)
             .sqrt()
     }
+}
+
+/// A covariance of tilt and shift (as [`AxisCovariance`]'s) at a point `t` further along the
+/// axis: the shift there is the shift here plus t times the tilt.
+pub fn along(covariance: &Matrix4<f64>, t: f64) -> Matrix4<f64> {
+    let mut m = Matrix4::identity();
+    m[(2, 0)] = t;
+    m[(3, 1)] = t;
+    m * covariance * m.transpose()
 }
 
 /// The solution of the fit.
@@ -474,18 +492,12 @@ fn global_covariance(
     let reduced = reduced_system(state, observations, weights, 0.0);
     let inverse = reduced.schur.cholesky()?.inverse() * (scale * scale);
     let at_s = Matrix4::from_fn(|i, j| inverse[(i, j)]);
-    let t = -state.s.dot(&state.e);
-    let mut shift = Matrix4::identity();
-    shift[(2, 0)] = t;
-    shift[(3, 1)] = t;
     let angles = inverse
         .view((4, 4), (inverse.nrows() - 4, inverse.ncols() - 4))
         .into_owned();
-    Some((
-        AxisCovariance {
-            basis: normal_basis(&state.e),
-            covariance: shift * at_s * shift.transpose(),
-        },
-        angles,
-    ))
+    let at_s = AxisCovariance {
+        basis: normal_basis(&state.e),
+        covariance: at_s,
+    };
+    Some((at_s.along(-state.s.dot(&state.e)), angles))
 }

@@ -22,7 +22,7 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use error::{JointProblem, SolveError};
 pub use estimator::Method;
-pub use ml::{AxisCovariance, MlOptions, RobustLoss, cramer_rao_bound};
+pub use ml::{AxisCovariance, MlOptions, RobustLoss, along, cramer_rao_bound};
 pub use noise::{CovarianceOrigin, NoiseModel};
 pub use per_pose::RotationEstimator;
 
@@ -258,6 +258,11 @@ pub fn solve(
 }
 
 /// Solves every joint in the file on its own: one joint's bad data leave the others' axes.
+///
+/// Each joint is solved in a frame centred on its own markers (their mean, rounded to the mm)
+/// and its axis moved back: coordinates far from the origin (up to the 1e9 mm of
+/// [`crate::limits::MAX_COORDINATE_MM`]) lose no digits to the fits' products and rotations,
+/// and solve as the same data near the origin do.
 pub fn solve_each(
     measurements: &Measurements,
     estimator: Estimator,
@@ -267,13 +272,71 @@ pub fn solve_each(
     measurements
         .joints
         .iter()
-        .map(|joint| match estimator {
-            Estimator::PerPose(rotation) => {
-                solve_joint_per_pose_with_uncertainty(joint, names, rotation, options)
-            }
-            Estimator::MaximumLikelihood(ml) => solve_joint_ml(joint, names, options, &ml),
+        .map(|joint| {
+            let centre = data_centre(joint);
+            let local = shifted(joint, &-centre);
+            let options = SolveOptions {
+                noise_model: options.noise_model.map(|model| model.shifted(&-centre)),
+                ..*options
+            };
+            let estimate = match estimator {
+                Estimator::PerPose(rotation) => {
+                    solve_joint_per_pose_with_uncertainty(&local, names, rotation, &options)
+                }
+                Estimator::MaximumLikelihood(ml) => solve_joint_ml(&local, names, &options, &ml),
+            }?;
+            Ok(estimate.moved_by(&centre))
         })
         .collect()
+}
+
+/// The mean of every marker seen in every pose of `joint`, rounded to the mm (so that the
+/// data's offsets from it are exact differences); zero when none is seen.
+fn data_centre(joint: &JointMeasurements) -> Vector3<f64> {
+    let (sum, count) = joint
+        .poses
+        .iter()
+        .flat_map(|p| p.markers.iter().flatten())
+        .fold((Vector3::zeros(), 0usize), |(sum, n), m| {
+            (sum + m.position, n + 1)
+        });
+    if count == 0 {
+        Vector3::zeros()
+    } else {
+        (sum / count as f64).map(f64::round)
+    }
+}
+
+/// `joint` with every marker position moved by `offset`.
+fn shifted(joint: &JointMeasurements, offset: &Vector3<f64>) -> JointMeasurements {
+    let mut moved = joint.clone();
+    for marker in moved
+        .poses
+        .iter_mut()
+        .flat_map(|p| p.markers.iter_mut().flatten())
+    {
+        marker.position += offset;
+    }
+    moved
+}
+
+impl AxisEstimate {
+    /// The estimate of data moved by `offset`: the axis and the centroids moved, the point
+    /// again the axis point nearest the origin, and its covariance carried there along the
+    /// axis.
+    fn moved_by(mut self, offset: &Vector3<f64>) -> AxisEstimate {
+        let on_axis = self.point + offset;
+        let along = -on_axis.dot(&self.direction);
+        self.point = on_axis + self.direction * along;
+        for pose in &mut self.poses {
+            pose.reference_centroid += offset;
+            pose.centroid += offset;
+        }
+        if let Some(uncertainty) = &mut self.uncertainty {
+            uncertainty.covariance = uncertainty.covariance.along(along);
+        }
+        self
+    }
 }
 
 /// One joint through a per-pose estimator, with its delta-method covariance when asked for.

@@ -134,6 +134,23 @@ pub fn check_covariance(covariance: &Matrix3<f64>) -> Result<(), CovarianceProbl
 }
 
 impl NoiseModel {
+    /// The same camera for data moved by `offset` (the solver's centred frame): a camera's
+    /// position moves with them, a covariance does not.
+    pub fn shifted(self, offset: &Vector3<f64>) -> NoiseModel {
+        match self {
+            NoiseModel::Camera {
+                position_mm,
+                sigma_lateral_mm,
+                sigma_depth_mm,
+            } => NoiseModel::Camera {
+                position_mm: position_mm + offset,
+                sigma_lateral_mm,
+                sigma_depth_mm,
+            },
+            other => other,
+        }
+    }
+
     /// The diagonal model of three per-axis sigmas.
     pub fn diagonal(sigma_xyz_mm: [f64; 3]) -> NoiseModel {
         NoiseModel::Covariance {

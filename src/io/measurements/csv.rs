@@ -14,6 +14,9 @@ use nalgebra::Vector3;
 
 use super::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::InputError;
+use crate::limits::{
+    MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_JOINTS, MAX_MARKERS, MAX_POSE_MARKERS, MAX_POSES,
+};
 
 /// The columns a measurement file must have, in the order the documentation lists them.
 pub const REQUIRED_COLUMNS: [&str; 6] = ["joint", "pose", "marker", "x", "y", "z"];
@@ -107,13 +110,10 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
         rows += 1;
         let field = |column: usize| text_field(&record, column, &names, path, line);
         let joint = parse_index(field(columns.joint)?, path, line, "joint")?;
-        if joint == 0 || joint as usize > super::validation::MAX_JOINTS {
+        if joint == 0 || joint as usize > MAX_JOINTS {
             return Err(InputError::new(
                 path,
-                format!(
-                    "joint {joint}: joints are numbered 1 to {} from the base",
-                    super::validation::MAX_JOINTS
-                ),
+                format!("joint {joint}: joints are numbered 1 to {MAX_JOINTS} from the base"),
                 "number the joints as the robot's revolute joints, 1 for the one at the base",
             )
             .at_line(line)
@@ -149,6 +149,9 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
         let pose_command = match last {
             Some(l) if same_pose => l.commanded_deg,
             _ => {
+                if !poses.contains_key(&(joint, pose)) {
+                    check_table_size(poses.len() + 1, marker_names.len(), path, line)?;
+                }
                 poses
                     .entry((joint, pose))
                     .or_insert(PoseInfo {
@@ -182,6 +185,7 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
             match marker_ids.get(marker_name) {
                 Some(&id) => id,
                 None => {
+                    check_table_size(poses.len(), marker_names.len() + 1, path, line)?;
                     let id = marker_names.len() as u32;
                     marker_ids.insert(marker_name.to_string(), id);
                     marker_names.push(marker_name.to_string());
@@ -233,6 +237,35 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
         path,
     )?;
     assemble(accumulators, poses, marker_names, rows, path)
+}
+
+/// Every pose holds a slot for every marker (see [`assemble`], and the validation file's
+/// poses): a file may name at most
+/// [`MAX_POSES`] poses, [`MAX_MARKERS`] markers and [`MAX_POSE_MARKERS`] of both multiplied,
+/// checked as each new one is read, before anything is allocated for it.
+pub(super) fn check_table_size(
+    poses: usize,
+    markers: usize,
+    path: &Path,
+    line: u64,
+) -> Result<(), InputError> {
+    let problem = if poses > MAX_POSES {
+        format!("more than {MAX_POSES} poses")
+    } else if markers > MAX_MARKERS {
+        format!("more than {MAX_MARKERS} marker names")
+    } else if poses * markers > MAX_POSE_MARKERS {
+        format!(
+            "{poses} poses times {markers} markers is more than the limit of {MAX_POSE_MARKERS}"
+        )
+    } else {
+        return Ok(());
+    };
+    Err(InputError::new(
+        path,
+        format!("the file has {problem}"),
+        "a calibration measures a few markers in a few dozen poses per joint: check the joint, pose and marker columns, or split the file",
+    )
+    .at_line(line))
 }
 
 /// Reads the next record; returns its line number, or `None` at the end of the input.
@@ -445,6 +478,14 @@ pub(super) fn parse_coordinate(
         )
         .at_line(line)
         .in_column(column))
+    } else if value.abs() > MAX_COORDINATE_MM {
+        Err(InputError::new(
+            path,
+            format!("{text} mm is beyond the coordinate range of +-{MAX_COORDINATE_MM:e} mm"),
+            "coordinates are millimetres: check the file's units and scale",
+        )
+        .at_line(line)
+        .in_column(column))
     } else {
         Ok(Some(value))
     }
@@ -455,10 +496,10 @@ fn parse_angle(text: &str, path: &Path, line: u64) -> Result<Option<f64>, InputE
         return Ok(None);
     }
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(Some(v)),
+        Ok(v) if v.is_finite() && v.abs() <= MAX_ANGLE_DEG => Ok(Some(v)),
         _ => Err(InputError::new(
             path,
-            format!("'{text}' is not a finite angle"),
+            format!("'{text}' is not a finite angle within +-{MAX_ANGLE_DEG} deg"),
             "angle_deg is the commanded joint angle in degrees, or empty when unknown",
         )
         .at_line(line)

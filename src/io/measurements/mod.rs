@@ -12,9 +12,7 @@ use std::path::PathBuf;
 use nalgebra::{Matrix3, Vector3};
 
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
-pub use validation::{
-    MAX_ANGLE_DEG, MAX_JOINTS, ValidationData, ValidationPose, parse_validation, read_validation,
-};
+pub use validation::{ValidationData, ValidationPose, parse_validation, read_validation};
 pub use write::measurements_csv;
 
 /// The averaged position of one marker in one pose.

@@ -9,15 +9,13 @@ use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
 use super::csv::{
-    check_field_count, header_names, parse_index, parse_point, read_record, text_field,
+    check_field_count, check_table_size, header_names, parse_index, parse_point, read_record,
+    text_field,
 };
 use super::{MarkerObservation, SampleMean};
 use crate::io::InputError;
+use crate::limits::{MAX_ANGLE_DEG, MAX_JOINTS};
 
-/// More joint columns than this are refused: no arm has that many, and each costs a column.
-pub const MAX_JOINTS: usize = 64;
-/// Angles beyond ten turns are refused: they are not degrees.
-pub const MAX_ANGLE_DEG: f64 = 3600.0;
 
 const COLUMN_HINT: &str = "the header must name the columns pose,marker,x,y,z and q1_deg,q2_deg,... (one per joint, numbered from 1 without gaps) and may add sample, in any order";
 
@@ -221,6 +219,8 @@ pub fn parse_validation<R: Read>(reader: R, path: &Path) -> Result<ValidationDat
             .iter()
             .map(|&c| parse_joint_angle(field(c)?, path, line, &names[c]))
             .collect::<Result<Vec<f64>, InputError>>()?;
+        let pose_count = poses.len() + usize::from(!poses.contains_key(&pose));
+        check_table_size(pose_count, marker_names.len(), path, line)?;
         let info = poses.entry(pose).or_insert_with(|| PoseInfo {
             q_deg: q_deg.clone(),
             first_line: line,
@@ -242,6 +242,9 @@ pub fn parse_validation<R: Read>(reader: R, path: &Path) -> Result<ValidationDat
             .in_column(names[columns.q[j]].clone()));
         }
         let next_id = marker_names.len();
+        if !marker_ids.contains_key(marker_name) {
+            check_table_size(pose_count, next_id + 1, path, line)?;
+        }
         let marker = *marker_ids.entry(marker_name.to_string()).or_insert(next_id);
         if marker == next_id {
             marker_names.push(marker_name.to_string());

@@ -1,0 +1,45 @@
+//! Every documented limit on what an input may ask for, in one place: the checks where a file
+//! or a flag enters use these constants, their messages give the limit, and the README's
+//! Limits table lists each one (`tests/hardening_bounds.rs` checks that it does).
+//!
+//! A limit is far above any real calibration and far below what would exhaust memory, run
+//! for days or lose the digits the maths needs; past it the input is refused with exit code 1
+//! before anything is allocated.
+
+/// Joints are numbered 1 to this from the base: no arm has more, and joint-indexed tables stay
+/// small.
+pub const MAX_JOINTS: usize = 64;
+/// Angles (commanded, home, steps, base orientation) beyond ten turns are not degrees.
+pub const MAX_ANGLE_DEG: f64 = 3600.0;
+/// Poses in one measurement file, all joints together (the paper measured 28).
+pub const MAX_POSES: usize = 10_000;
+/// Distinct marker names in one measurement file (a bracket has 3 to 20).
+pub const MAX_MARKERS: usize = 1_000;
+/// Poses times markers in one measurement file: every pose holds a slot for every marker, so
+/// this bounds that table (about 130 MB at this size).
+pub const MAX_POSE_MARKERS: usize = 1_000_000;
+/// Coordinates, positions and lengths, mm, in files and flags: a millimetre grid 2000 km
+/// across still keeps 1e-7 mm of resolution in f64, and squared distances stay finite.
+pub const MAX_COORDINATE_MM: f64 = 1e9;
+/// Camera noise (a sigma), mm: beyond a metre the markers are not measured at all.
+pub const MAX_NOISE_MM: f64 = 1_000.0;
+/// Samples per marker per pose (`--samples`).
+pub const MAX_SAMPLES: usize = 100_000;
+/// Steps per joint of a protocol (`--steps`).
+pub const MAX_STEPS: usize = 1_000;
+/// Rows a simulated measurement or validation file may have (joints x poses x markers x
+/// samples, or configurations x repeats x markers x samples): about 600 MB of text.
+pub const MAX_SIMULATED_ROWS: u64 = 10_000_000;
+/// Trials per level of a study (`--trials`): 100 take under a second, this about 15 minutes.
+pub const MAX_TRIALS: u64 = 100_000;
+/// Decimals written per coordinate (`--decimals`): f64 holds 15 to 17 significant digits.
+pub const MAX_DECIMALS: usize = 12;
+/// Nesting of XML elements in a URDF, xacro or COLLADA file: real ones nest under 20, and the
+/// parsers recurse per level (the stack would overflow near 10,000).
+pub const MAX_XML_DEPTH: usize = 256;
+/// Pixels of a rendered image: its GPU targets (4x multisampled colour and depth, the resolved
+/// image and its readback) take 40 bytes a pixel, 1.6 GB at this size (8K UHD fits). The
+/// adapter's largest texture side bounds each side too.
+pub const MAX_IMAGE_PIXELS: u64 = 40_000_000;
+/// Iterations of a Gauss-Newton or SVD loop before it is reported as not converging.
+pub const MAX_ITERATIONS: usize = 200;

@@ -1,0 +1,557 @@
+//! Hostile sizes and numbers: every one is refused where it enters, with the limit in the
+//! message and exit code 1, in bounded time, and large offsets solve like small ones.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+use axiscal::io::measurements::read_measurements;
+use axiscal::limits;
+use axiscal::solver::{Estimator, Method, MlOptions, SolveOptions, solve};
+use nalgebra::Vector3;
+
+mod common;
+
+/// Runs axiscal in the repository and checks that it ended within 60 s (debug build, two
+/// busy cores: the hostile cases end in well under a second of their own).
+fn axiscal(args: &[&str]) -> Output {
+    let start = Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run axiscal");
+    assert!(
+        start.elapsed() < Duration::from_secs(60),
+        "axiscal {args:?} took {:?}",
+        start.elapsed()
+    );
+    out
+}
+
+/// `args` must stop as bad input (exit 1, no panic) with every one of `expected` in stderr.
+fn refused(args: &[&str], expected: &[&str]) {
+    let out = axiscal(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    for e in expected {
+        assert!(stderr.contains(e), "{args:?}: expected '{e}' in: {stderr}");
+    }
+}
+
+fn path_str(path: &Path) -> &str {
+    path.to_str().expect("utf-8 path")
+}
+
+/// The bundled measurement file with every coordinate changed by `f`.
+fn transformed_bundled(dir: &Path, name: &str, f: impl Fn(f64, usize) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(common::bundled_csv()).expect("bundled file");
+    let mut out = String::new();
+    let mut columns: Vec<String> = Vec::new();
+    for line in text.lines() {
+        if line.starts_with('#') || line.is_empty() {
+            continue;
+        }
+        if columns.is_empty() {
+            columns = line.split(',').map(str::to_string).collect();
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        }
+        let fields: Vec<String> = line
+            .split(',')
+            .zip(&columns)
+            .map(|(value, column)| match ["x", "y", "z"].iter().position(|c| c == column) {
+                Some(axis) if !value.is_empty() => f(value.parse().expect("number"), axis),
+                _ => value.to_string(),
+            })
+            .collect();
+        out.push_str(&fields.join(","));
+        out.push('\n');
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, out).expect("write");
+    path
+}
+
+// ----------------------------------------------------------------------------------------
+// The limits are documented, in one place.
+
+/// Every `pub const` of `src/limits.rs` with its value, as the README's Limits table must
+/// give it.
+fn limit_values() -> Vec<(&'static str, f64)> {
+    vec![
+        ("MAX_JOINTS", limits::MAX_JOINTS as f64),
+        ("MAX_ANGLE_DEG", limits::MAX_ANGLE_DEG),
+        ("MAX_POSES", limits::MAX_POSES as f64),
+        ("MAX_MARKERS", limits::MAX_MARKERS as f64),
+        ("MAX_POSE_MARKERS", limits::MAX_POSE_MARKERS as f64),
+        ("MAX_COORDINATE_MM", limits::MAX_COORDINATE_MM),
+        ("MAX_NOISE_MM", limits::MAX_NOISE_MM),
+        ("MAX_SAMPLES", limits::MAX_SAMPLES as f64),
+        ("MAX_STEPS", limits::MAX_STEPS as f64),
+        ("MAX_SIMULATED_ROWS", limits::MAX_SIMULATED_ROWS as f64),
+        ("MAX_TRIALS", limits::MAX_TRIALS as f64),
+        ("MAX_DECIMALS", limits::MAX_DECIMALS as f64),
+        ("MAX_XML_DEPTH", limits::MAX_XML_DEPTH as f64),
+        ("MAX_IMAGE_PIXELS", limits::MAX_IMAGE_PIXELS as f64),
+        ("MAX_ITERATIONS", limits::MAX_ITERATIONS as f64),
+    ]
+}
+
+#[test]
+fn the_readme_limits_table_gives_every_limit_with_its_value() {
+    let source = std::fs::read_to_string(common::repo("src/limits.rs")).expect("limits.rs");
+    let declared: Vec<&str> = source
+        .lines()
+        .filter_map(|l| l.strip_prefix("pub const "))
+        .map(|l| l.split(':').next().expect("a name"))
+        .collect();
+    let values = limit_values();
+    let listed: Vec<&str> = values.iter().map(|(name, _)| *name).collect();
+    assert_eq!(declared, listed, "this test lists every constant of src/limits.rs");
+
+    let readme = std::fs::read_to_string(common::repo("README.md")).expect("README");
+    let table = readme
+        .split("### Limits")
+        .nth(1)
+        .expect("a Limits section in the README");
+    for (name, value) in values {
+        let row = table
+            .lines()
+            .take_while(|l| !l.starts_with('#'))
+            .find(|l| l.contains(&format!("`{name}`")))
+            .unwrap_or_else(|| panic!("the README's Limits table has no row for {name}"));
+        // | what | value unit | `NAME` | where |
+        let cell = row.split('|').nth(2).expect("a value column").trim();
+        let number = cell.split_whitespace().next().expect("a value");
+        let documented: f64 = number
+            .replace(',', "")
+            .parse()
+            .unwrap_or_else(|_| panic!("{name}: '{number}' is not a number"));
+        assert_eq!(documented, value, "{name} in the README: {row}");
+    }
+}
+
+// ----------------------------------------------------------------------------------------
+// Sizes from files.
+
+#[test]
+fn a_measurement_file_of_too_many_poses_or_markers_is_refused_before_it_is_held() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    // 10^5 poses, each with a new marker: 2 MB, and 10^10 pose-marker slots if accepted.
+    let mut text = String::from("joint,pose,marker,x,y,z\n");
+    for pose in 0..100_000 {
+        text.push_str(&format!("1,{pose},M{pose},1,2,3\n"));
+    }
+    let markers = dir.path().join("markers.csv");
+    std::fs::write(&markers, &text).expect("write");
+    refused(
+        &["solve", path_str(&markers)],
+        &[
+            // Pose 1001 of 1000 markers so far: the table would pass its limit first.
+            &format!("markers.csv:{}", limits::MAX_MARKERS + 2),
+            &format!("more than the limit of {}", limits::MAX_POSE_MARKERS),
+        ],
+    );
+
+    // Few markers, too many poses.
+    let mut text = String::from("joint,pose,marker,x,y,z\n");
+    for pose in 0..=limits::MAX_POSES {
+        text.push_str(&format!("2,{pose},A,1,2,3\n"));
+    }
+    let poses = dir.path().join("poses.csv");
+    std::fs::write(&poses, &text).expect("write");
+    refused(
+        &["solve", path_str(&poses)],
+        &[&format!("more than {} poses", limits::MAX_POSES)],
+    );
+
+    // Each within its own limit, the product not: 2000 poses of 600 markers.
+    let mut text = String::from("joint,pose,marker,x,y,z\n");
+    for pose in 0..2000 {
+        text.push_str(&format!("3,{pose},M{},1,2,3\n", pose % 600));
+    }
+    let table = dir.path().join("table.csv");
+    std::fs::write(&table, &text).expect("write");
+    refused(
+        &["solve", path_str(&table)],
+        &[&format!(
+            "markers is more than the limit of {}",
+            limits::MAX_POSE_MARKERS
+        )],
+    );
+}
+
+#[test]
+fn a_marker_set_of_too_many_markers_is_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let markers: Vec<String> = (0..=limits::MAX_MARKERS)
+        .map(|i| format!(r#"{{"name": "M{i}", "position_mm": [{i}, 0, 0]}}"#))
+        .collect();
+    let set = dir.path().join("set.json");
+    std::fs::write(
+        &set,
+        format!(
+            r#"{{"name": "many", "frame": "link_6", "markers": [{}]}}"#,
+            markers.join(",")
+        ),
+    )
+    .expect("write");
+    let out = dir.path().join("out.csv");
+    refused(
+        &[
+            "simulate",
+            "-o",
+            path_str(&out),
+            "--markers",
+            path_str(&set),
+        ],
+        &[&format!("more than the limit of {}", limits::MAX_MARKERS)],
+    );
+    assert!(!out.exists());
+}
+
+// ----------------------------------------------------------------------------------------
+// Sizes from flags.
+
+#[test]
+fn counts_from_flags_are_refused_beyond_their_limits() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out.csv");
+    let out = path_str(&out);
+    let samples = format!("at most {}", limits::MAX_SAMPLES);
+    refused(&["simulate", "-o", out, "--samples", "1000000000"], &[&samples]);
+    refused(&["plan", "--samples", "1000000000"], &[&samples]);
+    let steps = format!("at most {}", limits::MAX_STEPS);
+    refused(&["plan", "--steps", "1000000000"], &[&steps]);
+    refused(&["simulate", "-o", out, "--steps", "1000000000"], &[&steps]);
+    refused(
+        &["study", "--trials", "1000000000", "--out", path_str(dir.path())],
+        &[&limits::MAX_TRIALS.to_string()],
+    );
+    refused(
+        &["simulate", "-o", out, "--decimals", "100000"],
+        &[&format!("0 to {}", limits::MAX_DECIMALS)],
+    );
+    // Each count within its limit, the file not: 4 joints x 7 poses x 5 markers x 100,000.
+    refused(
+        &["simulate", "-o", out, "--samples", "100000"],
+        &[
+            "14000000 rows",
+            &format!("the limit of {}", limits::MAX_SIMULATED_ROWS),
+        ],
+    );
+    refused(
+        &["simulate", "-o", out, "--validation", "10000000"],
+        &[&format!("at most {}", limits::MAX_POSES)],
+    );
+    refused(
+        &["simulate", "-o", out, "--validation", "200", "--validation-repeats", "200"],
+        &["40000 poses", &format!("({})", limits::MAX_POSES)],
+    );
+    let take = dir.path().join("take.c3d");
+    refused(
+        &["simulate", "--take", "-o", path_str(&take), "--still-s", "1e9"],
+        &["frames", "--still-s"],
+    );
+    assert!(!dir.path().join("out.csv").exists() && !take.exists());
+}
+
+// ----------------------------------------------------------------------------------------
+// Numbers from flags.
+
+#[test]
+fn absurd_numbers_from_flags_are_refused_with_their_range() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("out.csv");
+    let out = path_str(&out);
+    let noise = format!("0 to {} mm", limits::MAX_NOISE_MM);
+    let angle = format!("{} deg", limits::MAX_ANGLE_DEG);
+    let length = format!("{} mm", limits::MAX_COORDINATE_MM);
+    for (args, expected) in [
+        (vec!["--sigma", "1e308"], noise.as_str()),
+        (vec!["--sigma-xyz", "1,1e308,1"], "at most 1000 mm, not 1e308"),
+        (vec!["--step-deg", "nan"], "not a finite number"),
+        (vec!["--step-deg", "1e300"], angle.as_str()),
+        (vec!["--home-deg", "0,0,0,0,1e300,0"], angle.as_str()),
+        (
+            vec!["--base-xyz", "nan,0,0", "--base-rpy-deg", "0,0,0"],
+            "not a finite number",
+        ),
+        (
+            vec!["--base-xyz", "1e300,0,0", "--base-rpy-deg", "0,0,0"],
+            length.as_str(),
+        ),
+        (
+            vec!["--base-xyz", "0,0,0", "--base-rpy-deg", "0,1e300,0"],
+            angle.as_str(),
+        ),
+        (vec!["--outlier-mm", "nan"], "not a finite number"),
+        (vec!["--outlier-mm", "1e300"], length.as_str()),
+        (vec!["--dh-error-mm", "1e300"], noise.as_str()),
+    ] {
+        let mut all = vec!["simulate", "-o", out];
+        all.extend(args);
+        refused(&all, &[expected]);
+    }
+    let bundled = common::bundled_csv();
+    refused(
+        &["solve", path_str(&bundled), "--sigma", "1e308"],
+        &[&noise],
+    );
+    refused(
+        &["solve", path_str(&bundled), "--home-deg", "0,0,1e300"],
+        &[&angle],
+    );
+}
+
+// ----------------------------------------------------------------------------------------
+// Numbers from files.
+
+#[test]
+fn coordinates_beyond_the_range_are_refused_at_their_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let scaled = transformed_bundled(dir.path(), "scaled.csv", |v, _| format!("{:e}", v * 1e300));
+    refused(
+        &["solve", path_str(&scaled)],
+        &[
+            "scaled.csv:",
+            "column 'x'",
+            &format!("coordinate range of +-{:e} mm", limits::MAX_COORDINATE_MM),
+        ],
+    );
+    let offset = transformed_bundled(dir.path(), "offset.csv", |v, _| format!("{}", v + 1e12));
+    refused(
+        &["solve", path_str(&offset)],
+        &["offset.csv:", "coordinate range"],
+    );
+}
+
+/// The axes of `path` by `method`.
+fn axes(path: &Path, method: Method) -> Vec<axiscal::solver::AxisEstimate> {
+    let measurements = read_measurements(path).expect("measurements");
+    let estimator: Estimator = method.estimator(MlOptions::default());
+    solve(&measurements, estimator, &SolveOptions::default()).expect("solved")
+}
+
+#[test]
+fn data_offset_by_1e9_mm_solve_to_the_same_axes_moved() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    // Within the coordinate range: the bundled markers lie within 1000 mm of the origin.
+    let shift = Vector3::new(999_998_000.0, -999_998_000.0, 500_000_000.0);
+    let moved = transformed_bundled(dir.path(), "moved.csv", |v, axis| {
+        format!("{:.4}", v + shift[axis])
+    });
+    // The moved file differs from the bundled one by its decimals' rounding at 1e9 (6e-8 mm)
+    // and the maximum-likelihood fit stops on a relative cost change of 1e-15: its
+    // directions agree to about 1e-9, the per-pose methods' to rounding.
+    for (method, tolerance) in [
+        (Method::Ml, 1e-8),
+        (Method::Kabsch, 1e-9),
+        (Method::Paper, 1e-9),
+    ] {
+        let near = axes(&common::bundled_csv(), method);
+        let far = axes(&moved, method);
+        assert_eq!(near.len(), far.len());
+        for (n, f) in near.iter().zip(&far) {
+            assert_eq!(n.joint, f.joint);
+            let tilt = (n.direction - f.direction).norm();
+            eprintln!("{method:?} joint {}: directions differ by {tilt:e}", n.joint);
+            assert!(
+                tilt < tolerance,
+                "{method:?} joint {}: directions differ by {tilt:e}",
+                n.joint
+            );
+            // The far axis passes through the near one's point moved.
+            let p = n.point + shift;
+            let miss = (p - f.point) - f.direction * (p - f.point).dot(&f.direction);
+            assert!(
+                miss.norm() < 1e-6,
+                "{method:?} joint {}: the moved point is {:e} mm off the far axis",
+                n.joint,
+                miss.norm()
+            );
+            if let (Some(a), Some(b)) = (&n.uncertainty, &f.uncertainty) {
+                let (sa, sb) = (a.covariance.direction_std_deg(), b.covariance.direction_std_deg());
+                assert!((sa - sb).abs() < 1e-6 * sa, "{method:?}: {sa} against {sb}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_report_whose_base_transform_is_absurd_is_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = dir.path().join("report.json");
+    let bundled = common::bundled_csv();
+    let model = common::repo("models/motoman_aid810.urdf");
+    let out = axiscal(&[
+        "solve",
+        path_str(&bundled),
+        "--model",
+        path_str(&model),
+        "-o",
+        path_str(&report),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let validation = dir.path().join("validation.csv");
+    let out = axiscal(&[
+        "simulate",
+        "-o",
+        path_str(&dir.path().join("m.csv")),
+        "--validation",
+        "2",
+        "--validation-output",
+        path_str(&validation),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("json");
+    json["nominal"]["base_to_measurement"][0][3] = serde_json::json!(1e300);
+    let absurd = dir.path().join("absurd.json");
+    std::fs::write(&absurd, json.to_string()).expect("write");
+    refused(
+        &["validate", path_str(&absurd), path_str(&validation)],
+        &["absurd.json", "base_to_measurement is not a rigid transform"],
+    );
+    json["nominal"]["base_to_measurement"][0][3] = serde_json::json!(0.0);
+    json["nominal"]["base_to_measurement"][0][0] = serde_json::json!(1e300);
+    std::fs::write(&absurd, json.to_string()).expect("write");
+    refused(
+        &["validate", path_str(&absurd), path_str(&validation)],
+        &["base_to_measurement is not a rigid transform"],
+    );
+    #[cfg(feature = "render")]
+    refused(
+        &[
+            "render",
+            path_str(&absurd),
+            "-o",
+            path_str(&dir.path().join("fig.png")),
+        ],
+        &["base_to_measurement is not a rigid transform"],
+    );
+}
+
+// ----------------------------------------------------------------------------------------
+// Robot models.
+
+/// The bundled AID 810 with the first `from` in its joints replaced by `to`.
+fn edited_model(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
+    let text = std::fs::read_to_string(common::repo("models/motoman_aid810.urdf")).expect("urdf");
+    let (links, joints) = text.split_at(text.find("<joint").expect("a joint"));
+    assert!(joints.contains(from), "the bundled model's joints have {from}");
+    let path = dir.join(name);
+    std::fs::write(&path, format!("{links}{}", joints.replacen(from, to, 1))).expect("write");
+    path
+}
+
+#[test]
+fn non_finite_or_absurd_urdf_numbers_are_refused_where_they_are_read() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(common::repo("models/motoman_aid810.urdf")).expect("urdf");
+    let axis = text
+        .lines()
+        .find(|l| l.contains("<axis xyz="))
+        .expect("an axis")
+        .trim()
+        .to_string();
+    // A joint's origin: the first origin after the first joint.
+    let joints = &text[text.find("<joint").expect("a joint")..];
+    let origin = joints
+        .lines()
+        .find(|l| l.contains("<origin xyz=") && l.contains("rpy"))
+        .expect("an origin")
+        .trim()
+        .to_string();
+    let bundled = common::bundled_csv();
+    for (name, from, to, expected) in [
+        ("nan_axis.urdf", axis.as_str(), r#"<axis xyz="nan 0 1"/>"#, "<axis xyz> holding NaN"),
+        (
+            "nan_origin.urdf",
+            origin.as_str(),
+            r#"<origin xyz="NaN 0 0" rpy="0 0 0"/>"#,
+            "<origin xyz> of NaN m",
+        ),
+        (
+            "far_origin.urdf",
+            origin.as_str(),
+            r#"<origin xyz="1e306 0 0" rpy="0 0 0"/>"#,
+            "beyond +-1e6 m",
+        ),
+        (
+            "turned_origin.urdf",
+            origin.as_str(),
+            r#"<origin xyz="0 0 0" rpy="0 1e300 0"/>"#,
+            "<origin rpy>",
+        ),
+    ] {
+        let model = edited_model(dir.path(), name, from, to);
+        refused(
+            &["solve", path_str(&bundled), "--model", path_str(&model)],
+            &[name, expected],
+        );
+    }
+}
+
+#[test]
+fn a_urdf_nested_20000_deep_is_an_error_not_a_stack_overflow() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let deep = format!(
+        "<robot name=\"deep\">\n<link name=\"a\">{}{}</link>\n</robot>\n",
+        "<visual>".repeat(20_000),
+        "</visual>".repeat(20_000)
+    );
+    let path = dir.path().join("deep.urdf");
+    std::fs::write(&path, deep).expect("write");
+    refused(
+        &["solve", path_str(&common::bundled_csv()), "--model", path_str(&path)],
+        &[
+            "deep.urdf",
+            &format!("nested more than {} elements deep", limits::MAX_XML_DEPTH),
+        ],
+    );
+    refused(
+        &["plan", "--model", path_str(&path)],
+        &[&format!("nested more than {}", limits::MAX_XML_DEPTH)],
+    );
+}
+
+// ----------------------------------------------------------------------------------------
+// Figures.
+
+#[cfg(feature = "render")]
+#[test]
+fn render_refuses_an_image_beyond_the_memory_budget_and_non_finite_angles() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let figure = dir.path().join("fig.png");
+    let out = axiscal(&[
+        "render",
+        "--width",
+        "16384",
+        "--height",
+        "16384",
+        "-o",
+        path_str(&figure),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    if out.status.code() == Some(4) {
+        eprintln!("no Vulkan adapter here: the image-size check was not run");
+    } else {
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains(&format!("limit of {} pixels", limits::MAX_IMAGE_PIXELS))
+                || stderr.contains("pixels a side"),
+            "{stderr}"
+        );
+    }
+    assert!(!figure.exists());
+    refused(
+        &["render", "--q-deg", "nan,0,0,0,0,0", "-o", path_str(&figure)],
+        &["not a finite number"],
+    );
+}
