@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM};
 use crate::geometry::wrap_deg;
+use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM};
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
 use crate::solver::{
     AxisEstimate, CovarianceOrigin, JointProblem, NoiseModel, SolveError, SolveOptions,
@@ -443,10 +443,9 @@ impl Report {
         if let Some(m) = nominal.measurement_from_base {
             let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
             let rotation = h.fixed_view::<3, 3>(0, 0);
-            let orthonormal = (rotation.transpose() * rotation - nalgebra::Matrix3::identity())
-                .amax()
-                < 1e-6
-                && rotation.determinant() > 0.0;
+            let orthonormal =
+                (rotation.transpose() * rotation - nalgebra::Matrix3::identity()).amax() < 1e-6
+                    && rotation.determinant() > 0.0;
             let translation = [h[(0, 3)], h[(1, 3)], h[(2, 3)]];
             if !orthonormal || !in_range(&translation) || m[3] != [0.0, 0.0, 0.0, 1.0] {
                 return Err(format!(

@@ -3,8 +3,8 @@
 
 use axiscal::Choice;
 use axiscal::experiment::paper;
-use axiscal::limits;
 use axiscal::experiment::simulate::Protocol;
+use axiscal::limits;
 use axiscal::robot::{PackageFinder, XacroInputs};
 use clap::Args;
 use clap::builder::{PossibleValue, TypedValueParser};

@@ -13,8 +13,8 @@ use axiscal::solver::NoiseModel;
 use clap::Args;
 
 use super::args::{ProtocolArgs, XacroArgs, count, sigma_mm};
-use axiscal::limits;
 use super::noise::NoiseModelArgs;
+use axiscal::limits;
 
 #[derive(Args)]
 pub struct PlanArgs {

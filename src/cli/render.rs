@@ -12,9 +12,7 @@ use axiscal::render::Renderer;
 use axiscal::render::difference::{difference, read_rgb};
 use clap::Args;
 
-use super::args::{
-    XacroArgs, angle_deg, choice, exaggeration, field_of_view, finite, triple_f32,
-};
+use super::args::{XacroArgs, angle_deg, choice, exaggeration, field_of_view, finite, triple_f32};
 use super::print_warning;
 
 /// What a figure shows and from where: shared by `render` and `view`.

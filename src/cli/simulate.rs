@@ -7,8 +7,8 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{
-    Disturbances, MountedRobot, Noise, Protocol, model_truth, perturb, simulate_camera, table_truth, to_csv,
-    truth,
+    Disturbances, MountedRobot, Noise, Protocol, model_truth, perturb, simulate_camera,
+    table_truth, to_csv, truth,
 };
 use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
 use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
@@ -21,8 +21,8 @@ use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use super::args::{
-    ProtocolArgs, XacroArgs, angles_deg, count, gain_error, length_mm, noise_mm, point_mm, positive,
-    probability, spread_deg,
+    ProtocolArgs, XacroArgs, angles_deg, count, gain_error, length_mm, noise_mm, point_mm,
+    positive, probability, spread_deg,
 };
 use super::noise::NoiseModelArgs;
 

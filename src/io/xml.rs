@@ -117,7 +117,11 @@ mod tests {
     use super::*;
 
     fn nested(depth: usize) -> String {
-        format!("<a>{}{}</a>", "<b x='>'>".repeat(depth - 1), "</b>".repeat(depth - 1))
+        format!(
+            "<a>{}{}</a>",
+            "<b x='>'>".repeat(depth - 1),
+            "</b>".repeat(depth - 1)
+        )
     }
 
     #[test]

@@ -22,9 +22,9 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::assets::FONT;
-use crate::limits::MAX_IMAGE_PIXELS;
 use crate::figure::overlay::{OverlayShape, PanelLine, figure_overlay, panel_overlay};
 use crate::figure::scene::{Camera, Layer, Primitive, Scene};
+use crate::limits::MAX_IMAGE_PIXELS;
 pub use mesh_pass::DrawData;
 use mesh_pass::{GpuMesh, MeshCache, frame_uniform, upload_mesh};
 use pipelines::PipelineCache;
@@ -251,7 +251,9 @@ impl Renderer {
         }
         let readback = u64::from(targets::padded_row(width)) * u64::from(height);
         let max_pixels = MAX_IMAGE_PIXELS.min(self.device.limits().max_buffer_size / 4);
-        if u64::from(width) * u64::from(height) > max_pixels || readback > self.device.limits().max_buffer_size {
+        if u64::from(width) * u64::from(height) > max_pixels
+            || readback > self.device.limits().max_buffer_size
+        {
             return Err(RenderError::ImageMemory {
                 width,
                 height,

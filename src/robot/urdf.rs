@@ -122,7 +122,9 @@ fn check_numbers(urdf: &urdf_rs::Robot, path: &Path) -> Result<(), InputError> {
             )),
             (_, Some(v)) => Err(InputError::new(
                 path,
-                format!("{what} has an <origin rpy> of {v} rad, not finite or beyond +-{max_rad:.1} rad"),
+                format!(
+                    "{what} has an <origin rpy> of {v} rad, not finite or beyond +-{max_rad:.1} rad"
+                ),
                 "give every origin finite roll, pitch and yaw in radians",
             )),
         }
@@ -143,7 +145,10 @@ fn check_numbers(urdf: &urdf_rs::Robot, path: &Path) -> Result<(), InputError> {
             check_pose(&visual.origin, &format!("a visual of link '{}'", link.name))?;
         }
         for collision in &link.collision {
-            check_pose(&collision.origin, &format!("a collision of link '{}'", link.name))?;
+            check_pose(
+                &collision.origin,
+                &format!("a collision of link '{}'", link.name),
+            )?;
         }
     }
     Ok(())
@@ -244,7 +249,9 @@ fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
     if revolute > MAX_JOINTS {
         return Err(InputError::new(
             path,
-            format!("the URDF's chain has {revolute} revolute joints, more than the limit of {MAX_JOINTS}"),
+            format!(
+                "the URDF's chain has {revolute} revolute joints, more than the limit of {MAX_JOINTS}"
+            ),
             "axiscal calibrates arms of up to that many joints: check the model",
         ));
     }

@@ -16,7 +16,6 @@ use super::{MarkerObservation, SampleMean};
 use crate::io::InputError;
 use crate::limits::{MAX_ANGLE_DEG, MAX_JOINTS};
 
-
 const COLUMN_HINT: &str = "the header must name the columns pose,marker,x,y,z and q1_deg,q2_deg,... (one per joint, numbered from 1 without gaps) and may add sample, in any order";
 
 /// One validation pose: the commanded configuration and every marker seen in it.
