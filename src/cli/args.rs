@@ -32,6 +32,7 @@ fn number(text: &str) -> Result<f64, String> {
 }
 
 /// A finite number.
+#[cfg(feature = "render")]
 pub fn finite(text: &str) -> Result<f64, String> {
     number(text)
 }

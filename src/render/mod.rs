@@ -258,7 +258,7 @@ impl Renderer {
                 width,
                 height,
                 max_pixels,
-                max_mib: max_pixels * targets::BYTES_PER_PIXEL >> 20,
+                max_mib: (max_pixels * targets::BYTES_PER_PIXEL) >> 20,
             });
         }
         Ok(())

@@ -111,8 +111,11 @@ fn check_numbers(urdf: &urdf_rs::Robot, path: &Path) -> Result<(), InputError> {
     let max_m = MAX_COORDINATE_MM / MM_PER_M;
     let max_rad = MAX_ANGLE_DEG.to_radians();
     let check_pose = |pose: &urdf_rs::Pose, what: &str| {
-        let bad_xyz = pose.xyz.iter().find(|v| !(v.abs() <= max_m));
-        let bad_rpy = pose.rpy.iter().find(|v| !(v.abs() <= max_rad));
+        let bad_xyz = pose.xyz.iter().find(|v| !v.is_finite() || v.abs() > max_m);
+        let bad_rpy = pose
+            .rpy
+            .iter()
+            .find(|v| !v.is_finite() || v.abs() > max_rad);
         match (bad_xyz, bad_rpy) {
             (None, None) => Ok(()),
             (Some(v), _) => Err(InputError::new(
