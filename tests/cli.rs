@@ -373,7 +373,7 @@ fn ctrl_c_stops_a_study_without_writing_anything() {
         .args([
             "study",
             "--trials",
-            "1000000",
+            "100000",
             "--out",
             out_dir.to_str().expect("utf-8"),
         ])
