@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::wrap_deg;
+use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM};
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
 use crate::solver::{
     AxisEstimate, CovarianceOrigin, JointProblem, NoiseModel, SolveError, SolveOptions,
@@ -355,7 +356,13 @@ impl NominalReport {
         let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
         Some(nalgebra::Isometry3::from_parts(
             nalgebra::Translation3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),
-            nalgebra::UnitQuaternion::from_matrix(&h.fixed_view::<3, 3>(0, 0).into_owned()),
+            // Bounded: `from_matrix` iterates for ever on a matrix it cannot polish (a NaN).
+            nalgebra::UnitQuaternion::from_matrix_eps(
+                &h.fixed_view::<3, 3>(0, 0).into_owned(),
+                f64::EPSILON,
+                crate::limits::MAX_ITERATIONS,
+                nalgebra::UnitQuaternion::identity(),
+            ),
         ))
     }
 }
@@ -371,13 +378,15 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// Reads a report that `solve -o` wrote; a file that is not one is an error at its line.
+/// Reads a report that `solve -o` wrote; a file that is not one, or whose geometry is out of
+/// range, is an error at its line.
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
-    read_json(
-        path,
-        "report",
-        "pass a report that `axiscal solve -o REPORT.json` wrote",
-    )
+    const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
+    let report: Report = read_json(path, "report", HINT)?;
+    report
+        .check_geometry()
+        .map_err(|problem| crate::io::InputError::new(path, problem, HINT))?;
+    Ok(report)
 }
 
 /// Reads one of axiscal's JSON outputs (`what`: "report", ...); a file that is not one is an
@@ -402,6 +411,61 @@ pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
             line => located.at_line(line as u64),
         }
     })
+}
+
+impl Report {
+    /// What a figure or a validation builds on, in range (JSON holds no NaN, but any size): the
+    /// axes' points and the home markers within [`MAX_COORDINATE_MM`], unit directions, angles
+    /// within [`MAX_ANGLE_DEG`], and a rigid `base_to_measurement`. A transform of 1e300 used
+    /// to hang the renderer.
+    fn check_geometry(&self) -> Result<(), String> {
+        let in_range = |v: &[f64]| v.iter().all(|c| c.abs() <= MAX_COORDINATE_MM);
+        let angles = |v: &[f64]| v.iter().all(|a| a.abs() <= MAX_ANGLE_DEG);
+        for axis in &self.axes {
+            let norm = nalgebra::Vector3::from(axis.direction).norm();
+            if !in_range(&axis.point) || (norm - 1.0).abs() > 1e-6 {
+                return Err(format!(
+                    "joint {}'s axis is not a unit direction through a point within +-{MAX_COORDINATE_MM:e} mm",
+                    axis.joint
+                ));
+            }
+        }
+        if let Some(home) = &self.home_markers {
+            if !angles(&home.home_deg) {
+                return Err(format!(
+                    "home_markers.home_deg holds an angle beyond +-{MAX_ANGLE_DEG} deg"
+                ));
+            }
+            if let Some(marker) = home.markers.iter().find(|m| !in_range(&m.position)) {
+                return Err(format!(
+                    "home marker {} is beyond +-{MAX_COORDINATE_MM:e} mm",
+                    marker.marker
+                ));
+            }
+        }
+        let Some(nominal) = &self.nominal else {
+            return Ok(());
+        };
+        if !angles(&nominal.home_deg) {
+            return Err(format!(
+                "nominal.home_deg holds an angle beyond +-{MAX_ANGLE_DEG} deg"
+            ));
+        }
+        if let Some(m) = nominal.measurement_from_base {
+            let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
+            let rotation = h.fixed_view::<3, 3>(0, 0);
+            let orthonormal =
+                (rotation.transpose() * rotation - nalgebra::Matrix3::identity()).amax() < 1e-6
+                    && rotation.determinant() > 0.0;
+            let translation = [h[(0, 3)], h[(1, 3)], h[(2, 3)]];
+            if !orthonormal || !in_range(&translation) || m[3] != [0.0, 0.0, 0.0, 1.0] {
+                return Err(format!(
+                    "base_to_measurement is not a rigid transform (a rotation, a translation within +-{MAX_COORDINATE_MM:e} mm, last row 0 0 0 1)"
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A 4 x 4 matrix as rows, the report's row-major layout.
