@@ -15,8 +15,8 @@ use crate::geometry::Line;
 use crate::io::measurements::Measurements;
 use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
 use crate::robot::{
-    RobotError, RobotModel, YamlStyle, calibrated_robot, calibrated_urdf_text, exported_robot,
-    fit_measurement_from_base, kinematics_yaml,
+    JointCount, RobotError, RobotModel, YamlStyle, calibrated_robot, calibrated_urdf_text,
+    exported_robot, fit_measurement_from_base, kinematics_yaml,
 };
 use crate::solver::{MlOptions, SolveError, SolveOptions, solve_each};
 use report::{
@@ -33,6 +33,27 @@ pub enum CalibrationError {
     Solve(#[from] SolveError),
     #[error(transparent)]
     Robot(#[from] RobotError),
+    /// `--home-deg` with the wrong count for the model.
+    #[error("the home configuration: {0}")]
+    HomeCount(JointCount),
+    /// A home configuration without a model that stops before a measured joint.
+    #[error(
+        "the home configuration has {given} joint angles, but joint {joint} was measured; it takes one angle per joint, joint 1 first"
+    )]
+    HomeTooShort { given: usize, joint: u32 },
+    /// Measured joints beyond the model's chain: their axes could be neither compared nor
+    /// placed, and would vanish from the DH table.
+    #[error(
+        "the measurements hold joint(s) {} that {model} does not have; its {} revolute joints, from the base, are: {}",
+        joints.iter().map(u32::to_string).collect::<Vec<_>>().join(", "),
+        names.len(),
+        names.iter().enumerate().map(|(i, name)| format!("{} {name}", i + 1)).collect::<Vec<_>>().join(", ")
+    )]
+    JointsNotInModel {
+        joints: Vec<u32>,
+        model: String,
+        names: Vec<String>,
+    },
     #[error("a calibrated URDF needs the nominal model the report was solved with")]
     NoNominalModel,
     #[error(
@@ -107,6 +128,7 @@ pub fn calibrate(
     model: Option<&RobotModel>,
     options: &CalibrationOptions,
 ) -> Result<Report, CalibrationError> {
+    check_inputs(measurements, model, &options.home_deg)?;
     let (axes, failed): (Vec<_>, Vec<_>) =
         solve_each(measurements, method.estimator(options.ml), &options.solve)
             .into_iter()
@@ -198,6 +220,59 @@ pub fn calibrate(
         home_markers: home::home_markers(measurements, &axes, &home_deg),
         nominal,
     })
+}
+
+/// Cross-checks the measurements, the model and the home configuration before anything is
+/// solved: every measured joint must be one of the model's, and a given home configuration
+/// must have one angle per joint of the model (without a model, one per joint up to the
+/// last measured one). A silent mismatch would put joints at 0 (a base fit off by 100 mm) or
+/// drop measured axes from the DH table.
+fn check_inputs(
+    measurements: &Measurements,
+    model: Option<&RobotModel>,
+    home_deg: &[f64],
+) -> Result<(), CalibrationError> {
+    let last_measured = measurements
+        .joints
+        .iter()
+        .map(|j| j.joint)
+        .max()
+        .unwrap_or(0);
+    let Some(model) = model else {
+        if !home_deg.is_empty() && home_deg.len() < last_measured as usize {
+            return Err(CalibrationError::HomeTooShort {
+                given: home_deg.len(),
+                joint: last_measured,
+            });
+        }
+        return Ok(());
+    };
+    let names: Vec<String> = model
+        .chain
+        .joints()
+        .iter()
+        .map(|j| j.name.clone())
+        .collect();
+    let missing: Vec<u32> = measurements
+        .joints
+        .iter()
+        .map(|j| j.joint)
+        .filter(|&j| j as usize > names.len())
+        .collect();
+    if !missing.is_empty() {
+        return Err(CalibrationError::JointsNotInModel {
+            joints: missing,
+            model: model.source.display().to_string(),
+            names,
+        });
+    }
+    if !home_deg.is_empty() {
+        model
+            .chain
+            .check_angles(home_deg)
+            .map_err(CalibrationError::HomeCount)?;
+    }
+    Ok(())
 }
 
 /// The calibrated robot for a report made with a nominal `model`, and the joints measured.

@@ -4,7 +4,7 @@
 use axiscal::Choice;
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::Protocol;
-use axiscal::robot::{PackageFinder, XacroInputs};
+use axiscal::robot::{Chain, JointCount, PackageFinder, XacroInputs};
 use clap::Args;
 use clap::builder::{PossibleValue, TypedValueParser};
 
@@ -174,10 +174,10 @@ pub struct ProtocolArgs {
     /// Joints to turn, one at a time.
     #[arg(long, value_delimiter = ',', default_values_t = paper::JOINTS)]
     pub joints: Vec<u32>,
-    /// Home configuration (deg, joint 1 first).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = finite,
-          default_values_t = paper::HOME_DEG)]
-    pub home_deg: Vec<f64>,
+    /// Home configuration (deg, joint 1 first), one angle per joint of the robot; the
+    /// paper's 0,0,0,0,30,0 by default (padded with 0 for a robot with more joints).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = finite)]
+    pub home_deg: Option<Vec<f64>>,
     /// Steps per joint.
     #[arg(long, default_value_t = paper::STEPS, value_parser = at_least_one)]
     pub steps: usize,
@@ -187,12 +187,22 @@ pub struct ProtocolArgs {
 }
 
 impl ProtocolArgs {
-    pub fn protocol(&self) -> Protocol {
-        Protocol {
+    /// The protocol on `chain`: a `--home-deg` given must have one angle per joint of it.
+    pub fn protocol(&self, chain: &Chain) -> Result<Protocol, JointCount> {
+        let home_deg = match &self.home_deg {
+            Some(given) => {
+                chain.check_angles(given)?;
+                given.clone()
+            }
+            None => (0..chain.len().max(paper::HOME_DEG.len()))
+                .map(|i| paper::HOME_DEG.get(i).copied().unwrap_or(0.0))
+                .collect(),
+        };
+        Ok(Protocol {
             joints: self.joints.clone(),
-            home_deg: self.home_deg.clone(),
+            home_deg,
             steps: self.steps,
             step_deg: self.step_deg,
-        }
+        })
     }
 }

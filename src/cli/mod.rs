@@ -210,6 +210,12 @@ fn flag_hint(error: &anyhow::Error) -> Option<String> {
                 .to_string(),
         );
     }
+    if error.downcast_ref::<axiscal::robot::JointCount>().is_some() {
+        return Some(
+            "--home-deg takes one angle per joint of the model, in degrees, in that order"
+                .to_string(),
+        );
+    }
     match error.downcast_ref::<OutputError>() {
         Some(OutputError::Exists { .. }) => Some("pass --force to overwrite it".to_string()),
         Some(OutputError::NotOurs { .. }) => {
@@ -219,6 +225,14 @@ fn flag_hint(error: &anyhow::Error) -> Option<String> {
             Some(CalibrationError::NoNominalModel) => {
                 Some("pass the nominal model with --model FILE.urdf".to_string())
             }
+            Some(CalibrationError::HomeCount(_) | CalibrationError::HomeTooShort { .. }) => Some(
+                "--home-deg takes one angle per joint of the model, in degrees, in that order"
+                    .to_string(),
+            ),
+            Some(CalibrationError::JointsNotInModel { .. }) => Some(
+                "number the measured joints as the model's revolute joints from the base, or pass the model of the robot that was measured"
+                    .to_string(),
+            ),
             _ => None,
         },
     }
@@ -238,7 +252,7 @@ fn figure_hint(error: &anyhow::Error) -> Option<String> {
     #[cfg(not(feature = "viewer"))]
     let figure = error.downcast_ref::<FigureError>();
     match figure? {
-        FigureError::JointCount { .. } => {
+        FigureError::JointCount(_) => {
             Some("--q-deg takes one angle per joint, in degrees, in that order".to_string())
         }
         FigureError::CameraAtTarget { .. } => {

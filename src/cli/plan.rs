@@ -49,8 +49,8 @@ pub struct PlanArgs {
 
 pub fn run(args: PlanArgs) -> Result<ExitCode> {
     refuse_overwrite(args.output.as_deref(), args.force)?;
-    let protocol = args.protocol.protocol();
     let model = load_model_or_bundled(args.model.as_deref(), &args.xacro.inputs())?;
+    let protocol = args.protocol.protocol(&model.chain)?;
     let experiment = Experiment {
         joints: protocol.joints,
         home_deg: protocol.home_deg,

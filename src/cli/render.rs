@@ -237,10 +237,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     for warning in &warnings {
         print_warning(warning);
     }
-    let mut scene = scene.filtered(&figure.show);
-    if let Some(pose) = figure.pose {
-        scene = scene.only_pose(pose);
+    let mut scene = match figure.pose {
+        Some(pose) => scene.only_existing_pose(pose)?,
+        None => scene,
     }
+    .filtered(&figure.show);
     if args.transparent {
         scene.background.w = 0.0;
     }

@@ -204,10 +204,10 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         ),
         _ => paper::measurement_from_base(),
     };
-    let protocol = args.protocol.protocol();
-    let (robot, truth_dh, limits_deg) = match &args.model {
+    let (robot, truth_dh, limits_deg, protocol) = match &args.model {
         Some(path) => {
             let model = load_model(path, &args.xacro.inputs())?;
+            let protocol = args.protocol.protocol(&model.chain)?;
             let dh = model_truth(&model, &protocol.home_deg);
             let described = model.source.display().to_string();
             let limits = model.limits_deg();
@@ -215,6 +215,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
                 MountedRobot::new(model.chain, &markers.frame, described)?,
                 dh,
                 limits,
+                protocol,
             )
         }
         None => {
@@ -243,10 +244,13 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
             let dh = table_truth(&table);
             // The DH robots are AID 810s: the bundled model's limits are theirs.
             let limits = load_model_or_bundled(None, &XacroInputs::default())?.limits_deg();
+            let chain = Chain::from_dh(&table);
+            let protocol = args.protocol.protocol(&chain)?;
             (
-                MountedRobot::new(Chain::from_dh(&table), &markers.frame, described)?,
+                MountedRobot::new(chain, &markers.frame, described)?,
                 dh,
                 limits,
+                protocol,
             )
         }
     };

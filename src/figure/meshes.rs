@@ -49,6 +49,10 @@ pub struct LoadedMesh {
     pub empty_parts: usize,
     /// Every part of the file.
     pub parts: usize,
+    /// A binary STL whose header's triangle count is not what the file holds: (the count
+    /// the header claims, the triangles the file's length holds). mesh-loader reads what the
+    /// length holds; a header that disagrees is a truncated or damaged file, said in a warning.
+    pub stl_count_mismatch: Option<(u32, u64)>,
 }
 
 /// Finds and loads the mesh files of one URDF.
@@ -115,14 +119,19 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
     }
     // A broken file must give a warning, never take the program down. The parts are merged
     // below, with a running vertex offset: loaded unmerged, the empty ones can be counted.
-    let scene = std::panic::catch_unwind(|| mesh_loader::Loader::default().load(path))
-        .map_err(|_| MeshError::ParserFailed {
-            path: path.to_path_buf(),
-        })?
-        .map_err(|e| MeshError::Unreadable {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Unreadable {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let scene =
+        std::panic::catch_unwind(|| mesh_loader::Loader::default().load_from_slice(&bytes, path))
+            .map_err(|_| MeshError::ParserFailed {
+                path: path.to_path_buf(),
+            })?
+            .map_err(|e| MeshError::Unreadable {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?;
     let mut mesh = TriangleMesh {
         positions: Vec::new(),
         normals: Vec::new(),
@@ -179,5 +188,24 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
         mesh: Arc::new(mesh),
         empty_parts,
         parts: scene.meshes.len(),
+        stl_count_mismatch: stl_count_mismatch(path, &bytes),
     })
+}
+
+/// A binary STL is 84 + 50 n bytes for the n triangles its header's bytes 80..84 claim.
+/// For a `.stl` file that is not ASCII (does not begin with `solid`), the claimed count and
+/// the count its length holds, where they differ.
+fn stl_count_mismatch(path: &Path, bytes: &[u8]) -> Option<(u32, u64)> {
+    const HEADER: usize = 84;
+    const TRIANGLE: u64 = 50;
+    let is_stl = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+    if !is_stl || bytes.len() < HEADER || bytes.trim_ascii_start().starts_with(b"solid") {
+        return None;
+    }
+    let claimed = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]);
+    let held = (bytes.len() - HEADER) as u64 / TRIANGLE;
+    (u64::from(claimed) != held || (bytes.len() - HEADER) as u64 % TRIANGLE != 0)
+        .then_some((claimed, held))
 }

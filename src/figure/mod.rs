@@ -54,12 +54,17 @@ pub enum FigureError {
         path.display()
     )]
     FolderWithoutReport { path: PathBuf },
+    #[error(transparent)]
+    JointCount(#[from] crate::robot::JointCount),
     #[error(
-        "{given} joint angles for a model with {} joints; it takes one per joint, in this order: {}",
-        joints.len(),
-        joints.join(", ")
+        "pose {pose} is not in the figure: {}",
+        if available.is_empty() {
+            "it has no measured poses (no measurements)".to_string()
+        } else {
+            format!("its measurements have poses {}", pose_list(available))
+        }
     )]
-    JointCount { given: usize, joints: Vec<String> },
+    NoSuchPose { pose: usize, available: Vec<usize> },
     #[error("the camera's eye is at its target ({}, {}, {}): it looks in no direction", point[0], point[1], point[2])]
     CameraAtTarget { point: [f32; 3] },
     #[error(
@@ -70,6 +75,20 @@ pub enum FigureError {
         target: [f32; 3],
         fov_y_deg: f32,
     },
+}
+
+/// Poses as a message lists them: "0 to 6" where they run without a gap, else one by one.
+fn pose_list(poses: &[usize]) -> String {
+    match (poses.first(), poses.last()) {
+        (Some(first), Some(last)) if poses.len() > 2 && last - first + 1 == poses.len() => {
+            format!("{first} to {last}")
+        }
+        _ => poses
+            .iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
 }
 
 /// Something a figure could not draw; it is drawn without it.
@@ -91,6 +110,16 @@ pub enum Warning {
         filename: String,
         empty: usize,
         parts: usize,
+    },
+    #[error(
+        "link '{link}': mesh '{filename}': its binary STL header claims {claimed} triangles but the file holds {held}; \
+         the {held} are drawn (is the file truncated or damaged? export it again)"
+    )]
+    StlCountMismatch {
+        link: String,
+        filename: String,
+        claimed: u32,
+        held: u64,
     },
     #[error(
         "link '{link}': its visual spans {size_m:.3e} m and leaves the {reach_m:.0} m box around the robot's links: \

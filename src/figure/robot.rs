@@ -97,6 +97,14 @@ pub fn add_visuals(
                                     parts: loaded.parts,
                                 });
                             }
+                            if let Some((claimed, held)) = loaded.stl_count_mismatch {
+                                warnings.push(Warning::StlCountMismatch {
+                                    link: link.name.clone(),
+                                    filename: filename.clone(),
+                                    claimed,
+                                    held,
+                                });
+                            }
                             add(Geometry::Mesh(loaded.mesh), Mat4::from_scale(scale))
                         }
                         Err(reason) => {

@@ -120,13 +120,7 @@ impl Sources {
     /// per joint of the model: a wrong count is a slip (another robot's configuration), and
     /// padding or dropping would draw a pose nobody asked for.
     pub fn joint_angles(&self, angles: &[f64]) -> Result<Vec<f64>, FigureError> {
-        let joints = self.model.chain.joints();
-        if angles.len() != joints.len() {
-            return Err(FigureError::JointCount {
-                given: angles.len(),
-                joints: joints.iter().map(|j| j.name.clone()).collect(),
-            });
-        }
+        self.model.chain.check_angles(angles)?;
         Ok(angles.to_vec())
     }
 

@@ -14,6 +14,19 @@ use crate::geometry::Line;
 use crate::robot::dh::DhTable;
 
 /// One movable joint of the serial chain, numbered from 1 at the base.
+/// A configuration whose count of joint angles is not the chain's count of joints.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "{given} joint angles for a model with {} joints; it takes one per joint, in this order: {}",
+    joints.len(),
+    joints.join(", ")
+)]
+pub struct JointCount {
+    pub given: usize,
+    /// The chain's joints by name, joint 1 first.
+    pub joints: Vec<String>,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainJoint {
     pub number: u32,
@@ -218,6 +231,19 @@ impl Chain {
     /// The movable joints of the serial chain, numbered from 1.
     pub fn joints(&self) -> &[ChainJoint] {
         &self.joints
+    }
+
+    /// Checks that `angles` (a configuration, joint 1 first) has one angle per joint: a wrong
+    /// count is a slip (another robot's configuration), and padding with zeros or dropping
+    /// angles would silently use a configuration nobody gave.
+    pub fn check_angles(&self, angles: &[f64]) -> Result<(), JointCount> {
+        if angles.len() == self.joints.len() {
+            return Ok(());
+        }
+        Err(JointCount {
+            given: angles.len(),
+            joints: self.joints.iter().map(|j| j.name.clone()).collect(),
+        })
     }
 
     /// How many movable joints the chain has.

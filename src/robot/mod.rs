@@ -15,7 +15,7 @@ mod xacro;
 mod yaml;
 
 pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_measurement_from_base};
-pub use chain::{Chain, ChainJoint, LinkPoses};
+pub use chain::{Chain, ChainJoint, JointCount, LinkPoses};
 pub use export::{calibrated_robot, calibrated_urdf_text, exported_robot};
 pub use packages::PackageFinder;
 pub use urdf::{

@@ -82,7 +82,7 @@ impl JointProblem {
     pub fn hint(&self) -> &'static str {
         match self {
             JointProblem::TooFewMarkers { .. } => {
-                "mount more markers on the bracket, or check that pose 0 of this joint saw them all"
+                "mount more markers on the bracket, or check that pose 0 of this joint saw them all; the paper's method needs 4 markers not in one plane, while kabsch and ml take 3 (a laser tracker's three reflectors)"
             }
             JointProblem::FlatCloud { .. } | JointProblem::LineCloud { .. } => {
                 "use a bracket with depth, like the paper's bent T-bracket, or raise the max_condition limit if you accept the noise"

@@ -13,7 +13,7 @@ use super::lsq::ThinQr;
 use super::polar::polar_decomposition;
 use super::rotation::axis_angle;
 use super::{AxisEstimate, PoseFit, RejectedPose, SampleSummary, SolveOptions};
-use crate::geometry::proper_rotation;
+use crate::geometry::{proper_rotation, wrap_deg};
 use crate::io::measurements::{JointMeasurements, Pose};
 
 /// Above this condition number a cloud is flat: the sign of det sum r'_j r_j^T is then noise,
@@ -420,6 +420,23 @@ pub(crate) fn solve_rigid_joint(
             }
             RotationEstimator::Kabsch => fit_rotation_kabsch(&subset.centred, &moved, subset.flat),
         };
+        let commanded_deg = match (pose.commanded_deg, reference_command) {
+            (Some(a), Some(a0)) => Some(a - a0),
+            _ => None,
+        };
+        let no_rotation = |measured: String| {
+            if whole_turns(commanded_deg, options.min_rotation_deg.max(1e-9)) {
+                format!(
+                    "carries no axis information (a whole number of turns from the reference): commanded {} deg, measured {measured}",
+                    commanded_deg.unwrap_or_default()
+                )
+            } else {
+                format!(
+                    "rotation of {measured} from the reference is below min_rotation_deg {}: too small to define an axis",
+                    options.min_rotation_deg
+                )
+            }
+        };
         let fit = match fit {
             Ok(fit) => fit,
             Err(RotationFailure::Reflection { determinant }) => {
@@ -436,10 +453,7 @@ pub(crate) fn solve_rigid_joint(
                 continue;
             }
             Err(RotationFailure::NoRotation) => {
-                rejected.push(reject(format!(
-                    "no measurable rotation from the reference (below min_rotation_deg {})",
-                    options.min_rotation_deg
-                )));
+                rejected.push(reject(no_rotation("0 deg".to_string())));
                 continue;
             }
         };
@@ -452,16 +466,9 @@ pub(crate) fn solve_rigid_joint(
         }
         let angle_deg = fit.angle.to_degrees();
         if angle_deg < options.min_rotation_deg {
-            rejected.push(reject(format!(
-                "rotation of {angle_deg:.3} deg from the reference is below min_rotation_deg {}: too small to define an axis",
-                options.min_rotation_deg
-            )));
+            rejected.push(reject(no_rotation(format!("{angle_deg:.3} deg"))));
             continue;
         }
-        let commanded_deg = match (pose.commanded_deg, reference_command) {
-            (Some(a), Some(a0)) => Some(a - a0),
-            _ => None,
-        };
         fits.push(PoseFit {
             pose: pose.pose,
             angle_deg,
@@ -511,26 +518,65 @@ pub(crate) fn solve_rigid_joint(
     })
 }
 
-/// Orients each pose's axis by the commanded motion: a positive commanded step turns
-/// right-handed about +e. Poses without a command follow the first oriented pose.
+/// Orients each pose's axis by the commanded motion, a positive commanded step turning
+/// right-handed about +e, and unwraps its measured angle by the commanded one.
+///
+/// A rotation gives its axis and an angle in [0, 180] only: a step of 200 deg comes out as
+/// 160 deg about -e, one of 288 deg as 72 deg about -e. So the sign of a commanded step cannot
+/// orient a pose's axis alone (the sweep 0, 144, 288, ... would give axes of both signs,
+/// which average into a wrong direction). Instead every axis is first turned towards the
+/// axis of the pose turned furthest (whose line is best determined); then the sign of them
+/// all is the one under which the measured angles agree with the commanded ones modulo a
+/// full turn, each pose weighted by sin(commanded) sin(measured), so that poses near a half
+/// turn, whose sign is noise, count for nothing. Without commanded angles the first pose
+/// sets the sign. Last, each measured angle is moved by whole turns to the one nearest its
+/// commanded angle (a step of 200 deg is reported as about 200, not -160).
 fn orient_by_command(fits: &mut [PoseFit]) {
-    let anchor = fits
+    let Some(anchor) = fits
         .iter()
-        .find_map(|f| match f.commanded_deg {
-            Some(step) if step != 0.0 => Some(f.axis * step.signum()),
-            _ => None,
-        })
-        .unwrap_or(fits[0].axis);
+        .max_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg))
+        .map(|f| f.axis)
+    else {
+        return;
+    };
     for fit in fits.iter_mut() {
-        let flip = match fit.commanded_deg {
-            Some(step) if step != 0.0 => step < 0.0,
-            _ => fit.axis.dot(&anchor) < 0.0,
-        };
-        if flip {
+        if fit.axis.dot(&anchor) < 0.0 {
             fit.axis = -fit.axis;
             fit.angle_deg = -fit.angle_deg;
         }
     }
+    let agreement: f64 = fits
+        .iter()
+        .filter_map(|f| {
+            f.commanded_deg
+                .map(|c| c.to_radians().sin() * f.angle_deg.to_radians().sin())
+        })
+        .sum();
+    let flip = if agreement != 0.0 {
+        agreement < 0.0
+    } else {
+        fits[0].angle_deg < 0.0
+    };
+    for fit in fits.iter_mut() {
+        if flip {
+            fit.axis = -fit.axis;
+            fit.angle_deg = -fit.angle_deg;
+        }
+        if let Some(commanded) = fit.commanded_deg {
+            fit.angle_deg = unwrap_deg(fit.angle_deg, commanded);
+        }
+    }
+}
+
+/// `angle` (degrees) moved by whole turns to the value nearest `commanded`.
+pub(crate) fn unwrap_deg(angle: f64, commanded: f64) -> f64 {
+    angle + 360.0 * ((commanded - angle) / 360.0).round()
+}
+
+/// Whether a commanded step is a whole number of turns (and at least one) within `tolerance_deg`:
+/// such a pose returns the joint where the reference has it and carries no axis information.
+fn whole_turns(commanded_deg: Option<f64>, tolerance_deg: f64) -> bool {
+    commanded_deg.is_some_and(|c| c.abs() >= 180.0 && wrap_deg(c).abs() < tolerance_deg)
 }
 
 fn summarize_samples(joint: &JointMeasurements) -> SampleSummary {
