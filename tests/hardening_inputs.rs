@@ -297,3 +297,64 @@ fn one_path_for_the_report_and_the_urdf_is_refused_even_with_force() {
     );
     assert!(!std::path::Path::new(both).exists(), "nothing is written");
 }
+
+fn measurement_error(bytes: &[u8]) -> axiscal::io::InputError {
+    axiscal::io::measurements::parse_measurements(bytes, std::path::Path::new("m.csv"))
+        .expect_err("the input is bad")
+}
+
+#[test]
+fn line_numbers_are_those_an_editor_shows() {
+    // A bad field on line 5 after CRLF line ends, a comment and a blank line.
+    let crlf = b"# a comment\r\njoint,pose,marker,x,y,z\r\n\r\n1,0,A,0,0,0\r\n1,0,B,1,0,zz\r\n";
+    let error = measurement_error(crlf);
+    assert_eq!(
+        (error.line, error.column.as_deref()),
+        (Some(5), Some("z")),
+        "{error}"
+    );
+    let lf = b"joint,pose,marker,x,y,z\n# a comment\n1,0,A,0,0,0\n1,0,B,1,0,zz\n";
+    assert_eq!(measurement_error(lf).line, Some(4));
+    // A tab-separated file: its header is on line 4.
+    let tabs = b"# exported\n# by hand\n\njoint\tpose\tmarker\tx\ty\tz\n1\t0\tA\t0\t0\t0\n";
+    let error = measurement_error(tabs);
+    assert_eq!(error.line, Some(4), "{error}");
+    // The validation file follows the same rules.
+    let validation = b"# v\r\n\r\npose,marker,x,y,z,q1_deg\r\n0,A,1,2,zz,0\r\n";
+    let error =
+        axiscal::io::measurements::parse_validation(validation, std::path::Path::new("v.csv"))
+            .expect_err("bad");
+    assert_eq!(error.line, Some(4), "{error}");
+}
+
+#[test]
+fn a_line_longer_than_the_limit_is_refused_at_its_number() {
+    let mut bytes = b"joint,pose,marker,x,y,z\n1,0,A,0,0,0\n1,0,".to_vec();
+    bytes.extend(std::iter::repeat_n(
+        b'x',
+        axiscal::io::text::MAX_LINE_BYTES + 1,
+    ));
+    bytes.extend(b",0,0,0\n");
+    let error = measurement_error(&bytes);
+    assert_eq!(error.line, Some(3), "{error}");
+    assert!(error.message.contains("MAX_LINE_BYTES"), "{error}");
+}
+
+#[test]
+fn solve_refuses_a_file_larger_than_the_limit_before_reading_it() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("huge.csv");
+    // Sparse: no disk is used, and nothing is read.
+    std::fs::File::create(&path)
+        .and_then(|f| f.set_len(axiscal::io::text::MAX_FILE_BYTES + 1))
+        .expect("sized");
+    let started = std::time::Instant::now();
+    let out = axiscal(&["solve", path.to_str().expect("utf-8")]);
+    let text = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("more than the limit of 1073741824 bytes"),
+        "{text}"
+    );
+    assert!(started.elapsed().as_secs() < 10, "refused without reading");
+}

@@ -375,13 +375,7 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
     use crate::io::InputError;
     const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot read the report: {e}"),
-            "check the path",
-        )
-    })?;
+    let text = crate::io::text::read_text(path, "report")?;
     serde_json::from_str(&text).map_err(|e| {
         let located = InputError::new(path, format!("not an axiscal report: {e}"), HINT);
         match e.line() {

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use axiscal::Choice;
 use axiscal::io::output::refuse_overwrite;
 use axiscal::viewer::{Shown, ViewOptions};
@@ -46,8 +46,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         .script
         .as_ref()
         .map(|path| -> Result<_> {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read the script {}", path.display()))?;
+            let text = axiscal::io::text::read_text(path, "viewer script")?;
             Ok(axiscal::viewer::script::parse(&text, path)?)
         })
         .transpose()?;

@@ -43,8 +43,6 @@ pub const EXAGGERATION: std::ops::RangeInclusive<f64> = 1.0..=1e4;
 pub enum FigureError {
     #[error(transparent)]
     Input(#[from] InputError),
-    #[error("cannot read the report {}: {message}", path.display())]
-    ReportUnreadable { path: PathBuf, message: String },
     #[error("{} is not an axiscal report ({message}); `axiscal solve -o` writes one", path.display())]
     NotAReport { path: PathBuf, message: String },
     #[error("{} is not a validation ({message}); `axiscal validate -o` writes one", path.display())]
@@ -58,13 +56,17 @@ pub enum FigureError {
     JointCount(#[from] crate::robot::JointCount),
     #[error(
         "pose {pose} is not in the figure: {}",
-        if available.is_empty() {
-            "it has no measured poses (no measurements)".to_string()
-        } else {
-            format!("its measurements have poses {}", pose_list(available))
+        match poses {
+            0 => "it has no measured poses (no measurements)".to_string(),
+            1 => "its measurements have pose 0 only".to_string(),
+            _ => format!("its measurements have poses 0 to {}", poses - 1),
         }
     )]
-    NoSuchPose { pose: usize, available: Vec<usize> },
+    NoSuchPose {
+        pose: usize,
+        /// How many poses the figure has (0 to `poses - 1`).
+        poses: usize,
+    },
     #[error("the camera's eye is at its target ({}, {}, {}): it looks in no direction", point[0], point[1], point[2])]
     CameraAtTarget { point: [f32; 3] },
     #[error(
@@ -75,20 +77,6 @@ pub enum FigureError {
         target: [f32; 3],
         fov_y_deg: f32,
     },
-}
-
-/// Poses as a message lists them: "0 to 6" where they run without a gap, else one by one.
-fn pose_list(poses: &[usize]) -> String {
-    match (poses.first(), poses.last()) {
-        (Some(first), Some(last)) if poses.len() > 2 && last - first + 1 == poses.len() => {
-            format!("{first} to {last}")
-        }
-        _ => poses
-            .iter()
-            .map(usize::to_string)
-            .collect::<Vec<_>>()
-            .join(", "),
-    }
 }
 
 /// Something a figure could not draw; it is drawn without it.

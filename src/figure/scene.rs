@@ -331,19 +331,12 @@ impl Scene {
     }
 
     /// Only the pose-tagged items of `pose` (untagged items all stay).
-    /// The measurement poses (0 first) that items of the scene belong to, ascending.
-    pub fn poses(&self) -> Vec<usize> {
-        let poses: std::collections::BTreeSet<usize> =
-            self.items.iter().filter_map(|i| i.pose).collect();
-        poses.into_iter().collect()
-    }
-
     /// [`Scene::only_pose`], refused for a pose the scene does not have: a figure without
     /// markers, drawn as if asked for, would look like a pose where nothing was seen.
     pub fn only_existing_pose(&self, pose: usize) -> Result<Scene, super::FigureError> {
-        let available = self.poses();
-        if !available.contains(&pose) {
-            return Err(super::FigureError::NoSuchPose { pose, available });
+        let poses = self.poses();
+        if pose >= poses {
+            return Err(super::FigureError::NoSuchPose { pose, poses });
         }
         Ok(self.only_pose(pose))
     }

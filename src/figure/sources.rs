@@ -48,15 +48,12 @@ fn read_validation(path: &Path) -> Result<Validation, FigureError> {
         path: path.to_path_buf(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| not_one(e.to_string()))?;
+    let text = crate::io::text::read_text(path, "validation report")?;
     serde_json::from_str(&text).map_err(|e| not_one(e.to_string()))
 }
 
 fn read_report(path: &Path) -> Result<Report, FigureError> {
-    let text = std::fs::read_to_string(path).map_err(|e| FigureError::ReportUnreadable {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    let text = crate::io::text::read_text(path, "report")?;
     serde_json::from_str(&text).map_err(|e| FigureError::NotAReport {
         path: path.to_path_buf(),
         message: e.to_string(),

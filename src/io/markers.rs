@@ -94,15 +94,13 @@ pub fn load_marker_set(name_or_path: &str) -> Result<MarkerSet, InputError> {
         return parse_marker_set(text, Path::new(&format!("models/markers/{name}")));
     }
     let path = Path::new(name_or_path);
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot read the marker set: {e}"),
-            format!(
-                "give a marker-set file or one of the bundled sets: {}",
-                MARKER_SETS.map(|(n, _)| n).join(", ")
-            ),
-        )
+    let text = crate::io::text::read_text(path, "marker set").map_err(|e| InputError {
+        hint: format!(
+            "{}; or name one of the bundled sets: {}",
+            e.hint,
+            MARKER_SETS.map(|(n, _)| n).join(", ")
+        ),
+        ..e
     })?;
     parse_marker_set(&text, path)
 }

@@ -8,5 +8,6 @@ pub mod measurements;
 pub mod noise;
 pub mod output;
 pub mod recordings;
+pub mod text;
 
 pub use error::{InputError, OutputError};

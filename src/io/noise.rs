@@ -36,13 +36,7 @@ pub fn parse_noise_covariance(text: &str, path: &Path) -> Result<NoiseModel, Inp
 
 /// Reads a noise covariance file.
 pub fn read_noise_covariance(path: &Path) -> Result<NoiseModel, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot read the noise covariance: {e}"),
-            FORMAT_HINT,
-        )
-    })?;
+    let text = crate::io::text::read_text(path, "noise covariance")?;
     parse_noise_covariance(&text, path)
 }
 

@@ -60,14 +60,7 @@ pub fn load_model(path: &Path, xacro: &XacroInputs) -> Result<RobotModel, InputE
     if is_xacro(path) {
         return parse_urdf(&expand_xacro(path, xacro)?, path);
     }
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot read the URDF file: {e}"),
-            "check the path; the file must be UTF-8 XML",
-        )
-    })?;
-    parse_urdf(&text, path)
+    parse_urdf(&crate::io::text::read_text(path, "URDF file")?, path)
 }
 
 /// The model at `path` (a URDF, or a xacro template expanded with `xacro`), or the bundled

@@ -1,19 +1,22 @@
-//! The long-format measurement CSV that `solve` reads, parsed in one streaming pass.
+//! The long-format measurement CSV that `solve` reads, parsed in one pass over its lines.
 //!
 //! One row per marker per sample: `joint,pose,marker,x,y,z` (millimetres), optionally `sample`,
 //! `angle_deg` (the commanded angle of the moving joint) and `effective_samples` (a row that is
-//! a mean worth that many independent samples, as `import` writes a recording's still pose). Samples of one marker in one
-//! pose are averaged as they stream in, so memory grows with poses x markers, not with rows.
+//! a mean worth that many independent samples, as `import` writes a recording's still pose).
+//! The file is read and split into lines by the one text reader ([`crate::io::text`]: its
+//! size and line length bounded, lines numbered as an editor shows them); samples of one
+//! marker in one pose are averaged as the rows are read, so memory beyond the file's bytes
+//! grows with poses x markers, not with rows.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
-use std::fs::File;
-use std::io::{BufReader, Read};
 use std::path::Path;
 
 use nalgebra::Vector3;
 
 use super::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::InputError;
+use crate::io::text::{Lines, MAX_LINE_BYTES, Separator, read_file};
 
 /// The columns a measurement file must have, in the order the documentation lists them.
 pub const REQUIRED_COLUMNS: [&str; 6] = ["joint", "pose", "marker", "x", "y", "z"];
@@ -24,14 +27,7 @@ const COLUMN_HINT: &str = "the header must name the columns joint,pose,marker,x,
 
 /// Reads a measurement file from disk.
 pub fn read_measurements(path: &Path) -> Result<Measurements, InputError> {
-    let file = File::open(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot open the measurement file: {e}"),
-            "check the path",
-        )
-    })?;
-    parse_measurements(BufReader::with_capacity(1 << 16, file), path)
+    parse_measurements(&read_file(path, "measurement file")?, path)
 }
 
 #[derive(Clone, Copy)]
@@ -71,17 +67,11 @@ struct PoseInfo {
     first_line: u64,
 }
 
-/// Parses a measurement CSV from any reader; `path` is used in error messages.
-pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurements, InputError> {
-    let mut csv = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        // Fields are trimmed as they are read: csv's own trimming rebuilds every record.
-        .has_headers(false)
-        .flexible(true)
-        .from_reader(reader);
-
-    let mut record = csv::ByteRecord::new();
-    let header_line = match read_record(&mut csv, &mut record, path)? {
+/// Parses a measurement CSV's bytes; `path` is used in error messages.
+pub fn parse_measurements(bytes: &[u8], path: &Path) -> Result<Measurements, InputError> {
+    let mut csv = Rows::new(bytes, path);
+    let mut record = Vec::new();
+    let header_line = match csv.next(&mut record)? {
         Some(line) => line,
         None => {
             return Err(InputError::new(
@@ -102,7 +92,7 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
     let mut last: Option<LastRow> = None;
     let mut last_marker = 0u32;
 
-    while let Some(line) = read_record(&mut csv, &mut record, path)? {
+    while let Some(line) = csv.next(&mut record)? {
         check_field_count(&record, &names, path, line)?;
         rows += 1;
         let field = |column: usize| text_field(&record, column, &names, path, line);
@@ -235,31 +225,44 @@ pub fn parse_measurements<R: Read>(reader: R, path: &Path) -> Result<Measurement
     assemble(accumulators, poses, marker_names, rows, path)
 }
 
-/// Reads the next record; returns its line number, or `None` at the end of the input.
-pub(super) fn read_record<R: Read>(
-    csv: &mut csv::Reader<R>,
-    record: &mut csv::ByteRecord,
-    path: &Path,
-) -> Result<Option<u64>, InputError> {
-    match csv.read_byte_record(record) {
-        Ok(true) => Ok(Some(record.position().map_or(0, |p| p.line()))),
-        Ok(false) => Ok(None),
-        Err(e) => {
-            let line = e.position().map(|p| p.line());
-            let mut err = InputError::new(
-                path,
-                format!("cannot read the file as CSV: {e}"),
-                "check the file is comma-separated text",
-            );
-            err.line = line;
-            Err(err)
+/// The rows of a comma-separated file: its lines as a text editor numbers them, without
+/// blank lines and comment lines (whose first non-blank character is `#`), split into fields
+/// (a field in double quotes may hold commas).
+pub(super) struct Rows<'a> {
+    lines: Lines<'a>,
+    path: &'a Path,
+}
+
+/// One row's fields, trimmed of spaces.
+pub(super) type Record<'a> = Vec<Cow<'a, [u8]>>;
+
+impl<'a> Rows<'a> {
+    pub(super) fn new(bytes: &'a [u8], path: &'a Path) -> Self {
+        Rows {
+            lines: Lines::new(bytes, MAX_LINE_BYTES),
+            path,
         }
+    }
+
+    /// Splits the next row into `record`; returns its line number, or `None` at the end.
+    pub(super) fn next(&mut self, record: &mut Record<'a>) -> Result<Option<u64>, InputError> {
+        for line in self.lines.by_ref() {
+            let line = line.map_err(|e| e.in_file(self.path))?;
+            let text = line.text.trim_ascii_start();
+            if text.is_empty() || text.starts_with(b"#") {
+                continue;
+            }
+            line.split_into(Separator::Byte(b','), record)
+                .map_err(|e| e.in_file(self.path))?;
+            return Ok(Some(line.number));
+        }
+        Ok(None)
     }
 }
 
 /// A row must have one field per header column.
 pub(super) fn check_field_count(
-    record: &csv::ByteRecord,
+    record: &Record,
     names: &[String],
     path: &Path,
     line: u64,
@@ -281,7 +284,7 @@ pub(super) fn check_field_count(
 
 /// Field `column` of `record` as trimmed text.
 pub(super) fn text_field<'r>(
-    record: &'r csv::ByteRecord,
+    record: &'r Record,
     column: usize,
     names: &[String],
     path: &Path,
@@ -298,21 +301,15 @@ pub(super) fn text_field<'r>(
     })
 }
 
-/// The header's column names, lower case, without a UTF-8 byte order mark.
+/// The header's column names, lower case (a UTF-8 byte order mark is skipped by [`Lines`]).
 pub(super) fn header_names(
-    record: &csv::ByteRecord,
+    record: &Record,
     line: u64,
     path: &Path,
 ) -> Result<Vec<String>, InputError> {
     let mut names = Vec::with_capacity(record.len());
-    for (i, raw) in record.iter().enumerate() {
-        let raw = if i == 0 {
-            raw.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(raw)
-        } else {
-            raw
-        }
-        .trim_ascii();
-        let name = std::str::from_utf8(raw).map_err(|_| {
+    for raw in record {
+        let name = std::str::from_utf8(raw.trim_ascii()).map_err(|_| {
             InputError::new(
                 path,
                 "the header is not valid UTF-8 text",
@@ -326,7 +323,7 @@ pub(super) fn header_names(
 }
 
 fn parse_header(
-    record: &csv::ByteRecord,
+    record: &Record,
     line: u64,
     path: &Path,
 ) -> Result<(Columns, Vec<String>), InputError> {

@@ -4,15 +4,12 @@
 //! measurement CSV's rules (see [`super::csv`]): errors name the file, line and column.
 
 use std::collections::HashMap;
-use std::fs::File;
-use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use super::csv::{
-    check_field_count, header_names, parse_index, parse_point, read_record, text_field,
-};
+use super::csv::{Rows, check_field_count, header_names, parse_index, parse_point, text_field};
 use super::{MarkerObservation, SampleMean};
 use crate::io::InputError;
+use crate::io::text::read_file;
 
 /// More joint columns than this are refused: no arm has that many, and each costs a column.
 pub const MAX_JOINTS: usize = 64;
@@ -45,14 +42,7 @@ pub struct ValidationData {
 
 /// Reads a validation file from disk.
 pub fn read_validation(path: &Path) -> Result<ValidationData, InputError> {
-    let file = File::open(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot open the validation file: {e}"),
-            "check the path",
-        )
-    })?;
-    parse_validation(BufReader::with_capacity(1 << 16, file), path)
+    parse_validation(&read_file(path, "validation file")?, path)
 }
 
 struct Columns {
@@ -176,15 +166,11 @@ struct PoseInfo {
     markers: HashMap<usize, Accumulator>,
 }
 
-/// Parses a validation CSV from any reader; `path` is used in error messages.
-pub fn parse_validation<R: Read>(reader: R, path: &Path) -> Result<ValidationData, InputError> {
-    let mut csv = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .has_headers(false)
-        .flexible(true)
-        .from_reader(reader);
-    let mut record = csv::ByteRecord::new();
-    let Some(header_line) = read_record(&mut csv, &mut record, path)? else {
+/// Parses a validation CSV's bytes; `path` is used in error messages.
+pub fn parse_validation(bytes: &[u8], path: &Path) -> Result<ValidationData, InputError> {
+    let mut csv = Rows::new(bytes, path);
+    let mut record = Vec::new();
+    let Some(header_line) = csv.next(&mut record)? else {
         return Err(InputError::new(
             path,
             "the file is empty: no header row",
@@ -197,7 +183,7 @@ pub fn parse_validation<R: Read>(reader: R, path: &Path) -> Result<ValidationDat
     let mut marker_ids: HashMap<String, usize> = HashMap::new();
     let mut marker_names: Vec<String> = Vec::new();
     let mut poses: HashMap<u32, PoseInfo> = HashMap::new();
-    while let Some(line) = read_record(&mut csv, &mut record, path)? {
+    while let Some(line) = csv.next(&mut record)? {
         check_field_count(&record, &names, path, line)?;
         let field = |column: usize| text_field(&record, column, &names, path, line);
         let pose = parse_index(field(columns.pose)?, path, line, "pose")?;

@@ -107,7 +107,7 @@ pub fn detect(head: &[u8]) -> Format {
     {
         return Format::C3d;
     }
-    let mut lines = Lines::new(head, &Limits::default()).map_while(Result::ok);
+    let mut lines = Lines::new(head, Limits::default().max_line_bytes).map_while(Result::ok);
     let Some(first) = lines.next() else {
         return Format::PointList;
     };

@@ -14,6 +14,7 @@ use super::trc::read_trc;
 use super::vicon::read_vicon;
 use super::{LengthUnit, Limits, ReadError, Recording};
 use crate::io::InputError;
+use crate::io::text::read_file;
 
 /// The columns of a frames file, one row per point per frame.
 pub const FRAMES_HEADER: &str = "frame,time_s,marker,x,y,z";
@@ -24,7 +25,7 @@ pub fn read_recording(
     format: Option<Format>,
     limits: &Limits,
 ) -> Result<(Format, Recording), InputError> {
-    let bytes = read_bytes(path, "recording")?;
+    let bytes = read_file(path, "recording")?;
     let format = format.unwrap_or_else(|| detect(&bytes));
     parse_recording(&bytes, format, path, limits).map(|recording| (format, recording))
 }
@@ -36,7 +37,7 @@ pub fn parse_recording(
     path: &Path,
     limits: &Limits,
 ) -> Result<Recording, InputError> {
-    let text = |error: ReadError| text_error(path, error);
+    let text = |error: ReadError| error.in_file(path);
     match format {
         Format::C3d => read_c3d(bytes, limits).map_err(|error| c3d_error(path, error)),
         Format::Trc => read_trc(bytes, limits).map_err(text),
@@ -57,8 +58,8 @@ pub fn parse_recording(
 
 /// Reads a robot controller's joint log at `path`.
 pub fn read_joint_log(path: &Path, limits: &Limits) -> Result<JointLog, InputError> {
-    let bytes = read_bytes(path, "joint log")?;
-    JointLog::read(&bytes, limits).map_err(|error| text_error(path, error))
+    let bytes = read_file(path, "joint log")?;
+    JointLog::read(&bytes, limits).map_err(|error| error.in_file(path))
 }
 
 /// Reads the tracker point list at `path`, placing its points by `naming`, in `unit`.
@@ -68,33 +69,14 @@ pub fn read_point_list_file(
     unit: LengthUnit,
     limits: &Limits,
 ) -> Result<PointList, InputError> {
-    let bytes = read_bytes(path, "point list")?;
-    read_point_list(&bytes, naming, unit, limits).map_err(|error| text_error(path, error))
+    let bytes = read_file(path, "point list")?;
+    read_point_list(&bytes, naming, unit, limits).map_err(|error| error.in_file(path))
 }
 
 /// Reads a point list's name table (`name,joint,pose,marker`) at `path`.
 pub fn read_name_table(path: &Path, limits: &Limits) -> Result<NameTable, InputError> {
-    let bytes = read_bytes(path, "name table")?;
-    NameTable::read(&bytes, limits).map_err(|error| text_error(path, error))
-}
-
-fn read_bytes(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {
-    std::fs::read(path).map_err(|error| {
-        InputError::new(
-            path,
-            format!("cannot read the {what}: {error}"),
-            "check the path",
-        )
-    })
-}
-
-/// A text reader's error at its line and field.
-fn text_error(path: &Path, error: ReadError) -> InputError {
-    let located = InputError::new(path, error.problem, error.hint).at_line(error.line);
-    match error.column {
-        Some(column) => located.in_column(format!("field {column}")),
-        None => located,
-    }
+    let bytes = read_file(path, "name table")?;
+    NameTable::read(&bytes, limits).map_err(|error| error.in_file(path))
 }
 
 /// The C3D reader's error at its byte.

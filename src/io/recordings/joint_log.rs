@@ -44,7 +44,7 @@ enum Column {
 impl JointLog {
     /// Reads a joint log from its bytes (UTF-8 or ASCII; a byte order mark is skipped).
     pub fn read(bytes: &[u8], limits: &Limits) -> Result<Self, ReadError> {
-        let mut lines = Lines::new(bytes, limits);
+        let mut lines = Lines::new(bytes, limits.max_line_bytes);
         let mut content = lines.by_ref().filter(|line| {
             !matches!(line, Ok(line) if line.is_blank() || line.text.trim_ascii_start().starts_with(b"#"))
         });

@@ -3,10 +3,7 @@
 //! checks before it allocates, the [`ReadError`] of the text readers (line, column, what was
 //! wrong, what to do) and [`LengthUnit`].
 //!
-//! The text readers split lines themselves rather than through the csv crate: csv 1.4 gives a
-//! record the position where it began looking for it, so after a CRLF line end, a blank line
-//! or a comment line its line number is that of an earlier line, and an error must name the
-//! line a text editor shows.
+//! The text readers read and split their files with the one reader of [`crate::io::text`].
 
 use std::fmt;
 use std::str::FromStr;
@@ -17,19 +14,18 @@ mod file;
 pub mod joint_log;
 pub mod motive;
 pub mod point_list;
-mod text;
 pub mod trc;
 pub mod vicon;
 mod write;
 
+pub use crate::io::text::ReadError;
+pub(crate) use crate::io::text::{
+    Line, Lines, Separator, coordinate, label, number, parse_f64, shown, whole_number,
+};
 pub use detect::Format;
 pub use file::{
     FRAMES_HEADER, csv_field, frames_csv, parse_recording, read_joint_log, read_name_table,
     read_point_list_file, read_recording,
-};
-pub(crate) use text::{
-    Line, Lines, Separator, check_markers, coordinate, label, number, parse_f64, shown,
-    whole_number,
 };
 pub use write::{c3d_bytes, trc_text};
 
@@ -84,7 +80,7 @@ pub struct Limits {
     /// Points in all frames together, or rows of a point list; default 10^8, 2.4 GB as
     /// `[f64; 3]`.
     pub max_total_points: u64,
-    /// Bytes in one line of a text file; default 1 MiB, 30 times what 10,000 markers need.
+    /// Bytes in one line of a text file; default [`crate::io::text::MAX_LINE_BYTES`].
     pub max_line_bytes: usize,
 }
 
@@ -94,41 +90,7 @@ impl Default for Limits {
             max_points: 10_000,
             max_frames: 100_000_000,
             max_total_points: 100_000_000,
-            max_line_bytes: 1 << 20,
-        }
-    }
-}
-
-/// Why a text file could not be read: where (as a text editor numbers lines), what was
-/// wrong and what to do about it.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error(
-    "line {line}{}: {problem}\n  hint: {hint}",
-    .column.map_or(String::new(), |column| format!(", column {column}"))
-)]
-pub struct ReadError {
-    /// 1-based, counting every line: CRLF line ends, blank lines and comment lines.
-    pub line: u64,
-    /// 1-based field number within the line, where one field is at fault.
-    pub column: Option<usize>,
-    /// What was wrong.
-    pub problem: String,
-    /// What the user can do about it.
-    pub hint: String,
-}
-
-impl ReadError {
-    pub(crate) fn new(
-        line: u64,
-        column: Option<usize>,
-        problem: impl Into<String>,
-        hint: impl Into<String>,
-    ) -> Self {
-        Self {
-            line,
-            column,
-            problem: problem.into(),
-            hint: hint.into(),
+            max_line_bytes: crate::io::text::MAX_LINE_BYTES,
         }
     }
 }
@@ -202,6 +164,28 @@ impl FromStr for LengthUnit {
             _ => Err(UnknownUnit(text.trim().to_owned())),
         }
     }
+}
+
+/// Checks a file's count of markers against [`Limits::max_points`] before its labels are
+/// kept; `column` is where the count (or the labels) stands.
+pub(crate) fn check_markers(
+    markers: usize,
+    limits: &Limits,
+    line: &Line,
+    column: Option<usize>,
+) -> Result<(), ReadError> {
+    if markers > limits.max_points {
+        return Err(ReadError::new(
+            line.number,
+            column,
+            format!(
+                "the file names {markers} markers, more than the limit of {} (Limits::max_points)",
+                limits.max_points
+            ),
+            "if the file is genuine, read it with a larger limit",
+        ));
+    }
+    Ok(())
 }
 
 /// The frames of a frame-based reader as it reads them: checks the limits before each

@@ -45,7 +45,7 @@ const MAX_HEADER_ROWS: usize = 12;
 
 /// Reads a Motive CSV export from its bytes (UTF-8 or ASCII; a byte order mark is skipped).
 pub fn read_motive(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
-    let mut lines = Lines::new(bytes, limits);
+    let mut lines = Lines::new(bytes, limits.max_line_bytes);
     let first = lines.next_required("the Format Version line", HEADER_HINT)?;
     let settings = Settings::read(&first)?;
     let header = Header::read(&mut lines)?;

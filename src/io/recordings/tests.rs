@@ -2,7 +2,7 @@
 use super::*;
 
 fn lines(text: &str) -> Vec<(u64, String)> {
-    Lines::new(text.as_bytes(), &Limits::default())
+    Lines::new(text.as_bytes(), Limits::default().max_line_bytes)
         .map(|line| {
             let line = line.expect("within limits");
             (line.number, String::from_utf8_lossy(line.text).into_owned())
@@ -38,7 +38,7 @@ fn a_long_line_is_an_error_with_its_number() {
         max_line_bytes: 3,
         ..Limits::default()
     };
-    let mut lines = Lines::new(b"abc\nabcd\nab", &limits);
+    let mut lines = Lines::new(b"abc\nabcd\nab", limits.max_line_bytes);
     assert!(lines.next().is_some_and(|line| line.is_ok()));
     let error = lines.next().and_then(Result::err).expect("too long");
     assert_eq!(error.line, 2);

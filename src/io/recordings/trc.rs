@@ -35,7 +35,7 @@ const HEADER_HINT: &str = "a TRC file starts with the lines PathFileType ...; th
 
 /// Reads a TRC file from its bytes (UTF-8 or ASCII; a byte order mark is skipped).
 pub fn read_trc(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
-    let mut lines = Lines::new(bytes, limits);
+    let mut lines = Lines::new(bytes, limits.max_line_bytes);
     let first = lines.next_required("the PathFileType line", HEADER_HINT)?;
     if !first.text.starts_with(b"PathFileType") {
         return Err(first.error_at(

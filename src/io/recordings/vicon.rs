@@ -41,7 +41,7 @@ const SECTION_HINT: &str = "a Trajectories section is its name, its rate, a row 
 /// Reads the Trajectories of a Nexus CSV export from its bytes (UTF-8 or ASCII; a byte
 /// order mark is skipped).
 pub fn read_vicon(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
-    let mut lines = Lines::new(bytes, limits);
+    let mut lines = Lines::new(bytes, limits.max_line_bytes);
     loop {
         let Some(line) = lines.next() else {
             return Err(ReadError::new(

@@ -235,7 +235,7 @@ impl NameTable {
     /// with or without a header naming those columns in any order (the name column headed as
     /// a point list's may be: point, label, id, ...).
     pub fn read(bytes: &[u8], limits: &Limits) -> Result<Self, ReadError> {
-        let mut lines = Lines::new(bytes, limits)
+        let mut lines = Lines::new(bytes, limits.max_line_bytes)
             .filter(|line| !matches!(line, Ok(line) if line.is_blank() || is_comment(line)));
         let mut table = Self::default();
         let Some(first) = lines.next() else {
@@ -449,7 +449,7 @@ pub fn read_point_list(
     unit: LengthUnit,
     limits: &Limits,
 ) -> Result<PointList, ReadError> {
-    let mut lines = Lines::new(bytes, limits)
+    let mut lines = Lines::new(bytes, limits.max_line_bytes)
         .filter(|line| !matches!(line, Ok(line) if line.is_blank() || is_comment(line)));
     let Some(first) = lines.next().transpose()? else {
         return Ok(PointList::default());

@@ -1,11 +1,139 @@
-//! Lines and fields of the text formats, split here rather than by the csv crate: csv 1.4
-//! gives a record the position where it began looking for it, so after a CRLF line end, a
-//! blank line or a comment line its line number is that of an earlier line, and an error
-//! must name the line a text editor shows.
+//! The one reader of text files: every text input (the measurement and validation CSVs,
+//! point lists and name tables, TRC, Motive and Vicon CSVs, joint logs) is read by
+//! [`read_file`], which bounds its size before reading, and split into lines by [`Lines`],
+//! which bounds a line's length and numbers lines as a text editor shows them (1-based,
+//! counting CRLF and LF line ends, blank lines and comment lines alike).
+//!
+//! Lines and fields are split here rather than by the csv crate: csv 1.4 gives a record the
+//! position where it began looking for it, so after a CRLF line end, a blank line or a
+//! comment line its line number is that of an earlier line, and an error must name the line
+//! a text editor shows.
 
 use std::borrow::Cow;
 
-use super::{Limits, ReadError};
+use std::io::Read;
+use std::path::Path;
+
+use crate::io::InputError;
+
+/// The largest input file a reader takes in, bytes: 1 GiB. A regular file's size is checked
+/// before anything is read; a device or pipe (`/dev/zero`, `<(...)`) is read up to one byte
+/// past the limit and refused there, so no input can make a reader run out of memory or
+/// read forever. A 10-minute 240 Hz take of 20 markers is 50 MB as C3D, 150 MB as TRC.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// The longest line a text reader takes, bytes: 1 MiB, 30 times what a TRC line of 10,000
+/// markers needs. A longer line ends the file with an error at its line number.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// The bytes of the input file at `path`, `what` naming it in errors ("measurement file"):
+/// refused without reading when it is a folder or a regular file above [`MAX_FILE_BYTES`],
+/// and after reading one byte more than that from anything else.
+pub fn read_file(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {
+    read_file_within(path, what, MAX_FILE_BYTES)
+}
+
+/// [`read_file`] with another size limit (for tests of the limit itself).
+pub(crate) fn read_file_within(path: &Path, what: &str, limit: u64) -> Result<Vec<u8>, InputError> {
+    let cannot = |error: std::io::Error| {
+        InputError::new(
+            path,
+            format!("cannot read the {what}: {error}"),
+            "check the path",
+        )
+    };
+    let too_large = |size: String| {
+        InputError::new(
+            path,
+            format!(
+                "the {what} is {size}, more than the limit of {limit} bytes (io::text::MAX_FILE_BYTES)"
+            ),
+            "check that the path names the right file; split a genuine file this large into several",
+        )
+    };
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    let metadata = file.metadata().map_err(cannot)?;
+    if metadata.is_dir() {
+        return Err(InputError::new(
+            path,
+            format!("this is a folder, not a {what}"),
+            "name the file itself",
+        ));
+    }
+    if metadata.is_file() && metadata.len() > limit {
+        return Err(too_large(format!("{} bytes", metadata.len())));
+    }
+    let mut bytes = Vec::with_capacity(if metadata.is_file() {
+        metadata.len() as usize
+    } else {
+        0
+    });
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(
+            "longer than that (it is not a regular file, and did not end)".to_string(),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// The text of the input file at `path`, read as [`read_file`] reads it: UTF-8, or an error
+/// naming the first byte that is not. For the files read whole by a parser (URDF, JSON).
+pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
+    String::from_utf8(read_file(path, what)?).map_err(|error| {
+        InputError::new(
+            path,
+            format!("the {what} is not UTF-8 text"),
+            "save the file as UTF-8",
+        )
+        .at_byte(error.utf8_error().valid_up_to() as u64)
+    })
+}
+
+/// Why a text file could not be read: where (as a text editor numbers lines), what was
+/// wrong and what to do about it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "line {line}{}: {problem}\n  hint: {hint}",
+    .column.map_or(String::new(), |column| format!(", column {column}"))
+)]
+pub struct ReadError {
+    /// 1-based, counting every line: CRLF line ends, blank lines and comment lines.
+    pub line: u64,
+    /// 1-based field number within the line, where one field is at fault.
+    pub column: Option<usize>,
+    /// What was wrong.
+    pub problem: String,
+    /// What the user can do about it.
+    pub hint: String,
+}
+
+impl ReadError {
+    pub(crate) fn new(
+        line: u64,
+        column: Option<usize>,
+        problem: impl Into<String>,
+        hint: impl Into<String>,
+    ) -> Self {
+        Self {
+            line,
+            column,
+            problem: problem.into(),
+            hint: hint.into(),
+        }
+    }
+
+    /// The error as an [`InputError`] of the file at `path`, at its line and field.
+    pub(crate) fn in_file(self, path: &Path) -> InputError {
+        let located = InputError::new(path, self.problem, self.hint).at_line(self.line);
+        match self.column {
+            Some(column) => located.in_column(format!("field {column}")),
+            None => located,
+        }
+    }
+}
 
 /// One line of a text file, without its line end.
 #[derive(Debug, Clone, Copy)]
@@ -151,8 +279,9 @@ impl<'a> Line<'a> {
 }
 
 /// The lines of a text file, numbered from 1 as a text editor numbers them: a UTF-8 byte
-/// order mark is skipped, `\r\n` and `\n` end a line, and a line longer than
-/// [`Limits::max_line_bytes`] ends the file with an error.
+/// order mark is skipped, `\r\n` and `\n` end a line, and a line longer than the limit
+/// given ([`MAX_LINE_BYTES`] by default, `Limits::max_line_bytes` for recordings) ends the
+/// file with an error.
 pub(crate) struct Lines<'a> {
     rest: Option<&'a [u8]>,
     number: u64,
@@ -160,12 +289,12 @@ pub(crate) struct Lines<'a> {
 }
 
 impl<'a> Lines<'a> {
-    pub(crate) fn new(bytes: &'a [u8], limits: &Limits) -> Self {
+    pub(crate) fn new(bytes: &'a [u8], max_line_bytes: usize) -> Self {
         let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
         Self {
             rest: (!bytes.is_empty()).then_some(bytes),
             number: 0,
-            max_line_bytes: limits.max_line_bytes,
+            max_line_bytes,
         }
     }
 
@@ -214,7 +343,7 @@ impl<'a> Iterator for Lines<'a> {
                 self.number,
                 None,
                 format!(
-                    "this line is {} bytes long, more than the limit of {} (Limits::max_line_bytes)",
+                    "this line is {} bytes long, more than the limit of {} (io::text::MAX_LINE_BYTES)",
                     text.len(),
                     self.max_line_bytes
                 ),
@@ -303,24 +432,46 @@ pub(crate) fn coordinate(
     }
 }
 
-/// Checks a file's count of markers against [`Limits::max_points`] before its labels are
-/// kept; `column` is where the count (or the labels) stands.
-pub(crate) fn check_markers(
-    markers: usize,
-    limits: &Limits,
-    line: &Line,
-    column: Option<usize>,
-) -> Result<(), ReadError> {
-    if markers > limits.max_points {
-        return Err(ReadError::new(
-            line.number,
-            column,
-            format!(
-                "the file names {markers} markers, more than the limit of {} (Limits::max_points)",
-                limits.max_points
-            ),
-            "if the file is genuine, read it with a larger limit",
-        ));
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_endless_device_is_read_to_one_byte_past_the_limit_and_refused() {
+        let error = read_file_within(Path::new("/dev/zero"), "measurement file", 4096)
+            .expect_err("/dev/zero never ends");
+        assert!(
+            error.message.contains("more than the limit of 4096 bytes")
+                && error.message.contains("not a regular file"),
+            "{error}"
+        );
     }
-    Ok(())
+
+    #[test]
+    fn a_large_regular_file_is_refused_before_it_is_read() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("big.csv");
+        let file = std::fs::File::create(&path).expect("created");
+        // Sparse: no disk is used.
+        file.set_len(MAX_FILE_BYTES + 1).expect("sized");
+        let error = read_file(&path, "measurement file").expect_err("too large");
+        assert!(
+            error.message.contains(&format!(
+                "{} bytes, more than the limit",
+                MAX_FILE_BYTES + 1
+            )),
+            "{error}"
+        );
+        let error = read_file(dir.path(), "measurement file").expect_err("a folder");
+        assert!(error.message.contains("folder"), "{error}");
+    }
+
+    #[test]
+    fn text_that_is_not_utf8_names_its_byte() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("model.urdf");
+        std::fs::write(&path, b"<robot>\xff</robot>").expect("written");
+        let error = read_text(&path, "URDF file").expect_err("not UTF-8");
+        assert_eq!(error.byte, Some(7), "{error}");
+    }
 }
