@@ -144,7 +144,7 @@ fn bad_input_is_an_error_message_not_a_panic() {
 
     let out = axiscal(&["solve", "/nonexistent.csv"]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(text(&out.stderr).contains("cannot open"));
+    assert!(text(&out.stderr).contains("cannot read the measurement file"));
 
     let out = axiscal(&[
         "solve",

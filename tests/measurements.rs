@@ -246,7 +246,10 @@ fn non_utf8_text_is_refused_with_its_place() {
 #[test]
 fn a_missing_file_is_a_clear_error() {
     let e = read_measurements(Path::new("/nonexistent/m.csv")).expect_err("no such file");
-    assert!(e.to_string().starts_with("/nonexistent/m.csv: cannot open"));
+    assert!(
+        e.to_string()
+            .starts_with("/nonexistent/m.csv: cannot read the measurement file")
+    );
 }
 
 #[test]

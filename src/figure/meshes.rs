@@ -206,6 +206,6 @@ fn stl_count_mismatch(path: &Path, bytes: &[u8]) -> Option<(u32, u64)> {
     }
     let claimed = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]);
     let held = (bytes.len() - HEADER) as u64 / TRIANGLE;
-    (u64::from(claimed) != held || (bytes.len() - HEADER) as u64 % TRIANGLE != 0)
+    (u64::from(claimed) != held || !((bytes.len() - HEADER) as u64).is_multiple_of(TRIANGLE))
         .then_some((claimed, held))
 }
