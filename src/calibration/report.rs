@@ -397,13 +397,7 @@ pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
     hint: &str,
 ) -> Result<T, crate::io::InputError> {
     use crate::io::InputError;
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
-            path,
-            format!("cannot read the {what}: {e}"),
-            "check the path",
-        )
-    })?;
+    let text = crate::io::text::read_text(path, what)?;
     serde_json::from_str(&text).map_err(|e| {
         let located = InputError::new(path, format!("not an axiscal {what}: {e}"), hint);
         match e.line() {

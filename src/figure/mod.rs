@@ -53,12 +53,21 @@ pub enum FigureError {
         path.display()
     )]
     FolderWithoutReport { path: PathBuf },
+    #[error(transparent)]
+    JointCount(#[from] crate::robot::JointCount),
     #[error(
-        "{given} joint angles for a model with {} joints; it takes one per joint, in this order: {}",
-        joints.len(),
-        joints.join(", ")
+        "pose {pose} is not in the figure: {}",
+        match poses {
+            0 => "it has no measured poses (no measurements)".to_string(),
+            1 => "its measurements have pose 0 only".to_string(),
+            _ => format!("its measurements have poses 0 to {}", poses - 1),
+        }
     )]
-    JointCount { given: usize, joints: Vec<String> },
+    NoSuchPose {
+        pose: usize,
+        /// How many poses the figure has (0 to `poses - 1`).
+        poses: usize,
+    },
     #[error("the camera's eye is at its target ({}, {}, {}): it looks in no direction", point[0], point[1], point[2])]
     CameraAtTarget { point: [f32; 3] },
     #[error(
@@ -90,6 +99,16 @@ pub enum Warning {
         filename: String,
         empty: usize,
         parts: usize,
+    },
+    #[error(
+        "link '{link}': mesh '{filename}': its binary STL header claims {claimed} triangles but the file holds {held}; \
+         the {held} are drawn (is the file truncated or damaged? export it again)"
+    )]
+    StlCountMismatch {
+        link: String,
+        filename: String,
+        claimed: u32,
+        held: u64,
     },
     #[error(
         "link '{link}': its visual spans {size_m:.3e} m and leaves the {reach_m:.0} m box around the robot's links: \

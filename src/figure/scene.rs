@@ -355,6 +355,16 @@ impl Scene {
     }
 
     /// Only the pose-tagged items of `pose` (untagged items all stay).
+    /// [`Scene::only_pose`], refused for a pose the scene does not have: a figure without
+    /// markers, drawn as if asked for, would look like a pose where nothing was seen.
+    pub fn only_existing_pose(&self, pose: usize) -> Result<Scene, super::FigureError> {
+        let poses = self.poses();
+        if pose >= poses {
+            return Err(super::FigureError::NoSuchPose { pose, poses });
+        }
+        Ok(self.only_pose(pose))
+    }
+
     pub fn only_pose(&self, pose: usize) -> Scene {
         self.keeping(
             |i| i.pose.is_none_or(|p| p == pose),

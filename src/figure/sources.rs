@@ -48,7 +48,7 @@ fn read_validation(path: &Path) -> Result<Validation, FigureError> {
         path: path.to_path_buf(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| not_one(e.to_string()))?;
+    let text = crate::io::text::read_text(path, "validation report")?;
     serde_json::from_str(&text).map_err(|e| not_one(e.to_string()))
 }
 
@@ -109,13 +109,7 @@ impl Sources {
     /// per joint of the model: a wrong count is a slip (another robot's configuration), and
     /// padding or dropping would draw a pose nobody asked for.
     pub fn joint_angles(&self, angles: &[f64]) -> Result<Vec<f64>, FigureError> {
-        let joints = self.model.chain.joints();
-        if angles.len() != joints.len() {
-            return Err(FigureError::JointCount {
-                given: angles.len(),
-                joints: joints.iter().map(|j| j.name.clone()).collect(),
-            });
-        }
+        self.model.chain.check_angles(angles)?;
         Ok(angles.to_vec())
     }
 

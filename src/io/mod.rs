@@ -8,6 +8,7 @@ pub mod measurements;
 pub mod noise;
 pub mod output;
 pub mod recordings;
+pub mod text;
 pub mod xml;
 
 pub use error::{InputError, OutputError};
