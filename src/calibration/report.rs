@@ -373,16 +373,21 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 
 /// Reads a report that `solve -o` wrote; a file that is not one is an error at its line.
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
-    use crate::io::InputError;
-    const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
     let text = std::fs::read_to_string(path).map_err(|e| {
-        InputError::new(
+        crate::io::InputError::new(
             path,
             format!("cannot read the report: {e}"),
             "check the path",
         )
     })?;
-    serde_json::from_str(&text).map_err(|e| {
+    parse_report(&text, path)
+}
+
+/// Parses a report's JSON text; `path` names it in errors, which give the line at fault.
+pub fn parse_report(text: &str, path: &std::path::Path) -> Result<Report, crate::io::InputError> {
+    use crate::io::InputError;
+    const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
+    serde_json::from_str(text).map_err(|e| {
         let located = InputError::new(path, format!("not an axiscal report: {e}"), HINT);
         match e.line() {
             0 => located,

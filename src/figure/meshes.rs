@@ -101,7 +101,7 @@ impl MeshLibrary {
     }
 }
 
-/// Loads one mesh file as a single triangle mesh with per-vertex normals.
+/// Loads one mesh file (see [`parse_mesh`]).
 fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
     if path.is_dir() {
         return Err(MeshError::IsAFolder {
@@ -113,16 +113,28 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
             path: path.to_path_buf(),
         });
     }
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Unreadable {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    parse_mesh(&bytes, path)
+}
+
+/// Parses the bytes of a mesh file as a single triangle mesh with per-vertex normals; `path`
+/// tells the format (by its extension where the content does not) and names it in errors,
+/// and an OBJ's material files are looked for beside it.
+pub fn parse_mesh(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     // A broken file must give a warning, never take the program down. The parts are merged
     // below, with a running vertex offset: loaded unmerged, the empty ones can be counted.
-    let scene = std::panic::catch_unwind(|| mesh_loader::Loader::default().load(path))
-        .map_err(|_| MeshError::ParserFailed {
-            path: path.to_path_buf(),
-        })?
-        .map_err(|e| MeshError::Unreadable {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let scene =
+        std::panic::catch_unwind(|| mesh_loader::Loader::default().load_from_slice(bytes, path))
+            .map_err(|_| MeshError::ParserFailed {
+                path: path.to_path_buf(),
+            })?
+            .map_err(|e| MeshError::Unreadable {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?;
     let mut mesh = TriangleMesh {
         positions: Vec::new(),
         normals: Vec::new(),
