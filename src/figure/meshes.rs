@@ -193,3 +193,34 @@ pub fn parse_mesh(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
         parts: scene.meshes.len(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TRIANGLE: &str = include_str!("../../tests/data/fuzz/triangle.dae");
+
+    #[test]
+    fn a_collada_source_that_is_not_there_is_an_error_not_a_panic() {
+        let path = Path::new("triangle.dae");
+        assert_eq!(
+            parse_mesh(TRIANGLE.as_bytes(), path).map(|m| m.parts),
+            Ok(1)
+        );
+        // The fuzz harness's shrunk input: the float array's id no longer matches the
+        // accessor's source (mesh-loader panicked "no entry found for key").
+        let broken = TRIANGLE.replace("id=\"tri-positions-array\"", "id=\"nan\"");
+        match parse_mesh(broken.as_bytes(), path) {
+            Err(MeshError::Unreadable { message, .. }) => {
+                assert!(message.contains("tri-positions-array"), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
+        // A source that reads more floats than its array holds.
+        let short = TRIANGLE.replace("count=\"3\" stride=\"3\"", "count=\"4\" stride=\"3\"");
+        assert!(matches!(
+            parse_mesh(short.as_bytes(), path),
+            Err(MeshError::Unreadable { .. })
+        ));
+    }
+}
