@@ -256,8 +256,9 @@ impl FrameBuilder {
         line: &Line,
     ) -> Result<&mut [[f64; 3]], ReadError> {
         if let Some(first) = self.first_frame {
-            let expected = first + self.frames;
-            if number != expected {
+            // In u128: after a frame numbered u64::MAX no frame can follow.
+            let expected = u128::from(first) + u128::from(self.frames);
+            if u128::from(number) != expected {
                 return Err(line.error_at(
                     1,
                     format!("frame {number} where frame {expected} should follow"),

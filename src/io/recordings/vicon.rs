@@ -332,4 +332,21 @@ mod tests {
             let _ = read_vicon(&bytes, &Limits::default());
         }
     }
+
+    /// Found by the fuzz harness: a frame numbered u64::MAX, then another frame, overflowed
+    /// the number the next frame must have.
+    #[test]
+    fn no_frame_follows_the_largest_frame_number() {
+        let text = EXPORT.replace("11,0,1.5", "18446744073709551615,0,1.5");
+        let error = read(&text).expect_err("frame 12 cannot follow");
+        assert_eq!((error.line, error.column), (15, Some(1)));
+        assert!(
+            error
+                .problem
+                .contains("frame 18446744073709551616 should follow"),
+            "{error}"
+        );
+        let last = text.find("12,0,1.6").expect("the second frame");
+        assert!(read(&text[..last]).is_ok(), "one frame so numbered is read");
+    }
 }
