@@ -77,9 +77,6 @@ struct Target {
     /// (a parameter's type, dimensions and value) are worth overwriting with extreme values.
     fields: &'static [usize],
     names: &'static [&'static str],
-    /// Source folder of a third-party parser whose panics this reader catches and turns into
-    /// its error (empty: none is tolerated). Such panics are counted and shown, not failed.
-    contained: &'static str,
     /// Reads the input (given as bytes, and written at the path); `Err` is the reader's
     /// refusal, which is a correct answer for most inputs.
     read: fn(&[u8], &Path) -> Result<(), String>,
@@ -174,13 +171,7 @@ fn targets() -> Vec<Target> {
             &[File("tests/data/fuzz/tetrahedron.obj")],
             mesh,
         ),
-        // mesh-loader's COLLADA code indexes its id maps and vertex arrays unchecked, with
-        // todo!() for vertices of another mesh: parse_mesh catches its panics as
-        // MeshError::ParserFailed (a warning in a figure).
-        Target {
-            contained: "vendor/mesh-loader/src/collada/",
-            ..text("mesh-dae", "mesh.dae", DAES, mesh)
-        },
+        text("mesh-dae", "mesh.dae", DAES, mesh),
     ]);
     #[cfg(feature = "viewer")]
     all.push(text(
@@ -287,7 +278,6 @@ fn text(
         seeds,
         fields: &[],
         names: &[],
-        contained: "",
         read,
     }
 }
@@ -682,7 +672,7 @@ unsafe impl GlobalAlloc for Bounded {
 }
 
 /// The first panic since the last case, with where it was raised.
-static PANIC: Mutex<Option<(String, String)>> = Mutex::new(None);
+static PANIC: Mutex<Option<String>> = Mutex::new(None);
 
 fn record_panics() {
     std::panic::set_hook(Box::new(|info| {
@@ -696,10 +686,7 @@ fn record_panics() {
             .location()
             .map_or(String::new(), |l| format!(" at {l}"));
         let mut slot = PANIC.lock().unwrap_or_else(|e| e.into_inner());
-        let file = info
-            .location()
-            .map_or(String::new(), |l| l.file().to_owned());
-        slot.get_or_insert((file, format!("panic{place}: {message}")));
+        slot.get_or_insert(format!("panic{place}: {message}"));
     }));
 }
 
@@ -797,8 +784,6 @@ fn child(target: &'static Target) -> ExitCode {
     let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &rng_seed(target.name, seed));
     let mut runner = TestRunner::new_with_rng(config, rng);
     let accepted = AtomicU64::new(0);
-    let contained = Mutex::new(None);
-    let contained_count = AtomicU64::new(0);
     let largest = AtomicUsize::new(0);
     let result = runner.run(&inputs(target, seeds), |bytes| {
         std::fs::write(&input, &bytes).expect("the fuzz input file");
@@ -807,16 +792,10 @@ fn child(target: &'static Target) -> ExitCode {
         STARTED_MS.store(clock.elapsed().as_millis() as u64 + 1, Ordering::Relaxed);
         let read = std::panic::catch_unwind(|| (target.read)(&bytes, &input));
         STARTED_MS.store(0, Ordering::Relaxed);
-        if let Some((file, panic)) = PANIC.lock().unwrap_or_else(|e| e.into_inner()).take() {
-            let caught = matches!(read, Ok(Err(_)));
-            if !(caught && !target.contained.is_empty() && file.starts_with(target.contained)) {
-                return Err(TestCaseError::fail(panic));
-            }
-            contained
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .get_or_insert(panic);
-            contained_count.fetch_add(1, Ordering::Relaxed);
+        // Also a panic the reader caught itself (axiscal's mesh loader turns one of the mesh
+        // library's into a warning): a reader must not panic at all.
+        if let Some(panic) = PANIC.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            return Err(TestCaseError::fail(panic));
         }
         if matches!(read, Ok(Ok(()))) {
             accepted.fetch_add(1, Ordering::Relaxed);
@@ -831,14 +810,6 @@ fn child(target: &'static Target) -> ExitCode {
         PEAK.load(Ordering::Relaxed) as f64 / 1e6,
         clock.elapsed().as_secs_f64(),
     );
-    let summary = match contained.into_inner().unwrap_or_else(|e| e.into_inner()) {
-        Some(first) => format!(
-            "{summary}\n  {} panics inside {} were caught by the reader and turned into its error; the first: {first}",
-            contained_count.load(Ordering::Relaxed),
-            target.contained
-        ),
-        None => summary,
-    };
     match result {
         Ok(()) => {
             println!("{summary}");
