@@ -49,6 +49,43 @@ pub struct LoadedMesh {
     pub empty_parts: usize,
     /// Every part of the file.
     pub parts: usize,
+    /// Material files (an OBJ's `mtllib`) that were not read, each with why; the mesh is
+    /// drawn without them (a figure colours visuals from the URDF anyway).
+    pub refused_materials: Vec<String>,
+}
+
+/// The largest material file read: MTL files are short text (those of published robots are
+/// a few kB), and an `mtllib` line can name any path, such as `/dev/zero`.
+const MAX_MATERIAL_FILE_BYTES: u64 = 4 << 20;
+
+/// Reads the material file an OBJ names, if it is a regular file of at most
+/// [`MAX_MATERIAL_FILE_BYTES`] (checked before reading, and again while reading in case it
+/// grows); mesh-loader ignores a reader's error, so the caller keeps it as a warning.
+fn read_material_file(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind, Read};
+    let refuse = |why: String| Error::new(ErrorKind::InvalidInput, why);
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(refuse(format!("{} is not a regular file", path.display())));
+    }
+    let too_big = || {
+        refuse(format!(
+            "{} is over {} MiB, too big for a material file",
+            path.display(),
+            MAX_MATERIAL_FILE_BYTES >> 20
+        ))
+    };
+    if meta.len() > MAX_MATERIAL_FILE_BYTES {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_MATERIAL_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_MATERIAL_FILE_BYTES {
+        return Err(too_big());
+    }
+    Ok(bytes)
 }
 
 /// Finds and loads the mesh files of one URDF.
@@ -122,19 +159,28 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
 
 /// Parses the bytes of a mesh file as a single triangle mesh with per-vertex normals; `path`
 /// tells the format (by its extension where the content does not) and names it in errors,
-/// and an OBJ's material files are looked for beside it.
+/// and an OBJ's material files are looked for beside it (read by [`read_material_file`]).
 pub fn parse_mesh(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     // A broken file must give a warning, never take the program down. The parts are merged
     // below, with a running vertex offset: loaded unmerged, the empty ones can be counted.
-    let scene =
-        std::panic::catch_unwind(|| mesh_loader::Loader::default().load_from_slice(bytes, path))
-            .map_err(|_| MeshError::ParserFailed {
-                path: path.to_path_buf(),
-            })?
-            .map_err(|e| MeshError::Unreadable {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            })?;
+    let mut refused_materials = Vec::new();
+    let scene = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        mesh_loader::Loader::default().load_from_slice_with_reader(bytes, path, |mtl: &Path| {
+            // A missing material file is not worth a warning (mesh-loader skips it too).
+            read_material_file(mtl).inspect_err(|e| {
+                if e.kind() != std::io::ErrorKind::NotFound {
+                    refused_materials.push(e.to_string());
+                }
+            })
+        })
+    }))
+    .map_err(|_| MeshError::ParserFailed {
+        path: path.to_path_buf(),
+    })?
+    .map_err(|e| MeshError::Unreadable {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     let mut mesh = TriangleMesh {
         positions: Vec::new(),
         normals: Vec::new(),
@@ -191,6 +237,7 @@ pub fn parse_mesh(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
         mesh: Arc::new(mesh),
         empty_parts,
         parts: scene.meshes.len(),
+        refused_materials,
     })
 }
 
@@ -199,6 +246,44 @@ mod tests {
     use super::*;
 
     const TRIANGLE: &str = include_str!("../../tests/data/fuzz/triangle.dae");
+
+    #[test]
+    fn an_obj_material_file_is_read_only_if_regular_and_small() {
+        let dir = tempfile::tempdir().unwrap();
+        let obj = dir.path().join("t.obj");
+        std::fs::write(dir.path().join("small.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
+        // Sparse: 1 byte over the limit without writing it.
+        std::fs::File::create(dir.path().join("huge.mtl"))
+            .unwrap()
+            .set_len(MAX_MATERIAL_FILE_BYTES + 1)
+            .unwrap();
+        std::fs::create_dir(dir.path().join("folder.mtl")).unwrap();
+        let refused = |mtllib: &str| {
+            let text = format!("mtllib {mtllib}\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+            let loaded = parse_mesh(text.as_bytes(), &obj).unwrap();
+            assert_eq!(loaded.mesh.indices.len(), 3, "{mtllib}");
+            loaded.refused_materials
+        };
+        assert_eq!(
+            read_material_file(&dir.path().join("small.mtl")).unwrap(),
+            b"newmtl red\nKd 1 0 0\n"
+        );
+        assert_eq!(refused("small.mtl"), Vec::<String>::new());
+        assert_eq!(refused("missing.mtl"), Vec::<String>::new());
+        // /dev/zero would be read without end; a folder is not a file either.
+        for (mtllib, why) in [
+            ("/dev/zero", "is not a regular file"),
+            ("folder.mtl", "is not a regular file"),
+            ("huge.mtl", "is over 4 MiB, too big for a material file"),
+        ] {
+            let refused = refused(mtllib);
+            assert_eq!(refused.len(), 1, "{mtllib}: {refused:?}");
+            assert!(
+                refused[0].contains(why) && refused[0].contains(mtllib),
+                "{refused:?}"
+            );
+        }
+    }
 
     #[test]
     fn a_collada_source_that_is_not_there_is_an_error_not_a_panic() {

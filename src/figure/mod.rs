@@ -93,6 +93,14 @@ pub enum Warning {
         parts: usize,
     },
     #[error(
+        "link '{link}': mesh '{filename}': its material file was not read ({reason}); the mesh is drawn without it"
+    )]
+    MeshMaterialNotRead {
+        link: String,
+        filename: String,
+        reason: String,
+    },
+    #[error(
         "link '{link}': its visual spans {size_m:.3e} m and leaves the {reach_m:.0} m box around the robot's links: \
          the figure is framed without it (is its mesh scale right?)"
     )]

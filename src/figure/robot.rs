@@ -97,6 +97,13 @@ pub fn add_visuals(
                                     parts: loaded.parts,
                                 });
                             }
+                            for reason in &loaded.refused_materials {
+                                warnings.push(Warning::MeshMaterialNotRead {
+                                    link: link.name.clone(),
+                                    filename: filename.clone(),
+                                    reason: reason.clone(),
+                                });
+                            }
                             add(Geometry::Mesh(loaded.mesh), Mat4::from_scale(scale))
                         }
                         Err(reason) => {
