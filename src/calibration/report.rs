@@ -373,22 +373,43 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 
 /// Reads a report that `solve -o` wrote; a file that is not one is an error at its line.
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        crate::io::InputError::new(
-            path,
-            format!("cannot read the report: {e}"),
-            "check the path",
-        )
-    })?;
-    parse_report(&text, path)
+    read_json(path, "report", REPORT_HINT)
 }
 
 /// Parses a report's JSON text; `path` names it in errors, which give the line at fault.
 pub fn parse_report(text: &str, path: &std::path::Path) -> Result<Report, crate::io::InputError> {
+    parse_json(text, path, "report", REPORT_HINT)
+}
+
+const REPORT_HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
+
+/// Reads a JSON file axiscal wrote (a report, a validation): `what` names it in the errors
+/// and `hint` says which command writes one, so every such file fails the same way.
+pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
+    path: &std::path::Path,
+    what: &str,
+    hint: &str,
+) -> Result<T, crate::io::InputError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        crate::io::InputError::new(
+            path,
+            format!("cannot read the {what}: {e}"),
+            "check the path",
+        )
+    })?;
+    parse_json(&text, path, what, hint)
+}
+
+/// [`read_json`] on text already read; an error gives the line at fault.
+fn parse_json<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &std::path::Path,
+    what: &str,
+    hint: &str,
+) -> Result<T, crate::io::InputError> {
     use crate::io::InputError;
-    const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
     serde_json::from_str(text).map_err(|e| {
-        let located = InputError::new(path, format!("not an axiscal report: {e}"), HINT);
+        let located = InputError::new(path, format!("not an axiscal {what}: {e}"), hint);
         match e.line() {
             0 => located,
             line => located.at_line(line as u64),

@@ -492,6 +492,16 @@ fn iso9283(
         .collect()
 }
 
+/// Reads a validation that `validate -o` wrote; a file that is not one is an error at its
+/// line.
+pub fn read_validation_report(path: &std::path::Path) -> Result<Validation, crate::io::InputError> {
+    super::report::read_json(
+        path,
+        "validation",
+        "pass a validation that `axiscal validate -o FILE.json` wrote",
+    )
+}
+
 /// The before/after table, for people; with `per_pose`, a line for every pose first.
 pub fn validation_text(v: &Validation, per_pose: bool) -> String {
     let mut out = String::new();
@@ -620,4 +630,22 @@ pub fn validation_text(v: &Validation, per_pose: bool) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_that_is_not_a_validation_is_an_error_at_its_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("validation.json");
+        std::fs::write(&path, "{\n  \"markers\": oops\n}\n").unwrap();
+        let e = read_validation_report(&path).unwrap_err();
+        assert_eq!(e.line, Some(2), "{e}");
+        assert!(e.message.starts_with("not an axiscal validation"), "{e}");
+        assert!(e.hint.contains("axiscal validate -o"), "{e}");
+        let e = read_validation_report(&dir.path().join("missing.json")).unwrap_err();
+        assert!(e.message.starts_with("cannot read the validation"), "{e}");
+    }
 }

@@ -43,12 +43,6 @@ pub const EXAGGERATION: std::ops::RangeInclusive<f64> = 1.0..=1e4;
 pub enum FigureError {
     #[error(transparent)]
     Input(#[from] InputError),
-    #[error("cannot read the report {}: {message}", path.display())]
-    ReportUnreadable { path: PathBuf, message: String },
-    #[error("{} is not an axiscal report ({message}); `axiscal solve -o` writes one", path.display())]
-    NotAReport { path: PathBuf, message: String },
-    #[error("{} is not a validation ({message}); `axiscal validate -o` writes one", path.display())]
-    NotAValidation { path: PathBuf, message: String },
     #[error(
         "{} is a folder without a report.json: name a report from `axiscal solve -o`, or a folder `axiscal demo` wrote",
         path.display()

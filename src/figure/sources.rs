@@ -8,8 +8,8 @@ use std::time::SystemTime;
 use super::meshes::MeshLibrary;
 use super::scene::Scene;
 use super::{FigureError, FigureInputs, Warning, bundled_cube};
-use crate::calibration::report::Report;
-use crate::calibration::validation::Validation;
+use crate::calibration::report::{Report, read_report};
+use crate::calibration::validation::{Validation, read_validation_report};
 use crate::io::measurements::{Measurements, read_measurements};
 use crate::robot::{RobotModel, XacroInputs, load_model_or_bundled};
 
@@ -43,26 +43,6 @@ pub struct Sources {
     pub validation_path: Option<PathBuf>,
 }
 
-fn read_validation(path: &Path) -> Result<Validation, FigureError> {
-    let not_one = |message: String| FigureError::NotAValidation {
-        path: path.to_path_buf(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| not_one(e.to_string()))?;
-    serde_json::from_str(&text).map_err(|e| not_one(e.to_string()))
-}
-
-fn read_report(path: &Path) -> Result<Report, FigureError> {
-    let text = std::fs::read_to_string(path).map_err(|e| FigureError::ReportUnreadable {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    serde_json::from_str(&text).map_err(|e| FigureError::NotAReport {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
-}
-
 impl Sources {
     pub fn load(paths: &SourcePaths) -> Result<Self, FigureError> {
         let model = load_model_or_bundled(paths.model.as_deref(), &paths.xacro)?;
@@ -75,7 +55,7 @@ impl Sources {
         let validation_path = paths.validation.clone().or(in_folder);
         let validation = validation_path
             .as_deref()
-            .map(read_validation)
+            .map(read_validation_report)
             .transpose()?;
         let report_path = match &paths.report {
             Some(p) if p.is_dir() => {
