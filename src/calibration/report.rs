@@ -381,24 +381,42 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 /// Reads a report that `solve -o` wrote; a file that is not one, or whose geometry is out of
 /// range, is an error at its line.
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
-    const HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
-    let report: Report = read_json(path, "report", HINT)?;
+    let text = crate::io::text::read_text(path, "report")?;
+    parse_report(&text, path)
+}
+
+/// Parses a report's JSON text; `path` names it in errors, which give the line at fault, and
+/// geometry out of range is refused.
+pub fn parse_report(text: &str, path: &std::path::Path) -> Result<Report, crate::io::InputError> {
+    let report: Report = parse_json(text, path, "report", REPORT_HINT)?;
     report
         .check_geometry()
-        .map_err(|problem| crate::io::InputError::new(path, problem, HINT))?;
+        .map_err(|problem| crate::io::InputError::new(path, problem, REPORT_HINT))?;
     Ok(report)
 }
 
-/// Reads one of axiscal's JSON outputs (`what`: "report", ...); a file that is not one is an
-/// error at its line, with `hint`.
+const REPORT_HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
+
+/// Reads a JSON file axiscal wrote (a report, a validation): `what` names it in the errors
+/// and `hint` says which command writes one, so every such file fails the same way.
 pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
     path: &std::path::Path,
     what: &str,
     hint: &str,
 ) -> Result<T, crate::io::InputError> {
-    use crate::io::InputError;
     let text = crate::io::text::read_text(path, what)?;
-    serde_json::from_str(&text).map_err(|e| {
+    parse_json(&text, path, what, hint)
+}
+
+/// [`read_json`] on text already read; an error gives the line at fault.
+fn parse_json<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &std::path::Path,
+    what: &str,
+    hint: &str,
+) -> Result<T, crate::io::InputError> {
+    use crate::io::InputError;
+    serde_json::from_str(text).map_err(|e| {
         let located = InputError::new(path, format!("not an axiscal {what}: {e}"), hint);
         match e.line() {
             0 => located,

@@ -644,3 +644,21 @@ pub fn validation_text(v: &Validation, per_pose: bool) -> String {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_that_is_not_a_validation_is_an_error_at_its_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("validation.json");
+        std::fs::write(&path, "{\n  \"markers\": oops\n}\n").unwrap();
+        let e = read_validation_json(&path).unwrap_err();
+        assert_eq!(e.line, Some(2), "{e}");
+        assert!(e.message.starts_with("not an axiscal validation"), "{e}");
+        assert!(e.hint.contains("axiscal validate -o"), "{e}");
+        let e = read_validation_json(&dir.path().join("missing.json")).unwrap_err();
+        assert!(e.message.starts_with("cannot read the validation"), "{e}");
+    }
+}

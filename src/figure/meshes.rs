@@ -55,6 +55,43 @@ pub struct LoadedMesh {
     /// the header claims, the triangles the file's length holds). mesh-loader reads what the
     /// length holds; a header that disagrees is a truncated or damaged file, said in a warning.
     pub stl_count_mismatch: Option<(u32, u64)>,
+    /// Material files (an OBJ's `mtllib`) that were not read, each with why; the mesh is
+    /// drawn without them (a figure colours visuals from the URDF anyway).
+    pub refused_materials: Vec<String>,
+}
+
+/// The largest material file read: MTL files are short text (those of published robots are
+/// a few kB), and an `mtllib` line can name any path, such as `/dev/zero`.
+const MAX_MATERIAL_FILE_BYTES: u64 = 4 << 20;
+
+/// Reads the material file an OBJ names, if it is a regular file of at most
+/// [`MAX_MATERIAL_FILE_BYTES`] (checked before reading, and again while reading in case it
+/// grows); mesh-loader ignores a reader's error, so the caller keeps it as a warning.
+fn read_material_file(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind, Read};
+    let refuse = |why: String| Error::new(ErrorKind::InvalidInput, why);
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(refuse(format!("{} is not a regular file", path.display())));
+    }
+    let too_big = || {
+        refuse(format!(
+            "{} is over {} MiB, too big for a material file",
+            path.display(),
+            MAX_MATERIAL_FILE_BYTES >> 20
+        ))
+    };
+    if meta.len() > MAX_MATERIAL_FILE_BYTES {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_MATERIAL_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_MATERIAL_FILE_BYTES {
+        return Err(too_big());
+    }
+    Ok(bytes)
 }
 
 /// Finds and loads the mesh files of one URDF.
@@ -107,7 +144,7 @@ impl MeshLibrary {
     }
 }
 
-/// Loads one mesh file as a single triangle mesh with per-vertex normals.
+/// Loads one mesh file (see [`parse_mesh`]).
 fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
     if path.is_dir() {
         return Err(MeshError::IsAFolder {
@@ -119,14 +156,25 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
             path: path.to_path_buf(),
         });
     }
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Unreadable {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    parse_mesh(&bytes, path)
+}
+
+/// Parses the bytes of a mesh file as a single triangle mesh with per-vertex normals; `path`
+/// tells the format (by its extension where the content does not) and names it in errors,
+/// and an OBJ's material files are looked for beside it (read by [`read_material_file`]).
+pub fn parse_mesh(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
     // mesh-loader's COLLADA reader (and the roxmltree under it) recurses per element: a file
     // nested 30,000 deep would overflow the stack, which `catch_unwind` cannot catch.
     let collada = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("dae"));
     if collada
-        && let Ok(text) = std::fs::read_to_string(path)
-        && let Some(deep) = too_deep(&text, MAX_XML_DEPTH)
+        && let Ok(text) = std::str::from_utf8(bytes)
+        && let Some(deep) = too_deep(text, MAX_XML_DEPTH)
     {
         return Err(MeshError::Unreadable {
             path: path.to_path_buf(),
@@ -138,19 +186,24 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
     }
     // A broken file must give a warning, never take the program down. The parts are merged
     // below, with a running vertex offset: loaded unmerged, the empty ones can be counted.
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Unreadable {
+    let mut refused_materials = Vec::new();
+    let scene = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        mesh_loader::Loader::default().load_from_slice_with_reader(bytes, path, |mtl: &Path| {
+            // A missing material file is not worth a warning (mesh-loader skips it too).
+            read_material_file(mtl).inspect_err(|e| {
+                if e.kind() != std::io::ErrorKind::NotFound {
+                    refused_materials.push(e.to_string());
+                }
+            })
+        })
+    }))
+    .map_err(|_| MeshError::ParserFailed {
+        path: path.to_path_buf(),
+    })?
+    .map_err(|e| MeshError::Unreadable {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    let scene =
-        std::panic::catch_unwind(|| mesh_loader::Loader::default().load_from_slice(&bytes, path))
-            .map_err(|_| MeshError::ParserFailed {
-                path: path.to_path_buf(),
-            })?
-            .map_err(|e| MeshError::Unreadable {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            })?;
     let mut mesh = TriangleMesh {
         positions: Vec::new(),
         normals: Vec::new(),
@@ -207,7 +260,8 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
         mesh: Arc::new(mesh),
         empty_parts,
         parts: scene.meshes.len(),
-        stl_count_mismatch: stl_count_mismatch(path, &bytes),
+        stl_count_mismatch: stl_count_mismatch(path, bytes),
+        refused_materials,
     })
 }
 
@@ -227,4 +281,73 @@ fn stl_count_mismatch(path: &Path, bytes: &[u8]) -> Option<(u32, u64)> {
     let held = (bytes.len() - HEADER) as u64 / TRIANGLE;
     (u64::from(claimed) != held || !((bytes.len() - HEADER) as u64).is_multiple_of(TRIANGLE))
         .then_some((claimed, held))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TRIANGLE: &str = include_str!("../../tests/data/fuzz/triangle.dae");
+
+    #[test]
+    fn an_obj_material_file_is_read_only_if_regular_and_small() {
+        let dir = tempfile::tempdir().unwrap();
+        let obj = dir.path().join("t.obj");
+        std::fs::write(dir.path().join("small.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
+        // Sparse: 1 byte over the limit without writing it.
+        std::fs::File::create(dir.path().join("huge.mtl"))
+            .unwrap()
+            .set_len(MAX_MATERIAL_FILE_BYTES + 1)
+            .unwrap();
+        std::fs::create_dir(dir.path().join("folder.mtl")).unwrap();
+        let refused = |mtllib: &str| {
+            let text = format!("mtllib {mtllib}\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+            let loaded = parse_mesh(text.as_bytes(), &obj).unwrap();
+            assert_eq!(loaded.mesh.indices.len(), 3, "{mtllib}");
+            loaded.refused_materials
+        };
+        assert_eq!(
+            read_material_file(&dir.path().join("small.mtl")).unwrap(),
+            b"newmtl red\nKd 1 0 0\n"
+        );
+        assert_eq!(refused("small.mtl"), Vec::<String>::new());
+        assert_eq!(refused("missing.mtl"), Vec::<String>::new());
+        // /dev/zero would be read without end; a folder is not a file either.
+        for (mtllib, why) in [
+            ("/dev/zero", "is not a regular file"),
+            ("folder.mtl", "is not a regular file"),
+            ("huge.mtl", "is over 4 MiB, too big for a material file"),
+        ] {
+            let refused = refused(mtllib);
+            assert_eq!(refused.len(), 1, "{mtllib}: {refused:?}");
+            assert!(
+                refused[0].contains(why) && refused[0].contains(mtllib),
+                "{refused:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_collada_source_that_is_not_there_is_an_error_not_a_panic() {
+        let path = Path::new("triangle.dae");
+        assert_eq!(
+            parse_mesh(TRIANGLE.as_bytes(), path).map(|m| m.parts),
+            Ok(1)
+        );
+        // The fuzz harness's shrunk input: the float array's id no longer matches the
+        // accessor's source (mesh-loader panicked "no entry found for key").
+        let broken = TRIANGLE.replace("id=\"tri-positions-array\"", "id=\"nan\"");
+        match parse_mesh(broken.as_bytes(), path) {
+            Err(MeshError::Unreadable { message, .. }) => {
+                assert!(message.contains("tri-positions-array"), "{message}")
+            }
+            other => panic!("{other:?}"),
+        }
+        // A source that reads more floats than its array holds.
+        let short = TRIANGLE.replace("count=\"3\" stride=\"3\"", "count=\"4\" stride=\"3\"");
+        assert!(matches!(
+            parse_mesh(short.as_bytes(), path),
+            Err(MeshError::Unreadable { .. })
+        ));
+    }
 }

@@ -46,8 +46,6 @@ pub const EXAGGERATION: std::ops::RangeInclusive<f64> = 1.0..=1e4;
 pub enum FigureError {
     #[error(transparent)]
     Input(#[from] InputError),
-    #[error("{} is not a validation ({message}); `axiscal validate -o` writes one", path.display())]
-    NotAValidation { path: PathBuf, message: String },
     #[error(
         "{} is a folder without a report.json: name a report from `axiscal solve -o`, or a folder `axiscal demo` wrote",
         path.display()
@@ -109,6 +107,14 @@ pub enum Warning {
         filename: String,
         claimed: u32,
         held: u64,
+    },
+    #[error(
+        "link '{link}': mesh '{filename}': its material file was not read ({reason}); the mesh is drawn without it"
+    )]
+    MeshMaterialNotRead {
+        link: String,
+        filename: String,
+        reason: String,
     },
     #[error(
         "link '{link}': its visual spans {size_m:.3e} m and leaves the {reach_m:.0} m box around the robot's links: \

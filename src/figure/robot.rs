@@ -105,6 +105,13 @@ pub fn add_visuals(
                                     held,
                                 });
                             }
+                            for reason in &loaded.refused_materials {
+                                warnings.push(Warning::MeshMaterialNotRead {
+                                    link: link.name.clone(),
+                                    filename: filename.clone(),
+                                    reason: reason.clone(),
+                                });
+                            }
                             add(Geometry::Mesh(loaded.mesh), Mat4::from_scale(scale))
                         }
                         Err(reason) => {
