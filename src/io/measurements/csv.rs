@@ -16,10 +16,10 @@ use nalgebra::Vector3;
 
 use super::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::InputError;
+use crate::io::text::{Lines, MAX_LINE_BYTES, Separator, read_file};
 use crate::limits::{
     MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_JOINTS, MAX_MARKERS, MAX_POSE_MARKERS, MAX_POSES,
 };
-use crate::io::text::{Lines, MAX_LINE_BYTES, Separator, read_file};
 
 /// The columns a measurement file must have, in the order the documentation lists them.
 pub const REQUIRED_COLUMNS: [&str; 6] = ["joint", "pose", "marker", "x", "y", "z"];

@@ -41,7 +41,7 @@ impl ApplicationHandler for App {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
-        if self.to_panels(&event) {
+        if self.offer_to_panels(&event) {
             return;
         }
         match event {
@@ -143,7 +143,7 @@ impl App {
     /// last must not swallow the next key. A mouse move redraws only where it can change a
     /// panel (over one, or just off one), and a press or the wheel only over one, so that
     /// working the figure with the mouse draws no frame for the panels.
-    fn to_panels(&mut self, event: &WindowEvent) -> bool {
+    fn offer_to_panels(&mut self, event: &WindowEvent) -> bool {
         if self.options.script.is_some()
             || !self.panels_active()
             || matches!(
