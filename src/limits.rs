@@ -43,3 +43,12 @@ pub const MAX_XML_DEPTH: usize = 256;
 pub const MAX_IMAGE_PIXELS: u64 = 40_000_000;
 /// Iterations of a Gauss-Newton or SVD loop before it is reported as not converging.
 pub const MAX_ITERATIONS: usize = 200;
+/// The largest input file a reader takes in, bytes: 1 GiB. A regular file's size is checked
+/// before anything is read; a device or pipe (`/dev/zero`, `<(...)`) is read up to one byte
+/// past the limit and refused there, so no input can make a reader run out of memory or
+/// read forever. A 10-minute 240 Hz take of 20 markers is 50 MB as C3D, 150 MB as TRC.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// The longest line a text reader takes, bytes: 1 MiB, 30 times what a TRC line of 10,000
+/// markers needs. A longer line ends the file with an error at its line number.
+pub const MAX_LINE_BYTES: usize = 1 << 20;

@@ -167,8 +167,14 @@ fn a_corrupted_reference_pose_gives_way_to_the_next_consistent_one() {
         &SolveOptions::default(),
     )
     .expect("solvable");
-    assert!((axes[0].direction - expected[0].direction).norm() < 1e-12);
-    assert!((axes[0].point - expected[0].point).norm() < 1e-9);
+    let direction = (axes[0].direction - expected[0].direction).norm();
+    let point = (axes[0].point - expected[0].point).norm();
+    assert!(direction < 1e-12, "direction differs by {direction:e}");
+    let along = (axes[0].point - expected[0].point).dot(&expected[0].direction);
+    assert!(
+        point < 1e-9,
+        "point differs by {point:e} mm, {along:e} along the axis"
+    );
 }
 
 #[test]

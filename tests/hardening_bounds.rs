@@ -99,6 +99,8 @@ fn limit_values() -> Vec<(&'static str, f64)> {
         ("MAX_XML_DEPTH", limits::MAX_XML_DEPTH as f64),
         ("MAX_IMAGE_PIXELS", limits::MAX_IMAGE_PIXELS as f64),
         ("MAX_ITERATIONS", limits::MAX_ITERATIONS as f64),
+        ("MAX_FILE_BYTES", limits::MAX_FILE_BYTES as f64),
+        ("MAX_LINE_BYTES", limits::MAX_LINE_BYTES as f64),
     ]
 }
 

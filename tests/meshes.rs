@@ -212,7 +212,9 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
 #[test]
 fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
     // 300 links, each with its own STL, in a package folder: as large as published arms and
-    // hands get. Every mesh must load (no placeholder) and the frame must come back.
+    // hands get (a chain of 6 revolute joints, the rest fixed: a chain is at most
+    // limits::MAX_JOINTS long). Every mesh must load (no placeholder) and the frame must
+    // come back.
     let dir = tempfile::tempdir().expect("temp dir");
     let package = dir.path().join("big_robot");
     std::fs::create_dir_all(package.join("meshes")).expect("dir");
@@ -232,8 +234,9 @@ fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
         ));
         if i > 0 {
             joints.push_str(&format!(
-                r#"<joint name="j{i}" type="revolute"><parent link="l{}"/><child link="l{i}"/><origin xyz="0 0 0.02" rpy="0 0.01 0"/>
+                r#"<joint name="j{i}" type="{}"><parent link="l{}"/><child link="l{i}"/><origin xyz="0 0 0.02" rpy="0 0.01 0"/>
                    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+                if i <= 6 { "revolute" } else { "fixed" },
                 i - 1
             ));
         }
@@ -246,7 +249,7 @@ fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
     .expect("urdf");
     let started = std::time::Instant::now();
     let model = load_urdf(&urdf).expect("loads");
-    assert_eq!(model.chain.len(), 299);
+    assert_eq!(model.chain.len(), 6);
     let library = MeshLibrary::new(&urdf, PackageFinder::default());
     let (scene, warnings) = build(&FigureInputs {
         model: &model,

@@ -15,16 +15,7 @@ use std::io::Read;
 use std::path::Path;
 
 use crate::io::InputError;
-
-/// The largest input file a reader takes in, bytes: 1 GiB. A regular file's size is checked
-/// before anything is read; a device or pipe (`/dev/zero`, `<(...)`) is read up to one byte
-/// past the limit and refused there, so no input can make a reader run out of memory or
-/// read forever. A 10-minute 240 Hz take of 20 markers is 50 MB as C3D, 150 MB as TRC.
-pub const MAX_FILE_BYTES: u64 = 1 << 30;
-
-/// The longest line a text reader takes, bytes: 1 MiB, 30 times what a TRC line of 10,000
-/// markers needs. A longer line ends the file with an error at its line number.
-pub const MAX_LINE_BYTES: usize = 1 << 20;
+pub use crate::limits::{MAX_FILE_BYTES, MAX_LINE_BYTES};
 
 /// The bytes of the input file at `path`, `what` naming it in errors ("measurement file"):
 /// refused without reading when it is a folder or a regular file above [`MAX_FILE_BYTES`],
@@ -46,7 +37,7 @@ pub(crate) fn read_file_within(path: &Path, what: &str, limit: u64) -> Result<Ve
         InputError::new(
             path,
             format!(
-                "the {what} is {size}, more than the limit of {limit} bytes (io::text::MAX_FILE_BYTES)"
+                "the {what} is {size}, more than the limit of {limit} bytes (limits::MAX_FILE_BYTES)"
             ),
             "check that the path names the right file; split a genuine file this large into several",
         )
@@ -343,7 +334,7 @@ impl<'a> Iterator for Lines<'a> {
                 self.number,
                 None,
                 format!(
-                    "this line is {} bytes long, more than the limit of {} (io::text::MAX_LINE_BYTES)",
+                    "this line is {} bytes long, more than the limit of {} (limits::MAX_LINE_BYTES)",
                     text.len(),
                     self.max_line_bytes
                 ),

@@ -263,6 +263,12 @@ pub fn solve(
 /// and its axis moved back: coordinates far from the origin (up to the 1e9 mm of
 /// [`crate::limits::MAX_COORDINATE_MM`]) lose no digits to the fits' products and rotations,
 /// and solve as the same data near the origin do.
+///
+/// The centre is that of the poses the fit used: the per-pose axis point (eq. 10a's
+/// e^T s0 = 0) is the one at the origin's height along the axis, so a centre that counted a
+/// rejected pose's markers would let that pose move the point (by 7e-4 mm for one marker off
+/// by 25 mm under 0.3 mm of noise). A joint with rejected poses is solved once more about the
+/// centre of the others.
 pub fn solve_each(
     measurements: &Measurements,
     estimator: Estimator,
@@ -273,29 +279,43 @@ pub fn solve_each(
         .joints
         .iter()
         .map(|joint| {
-            let centre = data_centre(joint);
-            let local = shifted(joint, &-centre);
-            let options = SolveOptions {
-                noise_model: options.noise_model.map(|model| model.shifted(&-centre)),
-                ..*options
+            let solve_about = |centre: Vector3<f64>| {
+                let local = shifted(joint, &-centre);
+                let options = SolveOptions {
+                    noise_model: options.noise_model.map(|model| model.shifted(&-centre)),
+                    ..*options
+                };
+                let estimate = match estimator {
+                    Estimator::PerPose(rotation) => {
+                        solve_joint_per_pose_with_uncertainty(&local, names, rotation, &options)
+                    }
+                    Estimator::MaximumLikelihood(ml) => {
+                        solve_joint_ml(&local, names, &options, &ml)
+                    }
+                }?;
+                Ok(estimate.moved_by(&centre))
             };
-            let estimate = match estimator {
-                Estimator::PerPose(rotation) => {
-                    solve_joint_per_pose_with_uncertainty(&local, names, rotation, &options)
-                }
-                Estimator::MaximumLikelihood(ml) => solve_joint_ml(&local, names, &options, &ml),
-            }?;
-            Ok(estimate.moved_by(&centre))
+            let centre = data_centre(joint, |_| true);
+            let estimate = solve_about(centre)?;
+            let used = data_centre(joint, |pose| {
+                !estimate.rejected.iter().any(|r| r.pose == pose.pose)
+            });
+            if used == centre {
+                Ok(estimate)
+            } else {
+                solve_about(used)
+            }
         })
         .collect()
 }
 
-/// The mean of every marker seen in every pose of `joint`, rounded to the mm (so that the
-/// data's offsets from it are exact differences); zero when none is seen.
-fn data_centre(joint: &JointMeasurements) -> Vector3<f64> {
+/// The mean of every marker seen in the poses of `joint` that `counts`, rounded to the mm (so
+/// that the data's offsets from it are exact differences); zero when none is seen.
+fn data_centre(joint: &JointMeasurements, counts: impl Fn(&Pose) -> bool) -> Vector3<f64> {
     let (sum, count) = joint
         .poses
         .iter()
+        .filter(|p| counts(p))
         .flat_map(|p| p.markers.iter().flatten())
         .fold((Vector3::zeros(), 0usize), |(sum, n), m| {
             (sum + m.position, n + 1)

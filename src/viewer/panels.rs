@@ -382,6 +382,14 @@ struct Pass {
     pixels_per_point: f32,
 }
 
+impl Drop for Pass {
+    /// A pass is dropped painted (its texture changes applied) or with the window; egui
+    /// asserts, in debug builds, that no texture change is dropped unseen.
+    fn drop(&mut self) {
+        self.textures.clear();
+    }
+}
+
 /// egui's context, its window input, and its painter on the renderer's device.
 pub struct Panels {
     ctx: egui::Context,
@@ -458,7 +466,11 @@ impl Panels {
             .handle_platform_output(window, output.platform_output);
         let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
         // Texture changes of a pass never painted (the panels were hidden) still count.
-        let mut textures = self.pass.take().map(|p| p.textures).unwrap_or_default();
+        let mut textures = self
+            .pass
+            .take()
+            .map(|mut p| std::mem::take(&mut p.textures))
+            .unwrap_or_default();
         textures.append(output.textures_delta);
         self.pass = Some(Pass {
             primitives,
