@@ -12,9 +12,17 @@ use super::mesh_pass::{InstanceData, MeshVertex};
 use super::overlay_pass::OverlayVertex;
 use super::targets::DEPTH_FORMAT;
 
-/// The WGSL of the pipelines, validated by naga in the tests.
-pub const MESH_SHADER: &str = include_str!("../../shaders/mesh.wgsl");
-pub const GHOST_SHADER: &str = include_str!("../../shaders/ghost.wgsl");
+/// The WGSL of the pipelines, validated by naga in the tests as they are here. The mesh
+/// and the ghost draw the same vertices and instances with the same uniforms, so those and
+/// their transforms are written once, in `shaders/lit_prelude.wgsl`, put before each.
+pub const MESH_SHADER: &str = concat!(
+    include_str!("../../shaders/lit_prelude.wgsl"),
+    include_str!("../../shaders/mesh.wgsl")
+);
+pub const GHOST_SHADER: &str = concat!(
+    include_str!("../../shaders/lit_prelude.wgsl"),
+    include_str!("../../shaders/ghost.wgsl")
+);
 pub const OVERLAY_SHADER: &str = include_str!("../../shaders/overlay.wgsl");
 
 /// The pipelines drawing into one colour format at one sample count.
