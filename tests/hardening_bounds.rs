@@ -2,7 +2,7 @@
 //! message and exit code 1, in bounded time, and large offsets solve like small ones.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::time::{Duration, Instant};
 
 use axiscal::io::measurements::read_measurements;
@@ -16,11 +16,7 @@ mod common;
 /// busy cores: the hostile cases end in well under a second of their own).
 fn axiscal(args: &[&str]) -> Output {
     let start = Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run axiscal");
+    let out = common::axiscal(args);
     assert!(
         start.elapsed() < Duration::from_secs(60),
         "axiscal {args:?} took {:?}",

@@ -7,7 +7,7 @@ use axiscal::experiment::montecarlo::{Scenario, axis_errors};
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{Noise, Protocol};
 use axiscal::solver::{AxisEstimate, Estimator, MlOptions, RotationEstimator, SolveOptions, solve};
-use common::markers;
+use common::{axiscal, markers};
 
 /// A laser tracker's three reflectors on the flange, mm.
 const TRACKER_BRACKET: [[f64; 3]; 3] =
@@ -174,14 +174,6 @@ fn the_paper_method_refuses_three_reflectors_clearly() {
         text.contains("kabsch"),
         "the hint names the methods that take 3: {text}"
     );
-}
-
-fn axiscal(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
 }
 
 fn stderr(out: &std::process::Output) -> String {

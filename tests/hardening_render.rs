@@ -4,19 +4,10 @@
 
 mod common;
 
-use std::process::{Command, Output};
-
+use axiscal::figure::Warning;
 use axiscal::figure::meshes::MeshLibrary;
-use axiscal::figure::{FigureInputs, Warning, build};
 use axiscal::robot::{PackageFinder, parse_urdf};
-
-fn axiscal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
+use common::{axiscal, mesh_figure};
 
 #[test]
 fn a_pose_the_measurements_do_not_have_is_refused_with_those_they_have() {
@@ -108,15 +99,7 @@ fn an_stl_header_claiming_more_triangles_than_the_file_holds_is_a_warning() {
     let urdf_path = dir.path().join("robot.urdf");
     let model = parse_urdf(urdf, &urdf_path).expect("a model");
     let library = MeshLibrary::new(&urdf_path, PackageFinder::default());
-    let (_, warnings) = build(&FigureInputs {
-        model: &model,
-        report: None,
-        measurements: None,
-        cube: None,
-        meshes: Some(&library),
-        q_deg: vec![0.0],
-        exaggerate: 1.0,
-    });
+    let (_, warnings) = mesh_figure(&model, &library, &[0.0]);
     let texts: Vec<String> = warnings.iter().map(Warning::to_string).collect();
     assert_eq!(warnings.len(), 1, "{texts:#?}");
     assert!(

@@ -3,14 +3,14 @@
 
 mod common;
 
+use axiscal::figure::Warning;
 use axiscal::figure::framing::{View, frame_camera};
 use axiscal::figure::meshes::MeshError;
 use axiscal::figure::meshes::MeshLibrary;
 use axiscal::figure::scene::{Geometry, Layer};
-use axiscal::figure::{FigureInputs, Warning, build};
 use axiscal::render::Renderer;
 use axiscal::robot::{PackageFinder, load_urdf};
-use common::renderer;
+use common::{mesh_figure, renderer};
 use glam::Vec3;
 
 /// A binary STL of the axis-aligned box [lo, hi], 12 triangles.
@@ -161,15 +161,7 @@ fn meshes_load_from_every_kind_of_name_and_broken_ones_are_warnings() {
         package.join("meshes/part.stl")
     );
 
-    let (scene, warnings) = build(&FigureInputs {
-        model: &model,
-        report: None,
-        measurements: None,
-        cube: None,
-        meshes: Some(&library),
-        q_deg: vec![],
-        exaggerate: 1.0,
-    });
+    let (scene, warnings) = mesh_figure(&model, &library, &[]);
     let meshes: Vec<usize> = scene
         .items
         .iter()
@@ -251,15 +243,7 @@ fn a_description_with_hundreds_of_mesh_files_loads_and_draws() {
     let model = load_urdf(&urdf).expect("loads");
     assert_eq!(model.chain.len(), 6);
     let library = MeshLibrary::new(&urdf, PackageFinder::default());
-    let (scene, warnings) = build(&FigureInputs {
-        model: &model,
-        report: None,
-        measurements: None,
-        cube: None,
-        meshes: Some(&library),
-        q_deg: vec![],
-        exaggerate: 1.0,
-    });
+    let (scene, warnings) = mesh_figure(&model, &library, &[]);
     assert!(
         warnings.is_empty(),
         "{} warnings, first {:?}",
@@ -311,15 +295,7 @@ fn a_mesh_scaled_beyond_reason_is_a_warning_and_the_robot_is_still_framed() {
     .expect("urdf");
     let model = load_urdf(&urdf).expect("loads");
     let library = MeshLibrary::new(&urdf, PackageFinder::default());
-    let (scene, warnings) = build(&FigureInputs {
-        model: &model,
-        report: None,
-        measurements: None,
-        cube: None,
-        meshes: Some(&library),
-        q_deg: vec![0.0],
-        exaggerate: 1.0,
-    });
+    let (scene, warnings) = mesh_figure(&model, &library, &[0.0]);
     assert!(
         matches!(warnings.as_slice(), [Warning::VisualOutlier { link, .. }] if link == "huge"),
         "{warnings:#?}"
@@ -442,15 +418,7 @@ fn a_file_part_without_triangles_is_a_warning() {
     assert_eq!((loaded.parts, loaded.empty_parts), (2, 1));
     assert_eq!(loaded.mesh.indices.len(), 3);
     let model = load_urdf(&urdf).expect("loads");
-    let (_, warnings) = build(&FigureInputs {
-        model: &model,
-        report: None,
-        measurements: None,
-        cube: None,
-        meshes: Some(&library),
-        q_deg: vec![0.0],
-        exaggerate: 1.0,
-    });
+    let (_, warnings) = mesh_figure(&model, &library, &[0.0]);
     assert!(
         matches!(
             warnings.as_slice(),

@@ -1,22 +1,10 @@
 //! The noise models on the command line: simulated with them, solved and planned with them,
 //! recorded in the report, and refused with a clear message when malformed.
 
+use common::{axiscal, text};
 use std::path::Path;
-use std::process::{Command, Output};
 
 mod common;
-
-fn axiscal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 fn path(p: &Path) -> &str {
     p.to_str().expect("utf-8 path")

@@ -7,17 +7,11 @@ mod common;
 
 use std::fmt::Write;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use axiscal::calibration::report::Report;
 use axiscal::io::measurements::read_measurements;
-
-fn axiscal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use common::axiscal;
 
 fn ok(args: &[&str]) -> Output {
     let out = axiscal(args);

@@ -30,12 +30,12 @@ mod common;
 use std::path::Path;
 use std::sync::Arc;
 
+use axiscal::figure::Warning;
 use axiscal::figure::meshes::{MeshError, MeshLibrary};
 use axiscal::figure::robot::add_visuals;
 use axiscal::figure::scene::{Camera, Geometry, Layer, Primitive, Scene, Shading, TriangleMesh};
-use axiscal::figure::{FigureInputs, Warning, build};
 use axiscal::robot::{PackageFinder, load_urdf};
-use common::{renderer, repo};
+use common::{mesh_figure, renderer, repo};
 use glam::{Mat4, Quat, Vec3};
 use nalgebra::Isometry3;
 
@@ -73,15 +73,7 @@ fn figure(urdf: &str) -> (Scene, Vec<Warning>) {
     let urdf = repo(&format!("tests/data/robots/{urdf}"));
     let model = load_urdf(&urdf).expect("fixture loads");
     let library = MeshLibrary::new(&urdf, PackageFinder::default());
-    let (scene, warnings) = build(&FigureInputs {
-        model: &model,
-        report: None,
-        measurements: None,
-        cube: None,
-        meshes: Some(&library),
-        q_deg: vec![0.0],
-        exaggerate: 1.0,
-    });
+    let (scene, warnings) = mesh_figure(&model, &library, &[0.0]);
     (scene.filtered(&[Layer::Robot]), warnings)
 }
 

@@ -5,11 +5,12 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use axiscal::calibration::report::Report;
 use axiscal::figure::scene::{Camera, Geometry, Layer, Primitive};
 use axiscal::figure::sources::{SourcePaths, Sources};
+use common::axiscal;
 use glam::Vec3;
 use nalgebra::{Rotation3, Vector3};
 
@@ -19,14 +20,8 @@ const EYE: [f32; 3] = [2.4, -1.5, 1.7];
 const TARGET: [f32; 3] = [1.1, 0.0, 0.9];
 const FOV: f32 = 35.0;
 
-fn axiscal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(out: &Output) -> String {
+/// What the command printed: its stdout, then its stderr.
+fn printed(out: &Output) -> String {
     format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout),
@@ -119,7 +114,7 @@ fn the_figure_passes_against_itself_and_fails_with_a_tilted_axis() {
     let dir = tempfile::tempdir().expect("temp dir");
     let demo = dir.path().join("demo");
     let out = axiscal(&["demo", "--out", s(&demo)]);
-    assert!(out.status.success(), "{}", text(&out));
+    assert!(out.status.success(), "{}", printed(&out));
     let report_path = demo.join("report.json");
     let golden = dir.path().join("golden.png");
 
@@ -129,8 +124,8 @@ fn the_figure_passes_against_itself_and_fails_with_a_tilted_axis() {
         &dir.path().join("a.png"),
         &["--check", s(&golden)],
     );
-    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
-    assert!(text(&out).contains("--update"), "{}", text(&out));
+    assert_eq!(out.status.code(), Some(1), "{}", printed(&out));
+    assert!(printed(&out).contains("--update"), "{}", printed(&out));
     assert!(!golden.exists());
     // Written on request, then the same figure passes.
     let out = render(
@@ -138,15 +133,19 @@ fn the_figure_passes_against_itself_and_fails_with_a_tilted_axis() {
         &dir.path().join("a.png"),
         &["--check", s(&golden), "--update", "--force"],
     );
-    assert!(out.status.success(), "{}", text(&out));
+    assert!(out.status.success(), "{}", printed(&out));
     assert!(golden.is_file());
     let out = render(
         &report_path,
         &dir.path().join("b.png"),
         &["--check", s(&golden)],
     );
-    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
-    assert!(text(&out).contains("FLIP mean 0.00000"), "{}", text(&out));
+    assert_eq!(out.status.code(), Some(0), "{}", printed(&out));
+    assert!(
+        printed(&out).contains("FLIP mean 0.00000"),
+        "{}",
+        printed(&out)
+    );
 
     // Joint 6 tilted by 1 degree: exit 3, and a diff.
     let report: Report =
@@ -163,13 +162,13 @@ fn the_figure_passes_against_itself_and_fails_with_a_tilted_axis() {
         &dir.path().join("c.png"),
         &["--check", s(&golden), "--diff", s(&diff)],
     );
-    assert_eq!(out.status.code(), Some(3), "{}", text(&out));
-    assert!(text(&out).contains("CHANGED"), "{}", text(&out));
+    assert_eq!(out.status.code(), Some(3), "{}", printed(&out));
+    assert!(printed(&out).contains("CHANGED"), "{}", printed(&out));
     // diff-image says the same of the two files.
     let out = axiscal(&["diff-image", s(&golden), s(&dir.path().join("c.png"))]);
-    assert_eq!(out.status.code(), Some(3), "{}", text(&out));
+    assert_eq!(out.status.code(), Some(3), "{}", printed(&out));
     let out = axiscal(&["diff-image", s(&golden), s(&dir.path().join("b.png"))]);
-    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    assert_eq!(out.status.code(), Some(0), "{}", printed(&out));
 
     // The diff is bright where the axis was, dark on the robot's base.
     let diff = image::open(&diff).expect("a PNG").to_rgb8();

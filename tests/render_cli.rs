@@ -1,20 +1,11 @@
 //! `axiscal render` as a user types it: negative numbers as values, slips refused with what
 //! to give instead, and no `error:` line when nothing is wrong.
 
+mod common;
+
+use common::{axiscal, text};
 use std::path::Path;
 use std::process::{Command, Output};
-
-fn axiscal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 /// `axiscal render` of the bundled robot at 160 x 120 into `png`, with `args`.
 fn render(png: &Path, args: &[&str]) -> Output {

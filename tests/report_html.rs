@@ -3,6 +3,9 @@
 //! `.ci/setup`). It must load without a console message, fetch nothing, show the DH table's
 //! rows in its DOM and draw a screenshot that is not blank.
 
+mod common;
+
+use common::{axiscal, text};
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -11,18 +14,6 @@ use std::time::{Duration, Instant};
 /// The longest a chromium run may take before it is killed and the test fails; a page of
 /// ours loads in about 5 s.
 const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(120);
-
-fn axiscal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("axiscal runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 fn ok(args: &[&str]) -> Output {
     let out = axiscal(args);

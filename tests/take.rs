@@ -2,18 +2,12 @@
 //! `import` segments it into still poses and joints, and `solve` on it finds the same axes as
 //! on the per-pose measurement file of the same truth, within the uncertainties it reports.
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
 
+use common::axiscal;
 use serde_json::Value;
-
-fn axiscal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
-}
 
 fn ok(args: &[&str]) -> String {
     let out = axiscal(args);

@@ -15,6 +15,7 @@ use axiscal::experiment::simulate::{
 use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::measurements::parse_validation;
 use axiscal::robot::{Chain, RobotModel, XacroInputs, aid810, load_model_or_bundled, parse_urdf};
+use common::axiscal;
 use nalgebra::{Point3, Vector3};
 
 /// One simulated calibration and validation of `robot` against the bundled nominal model.
@@ -202,14 +203,6 @@ fn on_a_urdf_robot_with_every_joint_calibrated_the_errors_are_what_they_should_b
     let truth = urdf_truth();
     let robot = MountedRobot::new(truth.chain, "tool0", "truth.urdf".to_string()).expect("tool0");
     check("URDF", &robot, &all_joints(), 1..9);
-}
-
-fn axiscal(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the binary runs")
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! (weston's headless backend), each started by the test. The window's own frames are read
 //! back from its swapchain and compared with `axiscal render` for the same camera and size.
 
+mod common;
+
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -11,14 +13,11 @@ use std::time::Duration;
 use axiscal::figure::pick::pick;
 use axiscal::figure::scene::{Camera, Layer};
 use axiscal::figure::sources::{SourcePaths, Sources};
+use common::text;
 
 /// The largest mean FLIP error allowed between a window's frame and `render`'s PNG. They are
 /// the same draw into a different surface format, so they agree to rounding.
 const SAME_PICTURE_FLIP: f32 = 0.005;
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
 
 /// A display server for one test, stopped when dropped.
 struct Display {

@@ -247,7 +247,101 @@ fn sigma_cell(std: Option<f64>, decimals: usize) -> String {
     std.map_or_else(|| "–".to_string(), |s| format!("{s:.decimals$}"))
 }
 
+/// The class of a column group's `i`th cell: the first starts the group (a rule on its left).
+fn start(i: usize) -> &'static str {
+    if i == 0 { "start" } else { "" }
+}
+
+/// The calibrated columns' headers, each followed by its sigma's, onto `head`.
+fn calibrated_heads(head: &mut Row, parameters: &[&DhParameter]) {
+    for (i, p) in parameters.iter().enumerate() {
+        head.th(start(i), format_args!("{} {}", symbol(p), p.unit))
+            .th("sigma", "σ");
+    }
+}
+
+/// A calibrated row's values, each followed by its sigma, onto `row`.
+fn calibrated_cells(
+    row: &mut Row,
+    dh: &super::report::DhReport,
+    parameters: &[&DhParameter],
+    decimals: usize,
+) {
+    for (i, p) in parameters.iter().enumerate() {
+        row.td(start(i), cell((p.value)(dh), decimals))
+            .td("sigma", sigma_cell((p.std)(dh), decimals));
+    }
+}
+
+/// One table row, written cell by cell: `<th>` or `<td>`, each with a class attribute where
+/// its class is not empty. [`Page::row`] and [`Page::table_start`] close it.
+struct Row(String);
+
+impl Row {
+    fn new() -> Row {
+        Row("<tr>".to_string())
+    }
+
+    /// A row that links and tests can find by `id`.
+    fn with_id(id: &str) -> Row {
+        Row(format!("<tr id=\"{id}\">"))
+    }
+
+    /// A header row of `(class, text)` cells.
+    fn head(cells: &[(&str, &str)]) -> Row {
+        let mut row = Row::new();
+        for (class, text) in cells {
+            row.th(class, text);
+        }
+        row
+    }
+
+    fn th(&mut self, class: &str, content: impl std::fmt::Display) -> &mut Row {
+        self.cell("th", class, content)
+    }
+
+    fn td(&mut self, class: &str, content: impl std::fmt::Display) -> &mut Row {
+        self.cell("td", class, content)
+    }
+
+    fn cell(&mut self, tag: &str, class: &str, content: impl std::fmt::Display) -> &mut Row {
+        let _ = if class.is_empty() {
+            write!(self.0, "<{tag}>{content}</{tag}>")
+        } else {
+            write!(self.0, "<{tag} class=\"{class}\">{content}</{tag}>")
+        };
+        self
+    }
+}
+
 impl Page {
+    /// Opens a table with `head` as its header row (none where `None`), ready for body rows;
+    /// a wide one (`scroll`) in a block that scrolls sideways on a narrow screen.
+    fn table_start(&mut self, scroll: bool, head: Option<&Row>) {
+        if scroll {
+            self.out.push_str("<div class=\"scroll\">");
+        }
+        self.out.push_str("<table>\n");
+        if let Some(head) = head {
+            let _ = writeln!(self.out, "<thead>{}</tr></thead>", head.0);
+        }
+        self.out.push_str("<tbody>\n");
+    }
+
+    /// One row on a line of its own.
+    fn row(&mut self, row: &Row) {
+        let _ = writeln!(self.out, "{}</tr>", row.0);
+    }
+
+    /// Closes the table [`Page::table_start`] opened with the same `scroll`.
+    fn table_end(&mut self, scroll: bool) {
+        self.out.push_str("</tbody>\n</table>");
+        if scroll {
+            self.out.push_str("</div>");
+        }
+        self.out.push('\n');
+    }
+
     fn h2(&mut self, id: &str, title: &str) {
         let _ = writeln!(self.out, "<h2 id=\"{id}\">{title}</h2>");
     }
@@ -371,55 +465,38 @@ impl Page {
                      <th colspan=\"8\" class=\"calibrated start\">calibrated ± 1 σ</th>\
                      <th colspan=\"4\" class=\"start\">difference (calibrated − nominal)</th></tr>"
                 );
-                self.out.push_str("<tr><th>joint</th>");
+                let mut head = Row::new();
+                head.th("", "joint");
                 for (i, p) in NOMINAL_TABLE_PARAMETERS.iter().enumerate() {
-                    let start = if i == 0 { " class=\"start\"" } else { "" };
-                    let _ = write!(self.out, "<th{start}>{} {}</th>", symbol(p), p.unit);
+                    head.th(start(i), format_args!("{} {}", symbol(p), p.unit));
                 }
+                calibrated_heads(&mut head, &NOMINAL_TABLE_PARAMETERS);
                 for (i, p) in NOMINAL_TABLE_PARAMETERS.iter().enumerate() {
-                    let start = if i == 0 { " class=\"start\"" } else { "" };
-                    let _ = write!(
-                        self.out,
-                        "<th{start}>{} {}</th><th class=\"sigma\">σ</th>",
-                        symbol(p),
-                        p.unit
-                    );
+                    head.th(start(i), format_args!("Δ{} {}", symbol(p), p.unit));
                 }
-                for (i, p) in NOMINAL_TABLE_PARAMETERS.iter().enumerate() {
-                    let start = if i == 0 { " class=\"start\"" } else { "" };
-                    let _ = write!(self.out, "<th{start}>Δ{} {}</th>", symbol(p), p.unit);
-                }
-                self.out.push_str("</tr>\n</thead>\n<tbody>\n");
+                self.row(&head);
+                self.out.push_str("</thead>\n<tbody>\n");
                 for line in &lines {
-                    let _ = write!(
-                        self.out,
-                        "<tr id=\"dh-joint-{0}\"><td>{0}</td>",
-                        line.joint()
-                    );
+                    let mut row = Row::with_id(&format!("dh-joint-{}", line.joint()));
+                    row.td("", line.joint());
                     for (i, p) in NOMINAL_TABLE_PARAMETERS.iter().enumerate() {
-                        let start = if i == 0 { " class=\"start\"" } else { "" };
-                        let _ = write!(
-                            self.out,
-                            "<td{start}>{}</td>",
-                            cell(line.nominal_value(p), NOMINAL_DECIMALS)
-                        );
+                        row.td(start(i), cell(line.nominal_value(p), NOMINAL_DECIMALS));
                     }
-                    self.calibrated_cells(
+                    calibrated_cells(
+                        &mut row,
                         line.calibrated,
                         &NOMINAL_TABLE_PARAMETERS,
                         CALIBRATED_DECIMALS,
                     );
                     for (i, p) in NOMINAL_TABLE_PARAMETERS.iter().enumerate() {
-                        let start = if i == 0 { " class=\"start\"" } else { "" };
-                        let _ = write!(
-                            self.out,
-                            "<td{start}>{}</td>",
-                            cell(line.difference_value(p), CALIBRATED_DECIMALS)
+                        row.td(
+                            start(i),
+                            cell(line.difference_value(p), CALIBRATED_DECIMALS),
                         );
                     }
-                    self.out.push_str("</tr>\n");
+                    self.row(&row);
                 }
-                self.out.push_str("</tbody>\n</table></div>\n");
+                self.table_end(true);
                 let _ = writeln!(
                     self.out,
                     "<p class=\"note\">Nominal from {}. * = not determined by the measured axes. \
@@ -430,27 +507,18 @@ impl Page {
             }
             None => {
                 let all: Vec<&DhParameter> = DH_PARAMETERS.iter().collect();
-                self.out.push_str("<tr><th>joint</th>");
-                for (i, p) in all.iter().enumerate() {
-                    let start = if i == 0 { " class=\"start\"" } else { "" };
-                    let _ = write!(
-                        self.out,
-                        "<th{start}>{} {}</th><th class=\"sigma\">σ</th>",
-                        symbol(p),
-                        p.unit
-                    );
-                }
-                self.out.push_str("</tr>\n</thead>\n<tbody>\n");
+                let mut head = Row::new();
+                head.th("", "joint");
+                calibrated_heads(&mut head, &all);
+                self.row(&head);
+                self.out.push_str("</thead>\n<tbody>\n");
                 for line in &lines {
-                    let _ = write!(
-                        self.out,
-                        "<tr id=\"dh-joint-{0}\"><td>{0}</td>",
-                        line.joint()
-                    );
-                    self.calibrated_cells(line.calibrated, &all, ALONE_DECIMALS);
-                    self.out.push_str("</tr>\n");
+                    let mut row = Row::with_id(&format!("dh-joint-{}", line.joint()));
+                    row.td("", line.joint());
+                    calibrated_cells(&mut row, line.calibrated, &all, ALONE_DECIMALS);
+                    self.row(&row);
                 }
-                self.out.push_str("</tbody>\n</table></div>\n");
+                self.table_end(true);
                 self.out.push_str(
                     "<p class=\"note\">Solved without a nominal model (<code>solve --model</code> \
                      adds it). * = not determined by the measured axes.</p>\n",
@@ -471,24 +539,6 @@ impl Page {
                 self.out,
                 "<ul class=\"reasons note\">{}</ul>",
                 notes.join("")
-            );
-        }
-    }
-
-    /// A calibrated row's values, each followed by its sigma.
-    fn calibrated_cells(
-        &mut self,
-        row: &super::report::DhReport,
-        parameters: &[&DhParameter],
-        decimals: usize,
-    ) {
-        for (i, p) in parameters.iter().enumerate() {
-            let start = if i == 0 { " class=\"start\"" } else { "" };
-            let _ = write!(
-                self.out,
-                "<td{start}>{}</td><td class=\"sigma\">{}</td>",
-                cell((p.value)(row), decimals),
-                sigma_cell((p.std)(row), decimals)
             );
         }
     }
@@ -527,10 +577,17 @@ impl Page {
              nearest the frame's origin, with 1 σ uncertainties (the expected RMS angle \
              to the true direction, and the RMS miss of the point across the axis).</p>"
         );
-        self.out.push_str(
-            "<div class=\"scroll\"><table>\n<thead><tr><th>joint</th><th class=\"text\">direction</th>\
-             <th class=\"text\">point mm</th><th>σ direction deg</th><th>σ point mm</th>\
-             <th>noise σ mm</th><th>gain</th></tr></thead>\n<tbody>\n",
+        self.table_start(
+            true,
+            Some(&Row::head(&[
+                ("", "joint"),
+                ("text", "direction"),
+                ("text", "point mm"),
+                ("", "σ direction deg"),
+                ("", "σ point mm"),
+                ("", "noise σ mm"),
+                ("", "gain"),
+            ])),
         );
         for axis in &report.axes {
             let [dx, dy, dz] = axis.direction;
@@ -546,24 +603,25 @@ impl Page {
                     )
                 },
             );
-            let _ = writeln!(
-                self.out,
-                "<tr><td>{}</td><td class=\"vector\">({dx:+.6}, {dy:+.6}, {dz:+.6})</td>\
-                 <td class=\"vector\">({px:.3}, {py:.3}, {pz:.3})</td><td>{}</td><td>{}</td>\
-                 <td>{}{}</td><td>{gain}</td></tr>",
-                axis.joint,
-                sigma_cell(axis.direction_std_deg, 4),
-                sigma_cell(axis.point_std_mm, 3),
-                sigma_cell(axis.sigma_mm, 3),
-                if axis.sigma_estimated == Some(true) {
-                    " (fit)"
-                } else {
-                    ""
-                },
+            let fit = if axis.sigma_estimated == Some(true) {
+                " (fit)"
+            } else {
+                ""
+            };
+            self.row(
+                Row::new()
+                    .td("", axis.joint)
+                    .td("vector", format_args!("({dx:+.6}, {dy:+.6}, {dz:+.6})"))
+                    .td("vector", format_args!("({px:.3}, {py:.3}, {pz:.3})"))
+                    .td("", sigma_cell(axis.direction_std_deg, 4))
+                    .td("", sigma_cell(axis.point_std_mm, 3))
+                    .td("", format_args!("{}{fit}", sigma_cell(axis.sigma_mm, 3)))
+                    .td("", gain),
             );
         }
+        self.table_end(true);
         self.out.push_str(
-            "</tbody>\n</table></div>\n<p class=\"note\">Noise σ is the camera noise per \
+            "<p class=\"note\">Noise σ is the camera noise per \
              coordinate and sample behind the uncertainties, (fit) where it was estimated from the \
              fit's residuals. Gain is the fitted over the commanded angle, ± 1 σ.</p>\n\
              <div class=\"joints\">\n",
@@ -602,23 +660,29 @@ impl Page {
             axis.samples.rms_spread_mm,
             axis.distance_noise_mm
         );
-        self.out.push_str(
-            "<table>\n<thead><tr><th>pose</th><th>angle deg</th><th>commanded deg</th>\
-             <th>polar error</th><th>RMS residual mm</th><th>markers</th></tr></thead>\n<tbody>\n",
+        self.table_start(
+            false,
+            Some(&Row::head(&[
+                ("", "pose"),
+                ("", "angle deg"),
+                ("", "commanded deg"),
+                ("", "polar error"),
+                ("", "RMS residual mm"),
+                ("", "markers"),
+            ])),
         );
         for pose in &axis.poses {
-            let _ = writeln!(
-                self.out,
-                "<tr><td>{}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{:.4}</td><td>{}</td></tr>",
-                pose.pose,
-                pose.angle_deg,
-                cell(pose.commanded_deg, 3),
-                polar_cell(pose.polar_error),
-                pose.rms_residual_mm,
-                pose.markers
+            self.row(
+                Row::new()
+                    .td("", pose.pose)
+                    .td("", format_args!("{:.3}", pose.angle_deg))
+                    .td("", cell(pose.commanded_deg, 3))
+                    .td("", polar_cell(pose.polar_error))
+                    .td("", format_args!("{:.4}", pose.rms_residual_mm))
+                    .td("", pose.markers),
             );
         }
-        self.out.push_str("</tbody>\n</table>\n");
+        self.table_end(false);
         self.rejections(&axis.rejected_poses);
         if !axis.outliers.is_empty() {
             let items: Vec<String> = axis
@@ -678,27 +742,37 @@ impl Page {
              rotation, then translation in mm).</p>",
             escape(&nominal.model)
         );
-        self.out.push_str("<table>\n<tbody>\n");
+        self.table_start(false, None);
         for row in &m[..3] {
-            let _ = writeln!(
-                self.out,
-                "<tr><td>{:.6}</td><td>{:.6}</td><td>{:.6}</td><td class=\"start\">{:.3}</td></tr>",
-                row[0], row[1], row[2], row[3]
+            self.row(
+                Row::new()
+                    .td("", format_args!("{:.6}", row[0]))
+                    .td("", format_args!("{:.6}", row[1]))
+                    .td("", format_args!("{:.6}", row[2]))
+                    .td("start", format_args!("{:.3}", row[3])),
             );
         }
-        self.out.push_str("</tbody>\n</table>\n");
+        self.table_end(false);
         self.out.push_str(
-            "<p>How far each measured axis stays from its nominal one after the fit:</p>\n\
-             <table>\n<thead><tr><th>joint</th><th>angle deg</th><th>distance mm</th></tr></thead>\n<tbody>\n",
+            "<p>How far each measured axis stays from its nominal one after the fit:</p>\n",
+        );
+        self.table_start(
+            false,
+            Some(&Row::head(&[
+                ("", "joint"),
+                ("", "angle deg"),
+                ("", "distance mm"),
+            ])),
         );
         for r in &nominal.base_fit_residuals {
-            let _ = writeln!(
-                self.out,
-                "<tr><td>{}</td><td>{:.3}</td><td>{:.3}</td></tr>",
-                r.joint, r.angle_deg, r.distance_mm
+            self.row(
+                Row::new()
+                    .td("", r.joint)
+                    .td("", format_args!("{:.3}", r.angle_deg))
+                    .td("", format_args!("{:.3}", r.distance_mm)),
             );
         }
-        self.out.push_str("</tbody>\n</table>\n");
+        self.table_end(false);
     }
 
     fn validation(&mut self, section: &ValidationSection) {
@@ -719,21 +793,25 @@ impl Page {
         if let Some(note) = &v.home_note {
             let _ = writeln!(self.out, "<p class=\"note\">{}</p>", escape(note));
         }
-        self.out.push_str(
-            "<table>\n<thead><tr><th class=\"text\">position error</th><th>RMS mm</th>\
-             <th>mean mm</th><th>p95 mm</th><th>max mm</th></tr></thead>\n<tbody>\n",
+        self.table_start(
+            false,
+            Some(&Row::head(&[
+                ("text", "position error"),
+                ("", "RMS mm"),
+                ("", "mean mm"),
+                ("", "p95 mm"),
+                ("", "max mm"),
+            ])),
         );
-        for (name, class, s) in [
-            ("nominal", "nominal", &o.nominal),
-            ("calibrated", "calibrated", &o.calibrated),
-        ] {
-            let _ = writeln!(
-                self.out,
-                "<tr><th class=\"text {class}\">{name}</th><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td></tr>",
-                s.rms_mm, s.mean_mm, s.p95_mm, s.max_mm
-            );
+        for (name, s) in [("nominal", &o.nominal), ("calibrated", &o.calibrated)] {
+            let mut row = Row::new();
+            row.th(&format!("text {name}"), name);
+            for value in [s.rms_mm, s.mean_mm, s.p95_mm, s.max_mm] {
+                row.td("", format_args!("{value:.3}"));
+            }
+            self.row(&row);
         }
-        self.out.push_str("</tbody>\n</table>\n");
+        self.table_end(false);
         let _ = writeln!(
             self.out,
             "<p>Improvement: <b>{:.1} ×</b> (nominal RMS / calibrated RMS). Expected \
@@ -762,36 +840,43 @@ impl Page {
         if let Some(histogram) = &section.histogram {
             self.image(histogram);
         }
-        self.out.push_str(
-            "<h3>Per pose</h3>\n<div class=\"scroll\"><table>\n<thead><tr><th>pose</th>\
-             <th>markers</th><th class=\"start\">nominal RMS mm</th><th>max mm</th>\
-             <th class=\"start\">calibrated RMS mm</th><th>max mm</th><th>expected mm</th>\
-             <th class=\"text start\">nominal axes for</th></tr></thead>\n<tbody>\n",
+        self.out.push_str("<h3>Per pose</h3>\n");
+        self.table_start(
+            true,
+            Some(&Row::head(&[
+                ("", "pose"),
+                ("", "markers"),
+                ("start", "nominal RMS mm"),
+                ("", "max mm"),
+                ("start", "calibrated RMS mm"),
+                ("", "max mm"),
+                ("", "expected mm"),
+                ("text start", "nominal axes for"),
+            ])),
         );
         for p in &v.poses {
             let e = &p.errors;
-            let _ = writeln!(
-                self.out,
-                "<tr><td>{}</td><td>{}</td><td class=\"start\">{:.3}</td><td>{:.3}</td>\
-                 <td class=\"start\">{:.3}</td><td>{:.3}</td><td>{}</td><td class=\"text start\">{}</td></tr>",
-                p.pose,
-                e.markers,
-                e.nominal.rms_mm,
-                e.nominal.max_mm,
-                e.calibrated.rms_mm,
-                e.calibrated.max_mm,
-                cell(e.expected_rms_mm, 3),
-                if p.nominal_joints.is_empty() {
-                    "–".to_string()
-                } else {
-                    format!(
-                        "joints {} (not calibrated)",
-                        joints(p.nominal_joints.iter().copied())
-                    )
-                }
+            let nominal_axes = if p.nominal_joints.is_empty() {
+                "–".to_string()
+            } else {
+                format!(
+                    "joints {} (not calibrated)",
+                    joints(p.nominal_joints.iter().copied())
+                )
+            };
+            self.row(
+                Row::new()
+                    .td("", p.pose)
+                    .td("", e.markers)
+                    .td("start", format_args!("{:.3}", e.nominal.rms_mm))
+                    .td("", format_args!("{:.3}", e.nominal.max_mm))
+                    .td("start", format_args!("{:.3}", e.calibrated.rms_mm))
+                    .td("", format_args!("{:.3}", e.calibrated.max_mm))
+                    .td("", cell(e.expected_rms_mm, 3))
+                    .td("text start", nominal_axes),
             );
         }
-        self.out.push_str("</tbody>\n</table></div>\n");
+        self.table_end(true);
     }
 
     fn study(&mut self, study: &StudySection) {

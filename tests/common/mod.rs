@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 use axiscal::experiment::montecarlo::Scenario;
 use axiscal::experiment::paper;
@@ -13,6 +14,21 @@ use nalgebra::Vector3;
 /// A file of the repository, by its path from the root.
 pub fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+/// Runs the axiscal binary with `args` in the repository root; its output whatever its exit
+/// status, for the test to judge.
+pub fn axiscal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+/// Output bytes as text, lossy: a message that is not UTF-8 still shows in an assertion.
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// The bundled measurements of the paper's experiment.
@@ -67,8 +83,9 @@ mod figures {
 
     use axiscal::calibration::report::Report;
     use axiscal::calibration::{CalibrationOptions, Method, calibrate};
+    use axiscal::figure::meshes::MeshLibrary;
     use axiscal::figure::scene::Scene;
-    use axiscal::figure::{FigureInputs, build, bundled_cube};
+    use axiscal::figure::{FigureInputs, Warning, build, bundled_cube};
     use axiscal::io::measurements::{Measurements, read_measurements};
     use axiscal::render::Renderer;
     use axiscal::robot::{RobotModel, load_urdf};
@@ -78,6 +95,24 @@ mod figures {
         static RENDERER: OnceLock<Renderer> = OnceLock::new();
         RENDERER.get_or_init(|| {
             Renderer::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)")
+        })
+    }
+
+    /// The figure of `model` alone (no report, measurements or cube) at `q_deg`, its mesh
+    /// visuals loaded from `meshes`, with its warnings: the mesh tests' fixture robots.
+    pub fn mesh_figure(
+        model: &RobotModel,
+        meshes: &MeshLibrary,
+        q_deg: &[f64],
+    ) -> (Scene, Vec<Warning>) {
+        build(&FigureInputs {
+            model,
+            report: None,
+            measurements: None,
+            cube: None,
+            meshes: Some(meshes),
+            q_deg: q_deg.to_vec(),
+            exaggerate: 1.0,
         })
     }
 
