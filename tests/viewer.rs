@@ -122,6 +122,121 @@ impl Drop for Display {
     }
 }
 
+/// `axiscal view` run as a user runs it, on an X server, worked with xdotool (real X11 input
+/// through the XTEST extension, as a keyboard and mouse would give it).
+struct Interactive<'a> {
+    display: &'a Display,
+    viewer: Child,
+    stdout: BufReader<std::process::ChildStdout>,
+    /// The viewer's window, by xdotool's id.
+    window: String,
+}
+
+impl<'a> Interactive<'a> {
+    /// Starts `axiscal view` with `args` and waits until its window is there, with the focus.
+    fn start<S: AsRef<std::ffi::OsStr>>(display: &'a Display, args: &[S]) -> Self {
+        let mut viewer = display
+            .axiscal()
+            .arg("view")
+            .args(args)
+            .stdout(Stdio::piped())
+            .spawn()
+            .expect("runs");
+        let mut stdout = BufReader::new(viewer.stdout.take().expect("piped"));
+        let mut line = String::new();
+        while !line.contains("window on") {
+            line.clear();
+            assert!(
+                stdout.read_line(&mut line).expect("reads") > 0,
+                "the viewer ended before opening its window"
+            );
+        }
+        let mut session = Interactive {
+            display,
+            viewer,
+            stdout,
+            window: String::new(),
+        };
+        let window = session.xdotool(&["search", "--sync", "--name", "axiscal view"]);
+        session.window = window.lines().next().expect("the window").to_string();
+        session.xdotool(&["windowfocus", "--sync", &session.window]);
+        session
+    }
+
+    fn xdotool(&self, args: &[&str]) -> String {
+        xdotool(self.display, args)
+    }
+
+    /// Moves the pointer to pixel (`x`, `y`) of the window.
+    fn move_to(&self, (x, y): (i32, i32)) {
+        let window = self.window.clone();
+        self.xdotool(&[
+            "mousemove",
+            "--window",
+            &window,
+            &x.to_string(),
+            &y.to_string(),
+        ]);
+    }
+
+    /// Drags with the left button from pixel `from` of the window by `dx` pixels to the right.
+    fn drag(&self, from: (i32, i32), dx: i32) {
+        self.move_to(from);
+        std::thread::sleep(Duration::from_millis(150));
+        self.xdotool(&["mousedown", "1"]);
+        self.xdotool(&["mousemove_relative", "--", &dx.to_string(), "0"]);
+        self.xdotool(&["mouseup", "1"]);
+        std::thread::sleep(Duration::from_millis(150));
+    }
+
+    /// Presses q, waits for the viewer to end, and returns what it printed since its window
+    /// opened.
+    fn quit(mut self) -> String {
+        self.xdotool(&["key", "q"]);
+        let status = self.viewer.wait().expect("exits");
+        let mut rest = String::new();
+        std::io::Read::read_to_string(&mut self.stdout, &mut rest).expect("reads");
+        assert!(status.success(), "{rest}");
+        rest
+    }
+}
+
+/// Runs xdotool on `display`; returns what it printed.
+fn xdotool(display: &Display, args: &[&str]) -> String {
+    let out = display
+        .command_on("xdotool")
+        .args(args)
+        .output()
+        .expect("xdotool runs (install it with `bash .ci/setup`, Debian's package xdotool)");
+    assert!(
+        out.status.success(),
+        "xdotool {args:?}: {}",
+        text(&out.stderr)
+    );
+    text(&out.stdout)
+}
+
+/// How many frames an interactive viewer drew, from its last line.
+fn frames_drawn(stdout: &str) -> u32 {
+    stdout
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("drew ")?
+                .strip_suffix(" frames")?
+                .parse()
+                .ok()
+        })
+        .unwrap_or_else(|| panic!("no frame count in {stdout}"))
+}
+
+/// The degrees the camera of `words` turned about the vertical through its target from the
+/// camera of `start`.
+fn turned_deg(start: &[String], words: &[String]) -> f32 {
+    let target = vec3(words, "--target");
+    let (a, b) = (vec3(start, "--eye") - target, vec3(words, "--eye") - target);
+    (b.y.atan2(b.x) - a.y.atan2(a.x)).to_degrees()
+}
+
 /// A report of the bundled measurements, solved against the bundled model.
 fn report(dir: &Path) -> PathBuf {
     let report = dir.join("report.json");
@@ -608,73 +723,34 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
         &window_frame(&display, &report, 1, (640, 360), &first),
         &first,
     );
-    let mut viewer = display
-        .axiscal()
-        .arg("view")
-        .arg(&report)
-        // The side panel would cover most of so small a window (and see the ignored test below).
-        .args([
-            "--no-panels",
-            "--width",
-            "640",
-            "--height",
-            "360",
-            "--screenshot-dir",
-        ])
-        .arg(dir.path())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("runs");
-    let mut stdout = BufReader::new(viewer.stdout.take().expect("piped"));
-    let mut line = String::new();
-    while !line.contains("window on") {
-        line.clear();
-        assert!(
-            stdout.read_line(&mut line).expect("reads") > 0,
-            "the viewer ended before opening its window"
-        );
-    }
-    let xdotool = |args: &[&str]| {
-        let out =
-            display.command_on("xdotool").args(args).output().expect(
-                "xdotool runs (install it with `bash .ci/setup`, Debian's package xdotool)",
-            );
-        assert!(
-            out.status.success(),
-            "xdotool {args:?}: {}",
-            text(&out.stderr)
-        );
-        text(&out.stdout)
-    };
-    let window = xdotool(&["search", "--sync", "--name", "axiscal view"]);
-    let window = window.lines().next().expect("the window").to_string();
-    xdotool(&["windowfocus", "--sync", &window]);
+    let viewer = Interactive::start(
+        &display,
+        &[
+            report.as_os_str(),
+            // The side panel would cover much of so small a window.
+            "--no-panels".as_ref(),
+            "--width".as_ref(),
+            "640".as_ref(),
+            "--height".as_ref(),
+            "360".as_ref(),
+            "--screenshot-dir".as_ref(),
+            dir.path().as_os_str(),
+        ],
+    );
     // A second of nothing: no frame may be drawn for it.
     std::thread::sleep(Duration::from_secs(1));
-    xdotool(&["key", "--delay", "150", "Right", "Right", "n"]);
+    viewer.xdotool(&["key", "--delay", "150", "Right", "Right", "n"]);
     // A 40-pixel drag to the right with the left button: 12 degrees back.
-    xdotool(&["mousemove", "--window", &window, "320", "180"]);
-    std::thread::sleep(Duration::from_millis(150));
-    xdotool(&["mousedown", "1"]);
-    xdotool(&["mousemove_relative", "--", "40", "0"]);
-    xdotool(&["mouseup", "1"]);
-    std::thread::sleep(Duration::from_millis(150));
+    viewer.drag((320, 180), 40);
     // The window made larger: the surface follows, and so does the screenshot key's size.
-    xdotool(&["windowsize", "--sync", &window, "800", "450"]);
+    let window = viewer.window.clone();
+    viewer.xdotool(&["windowsize", "--sync", &window, "800", "450"]);
     std::thread::sleep(Duration::from_millis(300));
-    xdotool(&["key", "--delay", "150", "s", "q"]);
-    let status = viewer.wait().expect("exits");
-    let mut rest = String::new();
-    std::io::Read::read_to_string(&mut stdout, &mut rest).expect("reads");
-    assert!(status.success(), "{rest}");
+    viewer.xdotool(&["key", "--delay", "150", "s"]);
+    let rest = viewer.quit();
     let words = render_arguments(&rest, &dir.path().join("x.png"));
     assert!(!argument(&words, "--show").contains("nominal"), "{rest}");
-    let target = vec3(&words, "--target");
-    let (a, b) = (
-        vec3(&start, "--eye") - target,
-        vec3(&words, "--eye") - target,
-    );
-    let turn = (b.y.atan2(b.x) - a.y.atan2(a.x)).to_degrees();
+    let turn = turned_deg(&start, &words);
     assert!((turn + 2.0).abs() < 0.01, "turned {turn} degrees: {rest}");
     let screenshot = image::open(dir.path().join("axiscal-view-001.png")).expect("a PNG");
     assert_eq!((screenshot.width(), screenshot.height()), (800, 450));
@@ -683,23 +759,15 @@ fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
     // and a still frame at 4x MSAA 150 ms after a move (Right, Right and the drag: each may
     // be overtaken by the next key 150 ms later); moving the mouse without a button over the
     // figure, s and q draw nothing.
-    let frames: u32 = rest
-        .lines()
-        .find_map(|l| {
-            l.strip_prefix("drew ")?
-                .strip_suffix(" frames")?
-                .parse()
-                .ok()
-        })
-        .unwrap_or_else(|| panic!("no frame count in {rest}"));
+    let frames = frames_drawn(&rest);
     assert!((7..=12).contains(&frames), "drew {frames} frames");
 }
 
 /// A real mouse click (xdotool) on an axis selects its joint, shown in the title bar; a click
-/// on the side panel is the panel's, and picks nothing.
+/// on the side panel is the panel's, and picks nothing. Each click follows its move at once,
+/// before the viewer has drawn a frame for it: the click on the axis, just off the panel,
+/// is the figure's all the same.
 #[test]
-#[ignore = "fails, not yet diagnosed: its click on the axis picks nothing, while the same xdotool \
-            clicks (panel, then an axis) on the demo's figure by hand pick"]
 fn x11_clicks_pick_axes_and_the_panel_keeps_its_own() {
     let display = Display::x11();
     let dir = tempfile::tempdir().expect("temp dir");
@@ -707,65 +775,207 @@ fn x11_clicks_pick_axes_and_the_panel_keeps_its_own() {
     let size = (1280, 720);
     let first = dir.path().join("start.png");
     let words = render_arguments(&window_frame(&display, &report, 1, size, &first), &first);
-    // Left of the side panel (about 500 pixels wide with the demo's tables).
-    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 700.0);
-    let mut viewer = display
-        .axiscal()
-        .arg("view")
-        .arg(&report)
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("runs");
-    let mut stdout = BufReader::new(viewer.stdout.take().expect("piped"));
-    let mut line = String::new();
-    while !line.contains("window on") {
-        line.clear();
-        assert!(
-            stdout.read_line(&mut line).expect("reads") > 0,
-            "the viewer ended before opening its window"
-        );
-    }
-    let xdotool = |args: &[&str]| {
-        let out = display
-            .command_on("xdotool")
-            .args(args)
-            .output()
-            .expect("xdotool runs");
-        assert!(
-            out.status.success(),
-            "xdotool {args:?}: {}",
-            text(&out.stderr)
-        );
-        text(&out.stdout)
-    };
-    let window = xdotool(&["search", "--sync", "--name", "axiscal view"]);
-    let window = window.lines().next().expect("the window").to_string();
-    xdotool(&["windowfocus", "--sync", &window]);
+    // Left of the side panel (at most 35% of the window's width).
+    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 800.0);
+    let viewer = Interactive::start(&display, &[&report]);
     std::thread::sleep(Duration::from_millis(500));
+    let window = viewer.window.clone();
     // On the panel, then on the axis.
     for (px, py) in [(1260, 400), (x as i32, y as i32)] {
-        xdotool(&[
+        viewer.xdotool(&[
             "mousemove",
             "--window",
             &window,
             &px.to_string(),
             &py.to_string(),
+            "click",
+            "1",
         ]);
-        std::thread::sleep(Duration::from_millis(200));
-        xdotool(&["click", "1"]);
         std::thread::sleep(Duration::from_millis(400));
     }
-    let title = xdotool(&["getwindowname", &window]);
+    let title = viewer.xdotool(&["getwindowname", &window]);
     assert!(title.contains(&format!("(J{joint} ")), "title: {title}");
-    xdotool(&["key", "q"]);
-    let status = viewer.wait().expect("exits");
-    let mut rest = String::new();
-    std::io::Read::read_to_string(&mut stdout, &mut rest).expect("reads");
-    assert!(status.success(), "{rest}");
+    let rest = viewer.quit();
     let picks: Vec<&str> = rest.lines().filter(|l| l.starts_with("picked")).collect();
     assert_eq!(picks.len(), 1, "only the click on the axis picks: {rest}");
     assert!(
         picks[0].starts_with(&format!("picked J{joint} at")),
         "{rest}"
     );
+}
+
+/// With the side panel shown, moving the mouse over the figure draws nothing; a drag over the
+/// figure orbits, and a drag over the panel is the panel's and does not.
+#[test]
+fn x11_drags_orbit_over_the_figure_and_not_over_the_panel() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let first = dir.path().join("start.png");
+    let start = render_arguments(
+        &window_frame(&display, &report, 1, (1280, 720), &first),
+        &first,
+    );
+    let args = [
+        report.as_os_str(),
+        "--screenshot-dir".as_ref(),
+        dir.path().as_os_str(),
+    ];
+    // The mouse moved about the figure, no button held, once the window has settled: no
+    // frame for it (`Panels::covers` took the whole window for the panel's, and drew one a
+    // move; and egui, run again after any input, drew one for each move made while a frame
+    // was drawn). Counted against a run without the moves, from the same start.
+    let frames = |moves: u32| {
+        let viewer = Interactive::start(&display, &args);
+        std::thread::sleep(Duration::from_millis(1000));
+        viewer.move_to((300, 300));
+        std::thread::sleep(Duration::from_millis(1000));
+        for _ in 0..moves {
+            viewer.xdotool(&["mousemove_relative", "--", "7", "3"]);
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        std::thread::sleep(Duration::from_millis(300));
+        frames_drawn(&viewer.quit())
+    };
+    let (still, moved) = (frames(0), frames(10));
+    assert!(
+        moved <= still + 2,
+        "drew {moved} frames with 10 moves over the figure, {still} without"
+    );
+
+    // 40 pixels to the right over the figure (12 degrees back), then 200 to the left from the
+    // panel's heading.
+    let viewer = Interactive::start(&display, &args);
+    std::thread::sleep(Duration::from_millis(500));
+    viewer.drag((300, 400), 40);
+    viewer.drag((1150, 12), -200);
+    viewer.xdotool(&["key", "s"]);
+    let rest = viewer.quit();
+    let words = render_arguments(&rest, &dir.path().join("x.png"));
+    let turn = turned_deg(&start, &words);
+    assert!((turn + 12.0).abs() < 0.01, "turned {turn} degrees: {rest}");
+}
+
+/// At 1280 x 720 the side panel keeps to at most 35% of the window, however wide its tables
+/// (they scroll sideways), and to at least its narrowest.
+#[test]
+fn the_side_panel_leaves_the_figure_most_of_the_window() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let script = dir.path().join("panel.txt");
+    std::fs::write(
+        &script,
+        "screenshot scene.png\nscreenshot panels.png panels\n",
+    )
+    .expect("write");
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .arg("--script")
+        .arg(&script)
+        .output()
+        .expect("runs");
+    succeeded(&out);
+    let a = image::open(dir.path().join("scene.png"))
+        .expect("a PNG")
+        .to_rgb8();
+    let b = image::open(dir.path().join("panels.png"))
+        .expect("a PNG")
+        .to_rgb8();
+    assert_eq!(a.dimensions(), (1280, 720));
+    // The panel's columns: those where most of the picture changed.
+    let covered = |x: u32| {
+        (0..720)
+            .filter(|&y| a.get_pixel(x, y) != b.get_pixel(x, y))
+            .count()
+            > 360
+    };
+    let left = (0..1280).find(|&x| covered(x)).expect("a panel");
+    assert!(
+        (left..1280).all(covered),
+        "the panel is one band, from x = {left}"
+    );
+    let width = 1280 - left;
+    assert!(
+        (240..=449).contains(&width),
+        "the side panel is {width} pixels wide"
+    );
+}
+
+/// The ghost's warning (its calibrated model cannot be built: an axis the report has
+/// reversed) is printed where the ghost is shown, and once: not for a figure without it.
+#[test]
+fn the_ghost_warns_only_where_it_is_shown() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("read")).expect("JSON");
+    let direction = &mut json["axes"][0]["direction"];
+    for c in direction.as_array_mut().expect("a direction") {
+        *c = serde_json::json!(-c.as_f64().expect("a number"));
+    }
+    std::fs::write(&report, json.to_string()).expect("write");
+    let warning = "the ghost of the calibrated robot is not drawn";
+    let view = |args: &[&str]| {
+        let out = display
+            .axiscal()
+            .arg("view")
+            .arg(&report)
+            .args(args)
+            .output()
+            .expect("runs");
+        succeeded(&out);
+        text(&out.stderr).matches(warning).count()
+    };
+    assert_eq!(view(&["--frames", "2"]), 0, "hidden by default");
+    assert_eq!(view(&["--frames", "2", "--show", "robot,ghost"]), 1);
+    // Shown, hidden, shown again by its key: said once, when first shown.
+    let script = dir.path().join("ghost.txt");
+    std::fs::write(&script, "wait 1\nkey o\nkey o\nkey o\nwait 1\n").expect("write");
+    let script = script.display().to_string();
+    assert_eq!(view(&["--script", &script]), 1);
+    // render alike.
+    let render = |show: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .arg("render")
+            .arg(&report)
+            .args([
+                "--width", "64", "--height", "48", "--force", "--show", show, "-o",
+            ])
+            .arg(dir.path().join("render.png"))
+            .output()
+            .expect("render runs");
+        succeeded(&out);
+        text(&out.stderr).matches(warning).count()
+    };
+    assert_eq!(render("robot,nominal"), 0);
+    assert_eq!(render("robot,ghost"), 1);
+}
+
+/// `view --pose` past the measurements' poses is refused, with the poses there are, as
+/// `render --pose` is.
+#[test]
+fn view_refuses_a_pose_the_measurements_do_not_have() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(&report)
+        .args(["--pose", "999", "--frames", "1"])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("pose 999 is not in the figure: its measurements have poses 0 to "),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!text(&out.stdout).contains("window on"), "no window opened");
 }

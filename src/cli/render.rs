@@ -234,7 +234,10 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         None => sources.home_deg(),
     };
     let (scene, warnings) = sources.scene(&q_deg, figure.exaggerate);
-    for warning in &warnings {
+    for warning in warnings
+        .iter()
+        .filter(|w| w.layer().is_none_or(|l| figure.show.contains(&l)))
+    {
         print_warning(warning);
     }
     let mut scene = match figure.pose {

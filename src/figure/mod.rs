@@ -133,6 +133,17 @@ pub enum Warning {
     GhostNotDrawn { reason: String },
 }
 
+impl Warning {
+    /// The one layer a warning is about, if it is about one: it matters only where that layer
+    /// is shown (the ghost, hidden by default, must not warn a figure without it).
+    pub fn layer(&self) -> Option<Layer> {
+        match self {
+            Warning::GhostNotDrawn { .. } => Some(Layer::Ghost),
+            _ => None,
+        }
+    }
+}
+
 /// What a figure is made of.
 pub struct FigureInputs<'a> {
     pub model: &'a RobotModel,

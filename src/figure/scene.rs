@@ -358,11 +358,18 @@ impl Scene {
     /// [`Scene::only_pose`], refused for a pose the scene does not have: a figure without
     /// markers, drawn as if asked for, would look like a pose where nothing was seen.
     pub fn only_existing_pose(&self, pose: usize) -> Result<Scene, super::FigureError> {
+        self.check_pose(pose)?;
+        Ok(self.only_pose(pose))
+    }
+
+    /// Refuses a pose the scene does not have, naming those it has (`render --pose` and
+    /// `view --pose` alike).
+    pub fn check_pose(&self, pose: usize) -> Result<(), super::FigureError> {
         let poses = self.poses();
         if pose >= poses {
             return Err(super::FigureError::NoSuchPose { pose, poses });
         }
-        Ok(self.only_pose(pose))
+        Ok(())
     }
 
     pub fn only_pose(&self, pose: usize) -> Scene {

@@ -112,7 +112,7 @@ pub fn run(options: ViewOptions) -> Result<(), ViewerError> {
         display: std::env::var("DISPLAY").unwrap_or_default(),
         wayland: std::env::var("WAYLAND_DISPLAY").unwrap_or_default(),
     })?;
-    let mut app = app::App::new(options, sources, event_loop.owned_display_handle());
+    let mut app = app::App::new(options, sources, event_loop.owned_display_handle())?;
     event_loop
         .run_app(&mut app)
         .map_err(|e| ViewerError::Window {

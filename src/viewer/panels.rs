@@ -23,6 +23,11 @@ use crate::render::window::Overlay;
 
 /// How wide the side panel starts, in points.
 const PANEL_WIDTH: f32 = 360.0;
+/// The narrowest the side panel is dragged to, in points: its sliders stay usable.
+const PANEL_MIN_WIDTH: f32 = 240.0;
+/// The widest the side panel gets, as a share of the window: the figure keeps the rest (at
+/// 1280 x 720, at least 832 pixels), and tables wider than the panel scroll sideways.
+const PANEL_MAX_SHARE: f32 = 0.35;
 
 /// What the files on disk are doing, for the panel.
 #[derive(Debug, Clone, PartialEq)]
@@ -75,8 +80,8 @@ fn with_sigma(value: Option<f64>, sigma: Option<f64>, decimals: usize) -> String
 }
 
 /// The panels' content: the side panel when shown, the help window when asked for, and a
-/// failed reload even with the panels hidden.
-pub fn show(ui: &mut Ui, view: &mut PanelView) {
+/// failed reload even with the panels hidden. Returns where the side panel is.
+pub fn show(ui: &mut Ui, view: &mut PanelView) -> Option<egui::Rect> {
     let ctx = ui.ctx().clone();
     if view.state.help {
         egui::Window::new("Keys")
@@ -96,14 +101,17 @@ pub fn show(ui: &mut Ui, view: &mut PanelView) {
                 .anchor(egui::Align2::RIGHT_TOP, [-16.0, 16.0])
                 .show(&ctx, |ui| reload_error(ui, error));
         }
-        return;
+        return None;
     }
-    egui::Panel::right("axiscal panels")
+    let widest = (ctx.content_rect().width() * PANEL_MAX_SHARE).max(PANEL_MIN_WIDTH);
+    let panel = egui::Panel::right("axiscal panels")
         .resizable(true)
         .default_size(PANEL_WIDTH)
+        .size_range(PANEL_MIN_WIDTH..=widest)
         .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| side_panel(ui, view));
+            egui::ScrollArea::both().show(ui, |ui| side_panel(ui, view));
         });
+    Some(panel.response.rect)
 }
 
 fn reload_error(ui: &mut Ui, error: &str) {
@@ -396,6 +404,8 @@ pub struct Panels {
     input: egui_winit::State,
     painter: egui_wgpu::Renderer,
     pass: Option<Pass>,
+    /// Where the side panel was in the last pass, in points (None while hidden).
+    side_panel: Option<egui::Rect>,
 }
 
 impl Panels {
@@ -439,6 +449,7 @@ impl Panels {
             input,
             painter,
             pass: None,
+            side_panel: None,
         }
     }
 
@@ -449,19 +460,51 @@ impl Panels {
         (response.consumed, response.repaint)
     }
 
-    /// Whether pixel (`x`, `y`) of the window is over a panel, as last drawn.
+    /// Whether pixel (`x`, `y`) of the window is over a panel, as last drawn: a window (the
+    /// help, a failed reload) or the side panel with the grab of its resizable edge. The side
+    /// panel is painted on egui's background layer, which `layer_id_at` finds everywhere, so
+    /// it is known by its rectangle.
     pub fn covers(&self, window: &Window, (x, y): (f64, f64)) -> bool {
         let scale = window.scale_factor();
+        self.covers_point(egui::pos2((x / scale) as f32, (y / scale) as f32))
+    }
+
+    /// [`Panels::covers`], for a point in egui's points.
+    fn covers_point(&self, at: egui::Pos2) -> bool {
+        let grab = self.ctx.global_style().interaction.resize_grab_radius_side;
         self.ctx
-            .layer_id_at(egui::pos2((x / scale) as f32, (y / scale) as f32))
-            .is_some()
+            .layer_id_at(at)
+            .is_some_and(|layer| layer.order != egui::Order::Background)
+            || self
+                .side_panel
+                .is_some_and(|panel| panel.expand(grab).contains(at))
     }
 
     /// Runs one egui pass over `view`, to be painted into the next frame; returns whether egui
     /// asks to be run again at once (an animation, a layout settling).
     pub fn run(&mut self, window: &Window, view: &mut PanelView) -> bool {
-        let input = self.input.take_egui_input(window);
-        let output = self.ctx.run_ui(input, |ui| show(ui, view));
+        let mut input = self.input.take_egui_input(window);
+        // A move from the figure to the figure changes nothing in the panels, but egui asks to
+        // be run again after any input: such moves are left out (unless a button is held, for
+        // a slider dragged out over the figure), or moving the mouse over the figure while a
+        // frame is drawn would draw another, and so on. A press tells egui where it is itself.
+        let held = self.ctx.input(|i| i.pointer.any_down())
+            || input
+                .events
+                .iter()
+                .any(|e| matches!(e, egui::Event::PointerButton { .. }));
+        let mut last = self.ctx.input(|i| i.pointer.latest_pos());
+        input.events.retain(|event| {
+            let egui::Event::PointerMoved(at) = event else {
+                return true;
+            };
+            let from_figure = last.is_some_and(|p| !self.covers_point(p));
+            last = Some(*at);
+            held || !from_figure || self.covers_point(*at)
+        });
+        let output = self
+            .ctx
+            .run_ui(input, |ui| self.side_panel = show(ui, view));
         self.input
             .handle_platform_output(window, output.platform_output);
         let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);

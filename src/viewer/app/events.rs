@@ -138,11 +138,18 @@ impl ApplicationHandler for App {
 
 impl App {
     /// Gives a window event to the panels first (not in scripted runs, which drive the viewer
-    /// alone); true when they took it (the pointer is over a panel, a slider is held). The
-    /// keys stay the viewer's: the panels are worked with the mouse, and a checkbox clicked
-    /// last must not swallow the next key. A mouse move redraws only where it can change a
-    /// panel (over one, or just off one), and a press or the wheel only over one, so that
-    /// working the figure with the mouse draws no frame for the panels.
+    /// alone); true when they take it. The keys stay the viewer's: the panels are worked with
+    /// the mouse, and a checkbox clicked last must not swallow the next key.
+    ///
+    /// A press or the wheel is the panels' where the pointer is over one now. egui's own
+    /// verdict (`consumed`) cannot say so: it is taken from where its last pass saw the
+    /// pointer, and no pass runs for a move over the figure, so a press just after moving off
+    /// the panel onto an axis was taken for the panel's, and picked nothing. A move is the
+    /// panels' while egui drags with it (a slider, the panel's edge); a release always
+    /// reaches the viewer too, which ends its own drag or click only. A mouse move redraws
+    /// only where it can change a panel (over one, or just off one), and a press or the
+    /// wheel only over one, so that working the figure with the mouse draws no frame for the
+    /// panels.
     fn offer_to_panels(&mut self, event: &WindowEvent) -> bool {
         if self.options.script.is_some()
             || !self.panels_active()
@@ -158,20 +165,25 @@ impl App {
         };
         let (consumed, repaint) = gpu.panels.on_event(&gpu.window, event);
         let over = |at: Option<(f64, f64)>| at.is_some_and(|c| gpu.panels.covers(&gpu.window, c));
-        let matters = match event {
-            WindowEvent::CursorMoved { position, .. } => {
-                consumed || over(Some((position.x, position.y))) || over(self.cursor)
-            }
-            // A press or the wheel over the figure is the figure's alone.
+        let (theirs, matters) = match event {
+            WindowEvent::CursorMoved { position, .. } => (
+                consumed,
+                consumed || over(Some((position.x, position.y))) || over(self.cursor),
+            ),
+            WindowEvent::MouseInput {
+                state: ElementState::Released,
+                ..
+            } => (false, consumed || over(self.cursor)),
             WindowEvent::MouseInput { .. } | WindowEvent::MouseWheel { .. } => {
-                consumed || over(self.cursor)
+                let theirs = over(self.cursor);
+                (theirs, theirs)
             }
-            _ => true,
+            _ => (consumed, true),
         };
         if repaint && matters {
             gpu.window.request_redraw();
         }
-        if !consumed {
+        if !theirs {
             return false;
         }
         // The panel has the pointer: keep track of it, but neither orbit nor click.

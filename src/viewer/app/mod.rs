@@ -20,6 +20,7 @@ use super::controls::{Button, Effect, Input, ViewState};
 use super::panels::{FileState, PanelView, Panels};
 use super::script::Step;
 use super::{Shown, ViewOptions, ViewerError};
+use crate::figure::Warning;
 use crate::figure::framing::{View, frame_camera};
 use crate::figure::pick::pick;
 use crate::figure::scene::{Camera, Scene};
@@ -57,6 +58,9 @@ pub(super) struct App {
     full: Scene,
     shown: Scene,
     draw: Option<DrawData>,
+    /// What the last build of the scene could not draw, and what of it was printed: a
+    /// warning about one layer is printed once that layer is shown.
+    warnings: Vec<Warning>,
     printed_warnings: HashSet<String>,
     watched: Vec<(PathBuf, Stamp)>,
     next_poll: Instant,
@@ -84,7 +88,13 @@ pub(super) struct App {
 }
 
 impl App {
-    pub(super) fn new(options: ViewOptions, sources: Sources, display: OwnedDisplayHandle) -> Self {
+    /// The viewer's state for `options`, its scene built; a `--pose` the measurements do not
+    /// have is refused, as `render` refuses it.
+    pub(super) fn new(
+        options: ViewOptions,
+        sources: Sources,
+        display: OwnedDisplayHandle,
+    ) -> Result<Self, ViewerError> {
         let home_deg = sources.home_deg();
         let q_deg = options
             .q_deg
@@ -126,6 +136,7 @@ impl App {
             full: Scene::default(),
             shown: Scene::default(),
             draw: None,
+            warnings: Vec::new(),
             printed_warnings: HashSet::new(),
             next_poll: Instant::now() + POLL_INTERVAL,
             files: FileState {
@@ -147,11 +158,14 @@ impl App {
             title: String::new(),
         };
         app.rebuild();
+        if let Some(pose) = app.options.pose {
+            app.full.check_pose(pose)?;
+        }
         app.state.camera = match app.options.camera {
             Some(camera) => camera,
             None => app.framed(app.options.view),
         };
-        app
+        Ok(app)
     }
 
     /// Whether frames follow each other without input (tests, timing).
@@ -173,11 +187,7 @@ impl App {
     /// Builds the scene again from the sources (new joint angles, exaggeration or files).
     fn rebuild(&mut self) {
         let (scene, warnings) = self.sources.scene(&self.state.q_deg, self.state.exaggerate);
-        for warning in warnings {
-            if self.printed_warnings.insert(warning.to_string()) {
-                eprintln!("warning: {warning}");
-            }
-        }
+        self.warnings = warnings;
         self.full = scene;
         self.state.poses = self.full.poses();
         if self.state.pose.is_some_and(|p| p >= self.state.poses) {
@@ -186,8 +196,17 @@ impl App {
         self.refilter();
     }
 
-    /// Filters the scene to the shown layers and pose, and uploads it.
+    /// Filters the scene to the shown layers and pose, and uploads it. Prints, once each, the
+    /// warnings of what is shown.
     fn refilter(&mut self) {
+        for warning in &self.warnings {
+            let shown = warning
+                .layer()
+                .is_none_or(|layer| self.state.layers.contains(&layer));
+            if shown && self.printed_warnings.insert(warning.to_string()) {
+                eprintln!("warning: {warning}");
+            }
+        }
         let mut shown = self.full.filtered(&self.state.layers);
         if let Some(pose) = self.state.pose {
             shown = shown.only_pose(pose);
