@@ -1,6 +1,7 @@
 //! The 2D layer of a figure, laid out in pixels over the 3D drawing: joint labels at their
 //! projected anchors (placed clear of each other, of the title and legend and of what the
-//! scene keeps clear), the legend, the scale bar and the title. The
+//! scene keeps clear, with a leader line back to the anchor when pushed away from it), the
+//! legend, the scale bar and the title. The
 //! renderer draws the shapes; only the text's width is asked of it ([`TextMetrics`]).
 
 use super::scene::{Camera, Scene};
@@ -18,6 +19,13 @@ pub enum OverlayShape {
     Rect {
         min: [f32; 2],
         max: [f32; 2],
+        colour: [f32; 4],
+    },
+    /// A straight line from `from` to `to`, `width` pixels thick (a leader line).
+    Line {
+        from: [f32; 2],
+        to: [f32; 2],
+        width: f32,
         colour: [f32; 4],
     },
     /// Text whose top-left corner is at `origin`, `size` pixels high.
@@ -131,6 +139,38 @@ impl Rect {
         dx * dx + dy * dy < radius * radius
     }
 
+    /// How far `point` is from the rectangle (0 inside it).
+    pub fn distance(&self, point: [f32; 2]) -> f32 {
+        let dx = point[0] - point[0].clamp(self.min[0], self.max[0]);
+        let dy = point[1] - point[1].clamp(self.min[1], self.max[1]);
+        (dx * dx + dy * dy).sqrt()
+    }
+
+    /// Where the segment from `outside` (a point outside the rectangle) to its centre
+    /// crosses its edge.
+    pub fn edge_towards(&self, outside: [f32; 2]) -> [f32; 2] {
+        let centre = [
+            (self.min[0] + self.max[0]) * 0.5,
+            (self.min[1] + self.max[1]) * 0.5,
+        ];
+        let half = [
+            (self.max[0] - self.min[0]) * 0.5,
+            (self.max[1] - self.min[1]) * 0.5,
+        ];
+        let d = [outside[0] - centre[0], outside[1] - centre[1]];
+        // The largest fraction of `d` from the centre that stays inside on both axes.
+        let t = (0..2)
+            .map(|i| {
+                if d[i] == 0.0 {
+                    f32::INFINITY
+                } else {
+                    half[i] / d[i].abs()
+                }
+            })
+            .fold(1.0, f32::min);
+        [centre[0] + d[0] * t, centre[1] + d[1] * t]
+    }
+
     /// How much of the rectangle lies outside a `width` x `height` image.
     fn outside(&self, width: f32, height: f32) -> f32 {
         let area = (self.max[0] - self.min[0]) * (self.max[1] - self.min[1]);
@@ -141,14 +181,26 @@ impl Rect {
     }
 }
 
-/// A joint label where it was placed: its backing panel, and its text's top-left corner.
+/// A joint label where it was placed: its backing panel, its text's top-left corner, and
+/// the leader line from its anchor to the panel's edge when the panel does not sit next to
+/// the anchor.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlacedLabel {
     pub text: String,
     pub panel: Rect,
     pub origin: [f32; 2],
     pub size: f32,
+    /// From the anchor (on screen) to where the line meets the panel.
+    pub leader: Option<([f32; 2], [f32; 2])>,
 }
+
+/// Leader lines: a neutral dark grey, so that one reads as a pointer whatever the label's
+/// ink, over the light background and the coloured axes alike.
+pub const LEADER: [f32; 4] = [0.09, 0.09, 0.1, 1.0];
+/// A leader's width at a 1080-pixel-high image (other sizes scale with the height), and the
+/// thinnest it gets: below about a pixel a line breaks up into dots.
+const LEADER_PX: f32 = 2.0;
+const LEADER_MIN_PX: f32 = 1.25;
 
 /// A figure's overlay: the shapes to draw, and where its labels went.
 #[derive(Debug, Clone, PartialEq)]
@@ -184,6 +236,10 @@ fn extents(shapes: &[OverlayShape], metrics: &dyn TextMetrics) -> Vec<Rect> {
             OverlayShape::Rect { min, max, .. } => Rect {
                 min: *min,
                 max: *max,
+            },
+            OverlayShape::Line { from, to, .. } => Rect {
+                min: [from[0].min(to[0]), from[1].min(to[1])],
+                max: [from[0].max(to[0]), from[1].max(to[1])],
             },
             OverlayShape::Text {
                 text, origin, size, ..
@@ -223,7 +279,10 @@ fn candidates(anchor: [f32; 2], size: [f32; 2], gap: f32) -> Vec<[f32; 2]> {
 /// since it may sit over anything. Each label then takes the first of its [`candidates`]
 /// that stays inside the image and clear of those, of the labels placed before it and of the
 /// scene's keep-clear points (a cube's survey targets); when none is, the one that covers
-/// least. Labels sit on backing panels too.
+/// least. Labels sit on backing panels too. A label further from its anchor than the nearest
+/// candidates (two gaps) gets a leader line from the anchor to its panel's edge, aimed at the
+/// panel's centre so that it stops at the panel and never crosses it. The leaders are drawn
+/// first, under every panel, so that one passing behind another label leaves it legible.
 pub fn figure_layout(
     scene: &Scene,
     camera: &Camera,
@@ -304,6 +363,8 @@ pub fn figure_layout(
         })
         .collect();
     let mut labels = Vec::new();
+    let mut leaders = Vec::new();
+    let gap = 8.0 * scale;
     for label in &scene.labels {
         let Some((x, y)) = camera.project(label.anchor, width, height, radius) else {
             continue;
@@ -322,7 +383,7 @@ pub fn figure_layout(
                 .count();
             covered + r.outside(width as f32, height as f32) + targets as f32 * 1e6
         };
-        let tried: Vec<(Rect, f32)> = candidates([x, y], box_size, 8.0 * scale)
+        let tried: Vec<(Rect, f32)> = candidates([x, y], box_size, gap)
             .into_iter()
             .map(|min| {
                 let r = Rect::new(min, box_size);
@@ -338,11 +399,22 @@ pub fn figure_layout(
         };
         let chosen = *chosen;
         taken.push(chosen);
+        let leader =
+            (chosen.distance([x, y]) > 2.0 * gap).then(|| ([x, y], chosen.edge_towards([x, y])));
+        if let Some((from, to)) = leader {
+            leaders.push(OverlayShape::Line {
+                from,
+                to,
+                width: (LEADER_PX * scale).max(LEADER_MIN_PX),
+                colour: LEADER,
+            });
+        }
         labels.push(PlacedLabel {
             text: label.text.clone(),
             panel: chosen,
             origin: [chosen.min[0] + pad[0], chosen.min[1] + pad[1]],
             size,
+            leader,
         });
         panel(&mut out, &chosen, 1.5 * scale);
         text(
@@ -353,8 +425,9 @@ pub fn figure_layout(
             label.colour.extend(1.0).to_array(),
         );
     }
+    leaders.append(&mut out);
     FigureLayout {
-        shapes: out,
+        shapes: leaders,
         labels,
         keep_clear,
     }
