@@ -601,6 +601,31 @@ mod legibility {
         use axiscal::figure::framing::{View, frame_camera};
         let f = crate::common::demo();
         let figures = axiscal::figure::demo::figures(&f.model, &f.report, &f.measurements);
+        // The marker figure shows only the calibrated axes, and names them.
+        let markers = figures
+            .iter()
+            .find(|f| f.name == "markers.png")
+            .expect("the markers figure");
+        let names: Vec<&str> = markers
+            .scene
+            .labels
+            .iter()
+            .map(|l| l.text.as_str())
+            .collect();
+        let wanted: Vec<String> = f
+            .report
+            .axes
+            .iter()
+            .map(|a| format!("J{}", a.joint))
+            .collect();
+        assert_eq!(names, wanted);
+        assert!(
+            markers
+                .scene
+                .labels
+                .iter()
+                .all(|l| l.layer == Layer::Calibrated)
+        );
         let mut corners = 0;
         for figure in &figures {
             let (w, h) = axiscal::figure::demo::SIZE;

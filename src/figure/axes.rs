@@ -16,6 +16,10 @@ use crate::calibration::report::Report;
 use crate::geometry::{Line, feet_of_common_perpendicular};
 use crate::robot::RobotModel;
 
+/// An arrowhead's radius and length, in shaft radii.
+const HEAD_RADIUS: f32 = 3.0;
+const HEAD_LENGTH: f32 = HEAD_RADIUS * 3.5;
+
 /// An axis as a shaft centred on `centre` along `direction` with an arrowhead at its positive
 /// end; returns the segment it covers, from the shaft's start to the arrowhead's tip.
 pub fn add_axis(
@@ -36,7 +40,7 @@ pub fn add_axis(
         Shading::Flat,
         layer,
     );
-    let head = radius * 3.0;
+    let head = radius * HEAD_RADIUS;
     scene.add(
         Geometry::Primitive(Primitive::Cone),
         Mat4::from_scale_rotation_translation(
@@ -48,7 +52,19 @@ pub fn add_axis(
         Shading::Flat,
         layer,
     );
-    (from, to + d * head * 3.5)
+    (from, to + d * radius * HEAD_LENGTH)
+}
+
+/// `axis`'s label, J1..Jn, anchored halfway along its arrowhead (where the layout puts it
+/// beside, or ties it back with a leader line), shown with the axis's layer.
+pub fn axis_label(axis: &JointAxis) -> Label {
+    let d = (axis.to - axis.from).normalize_or_zero();
+    Label {
+        anchor: axis.to - d * axis.radius * HEAD_LENGTH * 0.5,
+        text: format!("J{}", axis.joint),
+        colour: LABEL_INK,
+        layer: axis.layer,
+    }
 }
 
 /// The nominal axes at their joints, labelled J1..Jn.
@@ -65,19 +81,15 @@ pub fn add_nominal(scene: &mut Scene, model: &RobotModel, nominal_axes: &[(u32, 
             NOMINAL,
             Layer::Nominal,
         );
-        scene.joint_axes.push(JointAxis {
+        let axis = JointAxis {
             joint: *joint,
             from,
             to,
             radius: NOMINAL_RADIUS_M,
             layer: Layer::Nominal,
-        });
-        scene.labels.push(Label {
-            anchor: centre + direction * (AXIS_LENGTH_M * 0.5 + 0.06),
-            text: format!("J{joint}"),
-            colour: LABEL_INK,
-            layer: Layer::Nominal,
-        });
+        };
+        scene.joint_axes.push(axis);
+        scene.labels.push(axis_label(&axis));
     }
     scene.legend.push(LegendEntry {
         colour: NOMINAL,
