@@ -195,7 +195,8 @@ pub struct PlacedLabel {
 }
 
 /// Leader lines: a neutral dark grey, so that one reads as a pointer whatever the label's
-/// ink, over the light background and the coloured axes alike.
+/// ink, over the light background and the coloured axes alike; on a thin halo of the
+/// panels' white, for the dark links.
 pub const LEADER: [f32; 4] = [0.09, 0.09, 0.1, 1.0];
 /// A leader's width at a 1080-pixel-high image (other sizes scale with the height), and the
 /// thinnest it gets: below about a pixel a line breaks up into dots.
@@ -402,12 +403,16 @@ pub fn figure_layout(
         let leader =
             (chosen.distance([x, y]) > 2.0 * gap).then(|| ([x, y], chosen.edge_towards([x, y])));
         if let Some((from, to)) = leader {
-            leaders.push(OverlayShape::Line {
-                from,
-                to,
-                width: (LEADER_PX * scale).max(LEADER_MIN_PX),
-                colour: LEADER,
-            });
+            let width = (LEADER_PX * scale).max(LEADER_MIN_PX);
+            // A halo of the panels' white under the line, so it shows over a dark link too.
+            for (width, colour) in [(width + 2.0 * scale.max(0.5), PANEL), (width, LEADER)] {
+                leaders.push(OverlayShape::Line {
+                    from,
+                    to,
+                    width,
+                    colour,
+                });
+            }
         }
         labels.push(PlacedLabel {
             text: label.text.clone(),
