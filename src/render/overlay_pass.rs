@@ -34,7 +34,7 @@ fn push_quad(out: &mut Vec<OverlayVertex>, q: &Quad, colour: [f32; 4]) {
 }
 
 /// A line as a quad `width` wide about the segment, its corners turned with it; solid like
-/// a rectangle. A segment of no length draws nothing.
+/// a rectangle. A segment of no (or no finite) length draws nothing.
 fn push_line(
     out: &mut Vec<OverlayVertex>,
     from: [f32; 2],
@@ -45,7 +45,7 @@ fn push_line(
 ) {
     let d = [to[0] - from[0], to[1] - from[1]];
     let length = (d[0] * d[0] + d[1] * d[1]).sqrt();
-    if !(length > 0.0) {
+    if !(length.is_finite() && length > 0.0) {
         return;
     }
     let n = [-d[1] / length * width * 0.5, d[0] / length * width * 0.5];
