@@ -25,6 +25,13 @@ pub const MAX_COORDINATE_MM: f64 = 1e9;
 pub const MAX_NOISE_MM: f64 = 1_000.0;
 /// Samples per marker per pose (`--samples`).
 pub const MAX_SAMPLES: usize = 100_000;
+/// The independent samples one row's mean may be worth (`effective_samples`): as many as the
+/// frames a recording may hold (a day at 1 kHz), which is what a still pose of a take can
+/// reach (its frames seen over the noise's correlation time, at least 1). The solver weighs
+/// every observation by it (its information is the per-sample one times it) and pools
+/// `--noise from-samples` over it less one: bounded, a file's weights stay within 16 orders
+/// of magnitude of each other and their sums finite.
+pub const MAX_EFFECTIVE_SAMPLES: f64 = 1e8;
 /// Steps per joint of a protocol (`--steps`).
 pub const MAX_STEPS: usize = 1_000;
 /// Rows a simulated measurement or validation file may have (joints x poses x markers x
@@ -43,6 +50,20 @@ pub const MAX_XML_DEPTH: usize = 256;
 pub const MAX_IMAGE_PIXELS: u64 = 40_000_000;
 /// Iterations of a Gauss-Newton or SVD loop before it is reported as not converging.
 pub const MAX_ITERATIONS: usize = 200;
+/// Levenberg-Marquardt iterations of one maximum-likelihood fit (`--method ml`) with fixed
+/// weights: fits of real data converge in 5 to 20, so one still moving at this bound is
+/// reported as not converging instead of answering with its last iterate.
+pub const MAX_ML_ITERATIONS: usize = 200;
+/// Reweighting rounds of a robust maximum-likelihood fit (`--robust`). Reweighting converges
+/// linearly: a 20 mm outlier among 0.03 mm residuals shrinks the weights' change by 0.75 a
+/// round, and settles (below 1e-6) in 30 to 60 rounds; this bound allows a rate of 0.93.
+pub const MAX_ROBUST_ROUNDS: usize = 200;
+/// Gauss-Newton iterations of the base fit (`base_to_measurement`, and `compare --align`'s
+/// frame fit): from their closed-form starts they converge in 2 to 5.
+pub const MAX_FRAME_FIT_ITERATIONS: usize = 50;
+/// Newton iterations of Higham's polar decomposition (`--method paper`): every 3 x 3 matrix of
+/// condition below 1e16 converges in about 10.
+pub const MAX_POLAR_ITERATIONS: usize = 100;
 /// The largest input file a reader takes in, bytes: 1 GiB. A regular file's size is checked
 /// before anything is read; a device or pipe (`/dev/zero`, `<(...)`) is read up to one byte
 /// past the limit and refused there, so no input can make a reader run out of memory or

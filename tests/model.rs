@@ -134,7 +134,9 @@ fn the_base_frame_fit_recovers_a_known_transform() {
             (j, nominal, measured)
         })
         .collect();
-    let fit = fit_measurement_from_base(&pairs).expect("four wrist axes fix the frame");
+    let fit = fit_measurement_from_base(&pairs)
+        .expect("converges")
+        .expect("four wrist axes fix the frame");
     let error = fit.measurement_from_base.inverse() * truth;
     assert!(error.translation.vector.norm() < 1e-9, "{error}");
     assert!(error.rotation.angle() < 1e-12);
@@ -142,7 +144,7 @@ fn the_base_frame_fit_recovers_a_known_transform() {
         assert!(angle < 1e-9 && distance < 1e-9);
     }
     assert!(
-        fit_measurement_from_base(&pairs[..1]).is_none(),
+        fit_measurement_from_base(&pairs[..1]) == Ok(None),
         "one axis cannot fix a frame"
     );
 }

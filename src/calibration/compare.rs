@@ -16,6 +16,7 @@ use serde::Serialize;
 
 use super::report::{AxisReport, DhReport, Report};
 use crate::geometry::{angle_between, proper_rotation, wrap_deg};
+use crate::limits::MAX_FRAME_FIT_ITERATIONS;
 use crate::solver::along;
 
 /// How two reports are compared.
@@ -61,6 +62,13 @@ pub enum CompareError {
         "the frames cannot be fitted: no two non-parallel axes agree under one rigid motion (a fit needs two unchanged axes)"
     )]
     NoAlignment,
+    #[error("the false-alarm rate alpha {alpha} is not between 0 and 1")]
+    Alpha { alpha: f64 },
+    #[error(
+        "the fit of the new frame onto the old one by joints {joints:?} did not converge in {iterations} Gauss-Newton iterations \
+         (limits::MAX_FRAME_FIT_ITERATIONS): compare without --align in one measurement frame, or check that the reports are of one robot"
+    )]
+    AlignmentNotConverged { joints: Vec<u32>, iterations: usize },
 }
 
 /// The change of one joint's axis.
@@ -143,12 +151,23 @@ pub fn chi2_survival(x: f64, dof: u32) -> f64 {
 }
 
 /// The `x` that a chi-squared variable with `dof` (even) degrees of freedom exceeds with
-/// probability `p`.
+/// probability `p`, for `p` in (0, 1]; infinite for `p` of 0 or less (or NaN): no finite `x`
+/// is exceeded that rarely.
 pub fn chi2_quantile_above(p: f64, dof: u32) -> f64 {
+    if !(p > 0.0) {
+        return f64::INFINITY;
+    }
     let (mut low, mut high) = (0.0, 1.0);
-    while chi2_survival(high, dof) > p {
+    // Doubling brackets the quantile: for the smallest positive p it is below 2^11, and
+    // f64::MAX_EXP doublings would reach infinity, so the loop always ends.
+    for _ in 0..f64::MAX_EXP {
+        if chi2_survival(high, dof) <= p {
+            break;
+        }
+        low = high;
         high *= 2.0;
     }
+    // A fixed count, not a bound: 200 halvings shrink any bracket to its rounding.
     for _ in 0..200 {
         let mid = 0.5 * (low + high);
         if chi2_survival(mid, dof) > p {
@@ -366,6 +385,11 @@ pub fn compare(
     new: &Report,
     options: &CompareOptions,
 ) -> Result<Comparison, CompareError> {
+    if !(options.alpha > 0.0 && options.alpha < 1.0) {
+        return Err(CompareError::Alpha {
+            alpha: options.alpha,
+        });
+    }
     check_same_setup(old, new, options.align)?;
     let common: Vec<u32> = old
         .axes
@@ -467,7 +491,7 @@ fn align(pairs: &[(u32, Axis, Axis)], alpha: f64) -> Result<RigidFit, CompareErr
         {
             continue;
         }
-        let Some((rotation, translation)) = fit_lines(&set, pairs) else {
+        let Some((rotation, translation)) = fit_lines(&set, pairs)? else {
             continue;
         };
         let total: f64 = set
@@ -531,11 +555,38 @@ const START_LENGTH_MM: f64 = 100.0;
 /// The rigid motion that best lays the new axes of `indices` on the old ones: the sum of
 /// their d^2 (each change whitened by its summed covariance, as the test weighs it) is
 /// minimised by Gauss-Newton, from Kabsch on a stretch of each axis around its best-known
-/// point.
+/// point. `Ok(None)` where the axes fix no motion (singular), an error where the fit is still
+/// moving after [`MAX_FRAME_FIT_ITERATIONS`] iterations.
 fn fit_lines(
     indices: &[usize],
     pairs: &[(u32, Axis, Axis)],
-) -> Option<(Rotation3<f64>, Vector3<f64>)> {
+) -> Result<Option<(Rotation3<f64>, Vector3<f64>)>, CompareError> {
+    fit_lines_within(indices, pairs, MAX_FRAME_FIT_ITERATIONS)
+}
+
+/// [`fit_lines`] in at most `max_iterations` Gauss-Newton iterations.
+fn fit_lines_within(
+    indices: &[usize],
+    pairs: &[(u32, Axis, Axis)],
+    max_iterations: usize,
+) -> Result<Option<(Rotation3<f64>, Vector3<f64>)>, CompareError> {
+    match gauss_newton_lines(indices, pairs, max_iterations) {
+        None => Ok(None),
+        Some((rotation, translation, true)) => Ok(Some((rotation, translation))),
+        Some((_, _, false)) => Err(CompareError::AlignmentNotConverged {
+            joints: indices.iter().map(|&k| pairs[k].0).collect(),
+            iterations: max_iterations,
+        }),
+    }
+}
+
+/// The iteration of [`fit_lines`]: its last iterate and whether it converged; `None` where a
+/// system is singular.
+fn gauss_newton_lines(
+    indices: &[usize],
+    pairs: &[(u32, Axis, Axis)],
+    max_iterations: usize,
+) -> Option<(Rotation3<f64>, Vector3<f64>, bool)> {
     // Directions are taken as they are: each report orients its axes by the joint's turning
     // sense, which no change of frame reverses.
     let points: Vec<(Vector3<f64>, Vector3<f64>)> = indices
@@ -571,7 +622,7 @@ fn fit_lines(
         Some(out)
     };
     const STEP: f64 = 1e-7;
-    for _ in 0..30 {
+    for _ in 0..max_iterations {
         let r0 = residuals(&rotation, &translation)?;
         let moved = |delta: &Vector6<f64>| {
             let turn = Rotation3::new(Vector3::new(delta[0], delta[1], delta[2]));
@@ -590,18 +641,25 @@ fn fit_lines(
                 j[(i, k)] = (a - b) / delta[k];
             }
         }
+        let cost: f64 = r0.iter().map(|v| v * v).sum();
         let r = nalgebra::DVector::from_vec(r0);
         let step = (j.transpose() * &j)
             .cholesky()?
             .solve(&(-(j.transpose() * r)));
         let (r, t) = moved(&Vector6::from_iterator(step.iter().copied()));
-        rotation = r;
-        translation = t;
-        if step.norm() < 1e-10 {
-            break;
+        let next_cost: f64 = residuals(&r, &t)?.iter().map(|v| v * v).sum();
+        if next_cost <= cost {
+            rotation = r;
+            translation = t;
+        }
+        // Converged when the step is below rounding, or when it lowers the cost by no more
+        // than the cost's rounding: the numeric Jacobian's error leaves Gauss-Newton stepping
+        // about the minimum by a little, forever, where the axes do not fit exactly.
+        if step.norm() < 1e-10 || next_cost >= cost * (1.0 - 1e-12) {
+            return Some((rotation, translation, true));
         }
     }
-    Some((rotation, translation))
+    Some((rotation, translation, false))
 }
 
 impl Comparison {
@@ -692,6 +750,50 @@ mod tests {
                 .sum();
             assert!((mean - f64::from(dof)).abs() < 1e-3, "{dof}: {mean}");
         }
+    }
+
+    #[test]
+    fn a_quantile_beyond_every_finite_value_ends() {
+        // p = 0 (or NaN) has no finite quantile; the doubling used to run forever on it.
+        assert_eq!(chi2_quantile_above(0.0, 4), f64::INFINITY);
+        assert_eq!(chi2_quantile_above(f64::NAN, 4), f64::INFINITY);
+        let rarest = chi2_quantile_above(f64::MIN_POSITIVE, 42);
+        assert!(rarest.is_finite() && rarest > 1000.0, "{rarest}");
+        assert!(chi2_survival(rarest, 42) <= f64::MIN_POSITIVE * 1.01);
+    }
+
+    #[test]
+    fn a_frame_fit_still_moving_at_its_bound_is_an_error() {
+        let covariance = Matrix4::from_diagonal(&Vector4::new(1e-6, 1e-6, 1e-2, 1e-2));
+        let turn = Rotation3::from_euler_angles(0.01, -0.02, 0.03);
+        let shift = Vector3::new(4.0, -2.0, 7.0);
+        let pairs: Vec<(u32, Axis, Axis)> = [
+            ([1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.0),
+            ([0.0, 0.0, 1.0], [0.0, 300.0, 0.0], 0.3),
+            ([0.0, 1.0, 0.2], [200.0, 0.0, 500.0], -0.5),
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, (direction, point, wobble))| {
+            let old = axis(direction, point, covariance);
+            let moved = turn * (old.point + Vector3::new(wobble, -wobble, 0.0)) + shift;
+            let new = axis((turn * old.direction).into(), moved.into(), covariance);
+            (i as u32 + 1, old, new)
+        })
+        .collect();
+        assert!(matches!(
+            fit_lines_within(&[0, 1, 2], &pairs, 1),
+            Err(CompareError::AlignmentNotConverged { iterations: 1, ref joints }) if joints == &[1, 2, 3]
+        ));
+        let (rotation, _) = fit_lines(&[0, 1, 2], &pairs)
+            .expect("converges")
+            .expect("three axes fix the motion");
+        // old <- new undoes the turn (2 degrees), but for what the 0.5 mm misfits tilt.
+        assert!(
+            (rotation * turn).angle() < 5e-3,
+            "{}",
+            (rotation * turn).angle()
+        );
     }
 
     fn axis(direction: [f64; 3], point: [f64; 3], covariance: Matrix4<f64>) -> Axis {

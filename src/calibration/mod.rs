@@ -177,39 +177,42 @@ pub fn calibrate(
             .map(DhReport::from)
             .collect(),
     };
-    let nominal = model.zip(nominal_rows).map(|(m, rows)| {
-        let nominal_dh: Vec<DhReport> = rows.iter().map(DhReport::from).collect();
-        let nominal_axes = m.chain.axes(&home_deg);
-        let pairs: Vec<(u32, Line, Line)> = lines
-            .iter()
-            .filter_map(|(joint, measured)| {
-                let (_, nominal) = nominal_axes.iter().find(|(j, _)| j == joint)?;
-                Some((*joint, *nominal, *measured))
-            })
-            .collect();
-        let fit = fit_measurement_from_base(&pairs);
-        NominalReport {
-            model: m.source.display().to_string(),
-            home_deg: home_deg.clone(),
-            difference: dh_difference(&dh, &nominal_dh),
-            dh: nominal_dh,
-            measurement_from_base: fit
-                .as_ref()
-                .map(|f| rows_of(&f.measurement_from_base.to_homogeneous())),
-            base_fit_residuals: fit
-                .map(|f| {
-                    f.residuals
-                        .iter()
-                        .map(|&(joint, angle_deg, distance_mm)| BaseFitResidual {
-                            joint,
-                            angle_deg,
-                            distance_mm,
-                        })
-                        .collect()
+    let nominal = model
+        .zip(nominal_rows)
+        .map(|(m, rows)| -> Result<NominalReport, CalibrationError> {
+            let nominal_dh: Vec<DhReport> = rows.iter().map(DhReport::from).collect();
+            let nominal_axes = m.chain.axes(&home_deg);
+            let pairs: Vec<(u32, Line, Line)> = lines
+                .iter()
+                .filter_map(|(joint, measured)| {
+                    let (_, nominal) = nominal_axes.iter().find(|(j, _)| j == joint)?;
+                    Some((*joint, *nominal, *measured))
                 })
-                .unwrap_or_default(),
-        }
-    });
+                .collect();
+            let fit = fit_measurement_from_base(&pairs)?;
+            Ok(NominalReport {
+                model: m.source.display().to_string(),
+                home_deg: home_deg.clone(),
+                difference: dh_difference(&dh, &nominal_dh),
+                dh: nominal_dh,
+                measurement_from_base: fit
+                    .as_ref()
+                    .map(|f| rows_of(&f.measurement_from_base.to_homogeneous())),
+                base_fit_residuals: fit
+                    .map(|f| {
+                        f.residuals
+                            .iter()
+                            .map(|&(joint, angle_deg, distance_mm)| BaseFitResidual {
+                                joint,
+                                angle_deg,
+                                distance_mm,
+                            })
+                            .collect()
+                    })
+                    .unwrap_or_default(),
+            })
+        })
+        .transpose()?;
     Ok(Report {
         method: method.name().to_string(),
         axiscal_version: env!("CARGO_PKG_VERSION").to_string(),

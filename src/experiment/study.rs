@@ -417,7 +417,7 @@ pub fn software_test(markers: usize, trials: u64, seed: u64) -> Vec<SoftwareTest
                 else {
                     continue;
                 };
-                let Some(p) = polar_decomposition(&q) else {
+                let Ok(p) = polar_decomposition(&q) else {
                     continue;
                 };
                 ls.push((q - rotation).abs().max());

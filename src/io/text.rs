@@ -1,8 +1,10 @@
-//! The one reader of text files: every text input (the measurement and validation CSVs,
-//! point lists and name tables, TRC, Motive and Vicon CSVs, joint logs) is read by
-//! [`read_file`], which bounds its size before reading, and split into lines by [`Lines`],
-//! which bounds a line's length and numbers lines as a text editor shows them (1-based,
-//! counting CRLF and LF line ends, blank lines and comment lines alike).
+//! The one reader of input files: every text input read line by line (the measurement and
+//! validation CSVs, point lists and name tables, TRC, Motive and Vicon CSVs, joint logs) is
+//! read by [`read_lines_file`], every text read whole (URDF, xacro, JSON) by [`read_text`],
+//! a recording by [`read_shaped`]; all bound a file's size before reading and refuse an
+//! endless input as soon as it breaks its shape. Lines are split by [`Lines`], which bounds a
+//! line's length and numbers lines as a text editor shows them (1-based, counting CRLF and LF
+//! line ends, blank lines and comment lines alike).
 //!
 //! Lines and fields are split here rather than by the csv crate: csv 1.4 gives a record the
 //! position where it began looking for it, so after a CRLF line end, a blank line or a
@@ -17,15 +19,49 @@ use std::path::Path;
 use crate::io::InputError;
 pub use crate::limits::{MAX_FILE_BYTES, MAX_LINE_BYTES};
 
-/// The bytes of the input file at `path`, `what` naming it in errors ("measurement file"):
-/// refused without reading when it is a folder or a regular file above [`MAX_FILE_BYTES`],
-/// and after reading one byte more than that from anything else.
-pub fn read_file(path: &Path, what: &str) -> Result<Vec<u8>, InputError> {
-    read_file_within(path, what, MAX_FILE_BYTES)
+/// What a file must look like as it is read, beyond its size, so that an endless input
+/// (`/dev/zero`, a pipe that never closes) is refused as soon as it shows it is none of
+/// what was asked for, long before [`MAX_FILE_BYTES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum Shape {
+    /// Any bytes (C3D).
+    #[default]
+    Binary,
+    /// Text that a parser reads whole (URDF, JSON, scripts): no NUL byte, which no text
+    /// format holds.
+    Text,
+    /// Text read line by line: no line longer than this many bytes (without its line end).
+    Lines(usize),
 }
 
-/// [`read_file`] with another size limit (for tests of the limit itself).
-pub(crate) fn read_file_within(path: &Path, what: &str, limit: u64) -> Result<Vec<u8>, InputError> {
+/// How many bytes of a file's start a reader sees before it must say what [`Shape`] the
+/// file has to have (the whole file when it is shorter).
+pub(crate) const HEAD_BYTES: usize = 64 * 1024;
+
+/// The bytes of the text file at `path`, read line by line, `what` naming it in errors
+/// ("measurement file"), as [`read_shaped`] reads it: refused as soon as one line is longer
+/// than `max_line_bytes`, so that memory stays within about that much for a file that has
+/// no line end (`/dev/zero`).
+pub fn read_lines_file(
+    path: &Path,
+    what: &str,
+    max_line_bytes: usize,
+) -> Result<Vec<u8>, InputError> {
+    read_shaped(path, what, MAX_FILE_BYTES, |_| Shape::Lines(max_line_bytes))
+}
+
+/// The bytes of the input file at `path`, `what` naming it in errors: refused without
+/// reading when it is a folder or a regular file above `limit` ([`MAX_FILE_BYTES`]), and
+/// after reading one byte more than that from anything else. What it reads is checked against
+/// the [`Shape`] that `shape` gives for its first [`HEAD_BYTES`] (so that a reader that tells
+/// formats by their content can choose), chunk by chunk, so that a file that breaks its shape
+/// is refused with no more of it in memory than a chunk and a line.
+pub(crate) fn read_shaped(
+    path: &Path,
+    what: &str,
+    limit: u64,
+    shape: impl FnOnce(&[u8]) -> Shape,
+) -> Result<Vec<u8>, InputError> {
     let cannot = |error: std::io::Error| {
         InputError::new(
             path,
@@ -54,14 +90,49 @@ pub(crate) fn read_file_within(path: &Path, what: &str, limit: u64) -> Result<Ve
     if metadata.is_file() && metadata.len() > limit {
         return Err(too_large(format!("{} bytes", metadata.len())));
     }
+    // A regular file's size is known: room for it and one more chunk (the read that finds
+    // its end) reads it with no reallocation.
     let mut bytes = Vec::with_capacity(if metadata.is_file() {
-        metadata.len() as usize
+        metadata.len() as usize + CHUNK_BYTES
     } else {
         0
     });
-    file.take(limit.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(cannot)?;
+    let mut reader = file.take(limit.saturating_add(1));
+    let mut shape = Some(shape);
+    let mut checker = ShapeCheck::default();
+    loop {
+        let start = bytes.len();
+        bytes.resize(start + CHUNK_BYTES, 0);
+        let read = match reader.read(&mut bytes[start..]) {
+            Ok(read) => read,
+            Err(error) if error.kind() == std::io::ErrorKind::Interrupted => {
+                bytes.truncate(start);
+                continue;
+            }
+            Err(error) => return Err(cannot(error)),
+        };
+        bytes.truncate(start + read);
+        let ended = read == 0;
+        if (ended || bytes.len() >= HEAD_BYTES)
+            && let Some(decide) = shape.take()
+        {
+            checker.shape = decide(&bytes);
+        }
+        if shape.is_none() {
+            checker.check(&bytes).map_err(|error| match error {
+                ShapeError::Nul { byte } => InputError::new(
+                    path,
+                    format!("the {what} holds a NUL byte, which no text file does"),
+                    "check that the path names the right file; a text file saved as UTF-16 must be saved as UTF-8",
+                )
+                .at_byte(byte as u64),
+                ShapeError::Line(error) => error.in_file(path),
+            })?;
+        }
+        if ended {
+            break;
+        }
+    }
     if bytes.len() as u64 > limit {
         return Err(too_large(
             "longer than that (it is not a regular file, and did not end)".to_string(),
@@ -70,10 +141,85 @@ pub(crate) fn read_file_within(path: &Path, what: &str, limit: u64) -> Result<Ve
     Ok(bytes)
 }
 
-/// The text of the input file at `path`, read as [`read_file`] reads it: UTF-8, or an error
-/// naming the first byte that is not. For the files read whole by a parser (URDF, JSON).
+/// Bytes read at a time.
+const CHUNK_BYTES: usize = 64 * 1024;
+
+/// How far [`read_shaped`] has checked a file's bytes against its shape.
+#[derive(Debug, Default)]
+struct ShapeCheck {
+    shape: Shape,
+    /// Bytes checked so far.
+    checked: usize,
+    /// Where the line being read starts.
+    line_start: usize,
+}
+
+/// A file that breaks its [`Shape`].
+enum ShapeError {
+    Nul { byte: usize },
+    Line(ReadError),
+}
+
+impl ShapeCheck {
+    /// Checks the bytes past those checked before.
+    fn check(&mut self, bytes: &[u8]) -> Result<(), ShapeError> {
+        let new = &bytes[self.checked..];
+        match self.shape {
+            Shape::Binary => {}
+            Shape::Text => {
+                if let Some(at) = new.iter().position(|&b| b == 0) {
+                    return Err(ShapeError::Nul {
+                        byte: self.checked + at,
+                    });
+                }
+            }
+            Shape::Lines(max_line_bytes) => {
+                if let Some(at) = new.iter().rposition(|&b| b == b'\n') {
+                    self.line_start = self.checked + at + 1;
+                }
+                // One byte more for a CR before the line end; a line this long that ends in
+                // the bytes read is left to [`Lines`], which gives its length.
+                if bytes.len() - self.line_start > max_line_bytes + 1 {
+                    let number = 1 + bytes[..self.line_start]
+                        .iter()
+                        .filter(|&&b| b == b'\n')
+                        .count() as u64;
+                    return Err(ShapeError::Line(line_too_long(
+                        number,
+                        None,
+                        max_line_bytes,
+                    )));
+                }
+            }
+        }
+        self.checked = bytes.len();
+        Ok(())
+    }
+}
+
+/// The error for line `number`, longer than `max_line_bytes`: `length` where it is known (a
+/// reader that stops reading there does not know it).
+fn line_too_long(number: u64, length: Option<usize>, max_line_bytes: usize) -> ReadError {
+    ReadError::new(
+        number,
+        None,
+        match length {
+            Some(length) => format!(
+                "this line is {length} bytes long, more than the limit of {max_line_bytes} (limits::MAX_LINE_BYTES)"
+            ),
+            None => format!(
+                "this line is more than the limit of {max_line_bytes} bytes long (limits::MAX_LINE_BYTES); the file was read no further"
+            ),
+        },
+        "check that the file is the kind of text file it was read as; if it is, read it with a larger limit",
+    )
+}
+
+/// The text of the input file at `path`, read as [`read_shaped`] reads it, with no NUL byte:
+/// UTF-8, or an error naming the first byte that is not. For the files read whole by a
+/// parser (URDF, JSON).
 pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
-    String::from_utf8(read_file(path, what)?).map_err(|error| {
+    String::from_utf8(read_shaped(path, what, MAX_FILE_BYTES, |_| Shape::Text)?).map_err(|error| {
         InputError::new(
             path,
             format!("the {what} is not UTF-8 text"),
@@ -330,15 +476,10 @@ impl<'a> Iterator for Lines<'a> {
         let text = text.strip_suffix(b"\r").unwrap_or(text);
         if text.len() > self.max_line_bytes {
             self.rest = None;
-            return Some(Err(ReadError::new(
+            return Some(Err(line_too_long(
                 self.number,
-                None,
-                format!(
-                    "this line is {} bytes long, more than the limit of {} (limits::MAX_LINE_BYTES)",
-                    text.len(),
-                    self.max_line_bytes
-                ),
-                "check that the file is the kind of text file it was read as; if it is, read it with a larger limit",
+                Some(text.len()),
+                self.max_line_bytes,
             )));
         }
         Some(Ok(Line {
@@ -429,7 +570,7 @@ mod tests {
 
     #[test]
     fn an_endless_device_is_read_to_one_byte_past_the_limit_and_refused() {
-        let error = read_file_within(Path::new("/dev/zero"), "measurement file", 4096)
+        let error = read_shaped(Path::new("/dev/zero"), "recording", 4096, |_| Shape::Binary)
             .expect_err("/dev/zero never ends");
         assert!(
             error.message.contains("more than the limit of 4096 bytes")
@@ -439,13 +580,47 @@ mod tests {
     }
 
     #[test]
+    fn an_endless_text_is_refused_at_its_first_overlong_line_not_at_the_size_limit() {
+        // Before, /dev/zero was read to MAX_FILE_BYTES (1 GiB in memory) and refused there.
+        let error = read_lines_file(Path::new("/dev/zero"), "measurement file", 1000)
+            .expect_err("no line end");
+        assert_eq!(error.line, Some(1), "{error}");
+        assert!(
+            error
+                .message
+                .contains("more than the limit of 1000 bytes long")
+                && error.message.contains("read no further"),
+            "{error}"
+        );
+        let error = read_text(Path::new("/dev/zero"), "URDF file").expect_err("NUL bytes");
+        assert_eq!(error.byte, Some(0), "{error}");
+        assert!(error.message.contains("NUL byte"), "{error}");
+    }
+
+    #[test]
+    fn the_overlong_line_is_named_by_its_number_and_a_line_at_the_limit_passes() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("long.csv");
+        // Longer than a chunk, so that the check runs on more than the head.
+        let mut text = "a\r\n\nb\n".to_string() + &"x".repeat(100_000) + "\r\n";
+        std::fs::write(&path, &text).expect("written");
+        let bytes = read_lines_file(&path, "measurement file", 100_000).expect("at the limit");
+        assert_eq!(bytes.len(), text.len());
+        text.push_str(&"y".repeat(200_001));
+        std::fs::write(&path, &text).expect("written");
+        let error = read_lines_file(&path, "measurement file", 100_000).expect_err("too long");
+        assert_eq!(error.line, Some(5), "{error}");
+    }
+
+    #[test]
     fn a_large_regular_file_is_refused_before_it_is_read() {
         let dir = tempfile::tempdir().expect("temp dir");
         let path = dir.path().join("big.csv");
         let file = std::fs::File::create(&path).expect("created");
         // Sparse: no disk is used.
         file.set_len(MAX_FILE_BYTES + 1).expect("sized");
-        let error = read_file(&path, "measurement file").expect_err("too large");
+        let error =
+            read_lines_file(&path, "measurement file", MAX_LINE_BYTES).expect_err("too large");
         assert!(
             error.message.contains(&format!(
                 "{} bytes, more than the limit",
@@ -453,7 +628,8 @@ mod tests {
             )),
             "{error}"
         );
-        let error = read_file(dir.path(), "measurement file").expect_err("a folder");
+        let error =
+            read_lines_file(dir.path(), "measurement file", MAX_LINE_BYTES).expect_err("a folder");
         assert!(error.message.contains("folder"), "{error}");
     }
 

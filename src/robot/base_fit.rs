@@ -9,7 +9,9 @@ use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
 
+use super::RobotError;
 use crate::geometry::{Line, angle_between, proper_rotation};
+use crate::limits::MAX_FRAME_FIT_ITERATIONS;
 
 /// A tilt of 1 mrad weighs like a miss of this many mm (1 m lever).
 pub const TILT_SCALE_MM: f64 = 1000.0;
@@ -61,13 +63,26 @@ fn initial_guess(pairs: &[(Line, Line)]) -> Option<Isometry3<f64>> {
     Some(Isometry3::from_parts(Translation3::from(t), rotation))
 }
 
-/// Fits the transform; `None` with fewer than two axes or when they are all parallel.
-pub fn fit_measurement_from_base(pairs: &[(u32, Line, Line)]) -> Option<FrameFit> {
+/// Fits the transform; `Ok(None)` with fewer than two axes or when they are all parallel, an
+/// error when the fit is still moving after [`MAX_FRAME_FIT_ITERATIONS`] iterations.
+pub fn fit_measurement_from_base(
+    pairs: &[(u32, Line, Line)],
+) -> Result<Option<FrameFit>, RobotError> {
+    fit_within(pairs, MAX_FRAME_FIT_ITERATIONS)
+}
+
+/// [`fit_measurement_from_base`] in at most `max_iterations` Gauss-Newton iterations.
+fn fit_within(
+    pairs: &[(u32, Line, Line)],
+    max_iterations: usize,
+) -> Result<Option<FrameFit>, RobotError> {
     let lines: Vec<(Line, Line)> = pairs.iter().map(|(_, n, m)| (*n, *m)).collect();
     if lines.len() < 2 {
-        return None;
+        return Ok(None);
     }
-    let mut transform = initial_guess(&lines)?;
+    let Some(mut transform) = initial_guess(&lines) else {
+        return Ok(None);
+    };
     // Gauss-Newton on a small rotation vector and translation, numeric Jacobian.
     let perturb = |t: &Isometry3<f64>, delta: &[f64; 6]| {
         let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(delta[0], delta[1], delta[2]));
@@ -76,7 +91,8 @@ pub fn fit_measurement_from_base(pairs: &[(u32, Line, Line)]) -> Option<FrameFit
             rotation * t.rotation,
         )
     };
-    for _ in 0..50 {
+    let mut converged = false;
+    for _ in 0..max_iterations {
         let r0 = residuals(&transform, &lines);
         let mut jacobian = DMatrix::zeros(r0.len(), 6);
         for k in 0..6 {
@@ -91,16 +107,27 @@ pub fn fit_measurement_from_base(pairs: &[(u32, Line, Line)]) -> Option<FrameFit
             jacobian.set_column(k, &column);
         }
         let normal = jacobian.transpose() * &jacobian;
-        let step = normal.cholesky()?.solve(&(-jacobian.transpose() * &r0));
+        let Some(cholesky) = normal.cholesky() else {
+            return Ok(None);
+        };
+        let step = cholesky.solve(&(-jacobian.transpose() * &r0));
         let delta: [f64; 6] = std::array::from_fn(|i| step[i]);
         let next = perturb(&transform, &delta);
         let better = residuals(&next, &lines).norm_squared() <= r0.norm_squared();
         if better {
             transform = next;
         }
+        // A step that no longer lowers the residual is at its minimum to rounding: the start is
+        // the closed-form fit, already near it, where Gauss-Newton converges quadratically.
         if !better || step.norm() < 1e-12 {
+            converged = true;
             break;
         }
+    }
+    if !converged {
+        return Err(RobotError::BaseFitNotConverged {
+            iterations: max_iterations,
+        });
     }
     let residuals = pairs
         .iter()
@@ -115,8 +142,42 @@ pub fn fit_measurement_from_base(pairs: &[(u32, Line, Line)]) -> Option<FrameFit
             )
         })
         .collect();
-    Some(FrameFit {
+    Ok(Some(FrameFit {
         measurement_from_base: transform,
         residuals,
-    })
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_base_fit_still_moving_at_its_bound_is_an_error() {
+        // Two nominal axes along x and z through the origin, measured turned 2 degrees and moved
+        // a few mm, and a third that fits them only roughly: the fit needs several steps.
+        let turn = UnitQuaternion::from_euler_angles(0.02, -0.03, 0.035);
+        let shift = Vector3::new(5.0, -3.0, 8.0);
+        let pairs: Vec<(u32, Line, Line)> = [
+            (Vector3::zeros(), Vector3::x()),
+            (Vector3::new(0.0, 0.0, 300.0), Vector3::z()),
+            (Vector3::new(100.0, 0.0, 500.0), Vector3::y()),
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, (point, direction))| {
+            let wobble = Vector3::new(0.4, -0.7, 0.2) * i as f64;
+            let measured = Line::new(turn * point + shift + wobble, turn * direction);
+            (i as u32 + 1, Line::new(point, direction), measured)
+        })
+        .collect();
+        assert_eq!(
+            fit_within(&pairs, 1),
+            Err(RobotError::BaseFitNotConverged { iterations: 1 })
+        );
+        let fit = fit_within(&pairs, MAX_FRAME_FIT_ITERATIONS)
+            .expect("converges")
+            .expect("three axes fix the frame");
+        assert!((fit.measurement_from_base.translation.vector - shift).norm() < 2.0);
+    }
 }

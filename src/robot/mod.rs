@@ -44,4 +44,10 @@ pub enum RobotError {
     UnknownJoint { joint: u32 },
     #[error("cannot write the calibrated URDF: {message}")]
     Write { message: String },
+    #[error(
+        "the fit of the robot base into the measurement frame did not converge in {iterations} Gauss-Newton iterations \
+         (limits::MAX_FRAME_FIT_ITERATIONS): the measured axes fit no rigid placement of the model's axes; \
+         check --home-deg (the configuration the axes were measured at) and that the model is the measured robot"
+    )]
+    BaseFitNotConverged { iterations: usize },
 }

@@ -167,6 +167,52 @@ fn is_revolute(joint: &urdf_rs::Joint) -> bool {
     )
 }
 
+/// The path from `root` down the tree of `children` with the most revolute joints (the first
+/// such child where several tie), ending at its last revolute joint. Depth first with an
+/// explicit stack, each link after its children: a chain as long as the file holds (its
+/// joint count bounds the stack) needs no call stack, which recursion would overflow.
+fn longest<'a>(
+    root: &'a str,
+    children: &HashMap<&str, Vec<&'a urdf_rs::Joint>>,
+) -> Vec<&'a urdf_rs::Joint> {
+    fn below<'m, 'a>(
+        children: &'m HashMap<&str, Vec<&'a urdf_rs::Joint>>,
+        link: &str,
+    ) -> &'m [&'a urdf_rs::Joint] {
+        children.get(link).map(Vec::as_slice).unwrap_or_default()
+    }
+    // Per link: the revolute joints on its best path down, and that path's first joint.
+    let mut best: HashMap<&'a str, (usize, Option<&'a urdf_rs::Joint>)> = HashMap::new();
+    let mut stack = vec![(root, false)];
+    while let Some((link, children_done)) = stack.pop() {
+        if !children_done {
+            stack.push((link, true));
+            stack.extend(
+                below(children, link)
+                    .iter()
+                    .map(|j| (j.child.link.as_str(), false)),
+            );
+            continue;
+        }
+        let mut choice = (0, None);
+        for &joint in below(children, link) {
+            let count = usize::from(is_revolute(joint))
+                + best.get(joint.child.link.as_str()).map_or(0, |b| b.0);
+            if count > choice.0 {
+                choice = (count, Some(joint));
+            }
+        }
+        best.insert(link, choice);
+    }
+    let mut path = Vec::new();
+    let mut link = root;
+    while let Some(&(_, Some(joint))) = best.get(link) {
+        path.push(joint);
+        link = joint.child.link.as_str();
+    }
+    path
+}
+
 fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
     let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
     let mut has_parent: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
@@ -218,29 +264,7 @@ fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
             "connect every link to the base through joints",
         ));
     };
-    // Depth-first: the path from the root with the most revolute joints wins.
-    fn longest<'a>(
-        link: &str,
-        children: &HashMap<&str, Vec<&'a urdf_rs::Joint>>,
-        depth: usize,
-    ) -> Vec<&'a urdf_rs::Joint> {
-        if depth > 10_000 {
-            return Vec::new();
-        }
-        let mut best: Vec<&urdf_rs::Joint> = Vec::new();
-        let mut best_count = 0;
-        for joint in children.get(link).map(Vec::as_slice).unwrap_or_default() {
-            let mut path = vec![*joint];
-            path.extend(longest(&joint.child.link, children, depth + 1));
-            let count = path.iter().filter(|j| is_revolute(j)).count();
-            if count > best_count {
-                best_count = count;
-                best = path;
-            }
-        }
-        best
-    }
-    let path_joints = longest(root, &children, 0);
+    let path_joints = longest(*root, &children);
     let revolute = path_joints.iter().filter(|j| is_revolute(j)).count();
     if revolute > MAX_JOINTS {
         return Err(InputError::new(

@@ -63,19 +63,29 @@ impl xacro_rs::extensions::ExtensionHandler for Find {
 /// The URDF text that the xacro template at `path` expands to.
 #[cfg(feature = "xacro")]
 pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputError> {
-    // xacro-rs recurses per element: a template nested too deep is refused before it runs (a
-    // file it cannot read is left to its own error).
-    if let Ok(text) = std::fs::read_to_string(path) {
-        crate::io::xml::check_xml_depth(&text, path)?;
-    }
+    // xacro-rs recurses per element: a template nested too deep is refused before it runs, and
+    // one that is no text (or never ends) before it is read unbounded.
+    let text = crate::io::text::read_text(path, "xacro template")?;
+    crate::io::xml::check_xml_depth(&text, path)?;
     let start = std::fs::canonicalize(path)
         .ok()
         .and_then(|p| p.parent().map(Path::to_path_buf))
         .unwrap_or_else(|| PathBuf::from("."));
-    let mut builder = xacro_rs::XacroProcessor::builder().with_extension(Box::new(Find {
-        packages: inputs.packages.clone(),
-        start,
-    }));
+    // Every included file is read as the template is: bounded in size, no NUL byte, nested
+    // at most MAX_XML_DEPTH deep (xmltree, which parses it, recurses per element too). Chains
+    // of includes are bounded by xacro-rs's expansion depth (50: includes, macro calls and
+    // elements nested together), past which it stops with its recursion-limit error.
+    let mut builder = xacro_rs::XacroProcessor::builder()
+        .with_extension(Box::new(Find {
+            packages: inputs.packages.clone(),
+            start,
+        }))
+        .with_include_reader(|included: &Path| {
+            let text = crate::io::text::read_text(included, "included xacro file")
+                .map_err(|e| e.to_string())?;
+            crate::io::xml::check_xml_depth(&text, included).map_err(|e| e.to_string())?;
+            Ok(text)
+        });
     for (name, value) in &inputs.args {
         builder = builder.with_arg(name.clone(), value.clone());
     }

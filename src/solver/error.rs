@@ -37,6 +37,14 @@ pub enum JointProblem {
     SingularAxisPoint,
     /// The maximum-likelihood fit has more unknowns than the data determine.
     Underdetermined,
+    /// An iterative fit was still moving at its iteration bound.
+    NotConverged {
+        /// Which loop of the fit.
+        fit: &'static str,
+        iterations: usize,
+        /// The constant of `axiscal::limits` that bounds it.
+        limit: &'static str,
+    },
 }
 
 impl JointProblem {
@@ -75,6 +83,13 @@ impl JointProblem {
             JointProblem::DirectionsCancel => "the per-pose axis directions cancel out".to_string(),
             JointProblem::SingularAxisPoint => "the axis point system is singular".to_string(),
             JointProblem::Underdetermined => "the maximum-likelihood fit has no unique solution (too few observations for its unknowns)".to_string(),
+            JointProblem::NotConverged {
+                fit,
+                iterations,
+                limit,
+            } => format!(
+                "the maximum-likelihood fit did not converge: its {fit} was still moving after {iterations} iterations (limits::{limit}), so its last iterate is no answer"
+            ),
         }
     }
 
@@ -101,6 +116,9 @@ impl JointProblem {
             }
             JointProblem::Underdetermined => {
                 "measure more poses or more markers, or use a per-pose estimator (kabsch)"
+            }
+            JointProblem::NotConverged { .. } => {
+                "the data fit no single rotation axis well: check the marker labels and the angle_deg column, try --robust cauchy against outliers, or solve with --method kabsch, which does not iterate"
             }
         }
     }

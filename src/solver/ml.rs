@@ -15,6 +15,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 use super::checks::median_in_place;
 use super::noise::NoiseModel;
 use crate::geometry::{normal_basis, rotation_about};
+use crate::limits::{MAX_ML_ITERATIONS, MAX_ROBUST_ROUNDS};
 
 /// One averaged marker position: marker `marker` seen in pose `pose` (indices into the fit's
 /// markers and poses; pose 0 is the reference, at angle 0).
@@ -105,6 +106,38 @@ pub fn along(covariance: &Matrix4<f64>, t: f64) -> Matrix4<f64> {
     m[(2, 0)] = t;
     m[(3, 1)] = t;
     m * covariance * m.transpose()
+}
+
+/// Why the fit gives no answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MlFailure {
+    /// More unknowns than the data determine, or normal equations that are singular at the
+    /// solution (no covariance).
+    Underdetermined,
+    /// Still moving when its iteration bound was reached: its last iterate is no answer.
+    NotConverged {
+        /// Which loop: "Levenberg-Marquardt" or "robust reweighting".
+        fit: &'static str,
+        iterations: usize,
+        /// The constant of [`crate::limits`] that bounds it.
+        limit: &'static str,
+    },
+}
+
+/// How many iterations each loop of the fit may take.
+#[derive(Debug, Clone, Copy)]
+struct IterationBounds {
+    /// Levenberg-Marquardt iterations of one minimisation.
+    steps: usize,
+    /// Reweighting rounds of a robust fit.
+    rounds: usize,
+}
+
+impl IterationBounds {
+    const LIMITS: Self = Self {
+        steps: MAX_ML_ITERATIONS,
+        rounds: MAX_ROBUST_ROUNDS,
+    };
 }
 
 /// The solution of the fit.
@@ -295,12 +328,34 @@ fn step(state: &State, reduced: &Reduced) -> Option<State> {
     Some(next)
 }
 
-/// Levenberg-Marquardt to convergence with fixed observation weights.
-fn minimise(mut state: State, observations: &[Observation], weights: &[f64]) -> (State, usize) {
+/// The damping past which no step is tried: a step damped this much is a gradient step of
+/// relative size 1e-12, so when even it does not lower the cost the iterate is a minimum to
+/// the cost's rounding, which is convergence, not a failure.
+const MAX_DAMPING: f64 = 1e12;
+
+/// Levenberg-Marquardt to convergence with fixed observation weights, in at most
+/// `max_iterations` iterations. It has converged when an accepted step lowers the cost by no
+/// more than its rounding, or when no damped step lowers it at all (see [`MAX_DAMPING`]).
+fn minimise(
+    mut state: State,
+    observations: &[Observation],
+    weights: &[f64],
+    max_iterations: usize,
+) -> Result<(State, usize), MlFailure> {
     let mut lambda = 1e-6;
     let mut cost = state.cost(observations, weights);
     let mut iterations = 0;
-    while iterations < 200 && lambda < 1e12 {
+    loop {
+        if lambda >= MAX_DAMPING {
+            return Ok((state, iterations));
+        }
+        if iterations == max_iterations {
+            return Err(MlFailure::NotConverged {
+                fit: "Levenberg-Marquardt",
+                iterations,
+                limit: "MAX_ML_ITERATIONS",
+            });
+        }
         iterations += 1;
         let reduced = reduced_system(&state, observations, weights, lambda);
         let Some(next) = step(&state, &reduced) else {
@@ -314,13 +369,12 @@ fn minimise(mut state: State, observations: &[Observation], weights: &[f64]) -> 
             cost = next_cost;
             lambda = (lambda * 0.1).max(1e-15);
             if improvement <= 1e-15 * cost.max(f64::MIN_POSITIVE) || cost == 0.0 {
-                break;
+                return Ok((state, iterations));
             }
         } else {
             lambda *= 10.0;
         }
     }
-    (state, iterations)
 }
 
 fn robust_weight(loss: RobustLoss, u: f64) -> f64 {
@@ -334,16 +388,39 @@ fn robust_weight(loss: RobustLoss, u: f64) -> f64 {
 /// Fits the axis. Every marker index in `observations` must be below `markers`, every pose
 /// index below `start.angles.len()`. With `known_scale` the observations' information is
 /// absolute (their covariance was given); otherwise it is relative and the noise scale is
-/// estimated from the residuals. Returns `None` when the problem has no unique solution.
+/// estimated from the residuals. Fails when the problem has no unique solution, or when a loop
+/// reaches its bound ([`MAX_ML_ITERATIONS`], [`MAX_ROBUST_ROUNDS`]) still moving.
 pub fn fit_axis(
     observations: &[Observation],
     markers: usize,
     start: &MlStart,
     options: &MlOptions,
     known_scale: bool,
-) -> Option<MlFit> {
+) -> Result<MlFit, MlFailure> {
+    fit_axis_within(
+        observations,
+        markers,
+        start,
+        options,
+        known_scale,
+        IterationBounds::LIMITS,
+    )
+}
+
+/// [`fit_axis`] under other iteration bounds (for tests of the bounds themselves).
+fn fit_axis_within(
+    observations: &[Observation],
+    markers: usize,
+    start: &MlStart,
+    options: &MlOptions,
+    known_scale: bool,
+    bounds: IterationBounds,
+) -> Result<MlFit, MlFailure> {
     let poses = start.angles.len();
-    let e = start.direction.try_normalize(1e-12)?;
+    let e = start
+        .direction
+        .try_normalize(1e-12)
+        .ok_or(MlFailure::Underdetermined)?;
     // Markers start where the reference saw them, or turned back from the first pose that did.
     let mut initial = vec![None; markers];
     for o in observations {
@@ -362,14 +439,22 @@ pub fn fit_axis(
             .collect(),
     };
     let unknowns = 3 + poses + 3 * markers;
-    let dof = (3 * observations.len()).checked_sub(unknowns)?;
+    let dof = (3 * observations.len())
+        .checked_sub(unknowns)
+        .ok_or(MlFailure::Underdetermined)?;
 
-    let (mut state, mut iterations) = minimise(state, observations, &vec![1.0; observations.len()]);
+    let (mut state, mut iterations) = minimise(
+        state,
+        observations,
+        &vec![1.0; observations.len()],
+        bounds.steps,
+    )?;
     let mut robust_weights = vec![1.0; observations.len()];
     let mut robust_scale = None;
     if let Some(loss) = options.robust {
-        // Iteratively reweighted least squares with a robust scale.
-        for _ in 0..30 {
+        // Iteratively reweighted least squares with a robust scale, until no weight changes.
+        let mut settled = false;
+        for _ in 0..bounds.rounds {
             let rotations = state.rotations();
             let norms: Vec<f64> = observations
                 .iter()
@@ -391,12 +476,20 @@ pub fn fit_axis(
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             robust_weights = next;
-            let (refit, more) = minimise(state, observations, &robust_weights);
+            let (refit, more) = minimise(state, observations, &robust_weights, bounds.steps)?;
             state = refit;
             iterations += more;
             if change < 1e-6 {
+                settled = true;
                 break;
             }
+        }
+        if !settled {
+            return Err(MlFailure::NotConverged {
+                fit: "robust reweighting",
+                iterations: bounds.rounds,
+                limit: "MAX_ROBUST_ROUNDS",
+            });
         }
     }
     let scale = match (known_scale, robust_scale) {
@@ -406,14 +499,15 @@ pub fn fit_axis(
         (false, None) => 0.0,
     };
     let (covariance, angle_covariance) =
-        global_covariance(&state, observations, &robust_weights, scale)?;
+        global_covariance(&state, observations, &robust_weights, scale)
+            .ok_or(MlFailure::Underdetermined)?;
     let point = state.s - state.e * state.s.dot(&state.e);
     let rotations = state.rotations();
     let residuals = observations
         .iter()
         .map(|o| state.residual(&rotations, o))
         .collect();
-    Some(MlFit {
+    Ok(MlFit {
         direction: state.e,
         point,
         covariance,
@@ -500,4 +594,114 @@ fn global_covariance(
         covariance: at_s,
     };
     Some((at_s.along(-state.s.dot(&state.e)), angles))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Four markers turned about the z axis through (10, 0, 0) to four angles, each position
+    /// off by a few hundredths of a mm (a fixed pattern, so that the fit has residuals), and
+    /// `outlier` mm added to one observation; with a start some degrees and mm away.
+    fn turned_markers(outlier: f64) -> (Vec<Observation>, MlStart) {
+        let axis = Vector3::z();
+        let point = Vector3::new(10.0, 0.0, 0.0);
+        let markers = [
+            Vector3::new(100.0, 0.0, 0.0),
+            Vector3::new(0.0, 80.0, 20.0),
+            Vector3::new(-60.0, -40.0, 50.0),
+            Vector3::new(30.0, 30.0, -40.0),
+        ];
+        let angles = [0.0, 0.3, 0.6, 0.9];
+        let mut observations = Vec::new();
+        for (pose, &angle) in angles.iter().enumerate() {
+            for (marker, p) in markers.iter().enumerate() {
+                let wobble = 0.03 * ((pose * 4 + marker) as f64).sin();
+                observations.push(Observation {
+                    pose,
+                    marker,
+                    position: rotation_about(&axis, angle) * (p - point)
+                        + point
+                        + Vector3::new(wobble, -wobble, 0.5 * wobble),
+                    information: Matrix3::identity(),
+                });
+            }
+        }
+        observations[9].position.x += outlier;
+        let start = MlStart {
+            direction: Vector3::new(0.05, -0.03, 1.0),
+            point: Vector3::new(12.0, 1.0, 0.0),
+            angles: vec![0.0, 0.28, 0.62, 0.88],
+        };
+        (observations, start)
+    }
+
+    #[test]
+    fn a_fit_still_moving_at_its_bound_is_not_converged_not_an_answer() {
+        let (observations, start) = turned_markers(0.0);
+        let fit = |steps| {
+            fit_axis_within(
+                &observations,
+                4,
+                &start,
+                &MlOptions::default(),
+                false,
+                IterationBounds { steps, rounds: 1 },
+            )
+        };
+        assert_eq!(
+            fit(1),
+            Err(MlFailure::NotConverged {
+                fit: "Levenberg-Marquardt",
+                iterations: 1,
+                limit: "MAX_ML_ITERATIONS",
+            })
+        );
+        let converged = fit(MAX_ML_ITERATIONS).expect("converges");
+        assert!(
+            converged.iterations < 20,
+            "{} iterations",
+            converged.iterations
+        );
+        assert!(converged.direction.z > 0.9999, "{}", converged.direction);
+    }
+
+    #[test]
+    fn robust_weights_that_have_not_settled_at_the_bound_are_not_converged() {
+        let (observations, start) = turned_markers(20.0);
+        let options = MlOptions {
+            robust: Some(RobustLoss::Cauchy),
+        };
+        let fit = |rounds| {
+            fit_axis_within(
+                &observations,
+                4,
+                &start,
+                &options,
+                false,
+                IterationBounds {
+                    steps: MAX_ML_ITERATIONS,
+                    rounds,
+                },
+            )
+        };
+        assert_eq!(
+            fit(1),
+            Err(MlFailure::NotConverged {
+                fit: "robust reweighting",
+                iterations: 1,
+                limit: "MAX_ROBUST_ROUNDS",
+            })
+        );
+        // Reweighting converges linearly: here its weights change 0.75 times as much each
+        // round, and settle (below 1e-6) after 30 rounds and within 60.
+        assert!(fit(30).is_err());
+        assert!(fit(60).is_ok());
+        let settled = fit(MAX_ROBUST_ROUNDS).expect("the weights settle");
+        assert!(
+            settled.weights[9] < 0.1,
+            "the outlier's weight {}",
+            settled.weights[9]
+        );
+    }
 }

@@ -467,9 +467,20 @@ pub fn solve_joint_ml(
         ml,
         noise.is_some(),
     )
-    .ok_or(SolveError {
+    .map_err(|failure| SolveError {
         joint: joint.joint,
-        problem: JointProblem::Underdetermined,
+        problem: match failure {
+            ml::MlFailure::Underdetermined => JointProblem::Underdetermined,
+            ml::MlFailure::NotConverged {
+                fit,
+                iterations,
+                limit,
+            } => JointProblem::NotConverged {
+                fit,
+                iterations,
+                limit,
+            },
+        },
     })?;
 
     let mut poses = Vec::with_capacity(start.poses.len());

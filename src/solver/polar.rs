@@ -5,15 +5,14 @@
 
 use nalgebra::Matrix3;
 
+use crate::limits::MAX_POLAR_ITERATIONS;
+
 /// Stop when successive iterates differ by at most this, relative to the iterate.
 const RELATIVE_TOLERANCE: f64 = 1e-15;
 /// Below this update size the next step is the last useful one: Newton converges quadratically.
 const QUADRATIC_REGIME: f64 = 1e-9;
 /// Below this update size scaling only disturbs the quadratic convergence (Higham's advice).
 const UNSCALED_REGIME: f64 = 1e-2;
-/// A safety net; any 3 x 3 of condition below 1e16 converges in about 10 iterations.
-const MAX_ITERATIONS: usize = 100;
-
 /// The factors of Q = O U.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Polar {
@@ -42,17 +41,38 @@ impl Polar {
     }
 }
 
-/// The polar decomposition of a nonsingular matrix; `None` when `q` is singular or not finite.
-pub fn polar_decomposition(q: &Matrix3<f64>) -> Option<Polar> {
+/// Why a matrix has no polar decomposition here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PolarFailure {
+    /// Singular or not finite.
+    Singular,
+    /// Newton still moving after this many iterations ([`MAX_POLAR_ITERATIONS`]): only a
+    /// matrix singular to rounding gets there.
+    NotConverged { iterations: usize },
+}
+
+/// The polar decomposition of a nonsingular matrix.
+pub fn polar_decomposition(q: &Matrix3<f64>) -> Result<Polar, PolarFailure> {
+    polar_decomposition_within(q, MAX_POLAR_ITERATIONS)
+}
+
+/// [`polar_decomposition`] in at most `max_iterations` Newton steps.
+fn polar_decomposition_within(
+    q: &Matrix3<f64>,
+    max_iterations: usize,
+) -> Result<Polar, PolarFailure> {
     if !q.iter().all(|v| v.is_finite()) {
-        return None;
+        return Err(PolarFailure::Singular);
     }
     let mut x = *q;
     let mut scaled = true;
     let mut iterations = 0;
     let mut previous_update = f64::INFINITY;
-    while iterations < MAX_ITERATIONS {
-        let inverse = x.try_inverse()?;
+    loop {
+        if iterations == max_iterations {
+            return Err(PolarFailure::NotConverged { iterations });
+        }
+        let inverse = x.try_inverse().ok_or(PolarFailure::Singular)?;
         let gamma = if scaled {
             (inverse.norm() / x.norm()).sqrt()
         } else {
@@ -71,7 +91,7 @@ pub fn polar_decomposition(q: &Matrix3<f64>) -> Option<Polar> {
         previous_update = update;
     }
     let u = x.transpose() * q;
-    Some(Polar {
+    Ok(Polar {
         orthogonal: x,
         symmetric: (u + u.transpose()) * 0.5,
         iterations,
@@ -152,8 +172,26 @@ mod tests {
                 .expect("nonsingular")
                 .is_rotation()
         );
-        assert!(polar_decomposition(&Matrix3::zeros()).is_none());
-        assert!(polar_decomposition(&Matrix3::from_element(f64::NAN)).is_none());
+        assert_eq!(
+            polar_decomposition(&Matrix3::zeros()),
+            Err(PolarFailure::Singular)
+        );
+        assert_eq!(
+            polar_decomposition(&Matrix3::from_element(f64::NAN)),
+            Err(PolarFailure::Singular)
+        );
+    }
+
+    #[test]
+    fn newton_still_moving_at_its_bound_is_not_converged() {
+        // A scaled rotation needs a few steps: bounded to one, it has not converged.
+        let q = Rotation3::from_euler_angles(0.3, -0.2, 1.1).into_inner() * 3.0
+            + Matrix3::from_element(0.4);
+        assert_eq!(
+            polar_decomposition_within(&q, 1),
+            Err(PolarFailure::NotConverged { iterations: 1 })
+        );
+        assert!(polar_decomposition_within(&q, MAX_POLAR_ITERATIONS).is_ok());
     }
 
     #[test]

@@ -68,7 +68,10 @@ impl StillPose {
         }
     }
 
-    /// How many independent samples the mean of marker `marker` is worth.
+    /// How many independent samples the mean of marker `marker` is worth: from 1 to the
+    /// frames it was seen in (the correlation time is at least a frame), so at most
+    /// `Limits::max_frames`, whose default is [`crate::limits::MAX_EFFECTIVE_SAMPLES`], the
+    /// bound a measurement file's `effective_samples` column is read with.
     pub fn effective_samples(&self, marker: usize) -> f64 {
         (self.seen[marker] as f64 / self.correlation_frames).max(1.0)
     }

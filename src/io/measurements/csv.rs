@@ -16,9 +16,10 @@ use nalgebra::Vector3;
 
 use super::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::InputError;
-use crate::io::text::{Lines, MAX_LINE_BYTES, Separator, read_file};
+use crate::io::text::{Lines, MAX_LINE_BYTES, Separator, read_lines_file};
 use crate::limits::{
-    MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_JOINTS, MAX_MARKERS, MAX_POSE_MARKERS, MAX_POSES,
+    MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_EFFECTIVE_SAMPLES, MAX_JOINTS, MAX_MARKERS,
+    MAX_POSE_MARKERS, MAX_POSES,
 };
 
 /// The columns a measurement file must have, in the order the documentation lists them.
@@ -30,7 +31,10 @@ const COLUMN_HINT: &str = "the header must name the columns joint,pose,marker,x,
 
 /// Reads a measurement file from disk.
 pub fn read_measurements(path: &Path) -> Result<Measurements, InputError> {
-    parse_measurements(&read_file(path, "measurement file")?, path)
+    parse_measurements(
+        &read_lines_file(path, "measurement file", MAX_LINE_BYTES)?,
+        path,
+    )
 }
 
 #[derive(Clone, Copy)]
@@ -504,13 +508,15 @@ fn parse_angle(text: &str, path: &Path, line: u64) -> Result<Option<f64>, InputE
     }
 }
 
-/// A row's effective sample count: a finite number above 0.
+/// A row's effective sample count: a number above 0, at most [`MAX_EFFECTIVE_SAMPLES`].
 fn parse_weight(text: &str, path: &Path, line: u64) -> Result<f64, InputError> {
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) if v > 0.0 && v <= MAX_EFFECTIVE_SAMPLES => Ok(v),
         _ => Err(InputError::new(
             path,
-            format!("'{text}' is not a positive number"),
+            format!(
+                "'{text}' is not a positive number up to {MAX_EFFECTIVE_SAMPLES:e} (limits::MAX_EFFECTIVE_SAMPLES)"
+            ),
             "effective_samples is how many independent samples the row's mean is worth, such as 1 or 37.5",
         )
         .at_line(line)

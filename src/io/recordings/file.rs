@@ -14,7 +14,7 @@ use super::trc::read_trc;
 use super::vicon::read_vicon;
 use super::{LengthUnit, Limits, ReadError, Recording};
 use crate::io::InputError;
-use crate::io::text::read_file;
+use crate::io::text::{MAX_FILE_BYTES, Shape, read_lines_file, read_shaped};
 
 /// The columns of a frames file, one row per point per frame.
 pub const FRAMES_HEADER: &str = "frame,time_s,marker,x,y,z";
@@ -25,7 +25,14 @@ pub fn read_recording(
     format: Option<Format>,
     limits: &Limits,
 ) -> Result<(Format, Recording), InputError> {
-    let bytes = read_file(path, "recording")?;
+    // A C3D file is binary; every other recording is read line by line, so that one with no
+    // line end is refused at its first overlong line.
+    let bytes = read_shaped(path, "recording", MAX_FILE_BYTES, |head| {
+        match format.unwrap_or_else(|| detect(head)) {
+            Format::C3d => Shape::Binary,
+            _ => Shape::Lines(limits.max_line_bytes),
+        }
+    })?;
     let format = format.unwrap_or_else(|| detect(&bytes));
     parse_recording(&bytes, format, path, limits).map(|recording| (format, recording))
 }
@@ -58,7 +65,7 @@ pub fn parse_recording(
 
 /// Reads a robot controller's joint log at `path`.
 pub fn read_joint_log(path: &Path, limits: &Limits) -> Result<JointLog, InputError> {
-    let bytes = read_file(path, "joint log")?;
+    let bytes = read_lines_file(path, "joint log", limits.max_line_bytes)?;
     JointLog::read(&bytes, limits).map_err(|error| error.in_file(path))
 }
 
@@ -69,13 +76,13 @@ pub fn read_point_list_file(
     unit: LengthUnit,
     limits: &Limits,
 ) -> Result<PointList, InputError> {
-    let bytes = read_file(path, "point list")?;
+    let bytes = read_lines_file(path, "point list", limits.max_line_bytes)?;
     read_point_list(&bytes, naming, unit, limits).map_err(|error| error.in_file(path))
 }
 
 /// Reads a point list's name table (`name,joint,pose,marker`) at `path`.
 pub fn read_name_table(path: &Path, limits: &Limits) -> Result<NameTable, InputError> {
-    let bytes = read_file(path, "name table")?;
+    let bytes = read_lines_file(path, "name table", limits.max_line_bytes)?;
     NameTable::read(&bytes, limits).map_err(|error| error.in_file(path))
 }
 

@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::checks::{SeenMarker, centred, cloud_singular_values, condition_number, rigidity_check};
 use super::error::{JointProblem, SolveError, rigidity_reason};
 use super::lsq::ThinQr;
-use super::polar::polar_decomposition;
+use super::polar::{PolarFailure, polar_decomposition};
 use super::rotation::axis_angle;
 use super::{AxisEstimate, PoseFit, RejectedPose, SampleSummary, SolveOptions};
 use crate::geometry::{proper_rotation, wrap_deg};
@@ -129,8 +129,23 @@ pub struct RotationFit {
 #[derive(Debug, Clone, PartialEq)]
 pub enum RotationFailure {
     Singular,
-    Reflection { determinant: f64 },
+    Reflection {
+        determinant: f64,
+    },
     NoRotation,
+    /// The polar decomposition was still moving after this many Newton iterations.
+    NotConverged {
+        iterations: usize,
+    },
+}
+
+impl From<PolarFailure> for RotationFailure {
+    fn from(failure: PolarFailure) -> Self {
+        match failure {
+            PolarFailure::Singular => Self::Singular,
+            PolarFailure::NotConverged { iterations } => Self::NotConverged { iterations },
+        }
+    }
 }
 
 /// Fits one pose: `reference` and `moved` are the centred marker vectors r_j and r'_j.
@@ -144,7 +159,7 @@ pub fn fit_rotation(
     if determinant < 0.0 {
         return Err(RotationFailure::Reflection { determinant });
     }
-    let polar = polar_decomposition(&q).ok_or(RotationFailure::Singular)?;
+    let polar = polar_decomposition(&q)?;
     let rotation = polar.orthogonal;
     finish_fit(rotation, Some(polar.max_error()), reference, moved)
 }
@@ -454,6 +469,13 @@ pub(crate) fn solve_rigid_joint(
             }
             Err(RotationFailure::NoRotation) => {
                 rejected.push(reject(no_rotation("0 deg".to_string())));
+                continue;
+            }
+            Err(RotationFailure::NotConverged { iterations }) => {
+                rejected.push(reject(format!(
+                    "the polar decomposition of the map from the reference did not converge in {iterations} Newton iterations \
+                     (limits::MAX_POLAR_ITERATIONS): the map is singular to rounding"
+                )));
                 continue;
             }
         };
