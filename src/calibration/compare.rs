@@ -154,7 +154,7 @@ pub fn chi2_survival(x: f64, dof: u32) -> f64 {
 /// probability `p`, for `p` in (0, 1]; infinite for `p` of 0 or less (or NaN): no finite `x`
 /// is exceeded that rarely.
 pub fn chi2_quantile_above(p: f64, dof: u32) -> f64 {
-    if !(p > 0.0) {
+    if p.is_nan() || p <= 0.0 {
         return f64::INFINITY;
     }
     let (mut low, mut high) = (0.0, 1.0);
@@ -529,6 +529,9 @@ fn align(pairs: &[(u32, Axis, Axis)], alpha: f64) -> Result<RigidFit, CompareErr
     best.map(|(_, fit)| fit).ok_or(CompareError::NoAlignment)
 }
 
+/// A rigid motion: a rotation, then a translation (mm).
+type Motion = (Rotation3<f64>, Vector3<f64>);
+
 /// The rigid motion old <- new that `--align` found, and the joints it fits.
 struct RigidFit {
     rotation: Rotation3<f64>,
@@ -560,7 +563,7 @@ const START_LENGTH_MM: f64 = 100.0;
 fn fit_lines(
     indices: &[usize],
     pairs: &[(u32, Axis, Axis)],
-) -> Result<Option<(Rotation3<f64>, Vector3<f64>)>, CompareError> {
+) -> Result<Option<Motion>, CompareError> {
     fit_lines_within(indices, pairs, MAX_FRAME_FIT_ITERATIONS)
 }
 
@@ -569,7 +572,7 @@ fn fit_lines_within(
     indices: &[usize],
     pairs: &[(u32, Axis, Axis)],
     max_iterations: usize,
-) -> Result<Option<(Rotation3<f64>, Vector3<f64>)>, CompareError> {
+) -> Result<Option<Motion>, CompareError> {
     match gauss_newton_lines(indices, pairs, max_iterations) {
         None => Ok(None),
         Some((rotation, translation, true)) => Ok(Some((rotation, translation))),

@@ -264,7 +264,7 @@ fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
             "connect every link to the base through joints",
         ));
     };
-    let path_joints = longest(*root, &children);
+    let path_joints = longest(root, &children);
     let revolute = path_joints.iter().filter(|j| is_revolute(j)).count();
     if revolute > MAX_JOINTS {
         return Err(InputError::new(
