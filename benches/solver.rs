@@ -76,7 +76,7 @@ fn one_pose(c: &mut Criterion) {
 
 fn parse(c: &mut Criterion) {
     // 6 joints x 7 poses x 12 markers x 200 samples = 100,800 rows; ten copies under other
-    // joint numbers make a million-row file.
+    // joint numbers (1 to 60, within limits::MAX_JOINTS) make a million-row file.
     let base = six_joint_csv(200);
     let body: Vec<&str> = base
         .lines()
@@ -88,7 +88,7 @@ fn parse(c: &mut Criterion) {
         for line in &body {
             let (joint, rest) = line.split_once(',').expect("a row");
             let joint: u32 = joint.parse().expect("joint");
-            million.push_str(&format!("{},{rest}\n", joint + 10 * copy));
+            million.push_str(&format!("{},{rest}\n", joint + 6 * copy));
         }
     }
     let rows = body.len() as u64 * 10;
