@@ -770,20 +770,30 @@ fn render_refuses_an_image_beyond_the_memory_budget_and_non_finite_angles() {
 #[cfg(feature = "render")]
 #[test]
 fn a_collada_mesh_nested_30000_deep_is_a_warning_not_a_stack_overflow() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    std::fs::write(
-        dir.path().join("deep.dae"),
-        format!(
-            "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\">\n<library_visual_scenes><visual_scene id=\"s\">{}{}</visual_scene></library_visual_scenes>\n</COLLADA>\n",
-            "<node>".repeat(30_000),
-            "</node>".repeat(30_000)
-        ),
-    )
-    .expect("write");
-    let model = dir.path().join("arm.urdf");
-    std::fs::write(
-        &model,
-        r#"<robot name="arm">
+    // In UTF-8 and in both UTF-16s (which mesh-loader decodes by their byte-order mark: the
+    // depth check once read only UTF-8, and a UTF-16 file overflowed the stack).
+    let text = format!(
+        "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\">\n<library_visual_scenes><visual_scene id=\"s\">{}{}</visual_scene></library_visual_scenes>\n</COLLADA>\n",
+        "<node>".repeat(30_000),
+        "</node>".repeat(30_000)
+    );
+    let utf16 = |bom: [u8; 2], unit: fn(u16) -> [u8; 2]| {
+        let mut bytes = bom.to_vec();
+        bytes.extend(text.encode_utf16().flat_map(unit));
+        bytes
+    };
+    let encodings = [
+        ("UTF-8", text.clone().into_bytes()),
+        ("UTF-16LE", utf16([0xFF, 0xFE], u16::to_le_bytes)),
+        ("UTF-16BE", utf16([0xFE, 0xFF], u16::to_be_bytes)),
+    ];
+    for (encoding, bytes) in encodings {
+        let dir = tempfile::tempdir().expect("temp dir");
+        std::fs::write(dir.path().join("deep.dae"), bytes).expect("write");
+        let model = dir.path().join("arm.urdf");
+        std::fs::write(
+            &model,
+            r#"<robot name="arm">
   <link name="base"/>
   <link name="tip"><visual><geometry><mesh filename="deep.dae"/></geometry></visual></link>
   <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/>
@@ -791,29 +801,31 @@ fn a_collada_mesh_nested_30000_deep_is_a_warning_not_a_stack_overflow() {
     <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
 </robot>
 "#,
-    )
-    .expect("write");
-    let figure = dir.path().join("fig.png");
-    let out = axiscal(&[
-        "render",
-        "--model",
-        path_str(&model),
-        "--width",
-        "64",
-        "--height",
-        "48",
-        "-o",
-        path_str(&figure),
-    ]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    if out.status.code() == Some(4) {
-        eprintln!("no Vulkan adapter here: {stderr}");
-        return;
+        )
+        .expect("write");
+        let figure = dir.path().join("fig.png");
+        let out = axiscal(&[
+            "render",
+            "--model",
+            path_str(&model),
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "-o",
+            path_str(&figure),
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        if out.status.code() == Some(4) {
+            eprintln!("no Vulkan adapter here: {stderr}");
+            return;
+        }
+        assert_eq!(out.status.code(), Some(0), "{encoding}: {stderr}");
+        assert!(
+            stderr.contains("deep.dae")
+                && stderr.contains("line 3: <node> is nested more than 256"),
+            "{encoding}: {stderr}"
+        );
+        assert!(figure.is_file(), "{encoding}");
     }
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
-    assert!(
-        stderr.contains("deep.dae") && stderr.contains("line 3: <node> is nested more than 256"),
-        "{stderr}"
-    );
-    assert!(figure.is_file());
 }

@@ -163,6 +163,26 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
     parse_mesh(&bytes, path)
 }
 
+/// An XML file's text as mesh-loader decodes it: UTF-16 when a byte-order mark says so,
+/// otherwise UTF-8; `None` for bytes that are neither (mesh-loader refuses those itself).
+/// The depth check must see the same text the parser will, or a UTF-16 file slips past it.
+fn xml_text(bytes: &[u8]) -> Option<std::borrow::Cow<'_, str>> {
+    let utf16 = |rest: &[u8], unit: fn([u8; 2]) -> u16| {
+        let units: Vec<u16> = rest
+            .chunks_exact(2)
+            .map(|pair| unit([pair[0], pair[1]]))
+            .collect();
+        String::from_utf16(&units).ok().map(std::borrow::Cow::Owned)
+    };
+    match bytes {
+        [0xFF, 0xFE, rest @ ..] => utf16(rest, u16::from_le_bytes),
+        [0xFE, 0xFF, rest @ ..] => utf16(rest, u16::from_be_bytes),
+        _ => std::str::from_utf8(bytes)
+            .ok()
+            .map(std::borrow::Cow::Borrowed),
+    }
+}
+
 /// Parses the bytes of a mesh file as a single triangle mesh with per-vertex normals; `path`
 /// tells the format (by its extension where the content does not) and names it in errors,
 /// and an OBJ's material files are looked for beside it (read by [`read_material_file`]).
@@ -173,8 +193,8 @@ pub fn parse_mesh(bytes: &[u8], path: &Path) -> Result<LoadedMesh, MeshError> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("dae"));
     if collada
-        && let Ok(text) = std::str::from_utf8(bytes)
-        && let Some(deep) = too_deep(text, MAX_XML_DEPTH)
+        && let Some(text) = xml_text(bytes)
+        && let Some(deep) = too_deep(&text, MAX_XML_DEPTH)
     {
         return Err(MeshError::Unreadable {
             path: path.to_path_buf(),

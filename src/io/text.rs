@@ -47,20 +47,23 @@ pub fn read_lines_file(
     what: &str,
     max_line_bytes: usize,
 ) -> Result<Vec<u8>, InputError> {
-    read_shaped(path, what, MAX_FILE_BYTES, |_| Shape::Lines(max_line_bytes))
+    read_shaped(path, what, MAX_FILE_BYTES, |_| {
+        Ok(Shape::Lines(max_line_bytes))
+    })
 }
 
 /// The bytes of the input file at `path`, `what` naming it in errors: refused without
 /// reading when it is a folder or a regular file above `limit` ([`MAX_FILE_BYTES`]), and
 /// after reading one byte more than that from anything else. What it reads is checked against
 /// the [`Shape`] that `shape` gives for its first [`HEAD_BYTES`] (so that a reader that tells
-/// formats by their content can choose), chunk by chunk, so that a file that breaks its shape
-/// is refused with no more of it in memory than a chunk and a line.
+/// formats by their content can choose, or refuse a file whose start is none of them),
+/// chunk by chunk, so that a file that breaks its shape is refused with no more of it in
+/// memory than a chunk and a line.
 pub(crate) fn read_shaped(
     path: &Path,
     what: &str,
     limit: u64,
-    shape: impl FnOnce(&[u8]) -> Shape,
+    shape: impl FnOnce(&[u8]) -> Result<Shape, InputError>,
 ) -> Result<Vec<u8>, InputError> {
     let cannot = |error: std::io::Error| {
         InputError::new(
@@ -116,7 +119,7 @@ pub(crate) fn read_shaped(
         if (ended || bytes.len() >= HEAD_BYTES)
             && let Some(decide) = shape.take()
         {
-            checker.shape = decide(&bytes);
+            checker.shape = decide(&bytes)?;
         }
         if shape.is_none() {
             checker.check(&bytes).map_err(|error| match error {
@@ -219,7 +222,10 @@ fn line_too_long(number: u64, length: Option<usize>, max_line_bytes: usize) -> R
 /// UTF-8, or an error naming the first byte that is not. For the files read whole by a
 /// parser (URDF, JSON).
 pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
-    String::from_utf8(read_shaped(path, what, MAX_FILE_BYTES, |_| Shape::Text)?).map_err(|error| {
+    String::from_utf8(read_shaped(path, what, MAX_FILE_BYTES, |_| {
+        Ok(Shape::Text)
+    })?)
+    .map_err(|error| {
         InputError::new(
             path,
             format!("the {what} is not UTF-8 text"),
@@ -570,8 +576,10 @@ mod tests {
 
     #[test]
     fn an_endless_device_is_read_to_one_byte_past_the_limit_and_refused() {
-        let error = read_shaped(Path::new("/dev/zero"), "recording", 4096, |_| Shape::Binary)
-            .expect_err("/dev/zero never ends");
+        let error = read_shaped(Path::new("/dev/zero"), "recording", 4096, |_| {
+            Ok(Shape::Binary)
+        })
+        .expect_err("/dev/zero never ends");
         assert!(
             error.message.contains("more than the limit of 4096 bytes")
                 && error.message.contains("not a regular file"),

@@ -5,7 +5,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use super::c3d::{C3dError, read_c3d};
+use super::c3d::{C3dError, check_start, read_c3d};
 use super::detect::{Format, detect};
 use super::joint_log::JointLog;
 use super::motive::read_motive;
@@ -25,12 +25,15 @@ pub fn read_recording(
     format: Option<Format>,
     limits: &Limits,
 ) -> Result<(Format, Recording), InputError> {
-    // A C3D file is binary; every other recording is read line by line, so that one with no
-    // line end is refused at its first overlong line.
+    // A C3D file is binary, its start checked before the rest is read (so that `/dev/zero`
+    // named as C3D is refused at once, not after MAX_FILE_BYTES); every other recording is
+    // read line by line, so that one with no line end is refused at its first overlong line.
     let bytes = read_shaped(path, "recording", MAX_FILE_BYTES, |head| {
         match format.unwrap_or_else(|| detect(head)) {
-            Format::C3d => Shape::Binary,
-            _ => Shape::Lines(limits.max_line_bytes),
+            Format::C3d => check_start(head)
+                .map(|_| Shape::Binary)
+                .map_err(|error| c3d_error(path, error)),
+            _ => Ok(Shape::Lines(limits.max_line_bytes)),
         }
     })?;
     let format = format.unwrap_or_else(|| detect(&bytes));
@@ -221,5 +224,41 @@ mod tests {
         )
         .unwrap_err();
         assert!(error.message.contains("measurement file"), "{error}");
+    }
+
+    /// The most memory the process has held so far (Linux's VmHWM), in bytes.
+    fn peak_memory_bytes() -> u64 {
+        let status = std::fs::read_to_string("/proc/self/status").expect("Linux");
+        let line = status
+            .lines()
+            .find(|l| l.starts_with("VmHWM:"))
+            .expect("a VmHWM line");
+        let kib: u64 = line
+            .trim_start_matches("VmHWM:")
+            .trim()
+            .trim_end_matches("kB")
+            .trim()
+            .parse()
+            .expect("a number of kB");
+        kib * 1024
+    }
+
+    #[test]
+    fn an_endless_input_named_as_c3d_is_refused_at_its_first_bytes() {
+        // Before, the C3D header was first checked after the whole file was read: /dev/zero
+        // was held to MAX_FILE_BYTES (1 GiB) and then refused.
+        let before = peak_memory_bytes();
+        let error = read_recording(
+            Path::new("/dev/zero"),
+            Some(Format::C3d),
+            &Limits::default(),
+        )
+        .unwrap_err();
+        assert!(error.message.contains("check byte is 0x00"), "{error}");
+        let grown = peak_memory_bytes().saturating_sub(before);
+        assert!(
+            grown < 64 << 20,
+            "the peak memory grew by {grown} bytes reading /dev/zero"
+        );
     }
 }

@@ -95,7 +95,9 @@ pub(super) struct Header {
 /// Bytes of the header that the reader uses: words 1 to 12.
 pub(super) const HEADER_BYTES_USED: usize = 24;
 
-pub(super) fn read_header(bytes: &[u8]) -> Result<(Processor, Header), C3dError> {
+/// Checks a C3D file's first two bytes, its parameter block and check byte, and returns the
+/// parameter block: a reader can refuse a file that is no C3D from its first bytes.
+pub fn check_start(bytes: &[u8]) -> Result<u8, C3dError> {
     let Some([parameter_block, key]) = array_at::<2>(bytes, 0) else {
         return Err(C3dError::truncated(
             0,
@@ -118,6 +120,11 @@ pub(super) fn read_header(bytes: &[u8]) -> Result<(Processor, Header), C3dError>
             "a C3D file's parameters start at block 2 or later (block 1 is the header): the file is damaged",
         ));
     }
+    Ok(parameter_block)
+}
+
+pub(super) fn read_header(bytes: &[u8]) -> Result<(Processor, Header), C3dError> {
+    let parameter_block = check_start(bytes)?;
     let parameter_start = (usize::from(parameter_block) - 1) * BLOCK_BYTES;
     let Some([_, _, parameter_blocks, processor_code]) = array_at::<4>(bytes, parameter_start)
     else {
