@@ -114,7 +114,9 @@ pub enum RenderError {
 /// Where a frame is drawn: `width` x `height` of `format`, into `resolve` (an offscreen texture
 /// or a window's surface texture): with `msaa`, drawn at [`SAMPLES`] per pixel there and
 /// resolved into it; without, drawn straight into it at one sample (a moving window's frames).
-/// `depth` has as many samples as the colour drawn into.
+/// `depth` has as many samples as the colour drawn into. The figure fills the top-left
+/// `width` x `height` of the textures, which may be wider: a window's figure keeps left of its
+/// side panel, framed and laid out for that part alone.
 pub struct FrameTarget<'a> {
     pub format: wgpu::TextureFormat,
     pub width: u32,
@@ -454,6 +456,8 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        // The whole of an offscreen image; in a window, the part its panels leave free.
+        pass.set_viewport(0.0, 0.0, width as f32, height as f32, 0.0, 1.0);
         mesh_pass::record(
             &mut pass,
             data,

@@ -133,15 +133,16 @@ pub fn frame_views(
     )
 }
 
-/// Records a copy of `texture` (RGBA8 or BGRA8) into `readback` (rows `padded_row(width)`
-/// bytes apart), to be read by [`map_readback`] once submitted: what is recorded after it in
-/// the same encoder (the viewer's panels) is not in the copy.
+/// Records a copy of the top-left `width` x `height` of `texture` (RGBA8 or BGRA8; the whole
+/// of it, or the part a window's figure is drawn in) into `readback` (rows
+/// `padded_row(width)` bytes apart), to be read by [`map_readback`] once submitted: what is
+/// recorded after it in the same encoder (the viewer's panels) is not in the copy.
 pub fn copy_to_readback(
     encoder: &mut wgpu::CommandEncoder,
     texture: &wgpu::Texture,
     readback: &wgpu::Buffer,
+    (width, height): (u32, u32),
 ) {
-    let (width, height) = (texture.width(), texture.height());
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -173,18 +174,20 @@ pub fn read_back(
     texture: &wgpu::Texture,
     readback: &wgpu::Buffer,
 ) -> Result<Image, RenderError> {
-    copy_to_readback(&mut encoder, texture, readback);
+    let size = (texture.width(), texture.height());
+    copy_to_readback(&mut encoder, texture, readback, size);
     queue.submit([encoder.finish()]);
-    map_readback(device, texture, readback)
+    map_readback(device, texture, readback, size)
 }
 
-/// Waits for the submitted copy of `texture` in `readback` and returns its pixels as RGBA.
+/// Waits for the submitted copy of `width` x `height` of `texture` in `readback` and returns
+/// its pixels as RGBA.
 pub fn map_readback(
     device: &wgpu::Device,
     texture: &wgpu::Texture,
     readback: &wgpu::Buffer,
+    (width, height): (u32, u32),
 ) -> Result<Image, RenderError> {
-    let (width, height) = (texture.width(), texture.height());
     let padded = padded_row(width);
     let bgra = matches!(
         texture.format(),

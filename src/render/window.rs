@@ -37,6 +37,10 @@ pub struct FrameKind {
     pub multisampled: bool,
     /// Read the frame back: the scene alone, or with the overlay too.
     pub capture: Option<Capture>,
+    /// The top-left part of the frame the figure is framed for and drawn in, pixels: the
+    /// whole frame, or what the viewer's side panel leaves free (so that nothing of the
+    /// figure, its scale bar included, is under the panel).
+    pub figure: (u32, u32),
 }
 
 /// What a read-back frame holds.
@@ -180,9 +184,10 @@ impl WindowSurface {
         self.moving_depth = None;
     }
 
-    /// Draws and presents one frame of `kind`, with `overlay` over it. With a capture, also
-    /// returns the frame as it was sent to the window, with or without the overlay (where the
-    /// surface can be read back).
+    /// Draws and presents one frame of `kind`, with `overlay` over the frame. With a capture,
+    /// also returns the frame as it was sent to the window (where the surface can be read
+    /// back): the figure's part alone without the overlay, which is `render`'s picture of that
+    /// size, or the whole frame with it.
     pub fn present(
         &mut self,
         renderer: &Renderer,
@@ -222,6 +227,7 @@ impl WindowSurface {
             ..Default::default()
         });
         let (width, height) = self.size();
+        let figure = (kind.figure.0.clamp(1, width), kind.figure.1.clamp(1, height));
         let (msaa, depth) = if kind.multisampled {
             (Some(&self.msaa), &self.depth)
         } else {
@@ -240,19 +246,23 @@ impl WindowSurface {
             camera,
             &FrameTarget {
                 format: self.view_format,
-                width,
-                height,
+                width: figure.0,
+                height: figure.1,
                 msaa,
                 depth,
                 resolve: &view,
             },
         )?;
+        let copied = match kind.capture {
+            Some(Capture::Scene) => figure,
+            _ => (width, height),
+        };
         let readback = (kind.capture.is_some() && self.copyable)
-            .then(|| readback_buffer(renderer.device(), width, height));
+            .then(|| readback_buffer(renderer.device(), copied.0, copied.1));
         // The copy is recorded where the capture asks: before the overlay, or after it.
         let copy = |encoder: &mut wgpu::CommandEncoder, when: Capture| {
             if let (Some(buffer), true) = (&readback, kind.capture == Some(when)) {
-                copy_to_readback(encoder, &frame.texture, buffer);
+                copy_to_readback(encoder, &frame.texture, buffer, copied);
             }
         };
         copy(&mut encoder, Capture::Scene);
@@ -262,7 +272,7 @@ impl WindowSurface {
         copy(&mut encoder, Capture::Window);
         renderer.queue().submit([encoder.finish()]);
         let image = readback
-            .map(|buffer| map_readback(renderer.device(), &frame.texture, &buffer))
+            .map(|buffer| map_readback(renderer.device(), &frame.texture, &buffer, copied))
             .transpose()?;
         renderer.queue().present(frame);
         Ok(Presented::Shown(image))

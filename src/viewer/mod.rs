@@ -101,18 +101,19 @@ fn check_display() -> Result<(), ViewerError> {
 
 /// Opens the window and runs until it is closed (or the frames or script are done).
 pub fn run(options: ViewOptions) -> Result<(), ViewerError> {
-    check_display()?;
-    // Input errors before any window opens.
+    // Every input (the files, the joint angles, the pose) is checked before the display: a
+    // wrong one is said as such, with or without a display to open.
     let sources = Sources::load(&options.paths)?;
     if let Some(q) = &options.q_deg {
         sources.joint_angles(q)?;
     }
+    let mut app = app::App::new(options, sources)?;
+    check_display()?;
     let event_loop = EventLoop::new().map_err(|e| ViewerError::Display {
         message: e.to_string(),
         display: std::env::var("DISPLAY").unwrap_or_default(),
         wayland: std::env::var("WAYLAND_DISPLAY").unwrap_or_default(),
     })?;
-    let mut app = app::App::new(options, sources, event_loop.owned_display_handle())?;
     event_loop
         .run_app(&mut app)
         .map_err(|e| ViewerError::Window {

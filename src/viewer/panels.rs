@@ -469,6 +469,14 @@ impl Panels {
         self.covers_point(egui::pos2((x / scale) as f32, (y / scale) as f32))
     }
 
+    /// Where the side panel begins, in window pixels, as last drawn (None while hidden): the
+    /// figure is framed for and drawn in what lies left of it.
+    pub fn side_panel_left(&self, window: &Window) -> Option<u32> {
+        let scale = window.scale_factor() as f32;
+        self.side_panel
+            .map(|panel| (panel.min.x * scale).floor().max(0.0) as u32)
+    }
+
     /// [`Panels::covers`], for a point in egui's points.
     fn covers_point(&self, at: egui::Pos2) -> bool {
         let grab = self.ctx.global_style().interaction.resize_grab_radius_side;

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant, SystemTime};
 
 use glam::Vec3;
-use winit::event_loop::{ActiveEventLoop, OwnedDisplayHandle};
+use winit::event_loop::ActiveEventLoop;
 use winit::keyboard::ModifiersState;
 use winit::window::Window;
 
@@ -51,9 +51,14 @@ struct Gpu {
 pub(super) struct App {
     options: ViewOptions,
     sources: Sources,
-    display: OwnedDisplayHandle,
     gpu: Option<Gpu>,
     state: ViewState,
+    /// The top-left part of the window the figure is framed for, drawn in and picked from:
+    /// the whole window, or what the side panel leaves free.
+    figure_size: (u32, u32),
+    /// The camera a preset last framed: while the camera is still that, the figure's part of
+    /// the window changing (the panel shown, hidden or dragged) frames it again for the new part.
+    preset: Option<Camera>,
     /// The whole scene, and what of it is shown, uploaded.
     full: Scene,
     shown: Scene,
@@ -89,12 +94,9 @@ pub(super) struct App {
 
 impl App {
     /// The viewer's state for `options`, its scene built; a `--pose` the measurements do not
-    /// have is refused, as `render` refuses it.
-    pub(super) fn new(
-        options: ViewOptions,
-        sources: Sources,
-        display: OwnedDisplayHandle,
-    ) -> Result<Self, ViewerError> {
+    /// have is refused, as `render` refuses it. Needs no display: every input is checked
+    /// before one is opened.
+    pub(super) fn new(options: ViewOptions, sources: Sources) -> Result<Self, ViewerError> {
         let home_deg = sources.home_deg();
         let q_deg = options
             .q_deg
@@ -128,9 +130,10 @@ impl App {
                     (p, s)
                 })
                 .collect(),
+            figure_size: options.size,
+            preset: None,
             options,
             sources,
-            display,
             gpu: None,
             state,
             full: Scene::default(),
@@ -161,10 +164,10 @@ impl App {
         if let Some(pose) = app.options.pose {
             app.full.check_pose(pose)?;
         }
-        app.state.camera = match app.options.camera {
-            Some(camera) => camera,
-            None => app.framed(app.options.view),
-        };
+        match app.options.camera {
+            Some(camera) => app.state.camera = camera,
+            None => app.frame(app.options.view),
+        }
         Ok(app)
     }
 
@@ -173,15 +176,42 @@ impl App {
         self.options.frames.is_some() || self.options.script.is_some()
     }
 
-    fn framed(&self, view: View) -> Camera {
-        let (w, h) = self.state.size;
-        frame_camera(
+    /// Points the camera by the preset `view` at what is shown, for the figure's part of the
+    /// window.
+    fn frame(&mut self, view: View) {
+        let (w, h) = self.figure_size;
+        let camera = frame_camera(
             &self.shown,
             view,
             &self.state.layers,
             self.state.camera.fov_y_deg,
             w as f32 / h.max(1) as f32,
-        )
+        );
+        self.state.camera = camera;
+        self.preset = Some(camera);
+    }
+
+    /// Follows the figure's part of the window to what the side panel (as this frame's pass
+    /// laid it out) leaves free, or to the whole window without it; a camera still as its
+    /// preset framed it is framed again for the new part.
+    fn update_figure_size(&mut self) {
+        let Some(gpu) = &self.gpu else {
+            return;
+        };
+        let (w, h) = self.state.size;
+        let left = self
+            .state
+            .panels
+            .then(|| gpu.panels.side_panel_left(&gpu.window))
+            .flatten();
+        let figure = (left.map_or(w, |left| left.clamp(1, w)), h);
+        if figure == self.figure_size {
+            return;
+        }
+        self.figure_size = figure;
+        if self.preset == Some(self.state.camera) {
+            self.frame(self.options.view);
+        }
     }
 
     /// Builds the scene again from the sources (new joint angles, exaggeration or files).
@@ -307,7 +337,7 @@ impl App {
             Effect::Rebuild => self.rebuild(),
             Effect::Frame(view) => {
                 self.options.view = view;
-                self.state.camera = self.framed(view);
+                self.frame(view);
             }
             Effect::Screenshot => {
                 if let Err(e) = self.numbered_screenshot() {
@@ -319,7 +349,7 @@ impl App {
                 self.window_capture = Some(self.next_numbered_path());
             }
             Effect::Pick { x, y } => {
-                match pick(&self.shown, &self.state.camera, self.state.size, (x, y)) {
+                match pick(&self.shown, &self.state.camera, self.figure_size, (x, y)) {
                     Some(joint) => {
                         println!("picked J{joint} at ({x}, {y})");
                         self.state.select(joint);
@@ -339,13 +369,13 @@ impl App {
         self.request_redraw();
     }
 
-    /// The screenshot key: the PNG `axiscal render` writes for this camera and window size,
-    /// under the next free number in the screenshot folder.
+    /// The screenshot key: the PNG `axiscal render` writes for this camera and the figure's
+    /// part of the window, under the next free number in the screenshot folder.
     fn numbered_screenshot(&self) -> Result<(), ViewerError> {
         let Some(gpu) = &self.gpu else {
             return Ok(());
         };
-        let (w, h) = gpu.surface.size();
+        let (w, h) = self.figure_size;
         let image = gpu.renderer.render(&self.shown, &self.state.camera, w, h)?;
         let path = self.next_numbered_path();
         write_atomic(&path, &image.to_png()?, false)?;
@@ -480,6 +510,7 @@ impl App {
         }
         // The panels first: what they change (a slider, a checkbox) is in this very frame.
         self.run_panels();
+        self.update_figure_size();
         let multisampled = !self.moving();
         let overlay_on = self.panels_active();
         let Some(gpu) = &mut self.gpu else {
@@ -505,6 +536,7 @@ impl App {
             FrameKind {
                 multisampled,
                 capture: capture.as_ref().map(|(_, kind)| *kind),
+                figure: self.figure_size,
             },
         )?;
         let Presented::Shown(image) = presented else {
@@ -528,7 +560,7 @@ impl App {
             self.moved_at = None;
         }
         if let Some((path, _)) = capture {
-            let size = gpu.surface.size();
+            let size = self.figure_size;
             let image: Image = match image {
                 Some(image) => image,
                 None => {
@@ -610,7 +642,7 @@ impl App {
         // `render::quiet_device_select` before any thread starts.
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
-                Box::new(self.display.clone()),
+                Box::new(event_loop.owned_display_handle()),
             ));
         let surface = instance
             .create_surface(window.clone())
