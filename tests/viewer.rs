@@ -319,8 +319,8 @@ fn pixels_near(path: &Path, colour: [u8; 3], tolerance: u8) -> usize {
         .count()
 }
 
-/// Draws `frames` frames of `report` at `size` on `display`, the last written to `png`;
-/// returns what the viewer printed.
+/// Draws `frames` frames of `report` at `size` on `display`, the panels hidden (the figure has
+/// the whole window), the last written to `png`; returns what the viewer printed.
 fn window_frame(
     display: &Display,
     report: &Path,
@@ -332,7 +332,7 @@ fn window_frame(
         .axiscal()
         .arg("view")
         .arg(report)
-        .args(["--frames", &frames.to_string()])
+        .args(["--frames", &frames.to_string(), "--no-panels"])
         .args([
             "--width",
             &width.to_string(),
@@ -399,6 +399,10 @@ fn axis_pixel(report: &Path, camera: &Camera, size: (u32, u32), max_x: f32) -> (
 
 /// The nominal axes' purple as the renderer writes it (linear 0.3, 0.04, 0.55, flat).
 const NOMINAL_SRGB: [u8; 3] = [149, 56, 196];
+/// The calibrated axes' orange (linear 0.95, 0.28, 0.02) and the figure's text ink (linear
+/// 0.02, 0.02, 0.03), sRGB.
+const CALIBRATED_SRGB: [u8; 3] = [249, 144, 39];
+const TEXT_INK_SRGB: [u8; 3] = [39, 39, 48];
 
 fn window_matches_render(display: Display) {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -527,10 +531,13 @@ fn a_scripted_click_picks_a_joint_and_the_panels_stay_out_of_screenshots() {
     let display = Display::x11();
     let dir = tempfile::tempdir().expect("temp dir");
     let report = report(dir.path());
-    let size = (800, 450);
+    // The figure as the window first shows it, the side panel beside it: its camera and size.
     let start = dir.path().join("start.png");
-    let words = render_arguments(&window_frame(&display, &report, 1, size, &start), &start);
-    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 800.0);
+    let stdout = scripted(&display, &report, (800, 450), "screenshot start.png\n");
+    let words = render_arguments(&stdout, &start);
+    let size = figure_size(&words);
+    assert!(size.0 < 800 && size.1 == 450, "{size:?}");
+    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, size.0 as f32);
     let script = dir.path().join("pick.txt");
     std::fs::write(
         &script,
@@ -557,21 +564,46 @@ fn a_scripted_click_picks_a_joint_and_the_panels_stay_out_of_screenshots() {
     let scene = dir.path().join("scene.png");
     let error = flip_against_render(&stdout, &scene, &dir.path().join("render.png"));
     assert!(error <= SAME_PICTURE_FLIP, "mean FLIP {error}");
-    // With the panels: the same picture on the left, the side panel over it on the right.
+    // With the panels: the same picture on the left, the side panel right of it.
     let a = image::open(&scene).expect("a PNG").to_rgb8();
     let b = image::open(dir.path().join("panels.png"))
         .expect("a PNG")
         .to_rgb8();
-    let differing = |xs: std::ops::Range<u32>| {
-        xs.flat_map(|x| (0..size.1).map(move |y| (x, y)))
-            .filter(|&(x, y)| a.get_pixel(x, y) != b.get_pixel(x, y))
-            .count()
-    };
-    assert_eq!(differing(0..150), 0, "the panel is on the right only");
-    assert!(
-        differing(650..800) > 20_000,
-        "the panel covers the right of the window"
-    );
+    assert_eq!(a.dimensions(), size);
+    assert_eq!(b.dimensions(), (800, 450));
+    assert_eq!(differing(&a, &b), 0, "the panel is right of the figure");
+}
+
+/// Plays `script` (written to the report's folder, where its screenshots go) in the viewer at
+/// `size`, the panels shown; returns what it printed.
+fn scripted(display: &Display, report: &Path, (width, height): (u32, u32), script: &str) -> String {
+    let dir = report.parent().expect("a folder");
+    let path = dir.join("script.txt");
+    std::fs::write(&path, script).expect("write");
+    let out = display
+        .axiscal()
+        .arg("view")
+        .arg(report)
+        .args(["--width", &width.to_string(), "--height", &height.to_string()])
+        .arg("--script")
+        .arg(&path)
+        .output()
+        .expect("runs");
+    succeeded(&out)
+}
+
+/// The image size of a printed render command: the figure's part of the window.
+fn figure_size(words: &[String]) -> (u32, u32) {
+    let number = |flag| argument(words, flag).parse().expect("a size");
+    (number("--width"), number("--height"))
+}
+
+/// How many pixels of `figure` (the top left of `window`) the window shows otherwise.
+fn differing(figure: &image::RgbImage, window: &image::RgbImage) -> usize {
+    figure
+        .enumerate_pixels()
+        .filter(|(x, y, p)| window.get_pixel(*x, *y) != *p)
+        .count()
 }
 
 /// The orbit benchmark (BENCHMARKS.md): the demo's full figure at 1280 x 720, panels hidden,
@@ -856,51 +888,111 @@ fn x11_drags_orbit_over_the_figure_and_not_over_the_panel() {
 }
 
 /// At 1280 x 720 the side panel keeps to at most 35% of the window, however wide its tables
-/// (they scroll sideways), and to at least its narrowest.
+/// (they scroll sideways), and to at least its narrowest; the figure has the rest, framed and
+/// laid out for it: its scale bar (bottom right) and legend (top left) are whole left of the
+/// panel, and a point of an axis shows where the figure's camera projects it.
 #[test]
-fn the_side_panel_leaves_the_figure_most_of_the_window() {
+fn the_figure_keeps_left_of_the_side_panel() {
     let display = Display::x11();
     let dir = tempfile::tempdir().expect("temp dir");
     let report = report(dir.path());
-    let script = dir.path().join("panel.txt");
-    std::fs::write(
-        &script,
+    let stdout = scripted(
+        &display,
+        &report,
+        (1280, 720),
         "screenshot scene.png\nscreenshot panels.png panels\n",
-    )
-    .expect("write");
-    let out = display
-        .axiscal()
-        .arg("view")
-        .arg(&report)
-        .arg("--script")
-        .arg(&script)
-        .output()
-        .expect("runs");
-    succeeded(&out);
+    );
+    let words = render_arguments(&stdout, &dir.path().join("scene.png"));
+    let size = figure_size(&words);
     let a = image::open(dir.path().join("scene.png"))
         .expect("a PNG")
         .to_rgb8();
     let b = image::open(dir.path().join("panels.png"))
         .expect("a PNG")
         .to_rgb8();
-    assert_eq!(a.dimensions(), (1280, 720));
-    // The panel's columns: those where most of the picture changed.
-    let covered = |x: u32| {
-        (0..720)
-            .filter(|&y| a.get_pixel(x, y) != b.get_pixel(x, y))
-            .count()
-            > 360
-    };
-    let left = (0..1280).find(|&x| covered(x)).expect("a panel");
-    assert!(
-        (left..1280).all(covered),
-        "the panel is one band, from x = {left}"
-    );
-    let width = 1280 - left;
+    assert_eq!(a.dimensions(), size, "the scene's screenshot is the figure's part");
+    assert_eq!(b.dimensions(), (1280, 720));
+    let width = 1280 - size.0;
     assert!(
         (240..=449).contains(&width),
         "the side panel is {width} pixels wide"
     );
+    assert_eq!(differing(&a, &b), 0, "nothing is drawn over the figure");
+    // What render draws for that camera and size is what the window shows left of the panel.
+    let error = flip_against_render(
+        &stdout,
+        &dir.path().join("scene.png"),
+        &dir.path().join("render.png"),
+    );
+    assert!(error <= SAME_PICTURE_FLIP, "mean FLIP {error}");
+    let near = |p: &image::Rgb<u8>, colour: [u8; 3], tolerance: u8| {
+        (0..3).all(|c| p[c].abs_diff(colour[c]) <= tolerance)
+    };
+    // The scale bar: ink 30 * 720 / 1080 = 20 pixels from the figure's bottom right corner.
+    let ink: Vec<(u32, u32)> = (690..=710)
+        .flat_map(|y| (0..size.0).map(move |x| (x, y)))
+        .filter(|&(x, y)| near(b.get_pixel(x, y), TEXT_INK_SRGB, 6))
+        .collect();
+    let right = ink.iter().map(|p| p.0).max().expect("a scale bar");
+    let left = ink.iter().map(|p| p.0).min().expect("a scale bar");
+    assert!(
+        ink.len() > 100 && (size.0 - 24..=size.0 - 18).contains(&right) && left > size.0 / 2,
+        "the scale bar's ink is at x = {left}..={right} ({} pixels), the panel from {}",
+        ink.len(),
+        size.0
+    );
+    // The legend's swatches, top left.
+    let legend = |colour| {
+        (0..300)
+            .flat_map(|x| (0..80).map(move |y| (x, y)))
+            .filter(|&(x, y)| near(b.get_pixel(x, y), colour, 6))
+            .count()
+    };
+    assert!(legend(NOMINAL_SRGB) > 30, "the nominal swatch");
+    assert!(legend(CALIBRATED_SRGB) > 30, "the calibrated swatch");
+    // A point near a calibrated axis' tip, projected by the library for the figure's size, is
+    // on that joint's axes in the window (the calibrated one, or the nominal one drawn
+    // thicker over it), within two pixels.
+    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, size.0 as f32);
+    let around: Vec<[u8; 3]> = (x as u32 - 2..=x as u32 + 2)
+        .flat_map(|x| (y as u32 - 2..=y as u32 + 2).map(move |y| (x, y)))
+        .map(|(x, y)| b.get_pixel(x, y).0)
+        .collect();
+    let on_axis = |colour| {
+        around
+            .iter()
+            .filter(|p| near(&image::Rgb(**p), colour, 12))
+            .count()
+    };
+    assert!(
+        on_axis(CALIBRATED_SRGB) + on_axis(NOMINAL_SRGB) >= 3,
+        "J{joint}'s axes are not at ({x}, {y}) in the window: {around:?}"
+    );
+}
+
+/// Bad input is said as such before any display is looked for: without one, a pose the
+/// measurements do not have is still the pose's error (exit 1), not "no display".
+#[test]
+fn view_checks_the_pose_before_the_display() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("view")
+        .arg(&report)
+        .args(["--pose", "999"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("runs");
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("pose 999 is not in the figure: its measurements have poses 0 to "),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("no display"), "{stderr}");
 }
 
 /// The ghost's warning (its calibrated model cannot be built: an axis the report has

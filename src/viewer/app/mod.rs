@@ -668,6 +668,10 @@ impl App {
             window,
         });
         self.refilter();
+        // One pass of the panels lays them out, so that the figure has its part of the window
+        // (and its camera its framing) before the first frame or scripted click.
+        self.run_panels();
+        self.update_figure_size();
         self.request_redraw();
         Ok(())
     }
