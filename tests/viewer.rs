@@ -584,7 +584,12 @@ fn scripted(display: &Display, report: &Path, (width, height): (u32, u32), scrip
         .axiscal()
         .arg("view")
         .arg(report)
-        .args(["--width", &width.to_string(), "--height", &height.to_string()])
+        .args([
+            "--width",
+            &width.to_string(),
+            "--height",
+            &height.to_string(),
+        ])
         .arg("--script")
         .arg(&path)
         .output()
@@ -803,11 +808,12 @@ fn x11_clicks_pick_axes_and_the_panel_keeps_its_own() {
     let display = Display::x11();
     let dir = tempfile::tempdir().expect("temp dir");
     let report = report(dir.path());
-    let size = (1280, 720);
+    // The figure's camera and size beside the side panel, as the window starts.
     let first = dir.path().join("start.png");
-    let words = render_arguments(&window_frame(&display, &report, 1, size, &first), &first);
-    // Left of the side panel (at most 35% of the window's width).
-    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, 800.0);
+    let stdout = scripted(&display, &report, (1280, 720), "screenshot start.png\n");
+    let words = render_arguments(&stdout, &first);
+    let size = figure_size(&words);
+    let ((x, y), joint) = axis_pixel(&report, &camera(&words), size, size.0 as f32);
     let viewer = Interactive::start(&display, &[&report]);
     std::thread::sleep(Duration::from_millis(500));
     let window = viewer.window.clone();
@@ -910,7 +916,11 @@ fn the_figure_keeps_left_of_the_side_panel() {
     let b = image::open(dir.path().join("panels.png"))
         .expect("a PNG")
         .to_rgb8();
-    assert_eq!(a.dimensions(), size, "the scene's screenshot is the figure's part");
+    assert_eq!(
+        a.dimensions(),
+        size,
+        "the scene's screenshot is the figure's part"
+    );
     assert_eq!(b.dimensions(), (1280, 720));
     let width = 1280 - size.0;
     assert!(

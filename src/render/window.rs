@@ -227,7 +227,10 @@ impl WindowSurface {
             ..Default::default()
         });
         let (width, height) = self.size();
-        let figure = (kind.figure.0.clamp(1, width), kind.figure.1.clamp(1, height));
+        let figure = (
+            kind.figure.0.clamp(1, width),
+            kind.figure.1.clamp(1, height),
+        );
         let (msaa, depth) = if kind.multisampled {
             (Some(&self.msaa), &self.depth)
         } else {
