@@ -1,5 +1,5 @@
-// Put before mesh.wgsl and before ghost.wgsl when the renderer loads them (render/pipelines.rs),
-// not a pipeline of its own: both draw the same vertices and instances (render/mesh_pass.rs)
+// Put before mesh.wgsl, xray.wgsl and ghost.wgsl when the renderer loads them
+// (render/pipelines.rs), not a pipeline of its own: all three draw the same vertices and instances (render/mesh_pass.rs)
 // with the same frame uniforms through one pipeline layout, so those are declared once here,
 // with the transforms and the two-sided normal both shade with. Linear colours, sRGB target.
 

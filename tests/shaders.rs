@@ -1,16 +1,17 @@
 //! Every shader the renderer loads parses and validates with naga, exactly as wgpu is given it
-//! (mesh.wgsl and ghost.wgsl with lit_prelude.wgsl before them), and every WGSL file in
+//! (mesh.wgsl, xray.wgsl and ghost.wgsl with lit_prelude.wgsl before them), and every WGSL file in
 //! shaders/ is part of one of them.
 
 mod common;
 
-use axiscal::render::{GHOST_SHADER, MESH_SHADER, OVERLAY_SHADER};
+use axiscal::render::{GHOST_SHADER, MESH_SHADER, OVERLAY_SHADER, XRAY_SHADER};
 
 #[test]
 fn every_shader_validates() {
     let loaded = [
         ("mesh.wgsl", MESH_SHADER),
         ("ghost.wgsl", GHOST_SHADER),
+        ("xray.wgsl", XRAY_SHADER),
         ("overlay.wgsl", OVERLAY_SHADER),
     ];
     for (name, source) in loaded {
@@ -46,7 +47,7 @@ fn every_shader_validates() {
         files += 1;
     }
     assert_eq!(
-        files, 4,
-        "mesh.wgsl, ghost.wgsl, overlay.wgsl and lit_prelude.wgsl"
+        files, 5,
+        "mesh.wgsl, xray.wgsl, ghost.wgsl, overlay.wgsl and lit_prelude.wgsl"
     );
 }

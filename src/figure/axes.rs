@@ -1,6 +1,7 @@
 //! The nominal and calibrated axis layers: each axis a shaft with an arrowhead at its positive
 //! end, the calibrated ones moved with the joints and exaggerated on request, and the common
-//! perpendiculars between calibrated neighbours.
+//! perpendiculars between calibrated neighbours. Axes are [`Shading::SeenThrough`]: the parts
+//! inside a link are still drawn, faintly, so that no axis vanishes into the robot.
 
 use glam::{Mat4, Quat, Vec3};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
@@ -37,7 +38,7 @@ pub fn add_axis(
         Geometry::Primitive(Primitive::Cylinder),
         along(from, to, radius, true),
         colour,
-        Shading::Flat,
+        Shading::SeenThrough,
         layer,
     );
     let head = radius * HEAD_RADIUS;
@@ -49,7 +50,7 @@ pub fn add_axis(
             to,
         ),
         colour,
-        Shading::Flat,
+        Shading::SeenThrough,
         layer,
     );
     (from, to + d * radius * HEAD_LENGTH)

@@ -133,6 +133,10 @@ pub enum Shading {
     Lit,
     /// The colour as it is: for lines and markers that must match a legend exactly.
     Flat,
+    /// [`Shading::Flat`] where seen, and where something opaque hides it still drawn, blended
+    /// over what hides it (an X-ray): for the joint axes, which mostly run inside the links
+    /// (a forearm's roll axis, the base's column) and which a figure exists to show.
+    SeenThrough,
     /// Lit and see-through: drawn after everything opaque, only its surface nearest the
     /// camera, blended at [`super::style::GHOST_OPACITY`] (the ghost of the calibrated robot).
     Translucent,

@@ -1,5 +1,6 @@
 //! The 3D pass: every item of a scene as an instance of a unit primitive or of a user mesh,
-//! lit by the frame's light; the opaque items first, then the translucent ones (the ghost). A scene's buffers are built once ([`DrawData`]) and drawn from
+//! lit by the frame's light; the opaque items first, then the see-through ones (the axes),
+//! then the translucent ones (the ghost). A scene's buffers are built once ([`DrawData`]) and drawn from
 //! any camera; user meshes are uploaded once and kept while any scene still holds them, so a
 //! rebuilt or filtered scene draws the copies already on the GPU.
 
@@ -104,6 +105,9 @@ impl MeshCache {
 /// from any camera: a window redraws them on every mouse move without uploading anything.
 pub struct DrawData {
     opaque: Batch,
+    /// The [`Shading::SeenThrough`] items (the axes), drawn after the opaque ones: first their
+    /// hidden parts over what hides them, then as opaque as the others.
+    seen_through: Batch,
     /// The [`Shading::Translucent`] items (the ghost), drawn after the opaque ones.
     translucent: Batch,
 }
@@ -128,10 +132,11 @@ fn instance(item: &Item) -> InstanceData {
     } else {
         Mat3::ZERO
     };
-    // mesh.wgsl reads alpha as lit (1) or flat (0), ghost.wgsl as the opacity.
+    // mesh.wgsl reads alpha as lit (1) or flat (0), ghost.wgsl as the opacity; xray.wgsl
+    // ignores it.
     let alpha = match item.shading {
         Shading::Lit => 1.0,
-        Shading::Flat => 0.0,
+        Shading::Flat | Shading::SeenThrough => 0.0,
         Shading::Translucent => GHOST_OPACITY,
     };
     InstanceData {
@@ -184,14 +189,17 @@ pub(super) fn prepare(device: &wgpu::Device, cache: &Mutex<MeshCache>, scene: &S
     let mut cache = cache
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
-    let translucent = |i: &&Item| i.shading == Shading::Translucent;
-    let data = DrawData {
-        opaque: batch(
+    let mut shaded = |shading: &[Shading]| {
+        batch(
             device,
             &mut cache,
-            scene.items.iter().filter(|i| !translucent(i)),
-        ),
-        translucent: batch(device, &mut cache, scene.items.iter().filter(translucent)),
+            scene.items.iter().filter(|i| shading.contains(&i.shading)),
+        )
+    };
+    let data = DrawData {
+        opaque: shaded(&[Shading::Lit, Shading::Flat]),
+        seen_through: shaded(&[Shading::SeenThrough]),
+        translucent: shaded(&[Shading::Translucent]),
     };
     cache.evict_unused();
     data
@@ -203,6 +211,8 @@ pub(super) struct MeshPipelines<'a> {
     pub primitive: &'a wgpu::RenderPipeline,
     /// Two-sided, for the user's meshes.
     pub mesh: &'a wgpu::RenderPipeline,
+    /// The see-through items where the opaque ones hide them (see [`super::pipelines`]).
+    pub xray: &'a wgpu::RenderPipeline,
     /// The translucent items into depth only (see [`super::pipelines`]).
     pub ghost_depth: &'a wgpu::RenderPipeline,
     /// Their colour, blended where their depth is the nearest.
@@ -234,7 +244,8 @@ fn draw_batch(
 }
 
 /// Draws `data` into `pass`: the opaque primitives (back faces culled), the opaque user
-/// meshes (two-sided), then the translucent items twice, into depth and then their colour.
+/// meshes (two-sided), the see-through items twice, where those hide them and then as opaque
+/// items, then the translucent items twice, into depth and then their colour.
 pub(super) fn record(
     pass: &mut wgpu::RenderPass,
     data: &DrawData,
@@ -246,6 +257,23 @@ pub(super) fn record(
     draw_batch(
         pass,
         &data.opaque,
+        primitives,
+        pipelines.primitive,
+        pipelines.mesh,
+    );
+    // Before the see-through items' own depth: one hides none of its own parts, nor another
+    // (a calibrated axis on its nominal one), only what the opaque items hide is X-rayed, and
+    // their second, opaque draw covers the X-ray wherever they are seen.
+    draw_batch(
+        pass,
+        &data.seen_through,
+        primitives,
+        pipelines.xray,
+        pipelines.xray,
+    );
+    draw_batch(
+        pass,
+        &data.seen_through,
         primitives,
         pipelines.primitive,
         pipelines.mesh,

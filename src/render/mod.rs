@@ -30,7 +30,7 @@ use crate::limits::MAX_IMAGE_PIXELS;
 pub use mesh_pass::DrawData;
 use mesh_pass::{GpuMesh, MeshCache, MeshPipelines, frame_uniform, upload_mesh};
 use pipelines::PipelineCache;
-pub use pipelines::{GHOST_SHADER, MESH_SHADER, OVERLAY_SHADER};
+pub use pipelines::{GHOST_SHADER, MESH_SHADER, OVERLAY_SHADER, XRAY_SHADER};
 pub use targets::Image;
 use targets::{COLOUR_FORMAT, Targets, read_back};
 use text::Atlas;
@@ -461,6 +461,7 @@ impl Renderer {
             &MeshPipelines {
                 primitive: &pipelines.primitive,
                 mesh: &pipelines.mesh,
+                xray: &pipelines.xray,
                 ghost_depth: &pipelines.ghost_depth,
                 ghost_colour: &pipelines.ghost_colour,
             },

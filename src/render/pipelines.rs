@@ -1,5 +1,6 @@
 //! The pipelines of every frame, for each colour format and sample count drawn into: the lit
-//! mesh pass, the translucent ghost (see [`Pipelines::ghost_colour`]) and the text overlay.
+//! mesh pass, the X-ray of the axes (see [`Pipelines::xray`]), the translucent ghost (see
+//! [`Pipelines::ghost_colour`]) and the text overlay.
 //! Shaders and layouts are made once with the renderer; pipelines on first use of a format and
 //! sample count (offscreen images are `Rgba8UnormSrgb` at 4 samples, window surfaces often
 //! `Bgra8UnormSrgb`, at 1 sample while the camera moves), then kept.
@@ -12,9 +13,9 @@ use super::mesh_pass::{InstanceData, MeshVertex};
 use super::overlay_pass::OverlayVertex;
 use super::targets::DEPTH_FORMAT;
 
-/// The WGSL of the pipelines, validated by naga in the tests as they are here. The mesh
-/// and the ghost draw the same vertices and instances with the same uniforms, so those and
-/// their transforms are written once, in `shaders/lit_prelude.wgsl`, put before each.
+/// The WGSL of the pipelines, validated by naga in the tests as they are here. The mesh,
+/// the X-ray and the ghost draw the same vertices and instances with the same uniforms, so
+/// those and their transforms are written once, in `shaders/lit_prelude.wgsl`, put before each.
 pub const MESH_SHADER: &str = concat!(
     include_str!("../../shaders/lit_prelude.wgsl"),
     include_str!("../../shaders/mesh.wgsl")
@@ -22,6 +23,10 @@ pub const MESH_SHADER: &str = concat!(
 pub const GHOST_SHADER: &str = concat!(
     include_str!("../../shaders/lit_prelude.wgsl"),
     include_str!("../../shaders/ghost.wgsl")
+);
+pub const XRAY_SHADER: &str = concat!(
+    include_str!("../../shaders/lit_prelude.wgsl"),
+    include_str!("../../shaders/xray.wgsl")
 );
 pub const OVERLAY_SHADER: &str = include_str!("../../shaders/overlay.wgsl");
 
@@ -32,6 +37,14 @@ pub(super) struct Pipelines {
     /// Back faces culled, for the unit primitives (wound outward, counter-clockwise): half the
     /// triangles never reach the rasteriser, which on lavapipe is most of a frame's time.
     pub primitive: wgpu::RenderPipeline,
+    /// The see-through items (the axes) where the opaque items hide them, drawn after those
+    /// and before the see-through items' own opaque draw: depth tested `Greater` (only where
+    /// something opaque is nearer), depth not written, blended at xray.wgsl's opacity, back
+    /// faces culled so that a hidden shaft is blended once and not through its own far side.
+    /// Where nothing hides an axis this draws nothing, so the picture there is what it was.
+    /// The alternative, drawing the axes always on top, would lose what the X-ray shows: which
+    /// part of an axis lies inside which link.
+    pub xray: wgpu::RenderPipeline,
     /// The translucent items' depth, no colour: the first half of [`Pipelines::ghost_colour`].
     pub ghost_depth: wgpu::RenderPipeline,
     /// The translucent items (the ghost of the calibrated robot), drawn after everything
@@ -58,6 +71,7 @@ pub(super) struct Pipelines {
 pub(super) struct PipelineCache {
     mesh_module: wgpu::ShaderModule,
     ghost_module: wgpu::ShaderModule,
+    xray_module: wgpu::ShaderModule,
     overlay_module: wgpu::ShaderModule,
     /// The mesh pass binds the frame's uniforms.
     pub frame_bind_layout: wgpu::BindGroupLayout,
@@ -131,6 +145,7 @@ impl PipelineCache {
         PipelineCache {
             mesh_module: module("mesh.wgsl", MESH_SHADER),
             ghost_module: module("ghost.wgsl", GHOST_SHADER),
+            xray_module: module("xray.wgsl", XRAY_SHADER),
             overlay_module: module("overlay.wgsl", OVERLAY_SHADER),
             mesh_layout: layout("mesh", &frame_bind_layout),
             overlay_layout: layout("overlay", &overlay_bind_layout),
@@ -230,6 +245,16 @@ impl PipelineCache {
         };
         let mesh = pipeline_3d(opaque("mesh", None));
         let primitive = pipeline_3d(opaque("primitive", Some(wgpu::Face::Back)));
+        let xray = pipeline_3d(Kind {
+            label: "xray",
+            module: &self.xray_module,
+            cull_mode: Some(wgpu::Face::Back),
+            depth_write: false,
+            depth_compare: wgpu::CompareFunction::Greater,
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+            stencil: wgpu::StencilState::default(),
+        });
         // Two-sided: the nearest surface is wanted whichever way a triangle is wound.
         let ghost_depth = pipeline_3d(Kind {
             label: "ghost depth",
@@ -304,6 +329,7 @@ impl PipelineCache {
         let pipelines = Arc::new(Pipelines {
             mesh,
             primitive,
+            xray,
             ghost_depth,
             ghost_colour,
             overlay,
