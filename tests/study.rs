@@ -2,6 +2,8 @@
 
 use std::sync::atomic::AtomicBool;
 
+mod common;
+
 use axiscal::experiment::study::{Factor, bracket_with_depth, run_study, software_test, summarize};
 use axiscal::solver::checks::{centred, cloud_singular_values, condition_number};
 
@@ -157,5 +159,19 @@ fn study_plots_draw_every_estimator_as_png_and_svg() {
     assert_eq!(count("samples averaged per pose"), 2, "{texts:?}");
     for method in Method::ALL {
         assert_eq!(count(method.name()), 1, "legend {}", method.name());
+    }
+    // The legend hides no marker and no line (stroke 3; its own swatches are 4 wide).
+    let (_, frame) = common::legend_frame(&doc);
+    let drawn: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle") || n.attribute("stroke-width") == Some("3"))
+        .filter_map(common::svg_box)
+        .collect();
+    assert_eq!(
+        drawn.len(),
+        levels.len() * 2 * Method::ALL.len() + 2 * Method::ALL.len()
+    );
+    for b in drawn {
+        assert!(!b.overlaps(&frame), "{b:?} under the legend {frame:?}");
     }
 }

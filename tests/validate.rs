@@ -347,4 +347,72 @@ fn the_error_histograms_are_a_png_and_an_svg() {
     let doc = roxmltree::Document::parse(&svg).expect("an SVG");
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     assert!(svg.contains("calibrated model (RMS"), "{svg}");
+
+    // The layout: the legend is drawn last, so everything before its frame is the plot's. No
+    // bar (the shaded rects) and no reference line (the polylines of stroke 2 or more) may
+    // reach into the frame, and the legend's own swatches lie inside it.
+    let (frame_at, frame) = common::legend_frame(&doc);
+    let nodes: Vec<_> = doc.descendants().collect();
+    let bars: Vec<_> = nodes[..frame_at]
+        .iter()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("opacity") == Some("0.6"))
+        .filter_map(|n| common::svg_box(*n))
+        .collect();
+    let lines: Vec<_> = nodes[..frame_at]
+        .iter()
+        .filter(|n| n.has_tag_name("polyline"))
+        .filter(|n| {
+            n.attribute("stroke-width")
+                .and_then(|w| w.parse::<f64>().ok())
+                >= Some(2.0)
+        })
+        .filter_map(|n| common::svg_box(*n))
+        .collect();
+    assert!(bars.len() > 5, "{} bars", bars.len());
+    assert!(
+        lines.len() >= 3,
+        "the two RMS lines and the expected one's dashes"
+    );
+    for b in bars.iter().chain(&lines) {
+        assert!(!b.overlaps(&frame), "{b:?} under the legend {frame:?}");
+    }
+    for swatch in nodes[frame_at + 1..]
+        .iter()
+        .filter_map(|n| common::svg_box(*n))
+    {
+        assert!(
+            frame.holds(&swatch),
+            "{swatch:?} outside the legend {frame:?}"
+        );
+    }
+    // The x axis' tick labels (the lowest row of numbers, centred on their ticks) reach past
+    // the bars at both ends.
+    let numbers: Vec<(f64, f64)> = nodes
+        .iter()
+        .filter(|n| n.has_tag_name("text"))
+        .filter(|n| n.text().is_some_and(|t| t.trim().parse::<f64>().is_ok()))
+        .filter_map(|n| {
+            Some((
+                n.attribute("x")?.parse().ok()?,
+                n.attribute("y")?.parse().ok()?,
+            ))
+        })
+        .collect();
+    let row = numbers
+        .iter()
+        .map(|p| p.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let ticks: Vec<f64> = numbers.iter().filter(|p| p.1 == row).map(|p| p.0).collect();
+    let (first_tick, last_tick) = (
+        ticks.iter().copied().fold(f64::INFINITY, f64::min),
+        ticks.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let (left, right) = (
+        bars.iter().map(|b| b.0).fold(f64::INFINITY, f64::min),
+        bars.iter().map(|b| b.2).fold(f64::NEG_INFINITY, f64::max),
+    );
+    assert!(
+        first_tick < left && right < last_tick,
+        "bars {left}..{right}, ticks {first_tick}..{last_tick}"
+    );
 }

@@ -31,20 +31,50 @@ fn plot_error(e: impl std::fmt::Display) -> ExperimentError {
     }
 }
 
+/// The powers of ten are computed by `powi` from their exponent everywhere in this file (never
+/// by repeated multiplication), so that `log_range`'s ends are exactly `key_points` values.
+fn decade(exponent: i32) -> f64 {
+    10f64.powi(exponent)
+}
+
+/// The exponent of the power of ten at or below `v`.
+fn exponent_of(v: f64) -> i32 {
+    v.log10().floor() as i32
+}
+
 /// 1, 2 and 5 times every power of ten within the range: labels for a log axis of any span.
 fn key_points(low: f64, high: f64) -> Vec<f64> {
     let mut points = Vec::new();
-    let mut decade = 10f64.powf(low.log10().floor());
-    while decade <= high {
+    for exponent in exponent_of(low)..=exponent_of(high) {
         for m in [1.0, 2.0, 5.0] {
-            let v = m * decade;
+            let v = m * decade(exponent);
             if (low..=high).contains(&v) {
                 points.push(v);
             }
         }
-        decade *= 10.0;
     }
     points
+}
+
+/// A log axis' range that holds `low..=high` with `margin` decades to spare at each end,
+/// widened out to the 1-2-5 values around that, so that a labelled tick (`key_points`) lies at
+/// or beyond each end of the data and nothing drawn touches the axis' ends.
+fn log_range(low: f64, high: f64, margin: f64) -> (f64, f64) {
+    let spare = 10f64.powf(margin);
+    let (low, high) = (low / spare, high * spare);
+    let below = exponent_of(low);
+    let start = [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * decade(below))
+        .find(|k| *k <= low)
+        .unwrap_or(5.0 * decade(below - 1));
+    let above = decade(exponent_of(high));
+    let end = [1.0, 2.0, 5.0]
+        .into_iter()
+        .map(|m| m * above)
+        .find(|k| *k >= high)
+        .unwrap_or(10.0 * above);
+    (start, end)
 }
 
 /// Two significant digits, without float noise: 0.7, 12, 0.035.
@@ -79,6 +109,104 @@ fn png_and_svg(plot: &impl Plot) -> Result<(Vec<u8>, String), ExperimentError> {
     Ok((png_of(pixels)?, svg))
 }
 
+/// How a legend entry shows its series.
+#[derive(Clone, Copy)]
+enum Swatch {
+    /// A line, for a series drawn as a line with markers.
+    Line(RGBColor),
+    /// A shaded bar crossed by a line: a histogram and its RMS line, of one colour.
+    BarAndLine(RGBColor),
+    /// A dashed line, for a reference value.
+    Dashed(RGBColor),
+}
+
+/// The legend strip's height, its swatches' width and the gaps between swatch, text and entries.
+const LEGEND_HEIGHT: u32 = 36;
+const SWATCH_WIDTH: i32 = 30;
+const SWATCH_GAP: i32 = 8;
+const ENTRY_GAP: i32 = 36;
+/// The frame's padding around the entries.
+const LEGEND_PAD: i32 = 10;
+
+/// Where a row of legend entries with texts `text_widths` wide starts in a strip `width`
+/// wide, centred: the left end of each entry, and the frame around them all (left, right).
+fn legend_row(text_widths: &[u32], width: u32) -> (Vec<i32>, (i32, i32)) {
+    let entry = |w: u32| SWATCH_WIDTH + SWATCH_GAP + w as i32;
+    let total = text_widths.iter().map(|w| entry(*w)).sum::<i32>()
+        + ENTRY_GAP * (text_widths.len() as i32 - 1).max(0);
+    let mut x = (width as i32 - total) / 2;
+    let starts = text_widths
+        .iter()
+        .map(|w| {
+            let start = x;
+            x += entry(*w) + ENTRY_GAP;
+            start
+        })
+        .collect();
+    let left = (width as i32 - total) / 2;
+    (starts, (left - LEGEND_PAD, left + total + LEGEND_PAD))
+}
+
+/// The colour of every legend's frame (and of nothing else), by which a test finds it.
+pub const LEGEND_FRAME: [u8; 3] = [180, 180, 180];
+
+/// One framed row of legend entries in `area`, a strip of its own above the plot area: a
+/// legend inside the plot area hides data wherever the data happen to fall, one outside it
+/// never does, and vertical reference lines end at the plot area's top, below it.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Swatch)],
+) -> Result<(), ExperimentError> {
+    let font = ("sans-serif", 17).into_font();
+    let style = TextStyle::from(font.clone());
+    let widths = entries
+        .iter()
+        .map(|(text, _)| area.estimate_text_size(text, &style).map(|(w, _)| w))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(plot_error)?;
+    let (starts, (left, right)) = legend_row(&widths, area.dim_in_pixel().0);
+    let (top, bottom, y) = (2, LEGEND_HEIGHT as i32 - 2, LEGEND_HEIGHT as i32 / 2);
+    area.draw(&Rectangle::new(
+        [(left, top), (right, bottom)],
+        RGBColor(LEGEND_FRAME[0], LEGEND_FRAME[1], LEGEND_FRAME[2]).stroke_width(1),
+    ))
+    .map_err(plot_error)?;
+    for ((text, swatch), x) in entries.iter().zip(starts) {
+        let middle = x + SWATCH_WIDTH / 2;
+        match *swatch {
+            Swatch::Line(colour) => area.draw(&PathElement::new(
+                vec![(x, y), (x + SWATCH_WIDTH, y)],
+                colour.stroke_width(4),
+            )),
+            Swatch::BarAndLine(colour) => area
+                .draw(&Rectangle::new(
+                    [(x, y - 8), (x + SWATCH_WIDTH, y + 8)],
+                    colour.mix(0.6).filled(),
+                ))
+                .and_then(|_| {
+                    area.draw(&PathElement::new(
+                        vec![(middle, y - 11), (middle, y + 11)],
+                        colour.stroke_width(3),
+                    ))
+                }),
+            Swatch::Dashed(colour) => [0, 11, 22].into_iter().try_for_each(|dx| {
+                area.draw(&PathElement::new(
+                    vec![(x + dx, y), (x + dx + 8, y)],
+                    colour.stroke_width(2),
+                ))
+            }),
+        }
+        .map_err(plot_error)?;
+        area.draw(&Text::new(
+            text.as_str(),
+            (x + SWATCH_WIDTH + SWATCH_GAP, y - 9),
+            font.clone(),
+        ))
+        .map_err(plot_error)?;
+    }
+    Ok(())
+}
+
 /// One factor's summary rows, with the plot's title and the factor's axis label.
 struct FactorPlot<'a> {
     rows: &'a [SummaryRow],
@@ -101,6 +229,9 @@ pub fn plot_factor(
     })
 }
 
+/// The decades spared at each end of a study plot's log axis, so that no marker (5 px) touches it.
+const MARKER_MARGIN: f64 = 0.1;
+
 impl Plot for FactorPlot<'_> {
     fn draw<DB: DrawingBackend>(
         &self,
@@ -113,21 +244,12 @@ impl Plot for FactorPlot<'_> {
         } = *self;
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(title, ("sans-serif", 22)).map_err(plot_error)?;
-        // One legend for both panels, in a strip of its own so that it hides no data.
-        let (legend, panels) = root.split_vertically(34);
-        for (i, method) in Method::ALL.into_iter().enumerate() {
-            let x = WIDTH as i32 / 2 - 150 + 110 * i as i32;
-            let colour = estimator_colour(method);
-            legend
-                .draw(&PathElement::new(
-                    vec![(x, 17), (x + 30, 17)],
-                    colour.stroke_width(4),
-                ))
-                .map_err(plot_error)?;
-            legend
-                .draw(&Text::new(method.name(), (x + 38, 8), ("sans-serif", 17)))
-                .map_err(plot_error)?;
-        }
+        let (legend, panels) = root.split_vertically(LEGEND_HEIGHT);
+        let entries: Vec<(String, Swatch)> = Method::ALL
+            .into_iter()
+            .map(|m| (m.name().to_string(), Swatch::Line(estimator_colour(m))))
+            .collect();
+        draw_legend(&legend, &entries)?;
         let (left, right) = panels.split_horizontally(WIDTH / 2);
         // The levels in order, evenly spaced: each plotted at its index, labelled by name.
         let mut labels: Vec<String> = Vec::new();
@@ -154,8 +276,11 @@ impl Plot for FactorPlot<'_> {
                 .map(value)
                 .filter(|v| v.is_finite() && *v > 0.0)
                 .collect();
-            let y_min = values.iter().copied().fold(f64::INFINITY, f64::min) * 0.7;
-            let y_max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max) * 1.4;
+            let (y_min, y_max) = log_range(
+                values.iter().copied().fold(f64::INFINITY, f64::min),
+                values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                MARKER_MARGIN,
+            );
             if !(y_min.is_finite() && y_max.is_finite()) {
                 continue;
             }
@@ -238,6 +363,71 @@ struct Histograms<'a>(&'a Validation);
 
 /// Bins per decade of error.
 const BINS_PER_DECADE: f64 = 12.0;
+/// The decades spared beyond the outermost bins' edges, before widening to a labelled tick.
+const BIN_MARGIN: f64 = 0.02;
+
+/// Two models' errors binned on one log scale: bin `first + i` spans `edge(first + i)` to
+/// `edge(first + i + 1)`, and `x_range` holds every bin whole with a labelled tick at or
+/// beyond each end.
+struct Bins {
+    first: i32,
+    nominal: Vec<usize>,
+    calibrated: Vec<usize>,
+    x_range: (f64, f64),
+}
+
+/// A bin's lower edge.
+fn edge(i: i32) -> f64 {
+    10f64.powf(i as f64 / BINS_PER_DECADE)
+}
+
+impl Bins {
+    /// The histograms of the positive errors of either model (a zero error has no place on a
+    /// log axis).
+    fn new(nominal: &[f64], calibrated: &[f64]) -> Self {
+        let positive = || {
+            nominal
+                .iter()
+                .chain(calibrated)
+                .copied()
+                .filter(|e| *e > 0.0)
+        };
+        let low = positive().fold(f64::INFINITY, f64::min).max(1e-6);
+        let high = positive().fold(f64::NEG_INFINITY, f64::max).max(low * 10.0);
+        let (first, last) = (
+            (low.log10() * BINS_PER_DECADE).floor() as i32,
+            (high.log10() * BINS_PER_DECADE).floor() as i32 + 1,
+        );
+        let counts = |errors: &[f64]| {
+            let mut counts = vec![0usize; (last - first) as usize];
+            for e in errors.iter().filter(|e| **e > 0.0) {
+                let bin = ((e.log10() * BINS_PER_DECADE).floor() as i32 - first)
+                    .clamp(0, counts.len() as i32 - 1);
+                counts[bin as usize] += 1;
+            }
+            counts
+        };
+        Bins {
+            first,
+            nominal: counts(nominal),
+            calibrated: counts(calibrated),
+            x_range: log_range(edge(first), edge(last), BIN_MARGIN),
+        }
+    }
+
+    /// The occupied bins of `counts` as (lower edge, upper edge, count).
+    fn bars(&self, counts: &[usize]) -> Vec<(f64, f64, usize)> {
+        counts
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| **c > 0)
+            .map(|(i, c)| {
+                let i = self.first + i as i32;
+                (edge(i), edge(i + 1), *c)
+            })
+            .collect()
+    }
+}
 
 impl Plot for Histograms<'_> {
     fn draw<DB: DrawingBackend>(
@@ -255,33 +445,11 @@ impl Plot for Histograms<'_> {
             .iter()
             .map(|m| m.calibrated_error_mm())
             .collect();
-        let positive = || {
-            nominal
-                .iter()
-                .chain(&calibrated)
-                .copied()
-                .filter(|e| *e > 0.0)
-        };
-        let low = positive().fold(f64::INFINITY, f64::min).max(1e-6);
-        let high = positive().fold(f64::NEG_INFINITY, f64::max).max(low * 10.0);
-        let (first, last) = (
-            (low.log10() * BINS_PER_DECADE).floor() as i32,
-            (high.log10() * BINS_PER_DECADE).ceil() as i32,
-        );
-        let edge = |i: i32| 10f64.powf(i as f64 / BINS_PER_DECADE);
-        let counts = |errors: &[f64]| {
-            let mut counts = vec![0usize; (last - first).max(1) as usize];
-            for e in errors.iter().filter(|e| **e > 0.0) {
-                let bin = ((e.log10() * BINS_PER_DECADE).floor() as i32 - first)
-                    .clamp(0, counts.len() as i32 - 1);
-                counts[bin as usize] += 1;
-            }
-            counts
-        };
-        let (nominal_counts, calibrated_counts) = (counts(&nominal), counts(&calibrated));
-        let top = nominal_counts
+        let bins = Bins::new(&nominal, &calibrated);
+        let top = bins
+            .nominal
             .iter()
-            .chain(&calibrated_counts)
+            .chain(&bins.calibrated)
             .copied()
             .max()
             .unwrap_or(1) as f64
@@ -295,8 +463,9 @@ impl Plot for Histograms<'_> {
         let root = root
             .titled(&title, ("sans-serif", 20))
             .map_err(plot_error)?;
-        let (x_min, x_max) = (edge(first), edge(last));
-        let mut chart = ChartBuilder::on(&root)
+        let (legend, plot) = root.split_vertically(LEGEND_HEIGHT);
+        let (x_min, x_max) = bins.x_range;
+        let mut chart = ChartBuilder::on(&plot)
             .margin(18)
             .x_label_area_size(45)
             .y_label_area_size(60)
@@ -318,40 +487,31 @@ impl Plot for Histograms<'_> {
             .axis_desc_style(("sans-serif", 16))
             .draw()
             .map_err(plot_error)?;
+        let mut entries = Vec::new();
         for (counts, colour, name, rms) in [
-            (&nominal_counts, NOMINAL, "nominal model", o.nominal.rms_mm),
+            (&bins.nominal, NOMINAL, "nominal model", o.nominal.rms_mm),
             (
-                &calibrated_counts,
+                &bins.calibrated,
                 CALIBRATED,
                 "calibrated model",
                 o.calibrated.rms_mm,
             ),
         ] {
             chart
-                .draw_series(
-                    counts
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, c)| **c > 0)
-                        .map(|(i, c)| {
-                            let i = first + i as i32;
-                            Rectangle::new(
-                                [(edge(i), 0.0), (edge(i + 1), *c as f64)],
-                                colour.mix(0.6).filled(),
-                            )
-                        }),
-                )
-                .map_err(plot_error)?
-                .label(format!("{name} (RMS {})", significant(rms)))
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], colour.filled())
-                });
+                .draw_series(bins.bars(counts).into_iter().map(|(low, high, c)| {
+                    Rectangle::new([(low, 0.0), (high, c as f64)], colour.mix(0.6).filled())
+                }))
+                .map_err(plot_error)?;
             chart
                 .draw_series(std::iter::once(PathElement::new(
                     vec![(rms, 0.0), (rms, top)],
                     colour.stroke_width(3),
                 )))
                 .map_err(plot_error)?;
+            entries.push((
+                format!("{name} (RMS {} mm)", significant(rms)),
+                Swatch::BarAndLine(colour),
+            ));
         }
         if let Some(expected) = o.expected_rms_mm {
             chart
@@ -361,26 +521,96 @@ impl Plot for Histograms<'_> {
                     6,
                     BLACK.stroke_width(2),
                 ))
-                .map_err(plot_error)?
-                .label(format!(
-                    "calibrated RMS expected from the covariances ({})",
+                .map_err(plot_error)?;
+            entries.push((
+                format!(
+                    "calibrated RMS expected from the covariances ({} mm)",
                     significant(expected)
-                ))
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2))
-                });
+                ),
+                Swatch::Dashed(BLACK),
+            ));
         }
-        chart
-            .configure_series_labels()
-            // Between the two models' errors, which lie a decade or more apart, so that it
-            // hides neither histogram.
-            .position(SeriesLabelPosition::UpperMiddle)
-            .background_style(WHITE.mix(0.9))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font(("sans-serif", 16))
-            .draw()
-            .map_err(plot_error)?;
+        draw_legend(&legend, &entries)?;
         root.present().map_err(plot_error)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_ranges_end_at_labelled_ticks_beyond_the_data_with_a_margin() {
+        for (low, high) in [
+            (0.0178, 46.4),
+            (1.0, 10.0),
+            (0.08, 37.8),
+            (0.6, 220.0),
+            (2e-5, 3e4),
+        ] {
+            let margin = 0.02;
+            let (start, end) = log_range(low, high, margin);
+            let spare = 10f64.powf(margin);
+            assert!(
+                start * spare <= low * (1.0 + 1e-12),
+                "{low}: starts at {start}"
+            );
+            assert!(end >= high * spare * (1.0 - 1e-12), "{high}: ends at {end}");
+            // Within one 1-2-5 step of the margin, not decades wide.
+            assert!(start * spare * 2.5 > low && end / spare < high * 2.5);
+            let ticks = key_points(start, end);
+            assert_eq!(ticks.first(), Some(&start), "{low}..{high}: {ticks:?}");
+            assert_eq!(ticks.last(), Some(&end), "{low}..{high}: {ticks:?}");
+        }
+    }
+
+    #[test]
+    fn the_histograms_range_holds_every_bin_whole() {
+        // Errors on bin edges that are labelled ticks (1 and 10 mm) and far apart.
+        let nominal = [4.1, 10.0, 21.0, 46.0];
+        let calibrated = [0.0178, 0.1, 0.19, 0.38, 1.0, 0.0];
+        let bins = Bins::new(&nominal, &calibrated);
+        let (start, end) = bins.x_range;
+        let spare = 10f64.powf(BIN_MARGIN) * (1.0 - 1e-9);
+        let bars: Vec<_> = [&bins.nominal, &bins.calibrated]
+            .into_iter()
+            .flat_map(|c| bins.bars(c))
+            .collect();
+        assert_eq!(
+            bars.iter().map(|b| b.2).sum::<usize>(),
+            nominal.len() + calibrated.len() - 1,
+            "every positive error in a bar"
+        );
+        for (low, high, _) in bars {
+            assert!(
+                start * spare < low && high * spare < end,
+                "{low}..{high} in {start}..{end}"
+            );
+        }
+        for e in nominal.iter().chain(&calibrated).filter(|e| **e > 0.0) {
+            let (low, high, _) = bins
+                .bars(&bins.nominal)
+                .into_iter()
+                .chain(bins.bars(&bins.calibrated))
+                .find(|(l, h, _)| (*l..*h).contains(e))
+                .unwrap_or_else(|| panic!("{e} is in no bar"));
+            assert!(low <= *e && *e < high);
+        }
+    }
+
+    #[test]
+    fn legend_entries_sit_side_by_side_inside_their_frame() {
+        let widths = [180, 200, 390];
+        let (starts, (left, right)) = legend_row(&widths, WIDTH);
+        assert!(left >= 0 && right <= WIDTH as i32, "{left}..{right}");
+        assert_eq!(left + right, WIDTH as i32, "centred");
+        for (i, (x, w)) in starts.iter().zip(widths).enumerate() {
+            let end = x + SWATCH_WIDTH + SWATCH_GAP + w as i32;
+            assert!(*x > left && end < right, "entry {i} in the frame");
+            if let Some(next) = starts.get(i + 1) {
+                assert!(end + ENTRY_GAP <= *next, "entry {i} clear of the next");
+            }
+        }
     }
 }

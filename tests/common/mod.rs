@@ -162,3 +162,72 @@ mod figures {
         }
     }
 }
+
+/// An axis-aligned box in an SVG's pixels: left, top, right, bottom.
+#[derive(Clone, Copy, Debug)]
+pub struct SvgBox(pub f64, pub f64, pub f64, pub f64);
+
+impl SvgBox {
+    /// Whether the two boxes share more than an edge.
+    pub fn overlaps(&self, other: &SvgBox) -> bool {
+        self.0 < other.2 && other.0 < self.2 && self.1 < other.3 && other.1 < self.3
+    }
+
+    /// Whether `other` lies wholly inside this box.
+    pub fn holds(&self, other: &SvgBox) -> bool {
+        self.0 <= other.0 && other.2 <= self.2 && self.1 <= other.1 && other.3 <= self.3
+    }
+}
+
+/// The box an element of a plotters SVG covers: a rect's, a polyline's points' (widened by half
+/// its stroke) or a circle's; None for any other element.
+pub fn svg_box(node: roxmltree::Node) -> Option<SvgBox> {
+    let number = |name: &str| node.attribute(name).and_then(|v| v.parse::<f64>().ok());
+    match node.tag_name().name() {
+        "rect" => {
+            let (x, y) = (number("x")?, number("y")?);
+            Some(SvgBox(x, y, x + number("width")?, y + number("height")?))
+        }
+        "circle" => {
+            let (x, y, r) = (number("cx")?, number("cy")?, number("r")?);
+            Some(SvgBox(x - r, y - r, x + r, y + r))
+        }
+        "polyline" => {
+            let half = number("stroke-width").unwrap_or(1.0) / 2.0;
+            let points: Vec<(f64, f64)> = node
+                .attribute("points")?
+                .split_whitespace()
+                .filter_map(|p| {
+                    let (x, y) = p.split_once(',')?;
+                    Some((x.parse().ok()?, y.parse().ok()?))
+                })
+                .collect();
+            let fold = |f: fn(f64, f64) -> f64, start: f64, pick: fn(&(f64, f64)) -> f64| {
+                points.iter().map(pick).fold(start, f)
+            };
+            Some(SvgBox(
+                fold(f64::min, f64::INFINITY, |p| p.0) - half,
+                fold(f64::min, f64::INFINITY, |p| p.1) - half,
+                fold(f64::max, f64::NEG_INFINITY, |p| p.0) + half,
+                fold(f64::max, f64::NEG_INFINITY, |p| p.1) + half,
+            ))
+        }
+        _ => None,
+    }
+}
+
+/// The frame of a plot's legend (`experiment::plots::LEGEND_FRAME`'s colour), with its index
+/// among the SVG's descendants.
+#[cfg(feature = "plots")]
+pub fn legend_frame(doc: &roxmltree::Document) -> (usize, SvgBox) {
+    let [r, g, b] = axiscal::experiment::plots::LEGEND_FRAME;
+    let colour = format!("#{r:02X}{g:02X}{b:02X}");
+    let frames: Vec<_> = doc
+        .descendants()
+        .enumerate()
+        .filter(|(_, n)| n.has_tag_name("rect") && n.attribute("stroke") == Some(colour.as_str()))
+        .collect();
+    assert_eq!(frames.len(), 1, "one legend frame");
+    let (index, node) = frames[0];
+    (index, svg_box(node).expect("the frame is a rect"))
+}
