@@ -874,9 +874,11 @@ fn x11_drags_orbit_over_the_figure_and_not_over_the_panel() {
         std::thread::sleep(Duration::from_millis(300));
         frames_drawn(&viewer.quit())
     };
+    // The bug drew at least one frame a move (about 16 for these 10); a loaded machine draws
+    // a few more or fewer at start-up (its 4x frame, a late resize), so up to 5 are allowed.
     let (still, moved) = (frames(0), frames(10));
     assert!(
-        moved <= still + 2,
+        moved <= still + 5,
         "drew {moved} frames with 10 moves over the figure, {still} without"
     );
 
