@@ -2,7 +2,6 @@
 //! exaggerated ten times (the axes and the calibrated robot's translucent ghost), and the
 //! marker arcs inside the calibration cube.
 
-use super::axes::axis_label;
 use super::framing::{View, frame_camera};
 use super::ghost::add_ghost;
 use super::scene::{Camera, Layer, Scene};
@@ -52,14 +51,12 @@ pub fn figures(model: &RobotModel, report: &Report, measurements: &Measurements)
             .to_string(),
     );
     let wrist_camera = frame_camera(&wrist, View::Wrist, &all, 35.0, aspect);
-    let mut markers = scene_for(1.0).filtered(&[Layer::Markers, Layer::Cube, Layer::Calibrated]);
-    // Without the nominal axes (which carry the labels) the calibrated ones are named.
-    markers.labels = markers
-        .joint_axes
-        .iter()
-        .filter(|a| a.layer == Layer::Calibrated)
-        .map(axis_label)
-        .collect();
+    let mut markers = scene_for(1.0).filtered(&[
+        Layer::Markers,
+        Layer::Cube,
+        Layer::Calibrated,
+        Layer::Labels,
+    ]);
     markers.title =
         Some("The T-bracket's markers, pose by pose, in the calibration cube".to_string());
     let markers_camera = frame_camera(

@@ -424,15 +424,25 @@ impl Scene {
 
     /// Only what is on the given layers.
     pub fn filtered(&self, layers: &[Layer]) -> Scene {
-        let labels = if layers.contains(&Layer::Labels) {
-            self.labels
-                .iter()
-                .filter(|l| layers.contains(&l.layer))
-                .cloned()
-                .collect()
-        } else {
-            Vec::new()
-        };
+        let mut labels: Vec<Label> = Vec::new();
+        if layers.contains(&Layer::Labels) {
+            labels.extend(
+                self.labels
+                    .iter()
+                    .filter(|l| layers.contains(&l.layer))
+                    .cloned(),
+            );
+            // The nominal axes carry the joints' names; with them hidden, the calibrated
+            // axes are named instead, or a figure of calibrated axes alone names nothing.
+            if !layers.contains(&Layer::Nominal) && layers.contains(&Layer::Calibrated) {
+                labels.extend(
+                    self.joint_axes
+                        .iter()
+                        .filter(|a| a.layer == Layer::Calibrated)
+                        .map(super::axes::axis_label),
+                );
+            }
+        }
         let legend = self
             .legend
             .iter()
@@ -472,4 +482,48 @@ pub fn along(from: Vec3, to: Vec3, radius: f32, centred: bool) -> Mat4 {
     let rotation = glam::Quat::from_rotation_arc(Vec3::Z, axis / length.max(1e-12));
     let origin = if centred { (from + to) * 0.5 } else { from };
     Mat4::from_scale_rotation_translation(Vec3::new(radius, radius, length), rotation, origin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::axes::axis_label;
+    use super::super::pick::JointAxis;
+    use super::*;
+
+    /// A scene with joint 3's nominal and calibrated axes, the nominal one labelled.
+    fn two_axes() -> Scene {
+        let axis = |layer, x| JointAxis {
+            joint: 3,
+            from: Vec3::new(x, 0.0, 0.0),
+            to: Vec3::new(x, 0.0, 0.2),
+            radius: 0.01,
+            layer,
+        };
+        let nominal = axis(Layer::Nominal, 0.0);
+        let mut scene = Scene::new();
+        scene.joint_axes = vec![nominal, axis(Layer::Calibrated, 0.05)];
+        scene.labels = vec![axis_label(&nominal)];
+        scene
+    }
+
+    #[test]
+    fn a_joint_is_named_by_its_calibrated_axis_when_the_nominal_one_is_hidden() {
+        let scene = two_axes();
+        let named = |layers: &[Layer]| -> Vec<(String, f32)> {
+            let shown = scene.filtered(layers);
+            shown
+                .labels
+                .iter()
+                .map(|l| (l.text.clone(), l.anchor.x))
+                .collect()
+        };
+        let all = [Layer::Nominal, Layer::Calibrated, Layer::Labels];
+        assert_eq!(named(&all), [("J3".to_string(), 0.0)]);
+        assert_eq!(
+            named(&[Layer::Calibrated, Layer::Labels]),
+            [("J3".to_string(), 0.05)]
+        );
+        assert!(named(&[Layer::Calibrated]).is_empty(), "labels hidden");
+        assert!(named(&[Layer::Labels]).is_empty(), "no axis shown");
+    }
 }
