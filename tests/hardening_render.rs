@@ -83,6 +83,12 @@ fn mesh_names_that_are_folders_or_of_no_known_type_say_so() {
         !error.contains("{path") && error.contains("notes.txt"),
         "the message names the file: {error}"
     );
+    // A device is not "missing" (as it was called), and is not read (/dev/zero never ends).
+    let error = library.mesh("/dev/zero").expect_err("a device").to_string();
+    assert!(
+        error.contains("/dev/zero") && error.contains("not a regular file"),
+        "{error}"
+    );
 }
 
 #[test]

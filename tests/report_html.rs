@@ -343,6 +343,20 @@ fn bad_inputs_are_errors_that_name_the_file() {
         ],
         &["report.json", "not a PNG or SVG image"],
     );
+    // An endless figure is refused at its first bytes (it was read to 1 GiB first).
+    let start = std::time::Instant::now();
+    fails(
+        &[
+            "report",
+            path(&report),
+            "--figure",
+            "/dev/zero",
+            "-o",
+            path(&out),
+        ],
+        &["/dev/zero", "not a PNG or SVG image"],
+    );
+    assert!(start.elapsed().as_secs() < 10, "{:?}", start.elapsed());
     // A report without a nominal model still makes a page.
     ok(&["report", path(&report), "-o", path(&out)]);
     let html = std::fs::read_to_string(&out).expect("page");

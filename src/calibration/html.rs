@@ -21,6 +21,7 @@ use super::text::{
 };
 use super::validation::{Validation, iso9283_summary};
 use crate::io::InputError;
+use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped};
 
 /// A picture in the report.
 pub struct Image {
@@ -52,27 +53,26 @@ impl Image {
     }
 
     /// A figure file (PNG or SVG, told by its content) to embed, captioned with its name.
+    /// The kind is told from the file's first bytes, so that anything else (`/dev/zero`) is
+    /// refused before the rest is read.
     pub fn from_file(path: &Path) -> Result<Image, InputError> {
-        let bytes = std::fs::read(path).map_err(|e| {
-            InputError::new(
-                path,
-                format!("cannot read the figure: {e}"),
-                "check the path",
-            )
+        let mut mime = "";
+        let bytes = read_shaped(path, "figure", MAX_FILE_BYTES, |head| {
+            let text = String::from_utf8_lossy(&head[..head.len().min(256)]);
+            let text = text.trim_start();
+            mime = if head.starts_with(b"\x89PNG\r\n\x1a\n") {
+                "image/png"
+            } else if text.starts_with("<svg") || text.starts_with("<?xml") {
+                "image/svg+xml"
+            } else {
+                return Err(InputError::new(
+                    path,
+                    "not a PNG or SVG image",
+                    "pass a figure that `axiscal render -o FIG.png` wrote",
+                ));
+            };
+            Ok(Shape::Binary)
         })?;
-        let head = String::from_utf8_lossy(&bytes[..bytes.len().min(256)]);
-        let head = head.trim_start();
-        let mime = if bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
-            "image/png"
-        } else if head.starts_with("<svg") || head.starts_with("<?xml") {
-            "image/svg+xml"
-        } else {
-            return Err(InputError::new(
-                path,
-                "not a PNG or SVG image",
-                "pass a figure that `axiscal render -o FIG.png` wrote",
-            ));
-        };
         Ok(Image {
             caption: path.file_name().map_or_else(
                 || path.display().to_string(),

@@ -18,6 +18,7 @@ use crate::calibration::html::{Image, ImageContent, StudySection};
 use crate::geometry::{Line, wrap_deg};
 use crate::io::InputError;
 use crate::io::markers::load_marker_set;
+use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped, read_text};
 use crate::robot::dh::{DhOptions, DhRow, dh_from_axes};
 use crate::solver::checks::centred;
 use crate::solver::lsq::ThinQr;
@@ -533,9 +534,14 @@ pub fn read_study_folder(folder: &Path) -> Result<StudySection, InputError> {
     }
     let read = |name: &str| {
         let path = folder.join(name);
-        std::fs::read_to_string(&path).map_err(|e| {
-            InputError::new(&path, format!("cannot read the study's {name}: {e}"), HINT)
-        })
+        if !path.is_file() {
+            return Err(InputError::new(
+                &path,
+                format!("the study's {name} is missing"),
+                HINT,
+            ));
+        }
+        read_text(&path, &format!("study's {name}"))
     };
     let summary = read(SUMMARY)?;
     if !summary.starts_with("factor,level,x,estimator,") {
@@ -555,8 +561,7 @@ pub fn read_study_folder(folder: &Path) -> Result<StudySection, InputError> {
             if !path.is_file() {
                 continue;
             }
-            let bytes = std::fs::read(&path)
-                .map_err(|e| InputError::new(&path, format!("cannot read the plot: {e}"), HINT))?;
+            let bytes = read_shaped(&path, "plot", MAX_FILE_BYTES, |_| Ok(Shape::Binary))?;
             plots.push(Image {
                 caption: format!("{name}: RMS axis errors against {}", factor.description()),
                 content: ImageContent::Encoded { mime, bytes },

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::scene::TriangleMesh;
+use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped};
 use crate::io::xml::too_deep;
 use crate::limits::MAX_XML_DEPTH;
 use crate::robot::PackageFinder;
@@ -151,15 +152,26 @@ fn load(path: &Path) -> Result<LoadedMesh, MeshError> {
             path: path.to_path_buf(),
         });
     }
-    if !path.is_file() {
+    if !path.exists() {
         return Err(MeshError::Missing {
             path: path.to_path_buf(),
         });
     }
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Unreadable {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    if !path.is_file() {
+        return Err(MeshError::Unreadable {
+            path: path.to_path_buf(),
+            message: "not a regular file (a device, a pipe or a socket), which a mesh always is"
+                .to_string(),
+        });
+    }
+    // Bounded like every input: a file above MAX_FILE_BYTES is refused before it is read.
+    let bytes =
+        read_shaped(path, "mesh file", MAX_FILE_BYTES, |_| Ok(Shape::Binary)).map_err(|e| {
+            MeshError::Unreadable {
+                path: path.to_path_buf(),
+                message: e.message,
+            }
+        })?;
     parse_mesh(&bytes, path)
 }
 
