@@ -364,12 +364,7 @@ mod lossless {
             assert!(yaml.contains("# Report: report.json"));
             let origins: BTreeMap<String, BTreeMap<String, f64>> =
                 serde_norway::from_str(&yaml).expect("YAML");
-            let names: Vec<&str> = model
-                .chain
-                .joints()
-                .iter()
-                .map(|j| j.name.as_str())
-                .collect();
+            let names = crate::common::joint_names(&model);
             assert_eq!(
                 origins
                     .keys()

@@ -610,12 +610,7 @@ fn a_chain_of_20000_joints_is_followed_to_its_end() {
     }
     urdf.push_str("</robot>\n");
     let model = axiscal::robot::parse_urdf(&urdf, Path::new("long.urdf")).expect("a long chain");
-    let names: Vec<&str> = model
-        .chain
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names = common::joint_names(&model);
     assert_eq!(names, ["j19998", "j19999"]);
 }
 

@@ -17,12 +17,7 @@ fn aid810() -> PathBuf {
 #[test]
 fn the_aid810_urdf_gives_the_papers_table_1() {
     let model = load_urdf(&aid810()).expect("the bundled model loads");
-    let names: Vec<&str> = model
-        .chain
-        .joints()
-        .iter()
-        .map(|j| j.name.as_str())
-        .collect();
+    let names = common::joint_names(&model);
     assert_eq!(
         names,
         [

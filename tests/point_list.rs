@@ -7,21 +7,10 @@ mod common;
 
 use std::fmt::Write;
 use std::path::Path;
-use std::process::Output;
 
 use axiscal::calibration::report::Report;
 use axiscal::io::measurements::read_measurements;
-use common::axiscal;
-
-fn ok(args: &[&str]) -> Output {
-    let out = axiscal(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use common::{axiscal, ok};
 
 fn path(p: &Path) -> &str {
     p.to_str().expect("utf-8")

@@ -5,25 +5,15 @@
 
 mod common;
 
-use common::{axiscal, text};
+use common::{axiscal, ok, text};
 use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The longest a chromium run may take before it is killed and the test fails; a page of
 /// ours loads in about 5 s.
 const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(120);
-
-fn ok(args: &[&str]) -> Output {
-    let out = axiscal(args);
-    assert!(
-        out.status.success(),
-        "axiscal {args:?}: {}",
-        text(&out.stderr)
-    );
-    out
-}
 
 fn path(p: &Path) -> &str {
     p.to_str().expect("utf-8")

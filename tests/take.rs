@@ -6,18 +6,8 @@ mod common;
 
 use std::path::Path;
 
-use common::axiscal;
+use common::{axiscal, ok, text};
 use serde_json::Value;
-
-fn ok(args: &[&str]) -> String {
-    let out = axiscal(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 fn path(dir: &Path, name: &str) -> String {
     dir.join(name).to_str().expect("utf-8").to_owned()
@@ -80,15 +70,18 @@ fn a_simulated_take_solves_to_the_axes_of_its_per_pose_file() {
             "simulate", "--take", "-o", &take, "--seed", seed, "--truth", &truth, "--force",
         ]);
         ok(&["simulate", "-o", &per_pose, "--seed", seed, "--force"]);
-        let summary = ok(&[
-            "import",
-            &take,
-            "-o",
-            &measurements,
-            "--protocol",
-            PROTOCOL,
-            "--force",
-        ]);
+        let summary = text(
+            &ok(&[
+                "import",
+                &take,
+                "-o",
+                &measurements,
+                "--protocol",
+                PROTOCOL,
+                "--force",
+            ])
+            .stdout,
+        );
         assert!(summary.contains("29 still poses"), "{summary}");
         assert!(
             summary.contains("is back home: it closes one sweep and is pose 0 of the next"),
@@ -164,20 +157,23 @@ fn a_simulated_take_solves_to_the_axes_of_its_per_pose_file() {
 fn a_take_longer_than_65535_frames_round_trips_through_c3d() {
     let dir = tempfile::tempdir().expect("temp dir");
     let (take, frames) = (path(dir.path(), "long.c3d"), path(dir.path(), "frames.csv"));
-    let written = ok(&[
-        "simulate",
-        "--take",
-        "--still-s",
-        "10",
-        "-o",
-        &take,
-        "--dropouts",
-        "0",
-    ]);
+    let written = text(
+        &ok(&[
+            "simulate",
+            "--take",
+            "--still-s",
+            "10",
+            "-o",
+            &take,
+            "--dropouts",
+            "0",
+        ])
+        .stdout,
+    );
     assert!(written.contains("a take of 81"), "{written}");
     ok(&["import", &take, "--frames", "-o", &frames]);
-    let text = std::fs::read_to_string(&frames).expect("frames");
-    let rows: Vec<&str> = text.lines().skip(1).collect();
+    let frames_csv = std::fs::read_to_string(&frames).expect("frames");
+    let rows: Vec<&str> = frames_csv.lines().skip(1).collect();
     let (count, last) = (rows.len(), rows.last().expect("rows"));
     let frame: u64 = last
         .split(',')
@@ -187,7 +183,7 @@ fn a_take_longer_than_65535_frames_round_trips_through_c3d() {
     assert!(frame > 65_535, "{last}");
     assert_eq!(count as u64, frame * 5);
     let measurements = path(dir.path(), "long.csv");
-    let summary = ok(&["import", &take, "-o", &measurements, "--protocol", PROTOCOL]);
+    let summary = text(&ok(&["import", &take, "-o", &measurements, "--protocol", PROTOCOL]).stdout);
     assert!(summary.contains("29 still poses"), "{summary}");
 }
 
@@ -227,7 +223,7 @@ fn a_joint_log_names_the_joints_and_gives_the_commanded_angles() {
     let (take, log) = (path(dir.path(), "take.c3d"), path(dir.path(), "log.csv"));
     ok(&["simulate", "--take", "-o", &take, "--joint-log", &log]);
     let measurements = path(dir.path(), "m.csv");
-    let summary = ok(&["import", &take, "-o", &measurements, "--joint-log", &log]);
+    let summary = text(&ok(&["import", &take, "-o", &measurements, "--joint-log", &log]).stdout);
     assert!(
         summary.contains("joint 5: still poses 15, 16, 17, 18, 19, 20, 21 (commanded 30, 40, 50, 60, 70, 80, 90 deg)"),
         "{summary}"

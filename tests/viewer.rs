@@ -101,17 +101,23 @@ impl Display {
 
     /// Any program with this display and no other.
     fn command_on(&self, program: &str) -> Command {
-        let mut command = Command::new(program);
-        command
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .env_remove("DISPLAY")
-            .env_remove("WAYLAND_DISPLAY")
-            .env_remove("WAYLAND_SOCKET");
+        let mut command = without_display(program);
         for (name, value) in &self.env {
             command.env(name, value);
         }
         command
     }
+}
+
+/// `program`, run in the repository root, with no display of any kind in its environment.
+fn without_display(program: &str) -> Command {
+    let mut command = Command::new(program);
+    command
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET");
+    command
 }
 
 impl Drop for Display {
@@ -712,12 +718,8 @@ fn the_viewer_reloads_when_the_report_changes_and_survives_a_broken_one() {
 
 #[test]
 fn without_a_display_the_viewer_says_what_to_do() {
-    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let out = without_display(env!("CARGO_BIN_EXE_axiscal"))
         .args(["view", "--frames", "1"])
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .env_remove("WAYLAND_SOCKET")
         .output()
         .expect("runs");
     // Exit 4: this machine cannot run it, which is not bad input.
@@ -730,12 +732,9 @@ fn without_a_display_the_viewer_says_what_to_do() {
         "{stderr}"
     );
     // A display that is named but not there.
-    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let out = without_display(env!("CARGO_BIN_EXE_axiscal"))
         .args(["view", "--frames", "1"])
         .env("DISPLAY", ":4242")
-        .env_remove("WAYLAND_DISPLAY")
-        .env_remove("WAYLAND_SOCKET")
         .output()
         .expect("runs");
     assert_eq!(out.status.code(), Some(4), "{}", text(&out.stderr));
@@ -988,14 +987,10 @@ fn the_figure_keeps_left_of_the_side_panel() {
 fn view_checks_the_pose_before_the_display() {
     let dir = tempfile::tempdir().expect("temp dir");
     let report = report(dir.path());
-    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+    let out = without_display(env!("CARGO_BIN_EXE_axiscal"))
         .arg("view")
         .arg(&report)
         .args(["--pose", "999"])
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .env_remove("WAYLAND_SOCKET")
         .output()
         .expect("runs");
     let stderr = text(&out.stderr);

@@ -9,6 +9,7 @@ use axiscal::experiment::montecarlo::Scenario;
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{Noise, Protocol};
 use axiscal::io::measurements::Measurements;
+use axiscal::robot::RobotModel;
 use nalgebra::Vector3;
 
 /// A file of the repository, by its path from the root.
@@ -26,9 +27,31 @@ pub fn axiscal(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Runs the axiscal binary as [`axiscal`] does and asserts that it succeeded, showing its
+/// arguments and stderr where it did not.
+pub fn ok(args: &[&str]) -> Output {
+    let out = axiscal(args);
+    assert!(
+        out.status.success(),
+        "axiscal {args:?}: {}",
+        text(&out.stderr)
+    );
+    out
+}
+
 /// Output bytes as text, lossy: a message that is not UTF-8 still shows in an assertion.
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// The names of `model`'s chain joints, base to tip.
+pub fn joint_names(model: &RobotModel) -> Vec<&str> {
+    model
+        .chain
+        .joints()
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect()
 }
 
 /// The bundled measurements of the paper's experiment.
