@@ -97,7 +97,7 @@ pub(super) const HEADER_BYTES_USED: usize = 24;
 
 /// Checks a C3D file's first two bytes, its parameter block and check byte, and returns the
 /// parameter block: a reader can refuse a file that is no C3D from its first bytes.
-pub fn check_start(bytes: &[u8]) -> Result<u8, C3dError> {
+pub(crate) fn check_start(bytes: &[u8]) -> Result<u8, C3dError> {
     let Some([parameter_block, key]) = array_at::<2>(bytes, 0) else {
         return Err(C3dError::truncated(
             0,

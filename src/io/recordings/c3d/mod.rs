@@ -52,7 +52,7 @@ use super::{Limits, Recording, default_start_time_s};
 mod header;
 mod parameters;
 
-pub use header::check_start;
+pub(super) use header::check_start;
 use header::{Header, Processor, array_at, padded_text, read_header};
 use parameters::{Kind, Parameters};
 
