@@ -17,6 +17,39 @@ pub fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
+/// A file of the project's shared data (`../shared/data/` beside the repository: third-party
+/// recordings and calibration sets, never copied into the repository), or `None` where that
+/// folder is absent, as in a user's own clone. A test that gets `None` says so in one line
+/// (see [`shared_data_or_skip`]) and passes without checking.
+pub fn shared_data(path: &str) -> Option<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    root.is_dir().then(|| root.join(path))
+}
+
+/// [`shared_data`], printing the one line that says the test checks nothing where the shared
+/// data are absent.
+pub fn shared_data_or_skip(path: &str) -> Option<PathBuf> {
+    let found = shared_data(path);
+    if found.is_none() {
+        eprintln!("../shared/data is absent (a clone without the project's shared data): not checked");
+    }
+    found
+}
+
+/// The Python interpreter of the outside tools (`.ci/python-tools.txt`: ROS's xacro, ezc3d,
+/// c3d) that `.ci/setup` installs into `target/python-tools`. Panics with the command that
+/// installs them where they are missing: the README's test command runs it first.
+pub fn python_tools() -> PathBuf {
+    let python = repo("target/python-tools/bin/python");
+    assert!(
+        python.is_file(),
+        "{} is missing: run `bash .ci/setup` (the README's test command does) to install the \
+         Python tools of .ci/python-tools.txt",
+        python.display()
+    );
+    python
+}
+
 /// Runs the axiscal binary with `args` in the repository root; its output whatever its exit
 /// status, for the test to judge.
 pub fn axiscal(args: &[&str]) -> Output {
