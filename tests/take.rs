@@ -233,3 +233,141 @@ fn a_joint_log_names_the_joints_and_gives_the_commanded_angles() {
     let joints: Vec<u64> = axes(&json(&report)).iter().map(|(j, _)| *j).collect();
     assert_eq!(joints, [3, 4, 5, 6]);
 }
+
+/// The readers of the Python registry, run on `take` by the interpreter of
+/// `target/python-tools`: for each, the frame count and the first marker's first and last
+/// points, as JSON.
+const READ_WITH_EZC3D_AND_C3D: &str = r#"
+import json, sys, warnings
+warnings.simplefilter("ignore")
+import c3d, ezc3d
+path = sys.argv[1]
+points = ezc3d.c3d(path)["data"]["points"]
+found = {"ezc3d": {"frames": points.shape[2],
+                   "first": points[:3, 0, 0].tolist(), "last": points[:3, 0, -1].tolist()}}
+with open(path, "rb") as handle:
+    reader = c3d.Reader(handle)
+    frames = [p[0, :3].tolist() for _, p, _ in reader.read_frames()]
+found["c3d"] = {"frames": len(frames), "first": frames[0], "last": frames[-1]}
+print(json.dumps(found))
+"#;
+
+/// A take longer than 65,535 frames, which the header's 16-bit words cannot count, is
+/// written so that the Python registry's two readers (ezc3d 1.7.2, which refuses a
+/// POINT:FRAMES that is no integer, and `c3d` 0.6.0) read every frame as axiscal does.
+#[test]
+fn a_long_take_is_read_whole_by_ezc3d_and_c3d() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let markers = path(dir.path(), "three.json");
+    std::fs::write(
+        &markers,
+        r#"{"name": "three", "description": "three markers", "frame": "tool0", "markers": [
+            {"name": "A", "position_mm": [0, 0, 60]}, {"name": "B", "position_mm": [50, 0, 60]},
+            {"name": "C", "position_mm": [0, 50, 60]}]}"#,
+    )
+    .expect("marker set");
+    let (take, frames) = (path(dir.path(), "long.c3d"), path(dir.path(), "frames.csv"));
+    let written = text(
+        &ok(&[
+            "simulate",
+            "--take",
+            "-o",
+            &take,
+            "--still-s",
+            "20",
+            "--markers",
+            &markers,
+            "--joints",
+            "6",
+            "--steps",
+            "2",
+            "--rate-hz",
+            "1000",
+            "--dropouts",
+            "0",
+        ])
+        .stdout,
+    );
+    let count: usize = written
+        .strip_prefix("a take of ")
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|count| count.parse().ok())
+        .unwrap_or_else(|| panic!("{written}"));
+    assert!(count > 65_535, "{written}");
+
+    ok(&["import", &take, "--frames", "-o", &frames]);
+    let ours: Vec<[f64; 3]> = std::fs::read_to_string(&frames)
+        .expect("frames")
+        .lines()
+        .skip(1)
+        .filter(|row| row.split(',').nth(2) == Some("A"))
+        .map(|row| {
+            let fields: Vec<f64> = row
+                .split(',')
+                .skip(3)
+                .map(|field| field.parse().expect("a point"))
+                .collect();
+            [fields[0], fields[1], fields[2]]
+        })
+        .collect();
+    assert_eq!(ours.len(), count);
+
+    let out = std::process::Command::new(common::python_tools())
+        .args(["-c", READ_WITH_EZC3D_AND_C3D, &take])
+        .output()
+        .expect("python runs");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let found: Value = serde_json::from_slice(&out.stdout).expect("json");
+    for reader in ["ezc3d", "c3d"] {
+        let found = &found[reader];
+        assert_eq!(
+            found["frames"].as_u64(),
+            Some(count as u64),
+            "{reader}: {found}"
+        );
+        for (key, expected) in [("first", ours[0]), ("last", ours[count - 1])] {
+            for axis in 0..3 {
+                let value = found[key][axis].as_f64().expect("a coordinate");
+                assert!(
+                    (value - expected[axis]).abs() < 1e-9,
+                    "{reader} {key}: {found} vs {expected:?}"
+                );
+            }
+        }
+    }
+}
+
+/// A take whose C3D labels repeat one (L3 twice): `import` names the second `L3 (2)` and
+/// says so, and `solve` takes the measurements it writes, each marker under its own name.
+#[test]
+fn a_take_with_a_repeated_label_imports_into_measurements_that_solve() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let take = path(dir.path(), "take.c3d");
+    ok(&["simulate", "--take", "-o", &take, "--dropouts", "0"]);
+    let mut bytes = std::fs::read(&take).expect("take");
+    let at = bytes
+        .windows(10)
+        .position(|window| window == b"L1L2L3L4L5")
+        .expect("POINT:LABELS");
+    bytes[at + 6..at + 8].copy_from_slice(b"L3");
+    std::fs::write(&take, &bytes).expect("write");
+
+    let measurements = path(dir.path(), "m.csv");
+    let out = ok(&["import", &take, "-o", &measurements, "--protocol", PROTOCOL]);
+    assert!(
+        text(&out.stderr).contains(
+            "POINT:LABELS names 1 point(s) like an earlier one: they are read as 'L3 (2)'"
+        ),
+        "{}",
+        text(&out.stderr)
+    );
+    let report = path(dir.path(), "r.json");
+    ok(&["solve", &measurements, "-o", &report]);
+    let markers: Vec<String> = json(&report)["home_markers"]["markers"]
+        .as_array()
+        .expect("home markers")
+        .iter()
+        .map(|marker| marker["marker"].as_str().expect("a name").to_owned())
+        .collect();
+    assert_eq!(markers, ["L1", "L2", "L3", "L3 (2)", "L5"]);
+}

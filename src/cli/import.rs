@@ -307,6 +307,9 @@ pub fn read(path: &Path, take: &TakeArgs) -> Result<Recording> {
         recording.labels.len(),
         recording.rate_hz
     );
+    for warning in &recording.warnings {
+        eprintln!("warning: {}: {warning}", path.display());
+    }
     Ok(recording)
 }
 

@@ -203,6 +203,7 @@ mod tests {
             start_time_s: 0.0,
             labels: (0..4).map(|m| format!("M{m}")).collect(),
             points: vec![[0.0; 3]; 4 * 1000],
+            warnings: Vec::new(),
         }
     }
 

@@ -122,6 +122,7 @@ pub fn simulate_take(
         start_time_s: 0.0,
         labels: markers.iter().map(|(name, _)| name.clone()).collect(),
         points,
+        warnings: Vec::new(),
     }
 }
 

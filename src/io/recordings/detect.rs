@@ -4,7 +4,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::{Limits, Lines, Separator};
+use super::{Limits, Line, Lines, Separator, parse_f64};
 
 /// The formats axiscal reads measurements from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -28,6 +28,10 @@ const VICON_SECTIONS: [&str; 5] = [
     "Joints",
     "Segments",
 ];
+
+/// How far into a file the older Vicon layout's TRAJECTORIES line may stand (it has seven
+/// lines of title, date and notes before it).
+const LEGACY_VICON_LINES: usize = 20;
 
 /// The columns that make a CSV axiscal's measurement file.
 const MEASUREMENT_COLUMNS: [&str; 6] = ["joint", "pose", "marker", "x", "y", "z"];
@@ -96,7 +100,8 @@ impl FromStr for Format {
 ///   no text character, so that a text file with a `P` second is not taken for one.
 /// - TRC: the first line starts with `PathFileType`; Motive: with `Format Version`.
 /// - Vicon: the first line that is not blank is a Nexus section name alone (Trajectories,
-///   Devices, Model Outputs, Joints, Segments).
+///   Devices, Model Outputs, Joints, Segments); or, the older layout, one of the first lines
+///   is TRAJECTORIES alone and the next one its rate and `Hz`.
 /// - Measurements: the first line that is neither blank nor a `#` comment names the columns
 ///   joint, pose, marker, x, y and z (among others, in any order).
 /// - Anything else is a point list.
@@ -107,8 +112,10 @@ pub fn detect(head: &[u8]) -> Format {
     {
         return Format::C3d;
     }
-    let mut lines = Lines::new(head, Limits::default().max_line_bytes).map_while(Result::ok);
-    let Some(first) = lines.next() else {
+    let lines: Vec<Line> = Lines::new(head, Limits::default().max_line_bytes)
+        .map_while(Result::ok)
+        .collect();
+    let Some(first) = lines.first() else {
         return Format::PointList;
     };
     let text = first.text.trim_ascii_start();
@@ -119,21 +126,33 @@ pub fn detect(head: &[u8]) -> Format {
     if text.starts_with(b"Format Version") {
         return Format::Motive;
     }
-    let mut filled = std::iter::once(first)
-        .chain(lines)
-        .filter(|line| !line.is_blank());
+    let comma = Separator::Byte(b',');
+    let section = |line: &Line| {
+        line.fields(comma).ok().and_then(|fields| {
+            let alone = fields[1..].iter().all(|field| field.is_empty());
+            alone.then(|| fields[0].to_ascii_lowercase())
+        })
+    };
+    let mut filled = lines.iter().filter(|line| !line.is_blank());
     let Some(first_filled) = filled.next() else {
         return Format::PointList;
     };
-    let is_vicon_section = first_filled
-        .fields(Separator::Byte(b','))
-        .is_ok_and(|fields| {
-            fields[1..].iter().all(|field| field.is_empty())
-                && VICON_SECTIONS
-                    .iter()
-                    .any(|section| fields[0].eq_ignore_ascii_case(section.as_bytes()))
-        });
-    if is_vicon_section {
+    let is_vicon_section = section(first_filled).is_some_and(|name| {
+        VICON_SECTIONS
+            .iter()
+            .any(|section| name == section.to_ascii_lowercase().as_bytes())
+    });
+    // The older layout's TRAJECTORIES line and its rate line, `100,Hz`, after a few lines
+    // of Title, Date: and such.
+    let is_older_vicon = lines.windows(2).take(LEGACY_VICON_LINES).any(|pair| {
+        section(&pair[0]).is_some_and(|name| name == b"trajectories")
+            && pair[1].fields(comma).is_ok_and(|fields| {
+                fields.len() >= 2
+                    && parse_f64(&fields[0]).is_some()
+                    && fields[1].eq_ignore_ascii_case(b"Hz")
+            })
+    });
+    if is_vicon_section || is_older_vicon {
         return Format::Vicon;
     }
     let header = std::iter::once(first_filled)
@@ -177,6 +196,15 @@ mod tests {
         }
         let measurements = format!("{MANIFEST}/tests/data/aid810_wrist.csv");
         assert_eq!(detect_file(&measurements), Format::Measurements);
+        // The project's shared data beside the repository, where it is there (not in a
+        // user's own clone).
+        let shared = format!("{MANIFEST}/../shared/data");
+        if !std::path::Path::new(&shared).is_dir() {
+            eprintln!(
+                "../shared/data is absent (a clone without the project's shared data): not checked"
+            );
+            return;
+        }
         for name in [
             "Capture0002.c3d",
             "basketball.c3d",
@@ -186,15 +214,41 @@ mod tests {
             "pc_int.c3d",
             "pc_real.c3d",
             "sgi_int.c3d",
+            "standing.C3D",
         ] {
-            let path = format!("{MANIFEST}/tests/data/c3d/{name}");
-            assert_eq!(detect_file(&path), Format::C3d, "{name}");
+            assert_eq!(
+                detect_file(&format!("{shared}/c3d/{name}")),
+                Format::C3d,
+                "{name}"
+            );
+        }
+        let mocap = [
+            ("motive_v1.21_rigidbody_markers_m.csv", Format::Motive),
+            (
+                "motive_v1.23_m2x_rigidbody_markers_m_crlf.csv",
+                Format::Motive,
+            ),
+            ("motive_v1.23_m3x_unlabeled_markers_mm.csv", Format::Motive),
+            ("motive_v1.23_m3x_no_columns_mm.csv", Format::Motive),
+            ("vicon_nexus_trajectories_2subjects.csv", Format::Vicon),
+            ("vicon_legacy_TRAJECTORIES_fieldnum.csv", Format::Vicon),
+            ("trc_evart_subject01_walk1.trc", Format::Trc),
+            ("trc_evart_init100_frame101.trc", Format::Trc),
+            ("trc_cortex8_walk_extra_names_crlf.trc", Format::Trc),
+            ("trc_mokka_blanks_missing.trc", Format::Trc),
+        ];
+        for (name, format) in mocap {
+            assert_eq!(
+                detect_file(&format!("{shared}/mocap/{name}")),
+                format,
+                "{name}"
+            );
         }
     }
 
     #[test]
     fn detects_text_formats_by_their_first_lines() {
-        let cases: [(&str, Format); 12] = [
+        let cases: [(&str, Format); 14] = [
             ("PathFileType\t4\t(X/Y/Z)\tx.trc\n", Format::Trc),
             ("\u{feff}PathFileType 4 (X/Y/Z) x.trc\r\n", Format::Trc),
             (
@@ -204,6 +258,11 @@ mod tests {
             ("\"Format Version\",\"1.25\"\n", Format::Motive),
             ("\u{feff}Devices\r\n1000\r\n", Format::Vicon),
             ("\n\nTrajectories,,\n100\n", Format::Vicon),
+            (
+                "Title\nDate:\nNotes:,\"\"\n\nTRAJECTORIES\n100,Hz\n,A,,\nField #,X,Y,Z\n",
+                Format::Vicon,
+            ),
+            ("Title\nTRAJECTORIES\n100,fps\n", Format::PointList),
             (
                 "# made by hand, \"quoted\n\njoint,pose,marker,sample,x,y,z\n",
                 Format::Measurements,

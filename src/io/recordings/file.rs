@@ -15,6 +15,7 @@ use super::vicon::read_vicon;
 use super::{LengthUnit, Limits, ReadError, Recording};
 use crate::io::InputError;
 use crate::io::text::{MAX_FILE_BYTES, Shape, read_lines_file, read_shaped};
+use crate::limits::MAX_COORDINATE_MM;
 
 /// The columns of a frames file, one row per point per frame.
 pub const FRAMES_HEADER: &str = "frame,time_s,marker,x,y,z";
@@ -48,7 +49,7 @@ pub fn parse_recording(
     limits: &Limits,
 ) -> Result<Recording, InputError> {
     let text = |error: ReadError| error.in_file(path);
-    match format {
+    let recording = match format {
         Format::C3d => read_c3d(bytes, limits).map_err(|error| c3d_error(path, error)),
         Format::Trc => read_trc(bytes, limits).map_err(text),
         Format::Motive => read_motive(bytes, limits).map_err(text),
@@ -63,7 +64,36 @@ pub fn parse_recording(
             "this reads as a point list (or no format axiscal knows), not a recording of frames",
             "a recording is C3D, TRC, Motive CSV or Vicon Nexus CSV; name its format if it was not recognised",
         )),
-    }
+    }?;
+    check_coordinates(&recording, path)?;
+    Ok(recording)
+}
+
+/// Refuses a recording with a point beyond the coordinate range that every input keeps to
+/// ([`MAX_COORDINATE_MM`], the README's Limits), naming the first such point: such a take
+/// is misread (a C3D scale or a unit that is wrong), and nothing made of it could be solved.
+fn check_coordinates(recording: &Recording, path: &Path) -> Result<(), InputError> {
+    let markers = recording.labels.len();
+    let Some(index) = recording.points.iter().position(|point| {
+        point
+            .iter()
+            .any(|c| c.is_finite() && c.abs() > MAX_COORDINATE_MM)
+    }) else {
+        return Ok(());
+    };
+    let point = recording.points[index];
+    let frame = recording.first_frame + (index / markers) as u64;
+    Err(InputError::new(
+        path,
+        format!(
+            "frame {frame}, marker '{}': the point ({}, {}, {}) mm is beyond the coordinate range of +-{MAX_COORDINATE_MM:e} mm",
+            recording.labels[index % markers],
+            point[0],
+            point[1],
+            point[2]
+        ),
+        "the file's scale or units are wrong (C3D: POINT:SCALE and POINT:UNITS; text exports: their length unit): export it again",
+    ))
 }
 
 /// Reads a robot controller's joint log at `path`.
@@ -188,6 +218,7 @@ mod tests {
                 [0.1, 0.0, 1e6],
                 [4.0, 5.0, 6.0],
             ],
+            warnings: Vec::new(),
         }
     }
 

@@ -46,6 +46,10 @@ pub struct Recording {
     pub labels: Vec<String>,
     /// Frame-major: points[frame * labels.len() + marker], mm; NaN in all three where the point is missing.
     pub points: Vec<[f64; 3]>,
+    /// What the reader did that the user should know but that does not stop the import, such
+    /// as names a TRC header lists beyond its NumMarkers, or repeated C3D labels it made
+    /// unique; `import` prints each as a warning.
+    pub warnings: Vec<String>,
 }
 
 impl Recording {
@@ -314,6 +318,7 @@ impl FrameBuilder {
                 .unwrap_or_else(|| default_start_time_s(first_frame, rate_hz)),
             labels,
             points: self.points,
+            warnings: Vec::new(),
         }
     }
 }

@@ -13,9 +13,11 @@
 //!
 //! Where exports differ, the reader decides as follows.
 //! - **Header rows** are told apart by the label in their first or second field (`Type`,
-//!   `Name`, `ID`; others, such as Motive 3's `Parent`, are skipped). The row with neither
+//!   `Name`, `ID`; others, such as Motive 3's `Parent`, are skipped). The last row with neither
 //!   field filled is the Position/Rotation row, and the header ends at the row that starts
-//!   with `Frame`.
+//!   with `Frame` (its time column is `Time (Seconds)`, or `Time` in Motive 1.x). Motive 1.x
+//!   (format 1.21) writes no labels at all: there the unlabelled rows before the
+//!   Position/Rotation row are Type, Name and ID, in that order.
 //! - **Kept** are the columns of Type `Marker` or `Rigid Body Marker` that the
 //!   Position/Rotation row calls `Position`, with axis X, Y or Z; one marker is the run of
 //!   such columns with one type, name and ID. Rigid-body rotations and positions, Marker
@@ -39,7 +41,7 @@ use super::{
 };
 
 const COMMA: Separator = Separator::Byte(b',');
-const HEADER_HINT: &str = "export the take from Motive as CSV: a line of Format Version and other settings, a blank line, the Type, Name and ID rows, the Position/Rotation row and Frame,Time (Seconds),X,Y,Z,...";
+const HEADER_HINT: &str = "export the take from Motive as CSV: a line of Format Version and other settings, a blank line, the Type, Name and ID rows, the Position/Rotation row and Frame,Time (Seconds),X,Y,Z,... (Frame,Time,X,Y,Z,... in Motive 1.x)";
 /// Header rows a Motive export has at most (Motive 3 has six); more means this is no export.
 const MAX_HEADER_ROWS: usize = 12;
 
@@ -210,12 +212,23 @@ impl<'a> Header<'a> {
         let mut types = None;
         let mut names = None;
         let mut ids = Vec::new();
-        let mut kinds = None;
+        let mut unlabelled = Vec::new();
         for _ in 0..MAX_HEADER_ROWS {
             let line =
                 lines.next_required("the Frame,Time (Seconds),X,Y,Z,... row", HEADER_HINT)?;
+            if line.is_blank() {
+                continue;
+            }
             let fields = line.fields(COMMA)?;
             if fields[0].eq_ignore_ascii_case(b"Frame") {
+                let kinds = unlabelled.pop().map(|(_, fields)| fields);
+                if types.is_none() && names.is_none() && unlabelled.len() >= 2 {
+                    // Motive 1.x: Type, Name and ID without their labels.
+                    let mut rows = unlabelled.into_iter();
+                    types = rows.next();
+                    names = rows.next();
+                    ids = rows.next().map(|(_, fields)| fields).unwrap_or_default();
+                }
                 return Ok(Self {
                     types,
                     names,
@@ -230,7 +243,7 @@ impl<'a> Header<'a> {
                 &fields[0][..]
             };
             match row_label.to_ascii_lowercase().as_slice() {
-                b"" => kinds = Some(fields),
+                b"" => unlabelled.push((line, fields)),
                 b"type" => types = Some((line, fields)),
                 b"name" => names = Some((line, fields)),
                 b"id" => ids = fields,

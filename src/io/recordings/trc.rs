@@ -14,11 +14,14 @@
 //! files differ, the reader decides as follows.
 //! - **Header**: each value stands under its key (any order, any case). DataRate is the rate,
 //!   CameraRate where DataRate is missing; Units is mm, cm, m or in (any spelling
-//!   [`LengthUnit`] reads); NumMarkers must match the names on line 4.
+//!   [`LengthUnit`] reads); NumMarkers is the number of markers.
 //! - **Names**: the non-empty fields after `Frame#` and `Time`, in order (writers differ in
-//!   how many tabs follow a name), all different.
-//! - **Coordinate row** (`X1 Y1 Z1 ...`): skipped where the first line after the names does
-//!   not start with a frame number. Blank lines are skipped anywhere.
+//!   how many tabs follow a name), all different. There must be NumMarkers of them, but for
+//!   one case: Cortex lists names past NumMarkers (its virtual markers, without coordinates)
+//!   where its X/Y/Z row numbers NumMarkers markers. Then NumMarkers and the X/Y/Z row are
+//!   followed, and the names after them are left out with a warning.
+//! - **Coordinate row** (`X1 Y1 Z1 ...`): the first line after the names where it does not
+//!   start with a frame number. Blank lines are skipped anywhere.
 //! - **Missing points**: a point is missing where any of its three fields is empty, NaN or
 //!   past the end of the row.
 //! - **NumFrames** is not enforced: Pose2Sim's `Standing_for_Scaling.trc` says 50 and holds 25,
@@ -70,24 +73,36 @@ pub fn read_trc(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
 
     let names_line =
         lines.next_required("the line of marker names (Frame# Time ...)", HEADER_HINT)?;
-    let labels = marker_names(&names_line, separator, &header, limits)?;
+    let names = marker_names(&names_line, separator, limits)?;
+    // The X/Y/Z row where the file has one; else the first frame, read with the others.
+    let mut first_frame_line = None;
+    let mut numbered = None;
+    for line in lines.by_ref() {
+        let line = line?;
+        if line.is_blank() {
+            continue;
+        }
+        let fields = line.fields(separator)?;
+        if std::str::from_utf8(&fields[0]).is_ok_and(|text| text.parse::<u64>().is_ok()) {
+            first_frame_line = Some(line);
+        } else {
+            numbered = Some(fields.iter().filter(|field| is_x_heading(field)).count());
+        }
+        break;
+    }
+    let mut warnings = Vec::new();
+    let labels = kept_names(names, &names_line, header.markers, numbered, &mut warnings)?;
     let markers = labels.len();
 
     let scale = header.unit.millimetres();
     let mut frames = FrameBuilder::new(markers, header.frames, bytes.len(), limits);
     let mut fields = Vec::new();
-    let mut first_after_names = true;
-    for line in lines {
+    for line in first_frame_line.map(Ok).into_iter().chain(lines) {
         let line = line?;
         if line.is_blank() {
             continue;
         }
         line.split_into(separator, &mut fields)?;
-        let starts_with_frame =
-            std::str::from_utf8(&fields[0]).is_ok_and(|text| text.parse::<u64>().is_ok());
-        if std::mem::take(&mut first_after_names) && !starts_with_frame {
-            continue;
-        }
         let frame = whole_number(&fields[0], &line, 1, "the frame number")?;
         if let Some(extra) = fields
             .iter()
@@ -127,12 +142,20 @@ pub fn read_trc(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError> {
 
     let mut format = format!("TRC (PathFileType {path_type}), units {}", header.unit);
     format += &frames.frame_count_note(header.frames);
-    Ok(frames.finish(format, header.rate_hz, labels, 1))
+    let mut recording = frames.finish(format, header.rate_hz, labels, 1);
+    recording.warnings = warnings;
+    Ok(recording)
+}
+
+/// Whether a field of the X/Y/Z row heads a marker's X: `X` and its number.
+fn is_x_heading(field: &[u8]) -> bool {
+    matches!(field, [b'X' | b'x', digits @ ..] if !digits.is_empty() && digits.iter().all(u8::is_ascii_digit))
 }
 
 /// What the reader needs of lines 2 and 3.
 struct Header {
     rate_hz: f64,
+    /// NumMarkers.
     markers: usize,
     frames: Option<u64>,
     unit: LengthUnit,
@@ -229,13 +252,12 @@ impl Header {
     }
 }
 
-/// The marker names of line 4, checked against NumMarkers and for repeats.
+/// The marker names of line 4 with their 1-based columns, in order.
 fn marker_names(
     line: &Line,
     separator: Separator,
-    header: &Header,
     limits: &Limits,
-) -> Result<Vec<String>, ReadError> {
+) -> Result<Vec<(String, usize)>, ReadError> {
     let fields = line.fields(separator)?;
     for (index, expected) in ["Frame#", "Time"].into_iter().enumerate() {
         let found = fields.get(index).map_or(&[][..], |field| &field[..]);
@@ -254,34 +276,64 @@ fn marker_names(
             .skip(2)
             .filter(|(_, field)| !field.is_empty())
     };
-    let count = named().count();
-    check_markers(count, limits, line, None)?;
-    if count != header.markers {
+    check_markers(named().count(), limits, line, None)?;
+    Ok(named()
+        .map(|(index, field)| (label(field), index + 1))
+        .collect())
+}
+
+/// The names of the NumMarkers (`markers`) markers, checked for repeats. More names than
+/// that are accepted where the X/Y/Z row numbers `markers` markers too (`numbered`, the X
+/// headings it has): the rest are named in a warning and left out.
+fn kept_names(
+    mut names: Vec<(String, usize)>,
+    line: &Line,
+    markers: usize,
+    numbered: Option<usize>,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<String>, ReadError> {
+    let count = names.len();
+    if count > markers && numbered == Some(markers) && markers > 0 {
+        let extra: Vec<&str> = names[markers..]
+            .iter()
+            .map(|(name, _)| name.as_str())
+            .collect();
+        let shown_extra = if extra.len() > 3 {
+            format!("{}, ...", extra[..3].join(", "))
+        } else {
+            extra.join(", ")
+        };
+        warnings.push(format!(
+            "line {} names {count} markers where NumMarkers and the X/Y/Z row say {markers}: \
+             the {} names after the {markers}th ({shown_extra}) have no coordinates and are left out",
+            line.number,
+            extra.len()
+        ));
+        names.truncate(markers);
+    } else if count != markers {
+        let row = match numbered {
+            Some(numbered) => format!(" and the X/Y/Z row numbers {numbered}"),
+            None => String::new(),
+        };
         return Err(line.error(
-            format!(
-                "NumMarkers says {} markers but this line names {count}",
-                header.markers
-            ),
+            format!("NumMarkers says {markers} markers but this line names {count}{row}"),
             "name each marker once on this line, and make NumMarkers their number",
         ));
     }
     if count == 0 {
         return Err(line.error("the file names no markers", "export at least one marker"));
     }
-    let mut columns: HashMap<String, usize> = HashMap::with_capacity(count);
-    let mut labels = Vec::with_capacity(count);
-    for (index, field) in named() {
-        let name = label(field);
-        if let Some(earlier) = columns.insert(name.clone(), index + 1) {
+    let mut columns: HashMap<&str, usize> = HashMap::with_capacity(names.len());
+    for (name, column) in &names {
+        if let Some(earlier) = columns.insert(name, *column) {
             return Err(line.error_at(
-                index + 1,
+                *column,
                 format!("marker '{name}' is named twice, also in column {earlier}"),
                 "give every marker its own name",
             ));
         }
-        labels.push(name);
     }
-    Ok(labels)
+    Ok(names.into_iter().map(|(name, _)| name).collect())
 }
 
 #[cfg(test)]

@@ -26,6 +26,19 @@
 //!   three must agree). Labels are as written, `Subject:Marker`.
 //! - **Frames** count up by one, and Sub Frame must be 0 (trajectories have none).
 //! - **Missing points**: an empty field, or a row that ends before the marker's columns.
+//! - **The older layout** of Vicon Workstation and early Nexus is read too: a few lines of
+//!   `Title`, `Date:` ..., then `TRAJECTORIES`, `100,Hz`, a names row from column 2 without
+//!   subject prefixes, `Field #,X,Y,Z,...`, and the frames, with no Sub Frame column and no
+//!   units row: its coordinates are taken as mm, Vicon's unit. Model outputs that it stores
+//!   as trajectories (Plug-in Gait's joint angles, in degrees) are read as points, as written.
+//!
+//! ```text
+//! TRAJECTORIES
+//! 100,Hz
+//! ,LFHD,,,RFHD,,
+//! Field #,X,Y,Z,X,Y,Z
+//! 1,12.5,40.1,880.0,13.1,41.0,879.2
+//! ```
 
 use std::borrow::Cow;
 use std::collections::HashMap;
@@ -69,8 +82,16 @@ pub fn read_vicon(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError>
     }
     let names_line = lines.next_required("the row of marker names", SECTION_HINT)?;
     let axes_line = lines.next_required("the Frame,Sub Frame,X,Y,Z,... row", SECTION_HINT)?;
-    let units_line = lines.next_required("the row of units", SECTION_HINT)?;
-    let markers = Markers::read(&names_line, &axes_line, &units_line, limits)?;
+    let legacy = axes_line
+        .fields(COMMA)?
+        .first()
+        .is_some_and(|field| field.eq_ignore_ascii_case(b"Field #"));
+    let units_line = if legacy {
+        None
+    } else {
+        Some(lines.next_required("the row of units", SECTION_HINT)?)
+    };
+    let markers = Markers::read(&names_line, &axes_line, units_line.as_ref(), limits)?;
 
     let mut frames = FrameBuilder::new(markers.labels.len(), None, bytes.len(), limits);
     let mut fields = Vec::new();
@@ -81,7 +102,7 @@ pub fn read_vicon(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError>
             break;
         }
         let frame = whole_number(&fields[0], &line, 1, "the frame number")?;
-        if let Some(sub_frame) = fields.get(1).filter(|field| !field.is_empty())
+        if let Some(sub_frame) = fields.get(1).filter(|field| !legacy && !field.is_empty())
             && whole_number(sub_frame, &line, 2, "the sub frame")? != 0
         {
             return Err(line.error_at(
@@ -112,10 +133,14 @@ pub fn read_vicon(bytes: &[u8], limits: &Limits) -> Result<Recording, ReadError>
         }
     }
 
-    let format = format!(
-        "Vicon Nexus CSV (Trajectories), units {}",
-        markers.units.join(" and ")
-    );
+    let format = if legacy {
+        "Vicon CSV (the older TRAJECTORIES layout), no units row: read as mm".to_owned()
+    } else {
+        format!(
+            "Vicon Nexus CSV (Trajectories), units {}",
+            markers.units.join(" and ")
+        )
+    };
     Ok(frames.finish(format, rate_hz, markers.labels, 1))
 }
 
@@ -138,18 +163,29 @@ struct Markers {
 }
 
 impl Markers {
-    fn read(names: &Line, axes: &Line, units: &Line, limits: &Limits) -> Result<Self, ReadError> {
+    /// `units` is the units row; `None` in the older layout, which has none (mm) and no Sub
+    /// Frame column.
+    fn read(
+        names: &Line,
+        axes: &Line,
+        units: Option<&Line>,
+        limits: &Limits,
+    ) -> Result<Self, ReadError> {
         let name_fields = names.fields(COMMA)?;
         let axis_fields = axes.fields(COMMA)?;
-        let unit_fields = units.fields(COMMA)?;
-        if !axis_fields[0].eq_ignore_ascii_case(b"Frame") {
+        let unit_fields = match units {
+            Some(units) => Some((units, units.fields(COMMA)?)),
+            None => None,
+        };
+        if units.is_some() && !axis_fields[0].eq_ignore_ascii_case(b"Frame") {
             return Err(axes.error_at(
                 1,
                 format!("'{}' where Frame should be", shown(&axis_fields[0])),
                 SECTION_HINT,
             ));
         }
-        let starts: Vec<usize> = (2..name_fields.len())
+        let first_column = if units.is_some() { 2 } else { 1 };
+        let starts: Vec<usize> = (first_column..name_fields.len())
             .filter(|&column| !name_fields[column].is_empty())
             .collect();
         check_markers(starts.len(), limits, names, None)?;
@@ -184,26 +220,28 @@ impl Markers {
                     })?;
             }
             let mut unit = None;
-            for &column in &columns {
-                let text = unit_fields.get(column).map_or(&[][..], |field| &field[..]);
-                let read = std::str::from_utf8(text)
-                    .ok()
-                    .and_then(|text| text.parse::<LengthUnit>().ok())
-                    .ok_or_else(|| {
-                        units.error_at(
+            if let Some((units, unit_fields)) = &unit_fields {
+                for &column in &columns {
+                    let text = unit_fields.get(column).map_or(&[][..], |field| &field[..]);
+                    let read = std::str::from_utf8(text)
+                        .ok()
+                        .and_then(|text| text.parse::<LengthUnit>().ok())
+                        .ok_or_else(|| {
+                            units.error_at(
+                                column + 1,
+                                format!("'{}' is not a length unit", shown(text)),
+                                "the units row gives each coordinate's unit, such as mm",
+                            )
+                        })?;
+                    if unit.is_some_and(|unit| unit != read) {
+                        return Err(units.error_at(
                             column + 1,
-                            format!("'{}' is not a length unit", shown(text)),
-                            "the units row gives each coordinate's unit, such as mm",
-                        )
-                    })?;
-                if unit.is_some_and(|unit| unit != read) {
-                    return Err(units.error_at(
-                        column + 1,
-                        format!("marker '{name}' has coordinates in two units"),
-                        "export every coordinate of a marker in one unit",
-                    ));
+                            format!("marker '{name}' has coordinates in two units"),
+                            "export every coordinate of a marker in one unit",
+                        ));
+                    }
+                    unit = Some(read);
                 }
-                unit = Some(read);
             }
             let unit = unit.unwrap_or_default();
             if let Some(earlier) = first_columns.insert(name.clone(), start + 1) {

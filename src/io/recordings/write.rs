@@ -3,10 +3,12 @@
 //!
 //! The C3D file follows the guide ("The C3D File Format User Guide", c3d.org): a header block,
 //! the parameter section from block 2 and the frames after it, each point four floats (x, y,
-//! z and the residual word, -1 for an invalid point at the origin). A take of more than 65,535
-//! frames, which the header's 16-bit frame words cannot count, also carries
+//! z and the residual word, -1 for an invalid point at the origin). A take of more than 32,767
+//! frames, which the 16-bit words of the header and of POINT:FRAMES may not count, also carries
 //! TRIAL:ACTUAL_START_FIELD and ACTUAL_END_FIELD (the first and last frame, two 16-bit words
-//! each, low word first), POINT:FRAMES as a float and POINT:LONG_FRAMES, as Vicon writes them.
+//! each, low word first) and POINT:LONG_FRAMES (the count, a float), as Vicon writes them;
+//! POINT:FRAMES stays an integer, at most 65535, so that ezc3d, which takes nothing else, and
+//! the `c3d` package both read the whole take (`tests/take.rs` checks both).
 
 use std::fmt::Write as _;
 
@@ -129,11 +131,12 @@ pub fn c3d_bytes(recording: &Recording) -> Vec<u8> {
             ),
             ("UNITS".into(), Value::text("mm")),
         ];
+        // An integer, as ezc3d requires ("FRAMES parameter is not an INT"): the count, or
+        // for a long take the 16-bit word's ceiling, with the count in LONG_FRAMES and TRIAL.
+        let frames_word = frames.min(usize::from(u16::MAX)) as u16 as i16;
+        point.push(("FRAMES".into(), Value::Integers(vec![frames_word])));
         if long {
-            point.push(("FRAMES".into(), Value::Float(frames as f32)));
             point.push(("LONG_FRAMES".into(), Value::Float(frames as f32)));
-        } else {
-            point.push(("FRAMES".into(), Value::Integers(vec![frames as i16])));
         }
         for (chunk, part) in labels.chunks(LABELS_PER_PARAMETER).enumerate() {
             let name = if chunk == 0 {
@@ -290,6 +293,7 @@ mod tests {
             start_time_s: 0.0,
             labels: (0..markers).map(|m| format!("M{m}")).collect(),
             points,
+            warnings: Vec::new(),
         }
     }
 

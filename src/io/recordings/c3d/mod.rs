@@ -40,11 +40,16 @@
 //!   takes 16 and reads its frames after the first out of the analog data).
 //! - **Labels**: POINT:LABELS, then LABELS2, LABELS3 ... (files of more than 255 points),
 //!   the first POINT:USED of them, trimmed of trailing spaces and NULs. A missing or empty
-//!   label becomes `point_N`, N counting points from 1.
+//!   label becomes `point_N`, N counting points from 1. A repeated label is made unique with
+//!   a warning, the second `M1` read as `M1 (2)`: files do repeat labels (c3d.org's
+//!   `standing.C3D` names ten of its 38 points twice, two marker sets of one subject), and
+//!   the points stay apart in everything that is made of them.
 //! - **Units**: POINT:UNITS "mm", "cm" or "m" (any case, or spelled out) is converted to
 //!   mm; a file without POINT:UNITS (basketball.c3d) is taken to be in mm.
 //! - **Rate**: POINT:RATE, else the header's rate. **Data start**: the header's word 9, else
 //!   POINT:DATA_START.
+
+use std::collections::{HashMap, HashSet};
 
 use super::{Limits, Recording, default_start_time_s};
 
@@ -157,7 +162,8 @@ pub fn read_c3d(bytes: &[u8], limits: &Limits) -> Result<Recording, C3dError> {
         limits.max_total_points,
         "max_total_points",
     )?;
-    let labels = point_labels(&parameters, layout.points)?;
+    let mut labels = point_labels(&parameters, layout.points)?;
+    let warnings = unique_labels(&mut labels).into_iter().collect();
     let points = decode_points(bytes, &layout, processor, mm_per_unit);
     let units = match units_in_file {
         Some(units) => format!("units {units}"),
@@ -174,6 +180,7 @@ pub fn read_c3d(bytes: &[u8], limits: &Limits) -> Result<Recording, C3dError> {
         start_time_s: default_start_time_s(span.first_frame, rate_hz),
         labels,
         points,
+        warnings,
     })
 }
 
@@ -548,6 +555,45 @@ fn point_labels(parameters: &Parameters, points: usize) -> Result<Vec<String>, C
         }
     }
     Ok(labels)
+}
+
+/// Makes repeated labels unique, as every point needs its own name downstream (a frames
+/// file, a take's markers): the second `M1` becomes `M1 (2)`, the third `M1 (3)`, skipping
+/// names the file already uses. Returns the warning that says which labels were renamed.
+fn unique_labels(labels: &mut [String]) -> Option<String> {
+    let mut taken: HashSet<String> = labels.iter().cloned().collect();
+    let mut seen: HashMap<String, usize> = HashMap::with_capacity(labels.len());
+    let mut renamed = Vec::new();
+    for label in labels.iter_mut() {
+        let count = seen.entry(label.clone()).or_insert(0);
+        *count += 1;
+        if *count == 1 {
+            continue;
+        }
+        let mut number = *count;
+        let unique = loop {
+            let candidate = format!("{label} ({number})");
+            if !taken.contains(&candidate) {
+                break candidate;
+            }
+            number += 1;
+        };
+        taken.insert(unique.clone());
+        renamed.push(format!("'{unique}'"));
+        *label = unique;
+    }
+    if renamed.is_empty() {
+        return None;
+    }
+    let shown = if renamed.len() > 5 {
+        format!("{}, ...", renamed[..5].join(", "))
+    } else {
+        renamed.join(", ")
+    };
+    Some(format!(
+        "POINT:LABELS names {} point(s) like an earlier one: they are read as {shown}",
+        renamed.len()
+    ))
 }
 
 /// Every frame's points, frame-major, in mm. The layout has been checked to lie in `bytes`.

@@ -6,10 +6,8 @@ use super::*;
 use synthetic::{Synthetic, Written, long_word, text};
 mod synthetic;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-
-const DATA_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/c3d");
 
 /// The sample files of c3d.org (tests/data/c3d/README.md says what each exercises).
 const REAL_FILES: [&str; 8] = [
@@ -28,8 +26,22 @@ const REAL_FILES: [&str; 8] = [
 /// 16-bit word -1 that marks a gap (tests/data/c3d/README.md).
 const GAPS_THE_REFERENCE_READS_AS_POINTS: [(&str, usize); 1] = [("Capture0002.c3d", 818)];
 
-fn real_file(name: &str) -> Vec<u8> {
-    let path = Path::new(DATA_DIR).join(name);
+/// The folder of the samples and their references: the project's shared data beside the
+/// repository (never copied into it). `None`, said in one line, where it is absent (a
+/// user's own clone): the test then checks nothing.
+fn samples() -> Option<PathBuf> {
+    let shared = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    if !shared.is_dir() {
+        eprintln!(
+            "../shared/data is absent (a clone without the project's shared data): not checked"
+        );
+        return None;
+    }
+    Some(shared.join("c3d"))
+}
+
+fn real_file(samples: &Path, name: &str) -> Vec<u8> {
+    let path = samples.join(name);
     std::fs::read(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()))
 }
 
@@ -37,22 +49,16 @@ fn read(bytes: &[u8]) -> Recording {
     read_c3d(bytes, &Limits::default()).unwrap_or_else(|error| panic!("{error}"))
 }
 
-fn reference_summary(name: &str) -> serde_json::Value {
-    let path = Path::new(DATA_DIR)
-        .join("reference")
-        .join(name)
-        .with_extension("json");
+fn reference_summary(samples: &Path, name: &str) -> serde_json::Value {
+    let path = samples.join("reference").join(name).with_extension("json");
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|error| panic!("{}: {error}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|error| panic!("{}: {error}", path.display()))
 }
 
 /// The reference's rows: frame number, label, and the point (`None`: invalid).
-fn reference_points(name: &str) -> Vec<(u64, String, Option<[f64; 3]>)> {
-    let path = Path::new(DATA_DIR)
-        .join("reference")
-        .join(name)
-        .with_extension("csv");
+fn reference_points(samples: &Path, name: &str) -> Vec<(u64, String, Option<[f64; 3]>)> {
+    let path = samples.join("reference").join(name).with_extension("csv");
     let mut rows =
         csv::Reader::from_path(&path).unwrap_or_else(|error| panic!("{}: {error}", path.display()));
     rows.records()
@@ -70,9 +76,10 @@ fn reference_points(name: &str) -> Vec<(u64, String, Option<[f64; 3]>)> {
 
 #[test]
 fn real_files_match_the_reference_summaries() {
+    let Some(samples) = samples() else { return };
     for name in REAL_FILES {
-        let recording = read(&real_file(name));
-        let reference = reference_summary(name);
+        let recording = read(&real_file(&samples, name));
+        let reference = reference_summary(&samples, name);
         assert_eq!(
             recording.frames() as u64,
             reference["frames"].as_u64().unwrap_or(0),
@@ -107,13 +114,14 @@ fn real_files_match_the_reference_summaries() {
 
 #[test]
 fn real_points_match_the_reference_points() {
+    let Some(samples) = samples() else { return };
     for name in REAL_FILES {
-        let recording = read(&real_file(name));
-        let scale = reference_summary(name)["point_scale"]
+        let recording = read(&real_file(&samples, name));
+        let scale = reference_summary(&samples, name)["point_scale"]
             .as_f64()
             .unwrap_or(f64::NAN);
         let tolerance = if scale > 0.0 { scale / 2.0 } else { 1e-4 };
-        let rows = reference_points(name);
+        let rows = reference_points(&samples, name);
         assert_eq!(rows.len(), recording.points.len(), "{name}: points");
         let mut gaps_read_as_points = 0;
         for (index, ((frame, label, expected), actual)) in
@@ -157,9 +165,10 @@ fn real_points_match_the_reference_points() {
 
 #[test]
 fn one_trial_in_four_formats_agrees_to_the_integer_scale() {
+    let Some(samples) = samples() else { return };
     let trial = ["pc_int.c3d", "pc_real.c3d", "dec_real.c3d", "sgi_int.c3d"]
-        .map(|name| read(&real_file(name)));
-    let Storage::Integer { scale } = point_storage_of(&real_file("pc_int.c3d")) else {
+        .map(|name| read(&real_file(&samples, name)));
+    let Storage::Integer { scale } = point_storage_of(&real_file(&samples, "pc_int.c3d")) else {
         panic!("pc_int.c3d has integer storage");
     };
     let [pc_int, pc_real, dec_real, sgi_int] = &trial;
@@ -298,6 +307,29 @@ fn missing_and_blank_labels_get_generated_names() {
         read(&synthetic.write()).labels,
         ["point_1", "point_2", "point_3", "point_4"]
     );
+}
+
+#[test]
+fn repeated_labels_are_made_unique_with_a_warning() {
+    let mut synthetic = Synthetic::new(Processor::Intel, -1.0, 2, 5);
+    synthetic.labels = Some(
+        ["M1", "M1", "M3", "M1 (2)", "M1"]
+            .map(String::from)
+            .to_vec(),
+    );
+    let recording = read(&synthetic.write());
+    assert_eq!(
+        recording.labels,
+        ["M1", "M1 (3)", "M3", "M1 (2)", "M1 (4)"],
+        "the file's own 'M1 (2)' keeps its name"
+    );
+    assert_eq!(
+        recording.warnings,
+        ["POINT:LABELS names 2 point(s) like an earlier one: they are read as 'M1 (3)', 'M1 (4)'"]
+    );
+    assert_points_as_written(&synthetic, &recording, 1.0);
+    synthetic.labels = Some(["A", "B", "C", "D", "E"].map(String::from).to_vec());
+    assert!(read(&synthetic.write()).warnings.is_empty());
 }
 
 const LONG_TAKE: usize = 70_000;
@@ -520,8 +552,9 @@ const EVART_16_SAMPLES: std::ops::Range<usize> = 265_104..265_104 + BLOCK_BYTES;
 
 #[test]
 fn truncated_real_files_never_panic_and_are_refused() {
+    let Some(samples) = samples() else { return };
     for name in REAL_FILES {
-        let file = real_file(name);
+        let file = real_file(&samples, name);
         let lengths = (0..2 * BLOCK_BYTES + 100).chain((2 * BLOCK_BYTES..file.len()).step_by(97));
         for length in lengths {
             let outcome = read_c3d(&file[..length], &Limits::default());
@@ -537,7 +570,8 @@ fn truncated_real_files_never_panic_and_are_refused() {
 
 #[test]
 fn mutated_real_files_never_panic() {
-    let files = REAL_FILES.map(real_file);
+    let Some(samples) = samples() else { return };
+    let files = REAL_FILES.map(|name| real_file(&samples, name));
     let mut state = 0x2545_F491_4F6C_DD1D_u64;
     let mut random = move || {
         state ^= state << 13;
