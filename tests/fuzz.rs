@@ -42,7 +42,7 @@ use axiscal::calibration::{CalibrationOptions, Method, calibrate};
 use axiscal::io::recordings::detect::detect;
 use axiscal::io::recordings::joint_log::JointLog;
 use axiscal::io::recordings::point_list::{NameTable, Naming, read_point_list};
-use axiscal::io::recordings::{Format, LengthUnit, Limits, parse_recording};
+use axiscal::io::recordings::{Format, LengthUnit, Limits, Recording, c3d_bytes, parse_recording};
 
 /// The live heap a child may hold: an allocation beyond it means a size taken from the input
 /// without a bound (the largest seed, 1.1 MB of COLLADA, parses in far less).
@@ -61,10 +61,14 @@ const DEFAULT_CASE_S: u64 = 20;
 enum Seed {
     /// A file of the repository, by its path from the root.
     File(&'static str),
+    /// A file of the project's shared data (`../shared/data/`: third-party recordings, never
+    /// copied into the repository), by its path there; left out where that folder is absent,
+    /// as in a user's own clone.
+    Shared(&'static str),
     /// Bytes made by the library, for formats the repository holds no file of.
     Made(fn() -> Vec<u8>),
 }
-use Seed::{File, Made};
+use Seed::{File, Made, Shared};
 
 /// One reader under test.
 struct Target {
@@ -123,18 +127,12 @@ fn targets() -> Vec<Target> {
             ..text("c3d", "take.c3d", C3DS, |b, p| recording(b, Format::C3d, p))
         },
         text("trc", "take.trc", TRCS, |b, p| recording(b, Format::Trc, p)),
-        text(
-            "motive",
-            "take.csv",
-            &[File("tests/data/fuzz/motive.csv")],
-            |b, p| recording(b, Format::Motive, p),
-        ),
-        text(
-            "vicon",
-            "take.csv",
-            &[File("tests/data/fuzz/vicon.csv")],
-            |b, p| recording(b, Format::Vicon, p),
-        ),
+        text("motive", "take.csv", MOTIVES, |b, p| {
+            recording(b, Format::Motive, p)
+        }),
+        text("vicon", "take.csv", VICONS, |b, p| {
+            recording(b, Format::Vicon, p)
+        }),
         text("recording-detected", "take", RECORDINGS, |b, p| {
             recording(b, detect(b), p)
         }),
@@ -200,16 +198,19 @@ const XACROS: &[Seed] = &[
     File("tests/data/xacro/test/robots/pr2/common.xacro"),
     File("tests/data/xacro/test/robots/pr2/head_v0/head.urdf.xacro"),
 ];
-/// Real C3D files of several vendors, byte orders and number formats.
+/// A C3D take of our own writer, and real C3D files of several vendors, byte orders and
+/// number formats.
 const C3DS: &[Seed] = &[
-    File("tests/data/c3d/basketball.c3d"),
-    File("tests/data/c3d/pc_int.c3d"),
-    File("tests/data/c3d/pc_real.c3d"),
-    File("tests/data/c3d/sgi_int.c3d"),
-    File("tests/data/c3d/dec_real.c3d"),
-    File("tests/data/c3d/evart.c3d"),
-    File("tests/data/c3d/Capture0002.c3d"),
-    File("tests/data/c3d/codamotion_gaitwands_19970212.c3d"),
+    Made(own_c3d),
+    Shared("c3d/basketball.c3d"),
+    Shared("c3d/pc_int.c3d"),
+    Shared("c3d/pc_real.c3d"),
+    Shared("c3d/sgi_int.c3d"),
+    Shared("c3d/dec_real.c3d"),
+    Shared("c3d/evart.c3d"),
+    Shared("c3d/Capture0002.c3d"),
+    Shared("c3d/codamotion_gaitwands_19970212.c3d"),
+    Shared("c3d/standing.C3D"),
 ];
 /// The C3D header's words (parameter block, points, analog, first and last frame, gap,
 /// scale, data block, analog rate, frame rate) and the first parameter block's header
@@ -239,12 +240,21 @@ const C3D_PARAMETERS: &[&str] = &[
 const TRCS: &[Seed] = &[
     File("tests/data/fuzz/small.trc"),
     File("tests/data/recordings/pose2sim_Standing_for_Scaling.trc"),
+    Shared("mocap/trc_cortex8_walk_extra_names_crlf.trc"),
+    Shared("mocap/trc_evart_init100_frame101.trc"),
 ];
+const MOTIVES: &[Seed] = &[
+    File("tests/data/fuzz/motive.csv"),
+    Shared("mocap/motive_v1.21_rigidbody_markers_m.csv"),
+];
+const VICONS: &[Seed] = &[File("tests/data/fuzz/vicon.csv"), Made(older_vicon)];
 const RECORDINGS: &[Seed] = &[
     File("tests/data/fuzz/small.trc"),
     File("tests/data/fuzz/motive.csv"),
     File("tests/data/fuzz/vicon.csv"),
-    File("tests/data/c3d/basketball.c3d"),
+    Made(older_vicon),
+    Made(own_c3d),
+    Shared("c3d/basketball.c3d"),
     File("tests/data/fuzz/point_list.txt"),
     File("tests/data/fuzz/validation.csv"),
 ];
@@ -301,6 +311,37 @@ fn mesh(bytes: &[u8], path: &Path) -> Result<(), String> {
 }
 
 /// A real report: the ml calibration of the bundled measurements on the bundled model.
+/// A short C3D take of the library's writer (float storage, a gap), for a clone without the
+/// shared data's C3D files.
+fn own_c3d() -> Vec<u8> {
+    let labels: Vec<String> = ["A", "B", "C"].map(String::from).to_vec();
+    let points = (0..40 * labels.len())
+        .map(|i| {
+            if i == 7 {
+                [f64::NAN; 3]
+            } else {
+                [i as f64, 2.0 * i as f64, 1000.0]
+            }
+        })
+        .collect();
+    c3d_bytes(&Recording {
+        format: String::new(),
+        rate_hz: 100.0,
+        first_frame: 1,
+        start_time_s: 0.0,
+        labels,
+        points,
+        warnings: Vec::new(),
+    })
+}
+
+/// The older Vicon layout (title lines, TRAJECTORIES, `100,Hz`, names from column 2,
+/// `Field #,X,Y,Z`, no units row), as `src/io/recordings/vicon.rs` reads it.
+fn older_vicon() -> Vec<u8> {
+    b"Title\nDate:\nTime:\nType:\nDescription:,\"\"\nNotes:,\"\"\n\nTRAJECTORIES\n100,Hz\n,LFHD,,,RFHD,,\nField #,X,Y,Z,X,Y,Z\n1,12.5,40.1,880,13.1,41,879.25\n2,12.6,40.2,880.5,,,\n3,12.7,40.3,881,13.3,41.2,879.5\n"
+        .to_vec()
+}
+
 fn report_json() -> Vec<u8> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let model = axiscal::robot::load_urdf(&root.join("models/motoman_aid810.urdf"))
@@ -582,14 +623,17 @@ fn inputs(target: &'static Target, seeds: Arc<Vec<Vec<u8>>>) -> impl Strategy<Va
 
 fn seed_bytes(target: &Target) -> Vec<Vec<u8>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shared = root.join("../shared/data");
+    let read = |path: &Path| {
+        std::fs::read(path).unwrap_or_else(|e| panic!("seed {}: {e}", path.display()))
+    };
     target
         .seeds
         .iter()
-        .map(|seed| match seed {
-            File(path) => {
-                std::fs::read(root.join(path)).unwrap_or_else(|e| panic!("seed {path}: {e}"))
-            }
-            Made(make) => make(),
+        .filter_map(|seed| match seed {
+            File(path) => Some(read(&root.join(path))),
+            Shared(path) => shared.is_dir().then(|| read(&shared.join(path))),
+            Made(make) => Some(make()),
         })
         .collect()
 }

@@ -374,7 +374,7 @@ fn every_mocap_export_imports_and_matches_its_reference() {
             "trc_cortex8_walk_extra_names_crlf.trc",
             "TRC",
             Some(
-                "names 55 markers where NumMarkers and the X/Y/Z row say 28: the 27 names after the 28th (V_Mid_ASIS, V_Mid_PSIS, V_Pelvis_Origin, ...) have no coordinates and are left out",
+                "names 55 markers where NumMarkers and the X/Y/Z row say 28: the 27 names after the first 28 (V_Mid_ASIS, V_Mid_PSIS, V_Pelvis_Origin, ...) have no coordinates and are left out",
             ),
             5152,
             0,

@@ -448,6 +448,30 @@ mod tests {
         assert!(recording.format.contains("Motive's default"));
     }
 
+    /// After Motive 1.x's layout (format 1.21): the Type, Name and ID rows start with two
+    /// empty fields, without their labels, and the time column is `Time`.
+    #[test]
+    fn reads_motive_1_rows_without_labels() {
+        let text = "Format Version,1.21,Take Name,t,Capture Frame Rate,120.000000,Export Frame Rate,120.000000,Total Exported Frames,2,Length Units,Meters\r\n\
+            \r\n\
+            ,,Rigid Body Marker,Rigid Body Marker,Rigid Body Marker,Rigid Body Marker,Marker,Marker,Marker\r\n\
+            ,,Body_1,Body_1,Body_1,Body_1,Unlabeled:108,Unlabeled:108,Unlabeled:108\r\n\
+            ,,\"CF51\",\"CF51\",\"CF51\",\"CF51\",\"108\",\"108\",\"108\"\r\n\
+            ,,Position,Position,Position,Marker Quality,Position,Position,Position\r\n\
+            Frame,Time,X,Y,Z,,X,Y,Z\r\n\
+            0,0.000000,0.001,0.002,0.003,1,0.5,0.6,0.7\r\n\
+            1,0.008333,0.001,0.002,0.003,1,,,,\r\n";
+        let recording = read(text).unwrap();
+        assert_eq!(recording.labels, ["Body_1", "Unlabeled:108"]);
+        assert_eq!(recording.points.len(), 4);
+        assert!(close(recording.points[0], [1.0, 2.0, 3.0]));
+        assert!(close(recording.points[1], [500.0, 600.0, 700.0]));
+        assert!(recording.points[3][0].is_nan());
+        // Labelled rows take precedence: a Type row alone does not make the others unlabelled.
+        let labelled_type = text.replacen(",,Rigid Body Marker", ",Type,Rigid Body Marker", 1);
+        assert_eq!(error_at(&labelled_type), (7, None), "no Name row");
+    }
+
     #[test]
     fn states_a_frame_count_that_differs() {
         let text = EXPORT.replace("Total Exported Frames,3", "Total Exported Frames,4");

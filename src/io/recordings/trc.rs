@@ -305,7 +305,7 @@ fn kept_names(
         };
         warnings.push(format!(
             "line {} names {count} markers where NumMarkers and the X/Y/Z row say {markers}: \
-             the {} names after the {markers}th ({shown_extra}) have no coordinates and are left out",
+             the {} names after the first {markers} ({shown_extra}) have no coordinates and are left out",
             line.number,
             extra.len()
         ));
@@ -400,6 +400,38 @@ mod tests {
             let recording = read(&text).unwrap();
             assert_eq!(recording.points[0], [mm, 2.0 * mm, 3.0 * mm], "{unit}");
         }
+    }
+
+    /// After Cortex 8's walk.trc: more names than NumMarkers, an X/Y/Z row that numbers
+    /// NumMarkers markers, and empty fields under the extra names.
+    #[test]
+    fn follows_num_markers_and_the_coordinate_row_past_extra_names() {
+        let text = SMALL
+            .replace("\tB\t\t\n", "\tB\t\t\tV_1\t\t\tV_2\t\t\tV_1\t\t\n")
+            .replace("4.0\t5.0\t6.0\n", "4.0\t5.0\t6.0\t\t\t\t\t\n");
+        let recording = read(&text).unwrap();
+        assert_eq!(recording.labels, ["A", "B"]);
+        assert_eq!(recording.points[1], [4.0, 5.0, 6.0]);
+        assert_eq!(
+            recording.warnings,
+            [
+                "line 4 names 5 markers where NumMarkers and the X/Y/Z row say 2: the 3 names after the first 2 (V_1, V_2, V_1) have no coordinates and are left out"
+            ]
+        );
+        assert!(read(SMALL).unwrap().warnings.is_empty());
+        // An X/Y/Z row that numbers the extra names too leaves NumMarkers alone: refused.
+        let numbered = text.replace("Z2\n", "Z2\tX3\tY3\tZ3\n");
+        let error = read(&numbered).unwrap_err();
+        assert_eq!((error.line, error.column), (4, None));
+        assert!(
+            error.problem.contains(
+                "NumMarkers says 2 markers but this line names 5 and the X/Y/Z row numbers 3"
+            ),
+            "{error}"
+        );
+        // A value under an extra name is refused where it stands.
+        let valued = text.replace("6.0\t\t\t\t\t\n", "6.0\t7\t\t\t\t\n");
+        assert_eq!(error_at(&valued), (7, Some(9)));
     }
 
     #[test]

@@ -325,6 +325,31 @@ mod tests {
         );
     }
 
+    /// After pyCGM's Sample_Static.csv, the older layout: title lines, TRAJECTORIES,
+    /// `100,Hz`, names from column 2, `Field #`, no Sub Frame column and no units row.
+    #[test]
+    fn reads_the_older_trajectories_layout() {
+        let text = "Title\nDate:\nTime:\nType:\nDescription:,\"\"\nNotes:,\"\"\n\n\
+            TRAJECTORIES\n\
+            100,Hz\n\
+            ,LFHD,,,RFHD,,\n\
+            Field #,X,Y,Z,X,Y,Z\n\
+            5,1.5,2.5,3.5,4,5,6\n\
+            6,1.6,2.6,3.6,,,\n";
+        let recording = read(text).unwrap();
+        assert_eq!(
+            recording.format,
+            "Vicon CSV (the older TRAJECTORIES layout), no units row: read as mm"
+        );
+        assert_eq!((recording.rate_hz, recording.first_frame), (100.0, 5));
+        assert_eq!(recording.labels, ["LFHD", "RFHD"]);
+        assert_eq!(recording.points[0], [1.5, 2.5, 3.5]);
+        assert_eq!(recording.points[1], [4.0, 5.0, 6.0]);
+        assert!(recording.points[3][0].is_nan());
+        assert_eq!(error_at(&text.replace("2.6", "x")), (13, Some(3)));
+        assert_eq!(error_at(&text.replace("\n6,", "\n8,")), (13, Some(1)));
+    }
+
     #[test]
     fn errors_name_line_and_column() {
         assert_eq!(error_at(&EXPORT.replace("2.6", "x")), (15, Some(4)));

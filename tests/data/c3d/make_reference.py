@@ -6,7 +6,9 @@ file it reads; ezc3d 1.7.2 refuses SGI/MIPS files ("MIPS processor type not supp
 so sgi_int.c3d is read with the `c3d` package 0.6.0 (PyPI `c3d`, pure Python) instead. numpy
 came with them (2.4.6). Each output names the reader that made it.
 
-Run from the repository's root:
+The samples are the project's shared data beside the repository (`../shared/data/c3d/`),
+never copied into it; the references are written there too, into its `reference/`. Run from
+the repository's root:
 
     pip install ezc3d==1.7.2 c3d==0.6.0
     python3 tests/data/c3d/make_reference.py
@@ -18,7 +20,7 @@ the file's length and the markers' rigid distances all say 17 (README.md beside 
 script), so ezc3d reads a copy of evart.c3d whose ANALOG:RATE is 1020 Hz (17 x 60) instead:
 that one number changed, the points are still decoded by ezc3d alone.
 
-For every NAME.c3d beside this script it writes:
+For every NAME.c3d of SAMPLES it writes:
 - reference/NAME.csv: frame,marker,x,y,z: one row per point of every frame, frame-major, the
   frame as the file numbers it, marker = label, x y z in mm as Python's repr of the value the
   reader returned (exact for ezc3d, which returns doubles; the `c3d` package returns float32
@@ -44,8 +46,19 @@ import tempfile
 
 import numpy as np
 
-HERE = pathlib.Path(__file__).resolve().parent
-OUT = HERE / "reference"
+DATA = pathlib.Path(__file__).resolve().parents[3].parent / "shared" / "data" / "c3d"
+OUT = DATA / "reference"
+# The samples the tests compare with their references (README.md beside this script).
+SAMPLES = [
+    "pc_int.c3d",
+    "pc_real.c3d",
+    "dec_real.c3d",
+    "sgi_int.c3d",
+    "evart.c3d",
+    "codamotion_gaitwands_19970212.c3d",
+    "Capture0002.c3d",
+    "basketball.c3d",
+]
 MM_PER_UNIT = {"": 1.0, "mm": 1.0, "cm": 10.0, "m": 1000.0}
 
 # (group, parameter, value) to change in a copy before ezc3d reads it; see the docstring.
@@ -145,7 +158,7 @@ def read_with_c3d(path):
 
 def main():
     OUT.mkdir(exist_ok=True)
-    for path in sorted(HERE.glob("*.c3d")):
+    for path in sorted(DATA / name for name in SAMPLES):
         try:
             if path.name in CORRECTIONS:
                 group, name, value = CORRECTIONS[path.name]
