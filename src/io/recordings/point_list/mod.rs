@@ -26,6 +26,7 @@ use std::collections::HashMap;
 use std::str::FromStr;
 
 use super::{LengthUnit, Limits, Line, Lines, ReadError, Separator, label, shown};
+use crate::limits::MAX_COORDINATE_MM;
 
 /// Where a point belongs in axiscal's measurements.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -559,6 +560,16 @@ fn read_points<'a>(
                     "give every point its x, y and z as decimal numbers, such as 512.25",
                 )
             })? * scale;
+            if !value.is_finite() || value.abs() > MAX_COORDINATE_MM {
+                return Err(line.error_at(
+                    column + 1,
+                    format!(
+                        "{} {unit} is beyond the coordinate range of +-{MAX_COORDINATE_MM:e} mm",
+                        shown(field)
+                    ),
+                    "check the list's unit (--units)",
+                ));
+            }
         }
         if (lines_of.len() as u64) >= limits.max_total_points {
             return Err(line.error(

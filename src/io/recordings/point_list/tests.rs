@@ -164,6 +164,8 @@ fn errors_name_line_and_column() {
     assert_eq!(error_at("just a title\n"), (1, None));
     assert_eq!(error_at("X,Y,Z,Code\n1,2,3,J1_P0_A\n"), (1, Some(1)));
     assert_eq!(error_at("Title\nJ1_P0_A,1,2\n"), (2, None));
+    // Beyond the coordinate range of every input (1e9 mm), here in the list's unit.
+    assert_eq!(error_at("J1_P0_A,1,2,3\nJ1_P1_A,1,2e9,3\n"), (2, Some(3)));
 }
 
 #[test]
