@@ -14,13 +14,7 @@ fn main() -> std::process::ExitCode {
         // written.
         unsafe { std::env::set_var(name, value) };
     }
-    // `axiscal import ... | head`: when the reader of stdout goes away, stop as other
-    // command-line tools do, quietly, instead of panicking in `println!` on the broken pipe
-    // (Rust starts programs with SIGPIPE ignored).
-    #[cfg(unix)]
-    // SAFETY: restoring a signal's default disposition, before any other thread exists.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
+    // SIGPIPE stays ignored, as Rust starts programs: a closed pipe cuts what a command
+    // prints, never the files it writes (`cli::console`).
     cli::main()
 }

@@ -6,10 +6,10 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use axiscal::calibration::compare::{CompareOptions, compare};
 use axiscal::calibration::report::read_report;
-use axiscal::io::output::{refuse_overwrite, write_atomic};
 use clap::Args;
 
 use super::args::probability;
+use super::{console, outputs};
 
 #[derive(Args)]
 pub struct CompareArgs {
@@ -41,7 +41,11 @@ fn alpha(text: &str) -> Result<f64, String> {
 }
 
 pub fn run(args: CompareArgs) -> Result<ExitCode> {
-    refuse_overwrite(args.output.as_deref(), args.force)?;
+    outputs::check(
+        args.output.as_deref(),
+        [args.old.as_path(), args.new.as_path()],
+        args.force,
+    )?;
     let old = read_report(&args.old)?;
     let new = read_report(&args.new)?;
     let options = CompareOptions {
@@ -49,13 +53,13 @@ pub fn run(args: CompareArgs) -> Result<ExitCode> {
         align: args.align,
     };
     let comparison = compare(&old, &new, &options)?;
-    println!("{} -> {}", args.old.display(), args.new.display());
-    print!("{}", comparison.text());
+    say!("{} -> {}", args.old.display(), args.new.display());
+    console::print_text(&comparison.text());
     if let Some(path) = &args.output {
         let json =
             serde_json::to_string_pretty(&comparison).context("cannot encode the comparison")?;
-        write_atomic(path, json.as_bytes(), args.force)?;
-        println!("comparison written to {}", path.display());
+        outputs::write(path, json.as_bytes(), args.force)?;
+        say!("comparison written to {}", outputs::named(path));
     }
     Ok(if comparison.changed.is_empty() {
         ExitCode::SUCCESS

@@ -11,6 +11,8 @@ use axiscal::io::output::OwnedFolder;
 use axiscal::robot::{XacroInputs, load_model_or_bundled};
 use clap::Args;
 
+use super::{console, outputs};
+
 /// The figures' files, where the renderer is built in.
 #[cfg(feature = "render")]
 const FIGURES: &[&str] = &axiscal::figure::demo::FIGURES;
@@ -40,6 +42,7 @@ pub struct DemoArgs {
 }
 
 pub fn run(args: DemoArgs) -> Result<ExitCode> {
+    outputs::refuse_stream(&args.out, "--out", "a folder")?;
     let model = load_model_or_bundled(None, &XacroInputs::default())?;
     let names: Vec<String> = FILES
         .iter()
@@ -114,10 +117,10 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     }
     out.write(REPORT_HTML, html.as_bytes())?;
     let files = out.finish()?;
-    print!("{}", demo.text);
-    println!();
+    console::print_text(&demo.text);
+    say!();
     for file in &files {
-        println!("wrote {}", file.display());
+        say!("wrote {}", file.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -12,16 +12,16 @@ use axiscal::experiment::take::{
     take_measurements,
 };
 use axiscal::io::measurements::{Measurements, measurements_csv};
-use axiscal::io::output::{refuse_overwrite, write_atomic};
-use axiscal::io::recordings::detect::{DETECT_BYTES, UnknownFormat, detect};
-use axiscal::io::recordings::point_list::{Naming, NamingRule, PatternError};
+use axiscal::io::recordings::detect::{UnknownFormat, detect};
+use axiscal::io::recordings::point_list::{Naming, NamingRule, PatternError, read_point_list};
 use axiscal::io::recordings::{
-    Format, LengthUnit, Limits, Recording, frames_csv, read_joint_log, read_name_table,
-    read_point_list_file, read_recording,
+    Format, LengthUnit, Limits, Recording, frames_csv, parse_recording, read_joint_log,
+    read_name_table, read_take_file,
 };
 use clap::Args;
 
 use super::args::{angle_deg, count, positive, step_deg};
+use super::{console, outputs};
 use axiscal::limits;
 
 /// How a take becomes measurements: shared by `import` and `solve`.
@@ -99,17 +99,6 @@ fn unit(text: &str) -> Result<LengthUnit, String> {
         .map_err(|error: axiscal::io::recordings::UnknownUnit| error.to_string())
 }
 
-/// The format of the file at `path` as its content shows (its first [`DETECT_BYTES`]), or
-/// `None` where it cannot be read (the reader then says why).
-pub fn content_format(path: &Path) -> Option<Format> {
-    use std::io::Read;
-    let mut head = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|file| file.take(DETECT_BYTES as u64).read_to_end(&mut head))
-        .ok()?;
-    Some(detect(&head))
-}
-
 /// What a file given to `import` or `solve` is read as.
 pub enum Input {
     Recording,
@@ -117,20 +106,36 @@ pub enum Input {
     Measurements,
 }
 
+/// A file given to `import` or `solve`, read once (a pipe or `-` cannot be read twice):
+/// its bytes, and what they are.
+pub struct TakeFile {
+    pub bytes: Vec<u8>,
+    pub input: Input,
+}
+
 impl TakeArgs {
-    /// What the file at `path` is: as --format says, else as its content shows. Text that
-    /// matches no format is a point list where a naming or unit is given; otherwise it is
-    /// read as `unknown` (`import` takes it for a point list, `solve` for a broken measurement
-    /// file), a file that cannot be read as `unreadable`; their readers say what is wrong.
-    pub fn input(&self, path: &Path, unknown: Input, unreadable: Input) -> Input {
+    /// Reads the file at `path` (`what` names it in errors) and tells what it is: as --format
+    /// says, else as its bytes show. Text that matches no format is a point list where a
+    /// naming or unit is given; otherwise it is read as `unknown` (`import` takes it for a
+    /// point list, `solve` for a broken measurement file), whose reader says what is wrong.
+    pub fn read_file(&self, path: &Path, what: &str, unknown: Input) -> Result<TakeFile> {
+        let bytes = read_take_file(path, what, self.format, &Limits::default())?;
         let wants_list = self.naming.is_some() || self.name_table.is_some() || self.units.is_some();
-        match self.format.or_else(|| content_format(path)) {
-            Some(Format::Measurements) => Input::Measurements,
-            Some(Format::PointList) if wants_list || self.format.is_some() => Input::PointList,
-            Some(Format::PointList) => unknown,
-            Some(_) => Input::Recording,
-            None => unreadable,
-        }
+        let input = match self.format.unwrap_or_else(|| detect(&bytes)) {
+            Format::Measurements => Input::Measurements,
+            Format::PointList if wants_list || self.format.is_some() => Input::PointList,
+            Format::PointList => unknown,
+            _ => Input::Recording,
+        };
+        Ok(TakeFile { bytes, input })
+    }
+
+    /// The files besides the take that these options read.
+    pub fn inputs(&self) -> impl Iterator<Item = &Path> + Clone {
+        self.name_table
+            .iter()
+            .chain(&self.joint_log)
+            .map(PathBuf::as_path)
     }
 
     /// Refuses the options that do not apply to `input`: those of point lists for a
@@ -173,9 +178,9 @@ impl TakeArgs {
     }
 }
 
-/// Reads the point list at `path` and places its points as `take` says; the points the
+/// Places the points of the point list read from `path` as `take` says; the points the
 /// naming left out are listed as a warning.
-pub fn read_points(path: &Path, take: &TakeArgs) -> Result<Measurements> {
+pub fn read_points(path: &Path, bytes: &[u8], take: &TakeArgs) -> Result<Measurements> {
     take.check_for(&Input::PointList)?;
     let limits = Limits::default();
     let naming = match &take.name_table {
@@ -186,7 +191,8 @@ pub fn read_points(path: &Path, take: &TakeArgs) -> Result<Measurements> {
         }),
     };
     let unit = take.units.unwrap_or_default();
-    let list = read_point_list_file(path, &naming, unit, &limits)?;
+    let list =
+        read_point_list(bytes, &naming, unit, &limits).map_err(|error| error.in_file(path))?;
     let protocol = take.protocol.clone().unwrap_or_default();
     let measurements = point_list_measurements(&list, &protocol, path).with_context(|| {
         format!(
@@ -200,7 +206,7 @@ pub fn read_points(path: &Path, take: &TakeArgs) -> Result<Measurements> {
         .iter()
         .map(|j| format!("{} ({} poses)", j.joint, j.poses.len()))
         .collect();
-    println!(
+    say!(
         "{}: laser-tracker point list in {unit}, {} points placed: {poses} poses of {} markers, joints {}",
         path.display(),
         list.rows.len(),
@@ -216,7 +222,7 @@ pub fn read_points(path: &Path, take: &TakeArgs) -> Result<Measurements> {
             .map(|p| format!("'{}' (line {})", p.name, p.line))
             .collect();
         let more = list.unplaced.len().saturating_sub(SHOWN);
-        eprintln!(
+        tell!(
             "warning: {} point(s) the naming does not place were left out: {}{}",
             list.unplaced.len(),
             names.join(", "),
@@ -295,11 +301,12 @@ fn protocol(text: &str) -> Result<TakeProtocol, String> {
     Ok(protocol)
 }
 
-/// Reads the recording at `path` as `take` says.
-pub fn read(path: &Path, take: &TakeArgs) -> Result<Recording> {
+/// The recording read from `path` as `take` says.
+pub fn read(path: &Path, bytes: &[u8], take: &TakeArgs) -> Result<Recording> {
     take.check_for(&Input::Recording)?;
-    let (_, recording) = read_recording(path, take.format, &Limits::default())?;
-    println!(
+    let format = take.format.unwrap_or_else(|| detect(bytes));
+    let recording = parse_recording(bytes, format, path, &Limits::default())?;
+    say!(
         "{}: {}, {} frames of {} markers at {} Hz",
         path.display(),
         recording.format,
@@ -332,16 +339,20 @@ pub fn measure(path: &Path, recording: &Recording, take: &TakeArgs) -> Result<Ta
                 path.display()
             )
         })?;
-    print!("{}", summary(recording, &measured));
+    console::print_text(&summary(recording, &measured));
     Ok(measured)
 }
 
 pub fn run(args: ImportArgs) -> Result<ExitCode> {
-    refuse_overwrite([args.output.as_path()], args.force)?;
-    let input = args
+    outputs::check(
+        [args.output.as_path()],
+        std::iter::once(args.recording.as_path()).chain(args.take.inputs()),
+        args.force,
+    )?;
+    let file = args
         .take
-        .input(&args.recording, Input::PointList, Input::Recording);
-    match input {
+        .read_file(&args.recording, "recording", Input::PointList)?;
+    match file.input {
         Input::Measurements => bail!(
             "{} is already an axiscal measurement file (joint, pose, marker, x, y, z): solve it as it is",
             args.recording.display()
@@ -350,28 +361,28 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
             if args.frames {
                 bail!("--frames writes a recording's frames: a point list has none");
             }
-            let measurements = read_points(&args.recording, &args.take)?;
+            let measurements = read_points(&args.recording, &file.bytes, &args.take)?;
             let comment = format!(
                 "Imported by axiscal {} from the point list {}.",
                 env!("CARGO_PKG_VERSION"),
                 args.recording.display()
             );
-            write_atomic(
+            outputs::write(
                 &args.output,
                 measurements_csv(&measurements, &comment).as_bytes(),
                 args.force,
             )?;
-            println!("wrote {}", args.output.display());
+            say!("wrote {}", outputs::named(&args.output));
             return Ok(ExitCode::SUCCESS);
         }
         Input::Recording => {}
     }
-    let recording = read(&args.recording, &args.take)?;
+    let recording = read(&args.recording, &file.bytes, &args.take)?;
     if args.frames {
         if args.take.protocol.is_some() || args.take.joint_log.is_some() {
             bail!("--frames writes the frames as read: --protocol and --joint-log do not apply");
         }
-        write_atomic(&args.output, &frames_csv(&recording), args.force)?;
+        outputs::write(&args.output, &frames_csv(&recording), args.force)?;
     } else {
         let measured = measure(&args.recording, &recording, &args.take)?;
         let comment = format!(
@@ -380,13 +391,13 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
             args.recording.display(),
             recording.format
         );
-        write_atomic(
+        outputs::write(
             &args.output,
             measurements_csv(&measured.measurements, &comment).as_bytes(),
             args.force,
         )?;
     }
-    println!("wrote {}", args.output.display());
+    say!("wrote {}", outputs::named(&args.output));
     Ok(ExitCode::SUCCESS)
 }
 

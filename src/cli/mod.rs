@@ -1,11 +1,14 @@
 //! The `axiscal` command line: argument structs and their checks, one module per command.
 //! The library knows nothing of it; this is the only place flags are named.
 
+#[macro_use]
+mod console;
 mod args;
 mod compare;
 mod demo;
 mod import;
 mod noise;
+mod outputs;
 mod plan;
 #[cfg(feature = "render")]
 mod render;
@@ -111,6 +114,17 @@ pub fn main() -> ExitCode {
             };
         }
     };
+    // The viewer prints as it runs, from its window's threads: it stops quietly, as before,
+    // when the reader of its output goes away. Every other command prints through
+    // [`console`], which lets a run write all its files after a closed pipe.
+    #[cfg(feature = "viewer")]
+    if matches!(cli.command, Command::View(_)) {
+        // SAFETY: restoring a signal's default disposition; clap started no thread, and none
+        // of the viewer's exists yet.
+        unsafe {
+            libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        }
+    }
     let result = match cli.command {
         Command::Solve(args) => solve::run(args),
         Command::Simulate(args) => simulate::run(args),
@@ -131,9 +145,9 @@ pub fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            tell!("error: {error:#}");
             if let Some(hint) = flag_hint(&error) {
-                eprintln!("  hint: {hint}");
+                tell!("  hint: {hint}");
             }
             ExitCode::from(if is_environment(&error) {
                 ENVIRONMENT
@@ -227,6 +241,10 @@ fn flag_hint(error: &anyhow::Error) -> Option<String> {
         Some(OutputError::NotOurs { .. }) => {
             Some("pass --force to overwrite it, or --out to write elsewhere".to_string())
         }
+        Some(OutputError::ManifestName { .. }) => Some(
+            "a manifest axiscal wrote lists only files of its folder: pass --force to replace it, or --out to write elsewhere"
+                .to_string(),
+        ),
         _ => match error.downcast_ref::<CalibrationError>() {
             Some(CalibrationError::NoNominalModel) => {
                 Some("pass the nominal model with --model FILE.urdf".to_string())
@@ -276,13 +294,13 @@ fn figure_hint(error: &anyhow::Error) -> Option<String> {
 pub fn print_warning(warning: &axiscal::figure::Warning) {
     use axiscal::figure::Warning;
     use axiscal::figure::meshes::MeshError;
-    eprintln!("warning: {warning}");
+    tell!("warning: {warning}");
     match warning {
         Warning::MeshNotDrawn {
             reason: MeshError::UnknownPackage { package },
             ..
-        } => eprintln!("  hint: pass --package-path {package}=DIR"),
-        Warning::NoBaseFit { .. } => eprintln!("  hint: solve it with --model FILE.urdf"),
+        } => tell!("  hint: pass --package-path {package}=DIR"),
+        Warning::NoBaseFit { .. } => tell!("  hint: solve it with --model FILE.urdf"),
         _ => {}
     }
 }

@@ -36,6 +36,11 @@ pub struct NoiseModelArgs {
 
 impl NoiseModelArgs {
     /// The model these flags give; `None` where none of them is given.
+    /// The file these options read, if any.
+    pub fn inputs(&self) -> impl Iterator<Item = &std::path::Path> + Clone {
+        self.noise_cov.as_deref().into_iter()
+    }
+
     pub fn model(&self) -> Result<Option<NoiseModel>> {
         if let Some(sigmas) = self.sigma_xyz {
             return Ok(Some(NoiseModel::diagonal(sigmas)));

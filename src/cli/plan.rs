@@ -7,13 +7,13 @@ use anyhow::{Context, Result};
 use axiscal::experiment::paper;
 use axiscal::experiment::plan::{Experiment, plan, render_plans};
 use axiscal::io::markers::load_marker_set;
-use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::robot::load_model_or_bundled;
 use axiscal::solver::NoiseModel;
 use clap::Args;
 
 use super::args::{ProtocolArgs, XacroArgs, count, sigma_mm};
 use super::noise::NoiseModelArgs;
+use super::{console, outputs};
 use axiscal::limits;
 
 #[derive(Args)]
@@ -49,7 +49,22 @@ pub struct PlanArgs {
 }
 
 pub fn run(args: PlanArgs) -> Result<ExitCode> {
-    refuse_overwrite(args.output.as_deref(), args.force)?;
+    // A marker set is a bundled name or a file.
+    let marker_files: Vec<&std::path::Path> = args
+        .markers
+        .iter()
+        .map(std::path::Path::new)
+        .filter(|p| p.is_file())
+        .collect();
+    outputs::check(
+        args.output.as_deref(),
+        args.model
+            .as_deref()
+            .into_iter()
+            .chain(marker_files)
+            .chain(args.noise_model.inputs()),
+        args.force,
+    )?;
     let model = load_model_or_bundled(args.model.as_deref(), &args.xacro.inputs())?;
     let protocol = args.protocol.protocol(&model.chain)?;
     let experiment = Experiment {
@@ -67,11 +82,11 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         .iter()
         .map(|name| Ok(plan(&model, &load_marker_set(name)?, &experiment)?))
         .collect::<Result<Vec<_>>>()?;
-    print!("{}", render_plans(&plans, &experiment));
+    console::print_text(&render_plans(&plans, &experiment));
     if let Some(path) = &args.output {
         let json = serde_json::to_string_pretty(&plans).context("cannot encode the plan")?;
-        write_atomic(path, json.as_bytes(), args.force)?;
-        println!("\nplan written to {}", path.display());
+        outputs::write(path, json.as_bytes(), args.force)?;
+        say!("\nplan written to {}", outputs::named(path));
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -7,13 +7,13 @@ use anyhow::{Context, Result, bail};
 use axiscal::figure::framing::{View, frame_camera};
 use axiscal::figure::scene::{Camera, Layer};
 use axiscal::figure::sources::{SourcePaths, Sources};
-use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::io::output::write_atomic;
 use axiscal::render::Renderer;
 use axiscal::render::difference::{difference, read_rgb};
 use clap::Args;
 
 use super::args::{XacroArgs, angle_deg, choice, exaggeration, field_of_view, finite, triple_f32};
-use super::print_warning;
+use super::{outputs, print_warning};
 
 /// What a figure shows and from where: shared by `render` and `view`.
 #[derive(Args)]
@@ -71,6 +71,16 @@ pub struct SceneArgs {
 }
 
 impl SceneArgs {
+    /// The files given by name (a report's folder is read by `Sources`).
+    pub fn inputs(&self) -> impl Iterator<Item = &std::path::Path> + Clone {
+        self.report
+            .iter()
+            .chain(&self.model)
+            .chain(&self.measurements)
+            .chain(&self.validation)
+            .map(PathBuf::as_path)
+    }
+
     pub fn paths(&self) -> SourcePaths {
         SourcePaths {
             report: self.report.clone(),
@@ -164,13 +174,13 @@ impl CheckArgs {
         force: bool,
     ) -> Result<bool> {
         let d = difference(reference, test, self.flip_percentile)?;
-        println!("{}", d.summary());
+        say!("{}", d.summary());
         if let Some(path) = &self.diff {
-            write_atomic(path, &d.diff_png()?, force)?;
-            println!("FLIP error map written to {}", path.display());
+            outputs::write(path, &d.diff_png()?, force)?;
+            say!("FLIP error map written to {}", outputs::named(path));
         }
         let same = d.at_percentile <= self.max_flip;
-        println!(
+        say!(
             "{}: the {}th percentile {:.4} is {} --max-flip {}",
             if same { "same" } else { "CHANGED" },
             self.flip_percentile,
@@ -197,9 +207,24 @@ pub struct DiffImageArgs {
 
 /// `axiscal diff-image`: exit 3 when the images differ beyond --max-flip.
 pub fn diff_image(args: DiffImageArgs) -> Result<ExitCode> {
-    refuse_overwrite(args.comparison.diff.as_deref(), args.force)?;
+    outputs::check(
+        args.comparison.diff.as_deref(),
+        [args.reference.as_path(), args.test.as_path()],
+        args.force,
+    )?;
     let reference = read_rgb(&args.reference)?;
     let test = read_rgb(&args.test)?;
+    if reference.dimensions() != test.dimensions() {
+        bail!(
+            "{} is {} x {} pixels but {} is {} x {}: images are compared at one size; draw the test image at the reference's size",
+            args.reference.display(),
+            reference.width(),
+            reference.height(),
+            args.test.display(),
+            test.width(),
+            test.height()
+        );
+    }
     Ok(if args.comparison.check(&reference, &test, args.force)? {
         ExitCode::SUCCESS
     } else {
@@ -208,8 +233,9 @@ pub fn diff_image(args: DiffImageArgs) -> Result<ExitCode> {
 }
 
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
-    refuse_overwrite(
+    outputs::check(
         std::iter::once(args.output.as_path()).chain(args.comparison.diff.as_deref()),
+        args.scene.inputs().chain(args.check.as_deref()),
         args.force,
     )?;
     if args.comparison.diff.is_some() && (args.check.is_none() || args.update) {
@@ -226,6 +252,26 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             golden.display()
         );
     }
+    // The golden is read, and its size checked, before anything is drawn.
+    let golden_image = match &args.check {
+        Some(golden) if !args.update => {
+            let image = read_rgb(golden)?;
+            if image.dimensions() != (args.width, args.height) {
+                bail!(
+                    "the golden {} is {} x {} pixels, but the figure is drawn at {} x {}: pass --width {} --height {} to compare with it, or rewrite it at this size with --update (and look at it)",
+                    golden.display(),
+                    image.width(),
+                    image.height(),
+                    args.width,
+                    args.height,
+                    image.width(),
+                    image.height()
+                );
+            }
+            Some(image)
+        }
+        _ => None,
+    };
     let figure = &args.scene;
     let explicit_camera = figure.explicit_camera()?;
     let sources = Sources::load(&figure.paths())?;
@@ -262,34 +308,32 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let renderer = Renderer::new()?;
     let image = renderer.render(&scene, &camera, args.width, args.height)?;
     let png = image.to_png()?;
-    write_atomic(&args.output, &png, args.force)?;
-    println!(
+    outputs::write(&args.output, &png, args.force)?;
+    say!(
         "{} x {} figure written to {} ({})",
         args.width,
         args.height,
-        args.output.display(),
+        outputs::named(&args.output),
         renderer.adapter()
     );
-    let Some(golden) = &args.check else {
-        return Ok(ExitCode::SUCCESS);
+    let reference = match (&args.check, golden_image) {
+        (Some(golden), None) => {
+            // --update, asked for by name: the golden is replaced.
+            write_atomic(golden, &png, true)?;
+            say!(
+                "golden {} written: look at it before committing it",
+                golden.display()
+            );
+            return Ok(ExitCode::SUCCESS);
+        }
+        (Some(_), Some(reference)) => reference,
+        (None, _) => return Ok(ExitCode::SUCCESS),
     };
-    if args.update {
-        // Asked for by name: the golden is replaced.
-        write_atomic(golden, &png, true)?;
-        println!(
-            "golden {} written: look at it before committing it",
-            golden.display()
-        );
-        return Ok(ExitCode::SUCCESS);
-    }
     let rendered = image::RgbaImage::from_raw(image.width, image.height, image.rgba)
         .map(|rgba| image::DynamicImage::ImageRgba8(rgba).to_rgb8())
         .context("the rendered image has the wrong size")?;
     Ok(
-        if args
-            .comparison
-            .check(&read_rgb(golden)?, &rendered, args.force)?
-        {
+        if args.comparison.check(&reference, &rendered, args.force)? {
             ExitCode::SUCCESS
         } else {
             ExitCode::from(super::REGRESSION)

@@ -9,8 +9,9 @@ use axiscal::calibration::html::{HtmlInputs, Image, ValidationSection, report_ht
 use axiscal::calibration::report::read_report;
 use axiscal::calibration::validation::read_validation_json;
 use axiscal::experiment::study::read_study_folder;
-use axiscal::io::output::{refuse_overwrite, write_atomic};
 use clap::Args;
+
+use super::outputs;
 
 #[derive(Args)]
 pub struct ReportArgs {
@@ -36,7 +37,13 @@ pub struct ReportArgs {
 }
 
 pub fn run(args: ReportArgs) -> Result<ExitCode> {
-    refuse_overwrite([args.output.as_path()], args.force)?;
+    outputs::check(
+        [args.output.as_path()],
+        std::iter::once(args.report.as_path())
+            .chain(args.validation.as_deref())
+            .chain(args.figure.iter().map(PathBuf::as_path)),
+        args.force,
+    )?;
     let report = read_report(&args.report)?;
     let validation = args
         .validation
@@ -69,8 +76,8 @@ pub fn run(args: ReportArgs) -> Result<ExitCode> {
         study,
         figures,
     });
-    write_atomic(&args.output, html.as_bytes(), args.force)?;
-    println!("report written to {}", args.output.display());
+    outputs::write(&args.output, html.as_bytes(), args.force)?;
+    say!("report written to {}", outputs::named(&args.output));
     Ok(ExitCode::SUCCESS)
 }
 

@@ -13,8 +13,8 @@ use axiscal::experiment::simulate::{
 use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
 use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::markers::load_marker_set;
-use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::io::recordings::{Limits, c3d_bytes, trc_text};
+use axiscal::io::text::is_standard_stream;
 use axiscal::limits;
 use axiscal::robot::{Chain, XacroInputs, aid810, load_model, load_model_or_bundled};
 use clap::Args;
@@ -25,6 +25,7 @@ use super::args::{
     positive, probability, spread_deg,
 };
 use super::noise::NoiseModelArgs;
+use super::outputs;
 
 /// Refuses a file of more than [`limits::MAX_SIMULATED_ROWS`] rows before simulating any.
 fn check_rows(what: &str, rows: u64) -> Result<()> {
@@ -217,26 +218,40 @@ pub struct SimulateArgs {
 }
 
 /// The validation file's path: given, or NAME_validation.csv beside the measurements.
-fn validation_path(args: &SimulateArgs) -> Option<PathBuf> {
-    args.validation?;
-    Some(args.validation_output.clone().unwrap_or_else(|| {
+fn validation_path(args: &SimulateArgs) -> Result<Option<PathBuf>> {
+    if args.validation.is_none() {
+        return Ok(None);
+    }
+    if args.validation_output.is_none() && is_standard_stream(&args.output) {
+        anyhow::bail!(
+            "--validation writes its file beside the measurements, which go to standard output (-o -): name it with --validation-output"
+        );
+    }
+    Ok(Some(args.validation_output.clone().unwrap_or_else(|| {
         let stem = args
             .output
             .file_stem()
             .unwrap_or_default()
             .to_string_lossy();
         args.output.with_file_name(format!("{stem}_validation.csv"))
-    }))
+    })))
 }
 
 pub fn run(args: SimulateArgs) -> Result<ExitCode> {
-    let validation_output = validation_path(&args);
-    refuse_overwrite(
+    let validation_output = validation_path(&args)?;
+    // A marker set is a bundled name or a file.
+    let marker_file = Some(std::path::Path::new(&args.markers)).filter(|p| p.is_file());
+    outputs::check(
         std::iter::once(&args.output)
             .chain(&args.truth)
             .chain(&args.joint_log)
             .chain(&validation_output)
             .map(PathBuf::as_path),
+        args.model
+            .as_deref()
+            .into_iter()
+            .chain(marker_file)
+            .chain(args.noise_model.inputs()),
         args.force,
     )?;
     let markers = load_marker_set(&args.markers)?;
@@ -359,8 +374,8 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
                 trc_text(&recording, &name.unwrap_or_default()).into_bytes()
             }
         };
-        write_atomic(&args.output, &bytes, args.force)?;
-        println!(
+        outputs::write(&args.output, &bytes, args.force)?;
+        say!(
             "a take of {} frames ({:.1} s at {} Hz) of {} markers written to {}",
             recording.frames(),
             recording.frames() as f64 / args.rate_hz,
@@ -370,14 +385,14 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         );
         if let Some(path) = &args.joint_log {
             let log = take_joint_log(&robot, &protocol, &take, 4);
-            write_atomic(path, log.as_bytes(), args.force)?;
-            println!("joint log written to {}", path.display());
+            outputs::write(path, log.as_bytes(), args.force)?;
+            say!("joint log written to {}", outputs::named(path));
         }
         if let Some(path) = &args.truth {
             let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
             let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
-            write_atomic(path, json.as_bytes(), args.force)?;
-            println!("truth written to {}", path.display());
+            outputs::write(path, json.as_bytes(), args.force)?;
+            say!("truth written to {}", outputs::named(path));
         }
         return Ok(ExitCode::SUCCESS);
     }
@@ -427,8 +442,12 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         args.seed
     );
     let csv = to_csv(&rows, &names, &comment, Some(args.decimals));
-    write_atomic(&args.output, csv.as_bytes(), args.force)?;
-    println!("{} rows written to {}", rows.len(), args.output.display());
+    outputs::write(&args.output, csv.as_bytes(), args.force)?;
+    say!(
+        "{} rows written to {}",
+        rows.len(),
+        outputs::named(&args.output)
+    );
     if let (Some(count), Some(path)) = (args.validation, &validation_output) {
         let plan = ValidationPlan {
             joints: protocol.joints.clone(),
@@ -460,18 +479,18 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
             args.seed
         );
         let csv = validation_csv(&rows, &names, &comment, args.decimals);
-        write_atomic(path, csv.as_bytes(), args.force)?;
-        println!(
+        outputs::write(path, csv.as_bytes(), args.force)?;
+        say!(
             "{} validation rows written to {}",
             rows.len(),
-            path.display()
+            outputs::named(path)
         );
     }
     if let Some(path) = &args.truth {
         let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
         let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
-        write_atomic(path, json.as_bytes(), args.force)?;
-        println!("truth written to {}", path.display());
+        outputs::write(path, json.as_bytes(), args.force)?;
+        say!("truth written to {}", outputs::named(path));
     }
     Ok(ExitCode::SUCCESS)
 }

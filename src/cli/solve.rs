@@ -8,11 +8,11 @@ use axiscal::calibration::text::report_text;
 use axiscal::calibration::{
     CalibrationOptions, Method, calibrate, calibrated_urdf, calibration_yaml,
 };
-use axiscal::io::measurements::read_measurements;
-use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::io::measurements::parse_measurements;
 use axiscal::io::recordings::Format;
+use axiscal::io::recordings::detect::detect;
 use axiscal::robot::dh::DhOptions;
-use axiscal::robot::{YamlStyle, load_model, load_urdf};
+use axiscal::robot::{YamlStyle, load_model, parse_urdf};
 use axiscal::solver::noise::pooled_sample_covariance;
 use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
@@ -20,6 +20,7 @@ use clap::Args;
 use super::args::{XacroArgs, angle_deg, choice, non_negative, sigma_mm};
 use super::import::{self, Input, TakeArgs};
 use super::noise::NoiseModelArgs;
+use super::{console, outputs};
 
 #[derive(Args)]
 pub struct SolveArgs {
@@ -110,12 +111,16 @@ enum Robust {
 }
 
 pub fn run(args: SolveArgs) -> Result<ExitCode> {
-    refuse_overwrite(
+    outputs::check(
         args.output
             .iter()
             .chain(&args.export_urdf)
             .chain(&args.export_yaml)
             .map(PathBuf::as_path),
+        std::iter::once(args.measurements.as_path())
+            .chain(args.model.as_deref())
+            .chain(args.take.inputs())
+            .chain(args.noise_model.inputs()),
         args.force,
     )?;
     if args.export_urdf.is_some() && args.model.is_none() {
@@ -124,26 +129,25 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
     if args.export_yaml.is_some() && args.model.is_none() {
         bail!("--export-yaml needs the nominal model: pass --model FILE.urdf");
     }
-    let measurements = match args.take.input(
-        &args.measurements,
-        Input::Measurements,
-        Input::Measurements,
-    ) {
+    let file = args
+        .take
+        .read_file(&args.measurements, "measurement file", Input::Measurements)?;
+    let measurements = match file.input {
         Input::Recording => {
-            let recording = import::read(&args.measurements, &args.take)?;
+            let recording = import::read(&args.measurements, &file.bytes, &args.take)?;
             import::measure(&args.measurements, &recording, &args.take)?.measurements
         }
-        Input::PointList => import::read_points(&args.measurements, &args.take)?,
+        Input::PointList => import::read_points(&args.measurements, &file.bytes, &args.take)?,
         Input::Measurements => {
             args.take.check_for(&Input::Measurements)?;
-            read_measurements(&args.measurements).map_err(|error| {
-            let error = anyhow::Error::from(error);
-            match import::content_format(&args.measurements) {
-                Some(Format::PointList) => error.context(
-                    "neither a measurement file nor a recording (a laser tracker's point list is read with --naming RULE, --name-table FILE or --format point-list)",
-                ),
-                _ => error,
-            }
+            parse_measurements(&file.bytes, &args.measurements).map_err(|error| {
+                let error = anyhow::Error::from(error);
+                match detect(&file.bytes) {
+                    Format::PointList => error.context(
+                        "neither a measurement file nor a recording (a laser tracker's point list is read with --naming RULE, --name-table FILE or --format point-list)",
+                    ),
+                    _ => error,
+                }
             })?
         }
     };
@@ -186,18 +190,18 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
         home_deg: args.home_deg,
     };
     let report = calibrate(&measurements, args.method, model.as_ref(), &options)?;
-    print!("{}", report_text(&report));
+    console::print_text(&report_text(&report));
     if let Some(path) = &args.output {
         let json = serde_json::to_string_pretty(&report).context("cannot encode the report")?;
-        write_atomic(path, json.as_bytes(), args.force)?;
-        println!("\nreport written to {}", path.display());
+        outputs::write(path, json.as_bytes(), args.force)?;
+        say!("\nreport written to {}", outputs::named(path));
     }
     if let (Some(path), Some(model)) = (&args.export_urdf, &model) {
         let text = calibrated_urdf(model, &report)?;
-        write_atomic(path, text.as_bytes(), args.force)?;
-        // Read it back as any URDF consumer would.
-        load_urdf(path).context("the calibrated URDF does not read back")?;
-        println!("calibrated URDF written to {}", path.display());
+        // Read back as any URDF consumer would, before it is written (it may go to a pipe).
+        parse_urdf(&text, path).context("the calibrated URDF does not read back")?;
+        outputs::write(path, text.as_bytes(), args.force)?;
+        say!("calibrated URDF written to {}", outputs::named(path));
     }
     if let (Some(path), Some(model)) = (&args.export_yaml, &model) {
         let report_name = args.output.as_ref().map_or_else(
@@ -207,11 +211,11 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
                     args.measurements.display()
                 )
             },
-            |p| p.display().to_string(),
+            |p| outputs::named(p).into_owned(),
         );
         let text = calibration_yaml(model, &report, args.yaml_style, &report_name)?;
-        write_atomic(path, text.as_bytes(), args.force)?;
-        println!("calibration YAML written to {}", path.display());
+        outputs::write(path, text.as_bytes(), args.force)?;
+        say!("calibration YAML written to {}", outputs::named(path));
     }
     if report.failed_joints.is_empty() {
         Ok(ExitCode::SUCCESS)
@@ -221,7 +225,7 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
             .iter()
             .map(|f| f.joint.to_string())
             .collect();
-        eprintln!(
+        tell!(
             "warning: joint(s) {} could not be calibrated (see above); the report holds the others",
             joints.join(", ")
         );
@@ -230,7 +234,7 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
             .iter()
             .any(|f| !f.rejected_poses.is_empty())
         {
-            eprintln!(
+            tell!(
                 "  hint: the limits named there are --max-polar-error, --min-rotation-deg and --max-condition"
             );
         }

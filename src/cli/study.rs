@@ -12,8 +12,8 @@ use axiscal::io::output::OwnedFolder;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::INTERRUPTED;
 use super::args::choice;
+use super::{INTERRUPTED, console, outputs};
 
 #[derive(Args)]
 pub struct StudyArgs {
@@ -40,6 +40,7 @@ pub struct StudyArgs {
 }
 
 pub fn run(args: StudyArgs) -> Result<ExitCode> {
+    outputs::refuse_stream(&args.out, "--out", "a folder")?;
     let mut out = OwnedFolder::open(
         &args.out,
         ".axiscal-study",
@@ -70,16 +71,19 @@ pub fn run(args: StudyArgs) -> Result<ExitCode> {
     )?;
     bar.finish_and_clear();
     let Some(records) = records else {
-        eprintln!("cancelled: nothing was written");
+        tell!("cancelled: nothing was written");
         return Ok(ExitCode::from(INTERRUPTED));
     };
     let study = results(&args.factors, args.trials, args.seed, &records)?;
     for (name, bytes) in &study.files {
         out.write(name, bytes)?;
     }
-    print!("{}", study.findings);
-    for file in out.finish()? {
-        println!("wrote {}", file.display());
+    // The manifest before anything is printed: a run whose printing is cut short (a closed
+    // pipe) still owns its folder the next time.
+    let files = out.finish()?;
+    console::print_text(&study.findings);
+    for file in files {
+        say!("wrote {}", file.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -8,11 +8,12 @@ use anyhow::{Context, Result, bail};
 use axiscal::calibration::report::{Report, read_report};
 use axiscal::calibration::validation::{validate, validation_text};
 use axiscal::io::measurements::read_validation;
-use axiscal::io::output::{refuse_overwrite, write_atomic};
+use axiscal::io::output::refuse_replacing_inputs;
 use axiscal::robot::{RobotModel, XacroInputs, load_model, load_model_or_bundled};
 use clap::Args;
 
 use super::args::XacroArgs;
+use super::{console, outputs};
 
 #[derive(Args)]
 pub struct ValidateArgs {
@@ -63,6 +64,10 @@ fn nominal_model(given: Option<&Path>, xacro: &XacroInputs, report: &Report) -> 
 pub fn run(args: ValidateArgs) -> Result<ExitCode> {
     // The histogram's PNG, then its SVG.
     #[cfg(feature = "plots")]
+    if let Some(path) = &args.histogram {
+        outputs::refuse_stream(path, "--histogram", "a PNG and an SVG beside it")?;
+    }
+    #[cfg(feature = "plots")]
     let histogram: Vec<PathBuf> = args
         .histogram
         .iter()
@@ -70,12 +75,20 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode> {
         .collect();
     #[cfg(not(feature = "plots"))]
     let histogram: Vec<PathBuf> = Vec::new();
-    refuse_overwrite(
+    outputs::check(
         args.output.iter().chain(&histogram).map(PathBuf::as_path),
+        [args.report.as_path(), args.validation.as_path()]
+            .into_iter()
+            .chain(args.model.as_deref()),
         args.force,
     )?;
     let report = read_report(&args.report)?;
     let model = nominal_model(args.model.as_deref(), &args.xacro.inputs(), &report)?;
+    // The model the report names is an input too.
+    refuse_replacing_inputs(
+        args.output.iter().chain(&histogram).map(PathBuf::as_path),
+        [model.source.as_path()],
+    )?;
     let data = read_validation(&args.validation)?;
     let validation = validate(&report, &model, &data, &args.report.display().to_string())?;
     #[cfg(feature = "plots")]
@@ -83,17 +96,17 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode> {
         true => None,
         false => Some(axiscal::experiment::plots::error_histograms(&validation)?),
     };
-    print!("{}", validation_text(&validation, true));
+    console::print_text(&validation_text(&validation, true));
     if let Some(path) = &args.output {
         let json = serde_json::to_string_pretty(&validation).context("cannot encode it")?;
-        write_atomic(path, json.as_bytes(), args.force)?;
-        println!("validation written to {}", path.display());
+        outputs::write(path, json.as_bytes(), args.force)?;
+        say!("validation written to {}", outputs::named(path));
     }
     #[cfg(feature = "plots")]
     if let (Some((png, svg)), [png_path, svg_path]) = (plots, histogram.as_slice()) {
-        write_atomic(png_path, &png, args.force)?;
-        write_atomic(svg_path, svg.as_bytes(), args.force)?;
-        println!(
+        outputs::write(png_path, &png, args.force)?;
+        outputs::write(svg_path, svg.as_bytes(), args.force)?;
+        say!(
             "histogram written to {} and {}",
             png_path.display(),
             svg_path.display()

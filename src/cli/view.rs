@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Result, bail};
 use axiscal::Choice;
-use axiscal::io::output::refuse_overwrite;
+use axiscal::io::output::{refuse_overwrite, refuse_replacing_inputs};
 use axiscal::viewer::{Shown, ViewOptions};
 use clap::Args;
 
@@ -43,7 +43,9 @@ pub struct ViewArgs {
 
 pub fn run(args: ViewArgs) -> Result<ExitCode> {
     if let Some(path) = &args.screenshot {
+        super::outputs::refuse_stream(path, "--screenshot", "a PNG the window shows")?;
         refuse_overwrite([path.as_path()], args.force)?;
+        refuse_replacing_inputs([path.as_path()], args.scene.inputs())?;
     }
     let script = args
         .script

@@ -73,10 +73,33 @@ pub enum OutputError {
     /// Two outputs of one run name the same file.
     #[error("{} is named for two outputs of this run", path.display())]
     NamedTwice { path: PathBuf },
-    #[error("cannot {action} {}: {source}", path.display())]
+    /// One output is the same file as an input of the run: never replaced, even with
+    /// `force`.
+    #[error(
+        "{} is also an input of this run{}: an output never replaces an input, --force or not; write it elsewhere",
+        path.display(),
+        if path == input { String::new() } else { format!(" ({})", input.display()) }
+    )]
+    IsInput { path: PathBuf, input: PathBuf },
+    /// A manifest lists a name that is no plain file name inside its folder.
+    #[error(
+        "{}, line {line}: the manifest lists '{name}', which is not a plain file name inside its folder (no '/', no '..', no absolute path)",
+        path.display()
+    )]
+    ManifestName {
+        path: PathBuf,
+        line: usize,
+        name: String,
+    },
+    /// The folder of an output is a file (or another thing that holds no files).
+    #[error("cannot write {}: {} is not a folder", path.display(), folder.display())]
+    NotAFolder { path: PathBuf, folder: PathBuf },
+    /// The file at `path` could not be written, `action` says where it failed. The OS error
+    /// is part of the message, not its source, so that it is printed once.
+    #[error("cannot write {}: {action}: {error}", path.display())]
     Io {
         action: &'static str,
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }

@@ -13,6 +13,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::error::OutputError;
+use super::text::{
+    MAX_FILE_BYTES, MAX_LINE_BYTES, Shape, is_standard_stream, read_lines_file, read_shaped,
+};
 
 /// Whether something is at `path` (a dangling link included), and if so whether it is a
 /// regular file.
@@ -61,6 +64,39 @@ pub fn refuse_overwrite<'a>(
     Ok(())
 }
 
+/// Fails if one of `outputs` is the same file as one of `inputs` (by device and inode, so
+/// that another name, a hard link or a `..` path is told too): an output that replaced an
+/// input of its own run would destroy what the run read, so this holds with `force` too.
+/// `-` (the standard streams) is no file of either kind.
+pub fn refuse_replacing_inputs<'a>(
+    outputs: impl IntoIterator<Item = &'a Path>,
+    inputs: impl IntoIterator<Item = &'a Path> + Clone,
+) -> Result<(), OutputError> {
+    use std::os::unix::fs::MetadataExt;
+    let identity = |path: &Path| {
+        (!is_standard_stream(path))
+            .then(|| fs::metadata(path).ok())
+            .flatten()
+            .map(|m| (m.dev(), m.ino()))
+    };
+    for output in outputs {
+        let Some(written) = identity(output) else {
+            continue;
+        };
+        if let Some(input) = inputs
+            .clone()
+            .into_iter()
+            .find(|input| identity(input) == Some(written))
+        {
+            return Err(OutputError::IsInput {
+                path: output.to_path_buf(),
+                input: input.to_path_buf(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Makes each temporary name unique within this process too.
 static TEMPORARIES: AtomicU64 = AtomicU64::new(0);
 
@@ -72,15 +108,24 @@ pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), Output
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let io = |action: &'static str, path: &Path| {
-        let path = path.to_path_buf();
-        move |source| OutputError::Io {
+    // Every failure names the output, not the temporary file beside it.
+    let io = |action: &'static str| {
+        move |error| OutputError::Io {
             action,
-            path,
-            source,
+            path: path.to_path_buf(),
+            error,
         }
     };
-    fs::create_dir_all(&folder).map_err(io("create the folder", &folder))?;
+    if let Some(file) = folder
+        .ancestors()
+        .find(|a| fs::metadata(a).is_ok_and(|m| !m.is_dir()))
+    {
+        return Err(OutputError::NotAFolder {
+            path: path.to_path_buf(),
+            folder: file.to_path_buf(),
+        });
+    }
+    fs::create_dir_all(&folder).map_err(io("its folder cannot be created"))?;
     let name = path.file_name().ok_or_else(|| OutputError::NotAFile {
         path: path.to_path_buf(),
     })?;
@@ -95,9 +140,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), Output
             .write(true)
             .create_new(true)
             .open(&temporary)
-            .map_err(io("create", &temporary))?;
-        file.write_all(bytes).map_err(io("write", &temporary))?;
-        file.sync_all().map_err(io("flush", &temporary))?;
+            .map_err(io("no file can be created in its folder"))?;
+        file.write_all(bytes)
+            .map_err(io("the file being written cannot take it"))?;
+        file.sync_all()
+            .map_err(io("the file being written cannot be flushed to disk"))?;
         drop(file);
         if force {
             // Checked again: a folder or device that appeared since is not replaced either.
@@ -106,7 +153,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), Output
                     path: path.to_path_buf(),
                 });
             }
-            fs::rename(&temporary, path).map_err(io("move the new file into place at", path))
+            fs::rename(&temporary, path).map_err(io("the new file cannot be moved into place"))
         } else {
             publish_new(&temporary, path)
         }
@@ -125,10 +172,10 @@ fn publish_new(temporary: &Path, path: &Path) -> Result<(), OutputError> {
         // A file system without hard links (some network and FAT mounts): the rename is
         // still atomic, the check before it is not.
         Err(_) if existing(path).is_none() => {
-            fs::rename(temporary, path).map_err(|source| OutputError::Io {
-                action: "move the new file into place at",
+            fs::rename(temporary, path).map_err(|error| OutputError::Io {
+                action: "the new file cannot be moved into place",
                 path: path.to_path_buf(),
-                source,
+                error,
             })
         }
         Err(_) => Err(OutputError::Exists {
@@ -148,19 +195,56 @@ fn checksum(bytes: &[u8]) -> u64 {
     })
 }
 
-/// The files a manifest lists, with their checksums; `None` when the text is no manifest of
-/// ours.
-fn read_manifest(text: &str) -> Option<BTreeMap<String, u64>> {
+/// The files the manifest at `path` lists, with their checksums; `None` when it is no
+/// manifest of ours (or cannot be read as one, within the bounds of any input). A name that
+/// is no plain file name inside the folder is refused: the names are followed, and only to
+/// files this folder holds.
+fn read_manifest(path: &Path) -> Result<Option<BTreeMap<String, u64>>, OutputError> {
+    let Some(text) = read_lines_file(path, "manifest", MAX_LINE_BYTES)
+        .ok()
+        .and_then(|bytes| String::from_utf8(bytes).ok())
+    else {
+        return Ok(None);
+    };
     let mut lines = text.lines();
-    if lines.next()? != MANIFEST_FORMAT {
+    if lines.next() != Some(MANIFEST_FORMAT) {
+        return Ok(None);
+    }
+    let mut listed = BTreeMap::new();
+    for (index, line) in lines.enumerate() {
+        let Some((sum, name)) = line.split_once(' ') else {
+            return Ok(None);
+        };
+        let Ok(sum) = u64::from_str_radix(sum, 16) else {
+            return Ok(None);
+        };
+        if !is_plain_name(name) {
+            return Err(OutputError::ManifestName {
+                path: path.to_path_buf(),
+                line: index + 2,
+                name: name.to_string(),
+            });
+        }
+        listed.insert(name.to_string(), sum);
+    }
+    Ok(Some(listed))
+}
+
+/// Whether `name` names a file directly inside a folder: not empty, no `/` (so neither an
+/// absolute path nor one into another folder), not `.` or `..`.
+fn is_plain_name(name: &str) -> bool {
+    !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\0'])
+}
+
+/// The checksum of the regular file at `path` (never through a link, a pipe or a device),
+/// read within the bounds of any input; `None` where there is none.
+fn file_checksum(path: &Path) -> Option<u64> {
+    if existing(path) != Some(true) {
         return None;
     }
-    lines
-        .map(|line| {
-            let (sum, name) = line.split_once(' ')?;
-            Some((name.to_string(), u64::from_str_radix(sum, 16).ok()?))
-        })
-        .collect()
+    read_shaped(path, "file", MAX_FILE_BYTES, |_| Ok(Shape::Binary))
+        .ok()
+        .map(|bytes| checksum(&bytes))
 }
 
 /// An output folder shared with the user: the files a command wrote are listed, with their
@@ -192,28 +276,22 @@ impl OwnedFolder {
                     path: manifest_path,
                 });
             }
-            Some(true) => {
-                let listed = fs::read_to_string(&manifest_path)
-                    .ok()
-                    .as_deref()
-                    .and_then(read_manifest);
-                match listed {
-                    Some(listed) => listed,
-                    None if force => BTreeMap::new(),
-                    None => {
-                        return Err(OutputError::NotOurs {
-                            path: manifest_path,
-                        });
-                    }
+            // With `force` a manifest that is not ours is replaced, its names never followed.
+            Some(true) => match read_manifest(&manifest_path) {
+                Ok(Some(listed)) => listed,
+                _ if force => BTreeMap::new(),
+                Ok(None) => {
+                    return Err(OutputError::NotOurs {
+                        path: manifest_path,
+                    });
                 }
-            }
+                Err(error) => return Err(error),
+            },
         };
         // Ours only while unchanged: a listed file the user edited is theirs now.
         let owned: BTreeMap<String, u64> = owned
             .into_iter()
-            .filter(|(name, sum)| {
-                fs::read(folder.join(name)).is_ok_and(|bytes| checksum(&bytes) == *sum)
-            })
+            .filter(|(name, sum)| file_checksum(&folder.join(name)) == Some(*sum))
             .collect();
         let paths: Vec<PathBuf> = names.iter().map(|n| folder.join(n)).collect();
         for (name, path) in names.iter().zip(&paths) {

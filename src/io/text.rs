@@ -81,7 +81,7 @@ pub(crate) fn read_shaped(
             "check that the path names the right file; split a genuine file this large into several",
         )
     };
-    let file = std::fs::File::open(path).map_err(cannot)?;
+    let file = open_input(path).map_err(cannot)?;
     let metadata = file.metadata().map_err(cannot)?;
     if metadata.is_dir() {
         return Err(InputError::new(
@@ -146,6 +146,35 @@ pub(crate) fn read_shaped(
 
 /// Bytes read at a time.
 const CHUNK_BYTES: usize = 64 * 1024;
+
+/// Whether `path` names the standard stream, as `-` does by the command-line convention
+/// (standard input for an input, standard output for an output).
+pub fn is_standard_stream(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Whether standard input was read already: it can be read only once.
+static STANDARD_INPUT_TAKEN: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// The input at `path` opened for reading, once: `-` is standard input (for one input of a
+/// run only: a second would read nothing).
+fn open_input(path: &Path) -> std::io::Result<std::fs::File> {
+    if !is_standard_stream(path) {
+        return std::fs::File::open(path);
+    }
+    if STANDARD_INPUT_TAKEN.swap(true, std::sync::atomic::Ordering::Relaxed) {
+        return Err(std::io::Error::other(
+            "standard input (-) was read already, for another input of this run; at most one input can be -",
+        ));
+    }
+    use std::os::fd::AsFd;
+    // A file of its own on the same stream, so that its size is known when it is a regular
+    // file (`< file`) and it is read as any other input.
+    Ok(std::fs::File::from(
+        std::io::stdin().as_fd().try_clone_to_owned()?,
+    ))
+}
 
 /// How far [`read_shaped`] has checked a file's bytes against its shape.
 #[derive(Debug, Default)]
@@ -269,7 +298,7 @@ impl ReadError {
     }
 
     /// The error as an [`InputError`] of the file at `path`, at its line and field.
-    pub(crate) fn in_file(self, path: &Path) -> InputError {
+    pub fn in_file(self, path: &Path) -> InputError {
         let located = InputError::new(path, self.problem, self.hint).at_line(self.line);
         match self.column {
             Some(column) => located.in_column(format!("field {column}")),

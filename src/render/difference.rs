@@ -6,6 +6,8 @@
 
 use std::path::Path;
 
+use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped};
+
 use super::RenderError;
 
 /// The FLIP error of one image against another.
@@ -27,9 +29,11 @@ pub struct ImageDifference {
 /// A FLIP error that people notice at a glance.
 pub const NOTICEABLE: f32 = 0.1;
 
-/// Reads a PNG (or any format the `image` crate reads with its enabled features) as RGB.
+/// Reads a PNG (or any format the `image` crate reads with its enabled features, told from
+/// its first bytes) as RGB: once, through the bounded reader, so that a pipe or `-` works.
 pub fn read_rgb(path: &Path) -> Result<image::RgbImage, RenderError> {
-    image::open(path)
+    let bytes = read_shaped(path, "image", MAX_FILE_BYTES, |_| Ok(Shape::Binary))?;
+    image::load_from_memory(&bytes)
         .map(|image| image.to_rgb8())
         .map_err(|e| RenderError::Image {
             path: path.to_path_buf(),

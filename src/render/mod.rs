@@ -96,6 +96,9 @@ pub enum RenderError {
     Encode { message: String },
     #[error("the bundled font does not load")]
     Font,
+    /// An image file that cannot be read (missing, too large, not a file).
+    #[error(transparent)]
+    Input(#[from] crate::io::InputError),
     #[error("{}: cannot read the image: {message}", path.display())]
     Image {
         path: std::path::PathBuf,

@@ -89,7 +89,8 @@ pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputEr
     for (name, value) in &inputs.args {
         builder = builder.with_arg(name.clone(), value.clone());
     }
-    builder.build().run(path).map_err(|e| {
+    // Run on the text read above: the template is read once (a pipe cannot be read twice).
+    builder.build().run_from_string_at(&text, path).map_err(|e| {
         InputError::new(
             path,
             format!("cannot expand the xacro template: {e}"),

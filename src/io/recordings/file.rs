@@ -25,19 +25,31 @@ pub fn read_recording(
     format: Option<Format>,
     limits: &Limits,
 ) -> Result<(Format, Recording), InputError> {
-    // A C3D file is binary, its start checked before the rest is read (so that `/dev/zero`
-    // named as C3D is refused at once, not after MAX_FILE_BYTES); every other recording is
-    // read line by line, so that one with no line end is refused at its first overlong line.
-    let bytes = read_shaped(path, "recording", MAX_FILE_BYTES, |head| {
+    let bytes = read_take_file(path, "recording", format, limits)?;
+    let format = format.unwrap_or_else(|| detect(&bytes));
+    parse_recording(&bytes, format, path, limits).map(|recording| (format, recording))
+}
+
+/// The bytes of a file that may be a recording, a point list or a measurement file (`what`
+/// names it in errors), read once, so that a pipe or `-` (standard input) works: its format
+/// is then told from these bytes by [`detect`], never by opening it again. A C3D file (as
+/// `format` says, or its content) is binary, its start checked before the rest is read (so
+/// that `/dev/zero` named as C3D is refused at once, not after MAX_FILE_BYTES); any other is
+/// read line by line, so that one with no line end is refused at its first overlong line.
+pub fn read_take_file(
+    path: &Path,
+    what: &str,
+    format: Option<Format>,
+    limits: &Limits,
+) -> Result<Vec<u8>, InputError> {
+    read_shaped(path, what, MAX_FILE_BYTES, |head| {
         match format.unwrap_or_else(|| detect(head)) {
             Format::C3d => check_start(head)
                 .map(|_| Shape::Binary)
                 .map_err(|error| c3d_error(path, error)),
             _ => Ok(Shape::Lines(limits.max_line_bytes)),
         }
-    })?;
-    let format = format.unwrap_or_else(|| detect(&bytes));
-    parse_recording(&bytes, format, path, limits).map(|recording| (format, recording))
+    })
 }
 
 /// Parses a recording's bytes in `format`; `path` names it in errors.
