@@ -69,14 +69,15 @@ impl Sources {
         };
         let report = report_path.as_deref().map(read_report).transpose()?;
         // The report names its measurements as they were given to `solve`: relative to where
-        // it ran, or beside the report.
+        // it ran, or beside the report. Only a regular file: a pipe it was solved from (`-`,
+        // `/dev/stdin`, `<(...)`) is gone, or is another's now.
         let measurements_path = paths.measurements.clone().or_else(|| {
             let named = PathBuf::from(&report.as_ref()?.measurements);
-            if named.exists() {
+            if named.is_file() {
                 return Some(named);
             }
             let beside = report_path.as_ref()?.parent()?.join(named.file_name()?);
-            beside.exists().then_some(beside)
+            beside.is_file().then_some(beside)
         });
         let measurements = measurements_path
             .as_deref()
