@@ -4,7 +4,8 @@
 //! A new file is written to a temporary file in the target's folder, flushed, then put in
 //! place in one step: without `force` by a hard link, which fails if the target appeared in
 //! the meantime (so two runs racing for one new path cannot both win), with `force` by a
-//! rename over the old file. A reader, or a crash, never sees a partial file.
+//! rename over the old file. A reader, or a crash, never sees a partial file. No output
+//! replaces an input of its own run ([`refuse_replacing_inputs`]), `force` or not.
 
 use std::collections::BTreeMap;
 use std::fs::{self, File};
@@ -404,6 +405,40 @@ mod tests {
             refuse_overwrite([a.as_path(), again.as_path()], true),
             Err(OutputError::NamedTwice { .. })
         ));
+    }
+
+    #[test]
+    fn an_output_is_told_from_an_input_by_its_file_not_its_name() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let input = dir.path().join("v.csv");
+        fs::write(&input, "pose,marker\n").expect("write");
+        let link = dir.path().join("other.json");
+        fs::hard_link(&input, &link).expect("link");
+        let dotted = dir.path().join("sub/../v.csv");
+        fs::create_dir(dir.path().join("sub")).expect("dir");
+        for output in [&input, &link, &dotted] {
+            assert!(
+                matches!(
+                    refuse_replacing_inputs([output.as_path()], [input.as_path()]),
+                    Err(OutputError::IsInput { .. })
+                ),
+                "{}",
+                output.display()
+            );
+        }
+        let new = dir.path().join("new.json");
+        assert!(refuse_replacing_inputs([new.as_path()], [input.as_path()]).is_ok());
+        assert!(refuse_replacing_inputs([Path::new("-")], [Path::new("-")]).is_ok());
+    }
+
+    #[test]
+    fn a_manifest_lists_plain_names_of_its_folder_only() {
+        for name in ["report.json", ".hidden", "a..b"] {
+            assert!(is_plain_name(name), "{name}");
+        }
+        for name in ["", ".", "..", "../x", "/etc/passwd", "a/b", "a\0b"] {
+            assert!(!is_plain_name(name), "{name:?}");
+        }
     }
 
     #[test]

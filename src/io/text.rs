@@ -4,7 +4,9 @@
 //! a recording by [`read_shaped`]; all bound a file's size before reading and refuse an
 //! endless input as soon as it breaks its shape. Lines are split by [`Lines`], which bounds a
 //! line's length and numbers lines as a text editor shows them (1-based, counting CRLF and LF
-//! line ends, blank lines and comment lines alike).
+//! line ends, blank lines and comment lines alike). Each input is opened once, so that a pipe
+//! works (a FIFO, `/dev/stdin`, `<(...)`, and `-` for standard input): a reader that tells a
+//! format from the content tells it from the bytes read here.
 //!
 //! Lines and fields are split here rather than by the csv crate: csv 1.4 gives a record the
 //! position where it began looking for it, so after a CRLF line end, a blank line or a
