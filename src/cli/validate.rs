@@ -47,8 +47,10 @@ fn nominal_model(given: Option<&Path>, xacro: &XacroInputs, report: &Report) -> 
     let Some(nominal) = &report.nominal else {
         bail!("the report was solved without a nominal model; pass --model FILE.urdf");
     };
+    // Only a regular file: a pipe the report was solved with (`-`, `/dev/stdin`, `<(...)`) is
+    // gone, or is another's now.
     let path = Path::new(&nominal.model);
-    if path.exists() {
+    if path.is_file() {
         return Ok(load_model(path, xacro)?);
     }
     let bundled = load_model_or_bundled(None, &XacroInputs::default())?;
