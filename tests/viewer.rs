@@ -981,6 +981,93 @@ fn the_figure_keeps_left_of_the_side_panel() {
     );
 }
 
+/// How often the panels were laid out, as the viewer printed it.
+fn panel_passes(stdout: &str) -> u32 {
+    stdout
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("the panels were laid out ")?
+                .split_once(" times")?
+                .0
+                .parse()
+                .ok()
+        })
+        .unwrap_or_else(|| panic!("no count of the panels' passes in {stdout}"))
+}
+
+/// An orbit reuses the panels' last drawing: 40 orbit frames lay the panels out no more often
+/// than a script without them, and the side panel after them is the same to the pixel as
+/// before (while the figure turned). The side panel copied into the frame is the same as the
+/// side panel drawn into it (with the help open over the figure, the panels are drawn into
+/// every frame, not copied in).
+#[test]
+fn an_orbit_keeps_the_panels_drawn_without_laying_them_out() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let size = (1280, 720);
+    // egui asks for a few passes as it starts (its layout settling): both scripts wait them out.
+    let still = scripted(
+        &display,
+        &report,
+        size,
+        "wait 10\nscreenshot still.png panels\n",
+    );
+    let orbit = "drag left 4 0\n".repeat(40);
+    let orbited = scripted(
+        &display,
+        &report,
+        size,
+        &format!("wait 10\nscreenshot before.png panels\n{orbit}screenshot after.png panels\n"),
+    );
+    assert_eq!(
+        panel_passes(&orbited),
+        panel_passes(&still),
+        "{still}\n{orbited}"
+    );
+    // The panels show when the files were loaded, to the second: compared within one run.
+    let help = scripted(
+        &display,
+        &report,
+        size,
+        "wait 10\nscreenshot plain.png panels\nkey h\nwait 30\nscreenshot help.png panels\n",
+    );
+    assert!(panel_passes(&help) > panel_passes(&still), "{help}");
+    let figure = figure_size(&render_arguments(&orbited, &dir.path().join("x.png")));
+    assert!(figure.0 < 1000, "{figure:?}");
+    let open = |name: &str| image::open(dir.path().join(name)).expect("a PNG").to_rgb8();
+    let (before, after) = (open("before.png"), open("after.png"));
+    let (plain, help) = (open("plain.png"), open("help.png"));
+    let columns = |image: &image::RgbImage, xs: std::ops::Range<u32>| -> Vec<image::Rgb<u8>> {
+        xs.flat_map(|x| (0..size.1).map(move |y| (x, y)))
+            .map(|(x, y)| *image.get_pixel(x, y))
+            .collect()
+    };
+    let panel = columns(&before, figure.0..size.0);
+    let colours: std::collections::HashSet<[u8; 3]> = panel.iter().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 20,
+        "the side panel has {} colours",
+        colours.len()
+    );
+    assert!(
+        panel == columns(&after, figure.0..size.0),
+        "the side panel changed in the orbit"
+    );
+    assert!(
+        columns(&plain, figure.0..size.0) == columns(&help, figure.0..size.0),
+        "the side panel copied in differs from the one drawn in the frame"
+    );
+    assert!(
+        columns(&plain, 0..figure.0) != columns(&help, 0..figure.0),
+        "no help over the figure"
+    );
+    assert!(
+        columns(&before, 0..figure.0) != columns(&after, 0..figure.0),
+        "the figure did not turn"
+    );
+}
+
 /// Bad input is said as such before any display is looked for: without one, a pose the
 /// measurements do not have is still the pose's error (exit 1), not "no display".
 #[test]

@@ -7,7 +7,7 @@ use std::path::Path;
 use axiscal::figure::framing::View;
 use axiscal::figure::pick::{JointAxis, pick};
 use axiscal::figure::scene::{Camera, Layer, Scene};
-use axiscal::viewer::controls::{Button, Effect, Input, Key, ViewState};
+use axiscal::viewer::controls::{Button, Effect, FileState, Input, Key, PanelPasses, ViewState};
 use axiscal::viewer::script::{Step, parse};
 use glam::Vec3;
 
@@ -308,6 +308,95 @@ fn scripts_parse_and_bad_lines_say_where() {
         );
         assert!(error.contains("hint:"), "{error}");
     }
+}
+
+/// The benchmark's orbit (300 left drags) played through the controls, as the window plays
+/// it: the panels are laid out once, at the start, and no orbit, pan or zoom frame lays them
+/// out again; what they show (a layer, the selected joint, a joint's angle, the window's size,
+/// a reload) or input for them does.
+#[test]
+fn orbit_frames_do_not_lay_the_panels_out_again() {
+    let orbit = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/benches/orbit_300.txt"
+    ))
+    .expect("the benchmark's script");
+    let steps = parse(&orbit, Path::new("benches/orbit_300.txt")).expect("a valid script");
+    assert_eq!(steps.len(), 300);
+    let mut s = state();
+    let mut files = FileState {
+        loaded_at: std::time::SystemTime::UNIX_EPOCH,
+        reloads: 0,
+        error: None,
+    };
+    let mut passes = PanelPasses::default();
+    // A frame: a pass where one is due, as the window's redraw runs them.
+    let frame = |s: &ViewState, files: &FileState, input: bool, passes: &mut PanelPasses| {
+        let due = passes.due(s, files, input);
+        if due {
+            passes.ran(s, files);
+        }
+        due
+    };
+    assert!(
+        frame(&s, &files, false, &mut passes),
+        "the first frame lays them out"
+    );
+    let start = s.camera;
+    for step in &steps {
+        let Step::Input(input) = step else {
+            panic!("the orbit is drags only: {step:?}")
+        };
+        assert_eq!(s.apply(*input), Effect::Redraw);
+        assert!(!frame(&s, &files, false, &mut passes));
+    }
+    assert_ne!(s.camera, start, "the orbit moved the camera");
+    for input in [
+        Input::Drag {
+            button: Button::Right,
+            dx: 30.0,
+            dy: -12.0,
+        },
+        Input::Scroll { lines: 2.0 },
+        key("left"),
+        key("1"),
+    ] {
+        s.apply(input);
+        assert!(!frame(&s, &files, false, &mut passes), "{input:?}");
+    }
+    assert_eq!(passes.count(), 1);
+    // What the panels show, each change one pass, and the next frame none.
+    let changes: [(&str, fn(&mut ViewState, &mut FileState)); 7] = [
+        ("a layer hidden", |s, _| {
+            s.apply(key("g"));
+        }),
+        ("a joint selected", |s, _| {
+            s.select(3);
+        }),
+        ("a joint turned", |s, _| {
+            s.apply(key("pageup"));
+        }),
+        ("the help", |s, _| {
+            s.apply(key("h"));
+        }),
+        ("the window resized", |s, _| s.size = (1000, 600)),
+        ("the files reloaded", |_, f| f.reloads += 1),
+        ("a reload failed", |_, f| {
+            f.error = Some("report.json: line 3".into())
+        }),
+    ];
+    for (n, (what, change)) in changes.into_iter().enumerate() {
+        change(&mut s, &mut files);
+        assert!(frame(&s, &files, false, &mut passes), "{what}");
+        assert!(
+            !frame(&s, &files, false, &mut passes),
+            "{what}, the frame after"
+        );
+        assert_eq!(passes.count(), 2 + n as u32);
+    }
+    // Input for the panels (a pointer over them) is a pass however still the state.
+    assert!(frame(&s, &files, true, &mut passes));
+    assert_eq!(passes.count(), 9);
 }
 
 // Picking: the ray through a pixel against the axes, with a known camera.

@@ -17,9 +17,22 @@ fn surface_error(message: &str) -> RenderError {
 }
 
 /// Drawn over the scene into a window's frame, after it (the viewer's panels).
+///
+/// The window keeps a copy of the last drawing over the scene's background and, in frames
+/// where [`Overlay::version`] stayed the same, copies it into the frame instead of drawing it
+/// again: the copy of the overlay's columns is a memory copy, where drawing it is lavapipe
+/// rasterising every glyph of the panels.
 pub trait Overlay {
-    /// Records the drawing into `target`, the frame's surface texture (one sample, its
-    /// contents kept), of `size` pixels.
+    /// Changes whenever what [`Overlay::record`] draws changes.
+    fn version(&self) -> u64;
+
+    /// The leftmost column of the frame the drawing touches, in pixels (None: it draws
+    /// nothing). Only a drawing right of the figure can be copied in: over the figure it is
+    /// drawn into every frame.
+    fn left_edge(&self) -> Option<u32>;
+
+    /// Records the drawing into `target` (one sample, its contents kept, of the frame's
+    /// format) of `size` pixels.
     fn record(
         &mut self,
         renderer: &Renderer,
@@ -27,6 +40,24 @@ pub trait Overlay {
         target: &wgpu::TextureView,
         size: (u32, u32),
     );
+}
+
+/// An overlay's last drawing over the background, the frame's size and format.
+struct KeptOverlay {
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    /// The overlay's version and the background it was drawn over (None: not yet drawn).
+    drawn: Option<(u64, [f32; 4])>,
+}
+
+/// The frame an overlay goes into.
+struct OverlayTarget<'a> {
+    texture: &'a wgpu::Texture,
+    view: &'a wgpu::TextureView,
+    /// The figure's width: left of it the frame shows the scene, right of it the background.
+    figure_width: u32,
+    /// The scene's background, linear RGBA.
+    background: [f32; 4],
 }
 
 /// How a frame is drawn and what of it comes back.
@@ -73,6 +104,10 @@ pub struct WindowSurface {
     depth: wgpu::TextureView,
     /// The moving frames' depth, one sample, made on the first such frame of this size.
     moving_depth: Option<wgpu::TextureView>,
+    /// Whether textures can be copied into the frames (for the kept overlay).
+    copy_into: bool,
+    /// The overlay as last drawn, for this size; copied into frames while it is unchanged.
+    kept_overlay: Option<KeptOverlay>,
 }
 
 /// The multisampled colour and depth of a still frame.
@@ -107,9 +142,13 @@ impl WindowSurface {
             .ok_or_else(|| surface_error("it offers no colour format"))?;
         let view_format = format.add_srgb_suffix();
         let copyable = caps.usages.contains(wgpu::TextureUsages::COPY_SRC);
+        let copy_into = caps.usages.contains(wgpu::TextureUsages::COPY_DST);
         let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
         if copyable {
             usage |= wgpu::TextureUsages::COPY_SRC;
+        }
+        if copy_into {
+            usage |= wgpu::TextureUsages::COPY_DST;
         }
         // Mailbox where offered: no tearing, and a present never waits on the compositor. With
         // Fifo, a Wayland compositor that stops sending frame callbacks (an idle or locked
@@ -149,6 +188,8 @@ impl WindowSurface {
             msaa,
             depth,
             moving_depth: None,
+            copy_into,
+            kept_overlay: None,
         })
     }
 
@@ -182,6 +223,7 @@ impl WindowSurface {
             self.config.height,
         );
         self.moving_depth = None;
+        self.kept_overlay = None;
     }
 
     /// Draws and presents one frame of `kind`, with `overlay` over the frame. With a capture,
@@ -270,7 +312,13 @@ impl WindowSurface {
         };
         copy(&mut encoder, Capture::Scene);
         if let Some(overlay) = overlay {
-            overlay.record(renderer, &mut encoder, &view, (width, height));
+            let target = OverlayTarget {
+                texture: &frame.texture,
+                view: &view,
+                figure_width: figure.0,
+                background: scene.background.to_array(),
+            };
+            self.overlay(renderer, &mut encoder, overlay, &target);
         }
         copy(&mut encoder, Capture::Window);
         renderer.queue().submit([encoder.finish()]);
@@ -279,5 +327,103 @@ impl WindowSurface {
             .transpose()?;
         renderer.queue().present(frame);
         Ok(Presented::Shown(image))
+    }
+
+    /// Puts `overlay` over the frame: its kept copy, drawn again first where the overlay
+    /// changed, is copied into the columns right of the figure (the pixels are the same as
+    /// drawing it there, since the scene leaves those columns its background); an overlay
+    /// that reaches into the figure, or a surface that takes no copies, is drawn into the
+    /// frame itself.
+    fn overlay(
+        &mut self,
+        renderer: &Renderer,
+        encoder: &mut wgpu::CommandEncoder,
+        overlay: &mut dyn Overlay,
+        target: &OverlayTarget,
+    ) {
+        let (width, height) = self.size();
+        let Some(left) = overlay.left_edge() else {
+            return;
+        };
+        if !self.copy_into || left < target.figure_width {
+            overlay.record(renderer, encoder, target.view, (width, height));
+            return;
+        }
+        if left >= width {
+            return;
+        }
+        let background = target.background;
+        let kept = self.kept_overlay.get_or_insert_with(|| {
+            let texture = renderer.device().create_texture(&wgpu::TextureDescriptor {
+                label: Some("kept overlay"),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: self.config.format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[self.view_format],
+            });
+            let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(self.view_format),
+                ..Default::default()
+            });
+            KeptOverlay {
+                texture,
+                view,
+                drawn: None,
+            }
+        });
+        let drawn = Some((overlay.version(), background));
+        if kept.drawn != drawn {
+            // The background as the scene's pass clears it, then the overlay over it.
+            let [r, g, b, a] = background.map(f64::from);
+            drop(encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("kept overlay background"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &kept.view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            }));
+            overlay.record(renderer, encoder, &kept.view, (width, height));
+            kept.drawn = drawn;
+        }
+        let origin = wgpu::Origin3d {
+            x: left,
+            y: 0,
+            z: 0,
+        };
+        encoder.copy_texture_to_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &kept.texture,
+                mip_level: 0,
+                origin,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyTextureInfo {
+                texture: target.texture,
+                mip_level: 0,
+                origin,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width: width - left,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 }

@@ -3,6 +3,8 @@
 //! events into [`Input`]s, and scripted input files are read into the same ones, so a script
 //! drives exactly what a user does.
 
+use std::time::SystemTime;
+
 use glam::Vec3;
 
 use crate::figure::EXAGGERATION;
@@ -391,4 +393,79 @@ impl ViewState {
         }
         parts.join(", ")
     }
+}
+
+/// What the files on disk are doing, for the panels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileState {
+    /// When the files on screen were loaded.
+    pub loaded_at: SystemTime,
+    /// How often they were reloaded since the viewer started.
+    pub reloads: u32,
+    /// A reload that failed: the last good files stay on screen until it is fixed.
+    pub error: Option<String>,
+}
+
+/// When the panels must be laid out again, and how often they were. The panels show all of
+/// the state but the camera, and the files: an orbit, a pan or a zoom changes neither, so its
+/// frames reuse the panels' last drawing instead of running egui's layout, tessellation and
+/// upload again (on lavapipe they cost more than the figure itself).
+#[derive(Debug, Default)]
+pub struct PanelPasses {
+    /// What the last pass showed: the state with its camera left out, and the files.
+    shown: Option<(ViewState, FileState)>,
+    passes: u32,
+}
+
+impl PanelPasses {
+    /// Whether a pass is due for `state` and `files`: they changed since the last pass, or
+    /// there is `input` for the panels (a pointer over them, or a pass egui asked for).
+    pub fn due(&self, state: &ViewState, files: &FileState, input: bool) -> bool {
+        input
+            || self.shown.as_ref().is_none_or(|(shown, shown_files)| {
+                shown_files != files || !same_but_camera(shown, state)
+            })
+    }
+
+    /// Notes a pass that showed `state` and `files`.
+    pub fn ran(&mut self, state: &ViewState, files: &FileState) {
+        self.shown = Some((state.clone(), files.clone()));
+        self.passes += 1;
+    }
+
+    /// How many passes ran.
+    pub fn count(&self) -> u32 {
+        self.passes
+    }
+}
+
+/// Whether `a` and `b` differ at most in their camera.
+fn same_but_camera(a: &ViewState, b: &ViewState) -> bool {
+    let ViewState {
+        camera: _,
+        size,
+        layers,
+        pose,
+        poses,
+        exaggerate,
+        q_deg,
+        home_deg,
+        joint,
+        help,
+        panels,
+    } = a;
+    (
+        size, layers, pose, poses, exaggerate, q_deg, home_deg, joint, help, panels,
+    ) == (
+        &b.size,
+        &b.layers,
+        &b.pose,
+        &b.poses,
+        &b.exaggerate,
+        &b.q_deg,
+        &b.home_deg,
+        &b.joint,
+        &b.help,
+        &b.panels,
+    )
 }

@@ -11,7 +11,7 @@ use std::time::SystemTime;
 use egui::{Color32, RichText, Ui};
 use winit::window::Window;
 
-use super::controls::{HELP, ViewState};
+use super::controls::{FileState, HELP, ViewState};
 use crate::Choice;
 use crate::calibration::report::{DhReport, Report};
 use crate::figure::EXAGGERATION;
@@ -28,17 +28,6 @@ const PANEL_MIN_WIDTH: f32 = 240.0;
 /// The widest the side panel gets, as a share of the window: the figure keeps the rest (at
 /// 1280 x 720, at least 832 pixels), and tables wider than the panel scroll sideways.
 const PANEL_MAX_SHARE: f32 = 0.35;
-
-/// What the files on disk are doing, for the panel.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FileState {
-    /// When the files on screen were loaded.
-    pub loaded_at: SystemTime,
-    /// How often they were reloaded since the viewer started.
-    pub reloads: u32,
-    /// A reload that failed: the last good files stay on screen until it is fixed.
-    pub error: Option<String>,
-}
 
 /// Everything the panels show and change.
 pub struct PanelView<'a> {
@@ -383,15 +372,19 @@ fn residuals(ui: &mut Ui, report: &Report, state: &mut ViewState) {
     });
 }
 
-/// One egui pass, tessellated, waiting to be painted into the next frame.
-struct Pass {
+/// The panels' last pass, tessellated: drawn into every frame until a pass changes it.
+struct Drawing {
     primitives: Vec<egui::ClippedPrimitive>,
+    /// Texture changes not yet applied: those of every pass since the drawing was last
+    /// uploaded (a pass whose drawing was never painted, the panels hidden, still counts).
     textures: egui::TexturesDelta,
     pixels_per_point: f32,
+    /// Whether its textures and buffers are on the GPU.
+    uploaded: bool,
 }
 
-impl Drop for Pass {
-    /// A pass is dropped painted (its texture changes applied) or with the window; egui
+impl Drop for Drawing {
+    /// A drawing is dropped uploaded (its texture changes applied) or with the window; egui
     /// asserts, in debug builds, that no texture change is dropped unseen.
     fn drop(&mut self) {
         self.textures.clear();
@@ -403,9 +396,58 @@ pub struct Panels {
     ctx: egui::Context,
     input: egui_winit::State,
     painter: egui_wgpu::Renderer,
-    pass: Option<Pass>,
+    drawing: Option<Drawing>,
+    /// Counts the drawings: a pass that tessellates to the same primitives keeps the number,
+    /// so that the window draws its kept copy of the panels again (see [`Overlay::version`]).
+    version: u64,
+    /// The leftmost window column the drawing touches, in pixels.
+    left_edge: Option<u32>,
     /// Where the side panel was in the last pass, in points (None while hidden).
     side_panel: Option<egui::Rect>,
+    /// The last pass asked for another at once (an animation, a layout settling).
+    again: bool,
+    /// The screen of the last pass, in points.
+    screen: Option<egui::Rect>,
+    /// How many drawings were uploaded: at most one a pass.
+    uploads: u32,
+}
+
+/// The leftmost window column, in pixels, that `primitives` can touch: the left of their
+/// vertices or cleared rectangles, within their clip rectangles (None when there is nothing
+/// to draw; a paint callback may draw anywhere).
+fn left_edge(primitives: &[egui::ClippedPrimitive], pixels_per_point: f32) -> Option<u32> {
+    primitives
+        .iter()
+        .filter_map(|clipped| {
+            let left = match &clipped.primitive {
+                egui::epaint::Primitive::Mesh(mesh) if mesh.indices.is_empty() => return None,
+                egui::epaint::Primitive::Mesh(mesh) => mesh
+                    .vertices
+                    .iter()
+                    .map(|v| v.pos.x)
+                    .fold(f32::INFINITY, f32::min),
+                egui::epaint::Primitive::Clear(rect) => rect.min.x,
+                egui::epaint::Primitive::Callback(_) => f32::NEG_INFINITY,
+            };
+            Some(left.max(clipped.clip_rect.min.x))
+        })
+        .reduce(f32::min)
+        .map(|left| (left * pixels_per_point).floor().max(0.0) as u32)
+}
+
+/// Whether two tessellations draw the same.
+fn same_primitives(a: &[egui::ClippedPrimitive], b: &[egui::ClippedPrimitive]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(a, b)| {
+            a.clip_rect == b.clip_rect
+                && match (&a.primitive, &b.primitive) {
+                    (egui::epaint::Primitive::Mesh(a), egui::epaint::Primitive::Mesh(b)) => a == b,
+                    (egui::epaint::Primitive::Clear(a), egui::epaint::Primitive::Clear(b)) => {
+                        a == b
+                    }
+                    _ => false,
+                }
+        })
 }
 
 impl Panels {
@@ -448,8 +490,13 @@ impl Panels {
             ctx,
             input,
             painter,
-            pass: None,
+            drawing: None,
+            version: 0,
+            left_edge: None,
             side_panel: None,
+            again: false,
+            screen: None,
+            uploads: 0,
         }
     }
 
@@ -477,6 +524,11 @@ impl Panels {
             .map(|panel| (panel.min.x * scale).floor().max(0.0) as u32)
     }
 
+    /// How many drawings of the panels were uploaded to the GPU.
+    pub fn uploads(&self) -> u32 {
+        self.uploads
+    }
+
     /// [`Panels::covers`], for a point in egui's points.
     fn covers_point(&self, at: egui::Pos2) -> bool {
         let grab = self.ctx.global_style().interaction.resize_grab_radius_side;
@@ -488,15 +540,17 @@ impl Panels {
                 .is_some_and(|panel| panel.expand(grab).contains(at))
     }
 
-    /// Runs one egui pass over `view`, to be painted into the next frame; returns whether egui
-    /// asks to be run again at once (an animation, a layout settling).
-    pub fn run(&mut self, window: &Window, view: &mut PanelView) -> bool {
+    /// egui's input since the last pass, and whether any of it is for the panels (then a pass
+    /// is due even where the state did not change).
+    ///
+    /// A move from the figure to the figure changes nothing in the panels, but egui asks to
+    /// be run again after any input: such moves are left out (unless egui holds the pointer,
+    /// for a slider dragged out over the figure), or moving the mouse over the figure, or
+    /// orbiting with it, would lay the panels out for every frame. A press tells egui where
+    /// it is itself.
+    pub fn take_input(&mut self, window: &Window) -> (egui::RawInput, bool) {
         let mut input = self.input.take_egui_input(window);
-        // A move from the figure to the figure changes nothing in the panels, but egui asks to
-        // be run again after any input: such moves are left out (unless a button is held, for
-        // a slider dragged out over the figure), or moving the mouse over the figure while a
-        // frame is drawn would draw another, and so on. A press tells egui where it is itself.
-        let held = self.ctx.input(|i| i.pointer.any_down())
+        let held = self.ctx.egui_is_using_pointer()
             || input
                 .events
                 .iter()
@@ -510,32 +564,63 @@ impl Panels {
             last = Some(*at);
             held || !from_figure || self.covers_point(*at)
         });
+        let theirs = self.again
+            || !input.events.is_empty()
+            || !input.dropped_files.is_empty()
+            || input.screen_rect != self.screen;
+        (input, theirs)
+    }
+
+    /// Runs one egui pass over `view` with `input` (from [`Panels::take_input`]), to be
+    /// painted into the next frames; returns whether egui asks to be run again at once.
+    pub fn run(&mut self, window: &Window, input: egui::RawInput, view: &mut PanelView) -> bool {
+        self.screen = input.screen_rect;
         let output = self
             .ctx
             .run_ui(input, |ui| self.side_panel = show(ui, view));
         self.input
             .handle_platform_output(window, output.platform_output);
         let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
-        // Texture changes of a pass never painted (the panels were hidden) still count.
-        let mut textures = self
-            .pass
-            .take()
-            .map(|mut p| std::mem::take(&mut p.textures))
-            .unwrap_or_default();
-        textures.append(output.textures_delta);
-        self.pass = Some(Pass {
-            primitives,
-            textures,
-            pixels_per_point: output.pixels_per_point,
+        let mut drawing = self.drawing.take();
+        let unchanged = drawing.as_ref().is_some_and(|d| {
+            d.pixels_per_point == output.pixels_per_point
+                && output.textures_delta.is_empty()
+                && same_primitives(&d.primitives, &primitives)
         });
-        output
+        if !unchanged {
+            // Texture changes of a drawing never uploaded still count.
+            let mut textures = drawing
+                .as_mut()
+                .map(|d| std::mem::take(&mut d.textures))
+                .unwrap_or_default();
+            textures.append(output.textures_delta);
+            self.left_edge = left_edge(&primitives, output.pixels_per_point);
+            drawing = Some(Drawing {
+                primitives,
+                textures,
+                pixels_per_point: output.pixels_per_point,
+                uploaded: false,
+            });
+            self.version += 1;
+        }
+        self.drawing = drawing;
+        self.again = output
             .viewport_output
             .get(&egui::ViewportId::ROOT)
-            .is_some_and(|v| v.repaint_delay.is_zero())
+            .is_some_and(|v| v.repaint_delay.is_zero());
+        self.again
     }
 }
 
 impl Overlay for Panels {
+    fn version(&self) -> u64 {
+        self.version
+    }
+
+    fn left_edge(&self) -> Option<u32> {
+        self.left_edge
+    }
+
     fn record(
         &mut self,
         renderer: &Renderer,
@@ -543,25 +628,29 @@ impl Overlay for Panels {
         target: &wgpu::TextureView,
         (width, height): (u32, u32),
     ) {
-        let Some(pass) = self.pass.take() else {
+        let Some(drawing) = &mut self.drawing else {
             return;
         };
-        let (device, queue) = (renderer.device(), renderer.queue());
-        for (id, deltas) in &pass.textures.set {
-            for delta in deltas {
-                self.painter.update_texture(device, queue, *id, delta);
-            }
-        }
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [width, height],
-            pixels_per_point: pass.pixels_per_point,
+            pixels_per_point: drawing.pixels_per_point,
         };
-        // Only paint callbacks record command buffers of their own; the panels have none.
-        let callbacks =
-            self.painter
-                .update_buffers(device, queue, encoder, &pass.primitives, &screen);
-        if !callbacks.is_empty() {
-            queue.submit(callbacks);
+        let (device, queue) = (renderer.device(), renderer.queue());
+        if !drawing.uploaded {
+            for (id, deltas) in &drawing.textures.set {
+                for delta in deltas {
+                    self.painter.update_texture(device, queue, *id, delta);
+                }
+            }
+            // Only paint callbacks record command buffers of their own; the panels have none.
+            let callbacks =
+                self.painter
+                    .update_buffers(device, queue, encoder, &drawing.primitives, &screen);
+            if !callbacks.is_empty() {
+                queue.submit(callbacks);
+            }
+            drawing.uploaded = true;
+            self.uploads += 1;
         }
         let mut render_pass = encoder
             .begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -582,10 +671,12 @@ impl Overlay for Panels {
             })
             .forget_lifetime();
         self.painter
-            .render(&mut render_pass, &pass.primitives, &screen);
+            .render(&mut render_pass, &drawing.primitives, &screen);
         drop(render_pass);
-        for id in &pass.textures.free {
-            self.painter.free_texture(id);
+        // Freed once drawn: the drawing's own primitives do not use them.
+        for id in std::mem::take(&mut drawing.textures.free) {
+            self.painter.free_texture(&id);
         }
+        drawing.textures.set.clear();
     }
 }

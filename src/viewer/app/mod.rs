@@ -16,8 +16,8 @@ use winit::event_loop::ActiveEventLoop;
 use winit::keyboard::ModifiersState;
 use winit::window::Window;
 
-use super::controls::{Button, Effect, Input, ViewState};
-use super::panels::{FileState, PanelView, Panels};
+use super::controls::{Button, Effect, FileState, Input, PanelPasses, ViewState};
+use super::panels::{PanelView, Panels};
 use super::script::Step;
 use super::{Shown, ViewOptions, ViewerError};
 use crate::figure::Warning;
@@ -72,6 +72,8 @@ pub(super) struct App {
     /// When the files were loaded, how often since, and a reload that failed (shown until the
     /// files are right again).
     files: FileState,
+    /// When the panels are laid out again (not for a frame that only moved the camera).
+    panel_passes: PanelPasses,
     /// An error that ends the viewer.
     failure: Option<ViewerError>,
     cursor: Option<(f64, f64)>,
@@ -147,6 +149,7 @@ impl App {
                 reloads: 0,
                 error: None,
             },
+            panel_passes: PanelPasses::default(),
             failure: None,
             cursor: None,
             held: None,
@@ -300,7 +303,9 @@ impl App {
         self.state.panels || self.state.help || self.files.error.is_some()
     }
 
-    /// Runs the panels (when shown) over the state; what they changed is drawn in this frame.
+    /// Runs the panels (when shown) over the state, where it or their input changed since
+    /// their last pass; what they changed is drawn in this frame, and the next frame runs them
+    /// again for it (what a pass drew before a change shows the state before it).
     fn run_panels(&mut self) {
         if !self.panels_active() {
             return;
@@ -308,16 +313,22 @@ impl App {
         let Some(gpu) = &mut self.gpu else {
             return;
         };
+        let (input, theirs) = gpu.panels.take_input(&gpu.window);
+        if !self.panel_passes.due(&self.state, &self.files, theirs) {
+            return;
+        }
         let before = self.state.clone();
         let again = gpu.panels.run(
             &gpu.window,
+            input,
             &mut PanelView {
                 state: &mut self.state,
                 sources: &self.sources,
                 files: &self.files,
             },
         );
-        if again {
+        self.panel_passes.ran(&before, &self.files);
+        if again || self.state != before {
             gpu.window.request_redraw();
         }
         if self.state.q_deg != before.q_deg || self.state.exaggerate != before.exaggerate {
@@ -621,6 +632,12 @@ impl App {
         println!(
             "{moving} frames at 1x MSAA while the camera moved, {} still at 4x",
             self.frame_ends.len() - moving
+        );
+        // Frames that only moved the camera add to neither.
+        println!(
+            "the panels were laid out {} times and uploaded {} times",
+            self.panel_passes.count(),
+            self.gpu.as_ref().map_or(0, |gpu| gpu.panels.uploads())
         );
         Ok(())
     }
