@@ -617,9 +617,10 @@ fn differing(figure: &image::RgbImage, window: &image::RgbImage) -> usize {
         .count()
 }
 
-/// The orbit benchmark (BENCHMARKS.md): the demo's full figure at 1280 x 720, panels hidden,
-/// turned once around in 300 scripted frames. Prints the median frame rate; at least 60 on
-/// lavapipe. Run it alone, in release: `cargo test --release --test viewer -- --ignored orbit`.
+/// The orbit benchmark (BENCHMARKS.md): the demo's full figure at 1280 x 720, turned once
+/// around in 300 scripted frames, with the panels (as the viewer opens) and without, one after
+/// the other. Prints both median frame rates; each at least 60 on lavapipe. Run it alone, in
+/// release: `cargo test --release --test viewer -- --ignored orbit`.
 #[test]
 #[ignore = "a benchmark: run alone, in release, on an otherwise idle machine"]
 fn orbit_benchmark_300_frames_at_1280x720() {
@@ -633,28 +634,41 @@ fn orbit_benchmark_300_frames_at_1280x720() {
         .output()
         .expect("demo runs");
     succeeded(&out);
-    let out = display
-        .axiscal()
-        .arg("view")
-        .arg(&demo)
-        .args(["--no-panels", "--script", "benches/orbit_300.txt"])
-        .output()
-        .expect("the viewer runs");
-    let stdout = succeeded(&out);
-    println!("{stdout}");
-    let fps: f64 = stdout
-        .lines()
-        .find_map(|l| {
-            let (_, rest) = l.split_once("ms, ")?;
-            rest.split_once(" frames per second;")?.0.parse().ok()
-        })
-        .unwrap_or_else(|| panic!("no median frame rate in {stdout}"));
-    assert!(stdout.contains("1280 x 720"), "{stdout}");
-    assert!(
-        stdout.contains("300 frames at 1x MSAA while the camera moved"),
-        "{stdout}"
-    );
-    assert!(fps >= 60.0, "median {fps} frames per second while orbiting");
+    let mut rates = Vec::new();
+    for (mode, flags) in [
+        ("with the panels", &[][..]),
+        ("without", &["--no-panels"][..]),
+    ] {
+        let out = display
+            .axiscal()
+            .arg("view")
+            .arg(&demo)
+            .args(flags)
+            .args(["--script", "benches/orbit_300.txt"])
+            .output()
+            .expect("the viewer runs");
+        let stdout = succeeded(&out);
+        println!("{mode}:\n{stdout}");
+        let fps: f64 = stdout
+            .lines()
+            .find_map(|l| {
+                let (_, rest) = l.split_once("ms, ")?;
+                rest.split_once(" frames per second;")?.0.parse().ok()
+            })
+            .unwrap_or_else(|| panic!("no median frame rate in {stdout}"));
+        assert!(stdout.contains("1280 x 720"), "{stdout}");
+        assert!(
+            stdout.contains("300 frames at 1x MSAA while the camera moved"),
+            "{stdout}"
+        );
+        rates.push((mode, fps));
+    }
+    for (mode, fps) in rates {
+        assert!(
+            fps >= 60.0,
+            "median {fps} frames per second while orbiting {mode}"
+        );
+    }
 }
 
 #[test]

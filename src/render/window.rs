@@ -19,26 +19,26 @@ fn surface_error(message: &str) -> RenderError {
 /// Drawn over the scene into a window's frame, after it (the viewer's panels).
 ///
 /// The window keeps a copy of the last drawing over the scene's background and, in frames
-/// where [`Overlay::version`] stayed the same, copies it into the frame instead of drawing it
-/// again: the copy of the overlay's columns is a memory copy, where drawing it is lavapipe
-/// rasterising every glyph of the panels.
+/// where [`Overlay::version`] stayed the same, copies its columns right of the figure into the
+/// frame instead of drawing them again: a memory copy, where drawing them is lavapipe
+/// rasterising every glyph of the panels. What the drawing has over the figure is drawn.
 pub trait Overlay {
     /// Changes whenever what [`Overlay::record`] draws changes.
     fn version(&self) -> u64;
 
-    /// The leftmost column of the frame the drawing touches, in pixels (None: it draws
-    /// nothing). Only a drawing right of the figure can be copied in: over the figure it is
-    /// drawn into every frame.
+    /// The leftmost column of the frame the drawing can touch, in pixels (None: it draws
+    /// nothing).
     fn left_edge(&self) -> Option<u32>;
 
-    /// Records the drawing into `target` (one sample, its contents kept, of the frame's
-    /// format) of `size` pixels.
+    /// Records the drawing's pixels in `columns` into `target` (one sample, its contents
+    /// kept, of the frame's format) of `size` pixels.
     fn record(
         &mut self,
         renderer: &Renderer,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         size: (u32, u32),
+        columns: std::ops::Range<u32>,
     );
 }
 
@@ -331,9 +331,9 @@ impl WindowSurface {
 
     /// Puts `overlay` over the frame: its kept copy, drawn again first where the overlay
     /// changed, is copied into the columns right of the figure (the pixels are the same as
-    /// drawing it there, since the scene leaves those columns its background); an overlay
-    /// that reaches into the figure, or a surface that takes no copies, is drawn into the
-    /// frame itself.
+    /// drawing it there, since the scene leaves those columns its background), and what it
+    /// has over the figure is drawn into the frame itself (all of it on a surface that takes
+    /// no copies).
     fn overlay(
         &mut self,
         renderer: &Renderer,
@@ -345,10 +345,15 @@ impl WindowSurface {
         let Some(left) = overlay.left_edge() else {
             return;
         };
-        if !self.copy_into || left < target.figure_width {
-            overlay.record(renderer, encoder, target.view, (width, height));
+        if !self.copy_into {
+            overlay.record(renderer, encoder, target.view, (width, height), 0..width);
             return;
         }
+        if left < target.figure_width {
+            let columns = left..target.figure_width;
+            overlay.record(renderer, encoder, target.view, (width, height), columns);
+        }
+        let left = left.max(target.figure_width);
         if left >= width {
             return;
         }
@@ -398,7 +403,7 @@ impl WindowSurface {
                 occlusion_query_set: None,
                 multiview_mask: None,
             }));
-            overlay.record(renderer, encoder, &kept.view, (width, height));
+            overlay.record(renderer, encoder, &kept.view, (width, height), 0..width);
             kept.drawn = drawn;
         }
         let origin = wgpu::Origin3d {

@@ -6,6 +6,7 @@
 //! ([`Overlay`]); captures of the scene leave them out. [`show`] is the panels' content;
 //! [`Panels`] runs egui and paints it.
 
+use std::ops::Range;
 use std::time::SystemTime;
 
 use egui::{Color32, RichText, Ui};
@@ -381,6 +382,8 @@ struct Drawing {
     pixels_per_point: f32,
     /// Whether its textures and buffers are on the GPU.
     uploaded: bool,
+    /// The primitives clipped to some columns of the window, and those columns.
+    clipped: Option<(Range<u32>, Vec<egui::ClippedPrimitive>)>,
 }
 
 impl Drop for Drawing {
@@ -433,6 +436,46 @@ fn left_edge(primitives: &[egui::ClippedPrimitive], pixels_per_point: f32) -> Op
         })
         .reduce(f32::min)
         .map(|left| (left * pixels_per_point).floor().max(0.0) as u32)
+}
+
+/// `primitives` clipped to the window's `columns` (pixels), in the same order and with the
+/// same meshes where they reach into them, so that they draw from the buffers uploaded for
+/// `primitives`; a mesh that does not reach into them is left empty, and a primitive drawn
+/// nowhere is clipped to nothing (the painter skips it). egui-wgpu rounds clip rectangles to
+/// pixels, so this draws exactly the pixels in `columns` of what `primitives` draw.
+fn clipped_to_columns(
+    primitives: &[egui::ClippedPrimitive],
+    columns: &Range<u32>,
+    pixels_per_point: f32,
+) -> Vec<egui::ClippedPrimitive> {
+    let band = egui::Rect::from_x_y_ranges(
+        columns.start as f32 / pixels_per_point..=columns.end as f32 / pixels_per_point,
+        egui::Rangef::EVERYTHING,
+    );
+    primitives
+        .iter()
+        .map(|clipped| {
+            let clip_rect = clipped.clip_rect.intersect(band);
+            let pixels = |x: f32| (x * pixels_per_point).round();
+            let reaches = pixels(clip_rect.min.x) < pixels(clip_rect.max.x)
+                && left_edge(std::slice::from_ref(clipped), pixels_per_point)
+                    .is_some_and(|left| left < columns.end);
+            let primitive = match &clipped.primitive {
+                egui::epaint::Primitive::Mesh(_) if !reaches => {
+                    egui::epaint::Primitive::Mesh(egui::Mesh::default())
+                }
+                primitive => primitive.clone(),
+            };
+            egui::ClippedPrimitive {
+                clip_rect: if reaches {
+                    clip_rect
+                } else {
+                    egui::Rect::NOTHING
+                },
+                primitive,
+            }
+        })
+        .collect()
 }
 
 /// Whether two tessellations draw the same.
@@ -600,6 +643,7 @@ impl Panels {
                 textures,
                 pixels_per_point: output.pixels_per_point,
                 uploaded: false,
+                clipped: None,
             });
             self.version += 1;
         }
@@ -627,10 +671,12 @@ impl Overlay for Panels {
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         (width, height): (u32, u32),
+        columns: Range<u32>,
     ) {
         let Some(drawing) = &mut self.drawing else {
             return;
         };
+        let whole = columns.start <= self.left_edge.unwrap_or(0) && columns.end >= width;
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [width, height],
             pixels_per_point: drawing.pixels_per_point,
@@ -670,8 +716,17 @@ impl Overlay for Panels {
                 multiview_mask: None,
             })
             .forget_lifetime();
-        self.painter
-            .render(&mut render_pass, &drawing.primitives, &screen);
+        let primitives = if whole {
+            &drawing.primitives
+        } else {
+            if drawing.clipped.as_ref().is_none_or(|(c, _)| *c != columns) {
+                let clipped =
+                    clipped_to_columns(&drawing.primitives, &columns, drawing.pixels_per_point);
+                drawing.clipped = Some((columns, clipped));
+            }
+            &drawing.clipped.as_ref().expect("made above").1
+        };
+        self.painter.render(&mut render_pass, primitives, &screen);
         drop(render_pass);
         // Freed once drawn: the drawing's own primitives do not use them.
         for id in std::mem::take(&mut drawing.textures.free) {
