@@ -366,7 +366,8 @@ fn orbit_frames_do_not_lay_the_panels_out_again() {
     }
     assert_eq!(passes.count(), 1);
     // What the panels show, each change one pass, and the next frame none.
-    let changes: [(&str, fn(&mut ViewState, &mut FileState)); 7] = [
+    type Change = fn(&mut ViewState, &mut FileState);
+    let changes: [(&str, Change); 7] = [
         ("a layer hidden", |s, _| {
             s.apply(key("g"));
         }),

@@ -401,9 +401,9 @@ pub struct Panels {
     painter: egui_wgpu::Renderer,
     drawing: Option<Drawing>,
     /// Counts the drawings: a pass that tessellates to the same primitives keeps the number,
-    /// so that the window draws its kept copy of the panels again (see [`Overlay::version`]).
+    /// so that the window goes on copying in the drawing it kept (see [`Overlay::version`]).
     version: u64,
-    /// The leftmost window column the drawing touches, in pixels.
+    /// The leftmost window column the drawing can touch, in pixels.
     left_edge: Option<u32>,
     /// Where the side panel was in the last pass, in points (None while hidden).
     side_panel: Option<egui::Rect>,
