@@ -617,9 +617,10 @@ fn differing(figure: &image::RgbImage, window: &image::RgbImage) -> usize {
         .count()
 }
 
-/// The orbit benchmark (BENCHMARKS.md): the demo's full figure at 1280 x 720, panels hidden,
-/// turned once around in 300 scripted frames. Prints the median frame rate; at least 60 on
-/// lavapipe. Run it alone, in release: `cargo test --release --test viewer -- --ignored orbit`.
+/// The orbit benchmark (BENCHMARKS.md): the demo's full figure at 1280 x 720, turned once
+/// around in 300 scripted frames, with the panels (as the viewer opens) and without, one after
+/// the other. Prints both median frame rates; each at least 60 on lavapipe. Run it alone, in
+/// release: `cargo test --release --test viewer -- --ignored orbit`.
 #[test]
 #[ignore = "a benchmark: run alone, in release, on an otherwise idle machine"]
 fn orbit_benchmark_300_frames_at_1280x720() {
@@ -633,28 +634,41 @@ fn orbit_benchmark_300_frames_at_1280x720() {
         .output()
         .expect("demo runs");
     succeeded(&out);
-    let out = display
-        .axiscal()
-        .arg("view")
-        .arg(&demo)
-        .args(["--no-panels", "--script", "benches/orbit_300.txt"])
-        .output()
-        .expect("the viewer runs");
-    let stdout = succeeded(&out);
-    println!("{stdout}");
-    let fps: f64 = stdout
-        .lines()
-        .find_map(|l| {
-            let (_, rest) = l.split_once("ms, ")?;
-            rest.split_once(" frames per second;")?.0.parse().ok()
-        })
-        .unwrap_or_else(|| panic!("no median frame rate in {stdout}"));
-    assert!(stdout.contains("1280 x 720"), "{stdout}");
-    assert!(
-        stdout.contains("300 frames at 1x MSAA while the camera moved"),
-        "{stdout}"
-    );
-    assert!(fps >= 60.0, "median {fps} frames per second while orbiting");
+    let mut rates = Vec::new();
+    for (mode, flags) in [
+        ("with the panels", &[][..]),
+        ("without", &["--no-panels"][..]),
+    ] {
+        let out = display
+            .axiscal()
+            .arg("view")
+            .arg(&demo)
+            .args(flags)
+            .args(["--script", "benches/orbit_300.txt"])
+            .output()
+            .expect("the viewer runs");
+        let stdout = succeeded(&out);
+        println!("{mode}:\n{stdout}");
+        let fps: f64 = stdout
+            .lines()
+            .find_map(|l| {
+                let (_, rest) = l.split_once("ms, ")?;
+                rest.split_once(" frames per second;")?.0.parse().ok()
+            })
+            .unwrap_or_else(|| panic!("no median frame rate in {stdout}"));
+        assert!(stdout.contains("1280 x 720"), "{stdout}");
+        assert!(
+            stdout.contains("300 frames at 1x MSAA while the camera moved"),
+            "{stdout}"
+        );
+        rates.push((mode, fps));
+    }
+    for (mode, fps) in rates {
+        assert!(
+            fps >= 60.0,
+            "median {fps} frames per second while orbiting {mode}"
+        );
+    }
 }
 
 #[test]
@@ -978,6 +992,93 @@ fn the_figure_keeps_left_of_the_side_panel() {
     assert!(
         on_axis(CALIBRATED_SRGB) + on_axis(NOMINAL_SRGB) >= 3,
         "J{joint}'s axes are not at ({x}, {y}) in the window: {around:?}"
+    );
+}
+
+/// How often the panels were laid out, as the viewer printed it.
+fn panel_passes(stdout: &str) -> u32 {
+    stdout
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("the panels were laid out ")?
+                .split_once(" times")?
+                .0
+                .parse()
+                .ok()
+        })
+        .unwrap_or_else(|| panic!("no count of the panels' passes in {stdout}"))
+}
+
+/// An orbit reuses the panels' last drawing: 40 orbit frames lay the panels out no more often
+/// than a script without them, and the side panel after them is the same to the pixel as
+/// before (while the figure turned). The side panel copied into the frame is the same as the
+/// side panel drawn into it (with the help open over the figure, the panels are drawn into
+/// every frame, not copied in).
+#[test]
+fn an_orbit_keeps_the_panels_drawn_without_laying_them_out() {
+    let display = Display::x11();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(dir.path());
+    let size = (1280, 720);
+    // egui asks for a few passes as it starts (its layout settling): both scripts wait them out.
+    let still = scripted(
+        &display,
+        &report,
+        size,
+        "wait 10\nscreenshot still.png panels\n",
+    );
+    let orbit = "drag left 4 0\n".repeat(40);
+    let orbited = scripted(
+        &display,
+        &report,
+        size,
+        &format!("wait 10\nscreenshot before.png panels\n{orbit}screenshot after.png panels\n"),
+    );
+    assert_eq!(
+        panel_passes(&orbited),
+        panel_passes(&still),
+        "{still}\n{orbited}"
+    );
+    // The panels show when the files were loaded, to the second: compared within one run.
+    let help = scripted(
+        &display,
+        &report,
+        size,
+        "wait 10\nscreenshot plain.png panels\nkey h\nwait 30\nscreenshot help.png panels\n",
+    );
+    assert!(panel_passes(&help) > panel_passes(&still), "{help}");
+    let figure = figure_size(&render_arguments(&orbited, &dir.path().join("x.png")));
+    assert!(figure.0 < 1000, "{figure:?}");
+    let open = |name: &str| image::open(dir.path().join(name)).expect("a PNG").to_rgb8();
+    let (before, after) = (open("before.png"), open("after.png"));
+    let (plain, help) = (open("plain.png"), open("help.png"));
+    let columns = |image: &image::RgbImage, xs: std::ops::Range<u32>| -> Vec<image::Rgb<u8>> {
+        xs.flat_map(|x| (0..size.1).map(move |y| (x, y)))
+            .map(|(x, y)| *image.get_pixel(x, y))
+            .collect()
+    };
+    let panel = columns(&before, figure.0..size.0);
+    let colours: std::collections::HashSet<[u8; 3]> = panel.iter().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 20,
+        "the side panel has {} colours",
+        colours.len()
+    );
+    assert!(
+        panel == columns(&after, figure.0..size.0),
+        "the side panel changed in the orbit"
+    );
+    assert!(
+        columns(&plain, figure.0..size.0) == columns(&help, figure.0..size.0),
+        "the side panel copied in differs from the one drawn in the frame"
+    );
+    assert!(
+        columns(&plain, 0..figure.0) != columns(&help, 0..figure.0),
+        "no help over the figure"
+    );
+    assert!(
+        columns(&before, 0..figure.0) != columns(&after, 0..figure.0),
+        "the figure did not turn"
     );
 }
 
