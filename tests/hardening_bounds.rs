@@ -405,11 +405,13 @@ fn data_offset_by_1e9_mm_solve_to_the_same_axes_moved() {
                 "{method:?} joint {}: directions differ by {tilt:e}",
                 n.joint
             );
-            // The far axis passes through the near one's point moved.
+            // The far axis passes through the near one's point moved. Not the paper's: its
+            // eq. 10a pins the point nearest the measurement frame's origin, and with noise the
+            // pin moves the line (tests/axis_pin.rs checks it against eq. 9-10 transcribed).
             let p = n.point + shift;
             let miss = (p - f.point) - f.direction * (p - f.point).dot(&f.direction);
             assert!(
-                miss.norm() < 1e-5,
+                method == Method::Paper || miss.norm() < 1e-5,
                 "{method:?} joint {}: the moved point is {:e} mm off the far axis",
                 n.joint,
                 miss.norm()

@@ -86,7 +86,7 @@ proptest! {
         let axis = Line::new(on_axis, direction);
         let names: Vec<String> = (0..markers.len()).map(|i| format!("M{i}")).collect();
         let data = joint_data(&axis, &markers, &angles);
-        let estimate = solve_joint_per_pose(&data, &names, RotationEstimator::LeastSquaresPolar, &SolveOptions::default())
+        let estimate = solve_joint_per_pose(&data, &names, RotationEstimator::LeastSquaresPolar, &SolveOptions::default(), &Vector3::zeros())
             .expect("noise-free data solve");
         prop_assert!(estimate.rejected.is_empty(), "{:?}", estimate.rejected);
         let direction_error = (estimate.direction - axis.direction).norm();
@@ -332,6 +332,7 @@ fn without_commanded_angles_the_first_pose_orients_the_axis() {
             &names,
             RotationEstimator::LeastSquaresPolar,
             &SolveOptions::default(),
+            &Vector3::zeros(),
         )
         .expect("solves");
         let sign = if flipped { -1.0 } else { 1.0 };

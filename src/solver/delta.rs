@@ -40,7 +40,7 @@ fn deviation(
 }
 
 /// The delta-method covariance of `estimate` under `noise` per sample; `joint` holds the
-/// poses the rigid-body check kept, its reference first.
+/// poses the rigid-body check kept, its reference first, and `pin` is the estimate's axis pin.
 pub fn per_pose_covariance(
     joint: &JointMeasurements,
     marker_names: &[String],
@@ -48,6 +48,7 @@ pub fn per_pose_covariance(
     options: &SolveOptions,
     estimate: &AxisEstimate,
     noise: &NoiseModel,
+    pin: &Vector3<f64>,
 ) -> Option<AxisCovariance> {
     let basis = normal_basis(&estimate.direction);
     let mut covariance = Matrix4::zeros();
@@ -66,7 +67,7 @@ pub fn per_pose_covariance(
                     let mut moved_position = observation.position;
                     moved_position[coordinate] += step;
                     set_position(&mut data, pose, marker, moved_position);
-                    let moved = solve_rigid_joint(&data, estimator, options).ok();
+                    let moved = solve_rigid_joint(&data, estimator, options, pin).ok();
                     set_position(&mut data, pose, marker, observation.position);
                     moved.map(|m| {
                         deviation(

@@ -261,20 +261,26 @@ pub fn solve(
 ///
 /// Each joint is solved in a frame centred on its own markers (their mean, rounded to the mm)
 /// and its axis moved back: coordinates far from the origin (up to the 1e9 mm of
-/// [`crate::limits::MAX_COORDINATE_MM`]) lose no digits to the fits' products and rotations,
-/// and solve as the same data near the origin do.
+/// [`crate::limits::MAX_COORDINATE_MM`]) lose no digits to the fits' products and rotations.
 ///
-/// The centre is that of the poses the fit used: the per-pose axis point (eq. 10a's
-/// e^T s0 = 0) is the one at the origin's height along the axis, so a centre that counted a
-/// rejected pose's markers would let that pose move the point (by 7e-4 mm for one marker off
-/// by 25 mm under 0.3 mm of noise). A joint with rejected poses is solved once more about the
-/// centre of the others.
+/// Where the per-pose axis point is pinned (eq. 10a's last row, [`per_pose::AxisPin`]) moves
+/// the line. The paper's method pins it at the measurement frame's origin, as the paper
+/// states it: its line is eq. 9-10's in the measurement frame, which depends on where that
+/// origin lies. Kabsch pins it at the centre of the poses the fit used, so that its axes and
+/// those of `ml` solve as the same data near the origin do; a centre that counted a rejected
+/// pose's markers would let that pose move the point (by 7e-4 mm for one marker off by 25 mm
+/// under 0.3 mm of noise), so such a joint is solved once more about the centre of the others.
 pub fn solve_each(
     measurements: &Measurements,
     estimator: Estimator,
     options: &SolveOptions,
 ) -> Vec<Result<AxisEstimate, SolveError>> {
     let names = &measurements.marker_names;
+    let pin = match estimator {
+        Estimator::PerPose(rotation) => rotation.axis_pin(),
+        // The fit's line does not depend on the frame; its Kabsch start is pinned at the centre.
+        Estimator::MaximumLikelihood(_) => per_pose::AxisPin::DataCentre,
+    };
     measurements
         .joints
         .iter()
@@ -285,10 +291,15 @@ pub fn solve_each(
                     noise_model: options.noise_model.map(|model| model.shifted(&-centre)),
                     ..*options
                 };
+                // The pin in the centred frame.
+                let pin = match pin {
+                    per_pose::AxisPin::MeasurementOrigin => -centre,
+                    per_pose::AxisPin::DataCentre => Vector3::zeros(),
+                };
                 let estimate = match estimator {
-                    Estimator::PerPose(rotation) => {
-                        solve_joint_per_pose_with_uncertainty(&local, names, rotation, &options)
-                    }
+                    Estimator::PerPose(rotation) => solve_joint_per_pose_with_uncertainty(
+                        &local, names, rotation, &options, &pin,
+                    ),
                     Estimator::MaximumLikelihood(ml) => {
                         solve_joint_ml(&local, names, &options, &ml)
                     }
@@ -297,6 +308,9 @@ pub fn solve_each(
             };
             let centre = data_centre(joint, |_| true);
             let estimate = solve_about(centre)?;
+            if pin == per_pose::AxisPin::MeasurementOrigin {
+                return Ok(estimate);
+            }
             let used = data_centre(joint, |pose| {
                 !estimate.rejected.iter().any(|r| r.pose == pose.pose)
             });
@@ -359,14 +373,16 @@ impl AxisEstimate {
     }
 }
 
-/// One joint through a per-pose estimator, with its delta-method covariance when asked for.
+/// One joint through a per-pose estimator, its axis point pinned nearest `pin`, with its
+/// delta-method covariance when asked for.
 fn solve_joint_per_pose_with_uncertainty(
     joint: &JointMeasurements,
     names: &[String],
     rotation: RotationEstimator,
     options: &SolveOptions,
+    pin: &Vector3<f64>,
 ) -> Result<AxisEstimate, SolveError> {
-    let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options)?;
+    let mut estimate = per_pose::solve_joint_per_pose(joint, names, rotation, options, pin)?;
     if !options.uncertainties {
         return Ok(estimate);
     }
@@ -387,13 +403,20 @@ fn solve_joint_per_pose_with_uncertainty(
             }),
     };
     estimate.uncertainty = noise.and_then(|(noise, sigma_estimated)| {
-        delta::per_pose_covariance(&rigid.joint, names, rotation, options, &estimate, &noise).map(
-            |covariance| AxisUncertainty {
-                covariance,
-                sigma_mm: noise.rms_sigma_mm(),
-                sigma_estimated,
-            },
+        delta::per_pose_covariance(
+            &rigid.joint,
+            names,
+            rotation,
+            options,
+            &estimate,
+            &noise,
+            pin,
         )
+        .map(|covariance| AxisUncertainty {
+            covariance,
+            sigma_mm: noise.rms_sigma_mm(),
+            sigma_estimated,
+        })
     });
     Ok(estimate)
 }
@@ -411,8 +434,13 @@ pub fn solve_joint_ml(
     options: &SolveOptions,
     ml: &MlOptions,
 ) -> Result<AxisEstimate, SolveError> {
-    let start =
-        per_pose::solve_joint_per_pose(joint, marker_names, RotationEstimator::Kabsch, options)?;
+    let start = per_pose::solve_joint_per_pose(
+        joint,
+        marker_names,
+        RotationEstimator::Kabsch,
+        options,
+        &Vector3::zeros(),
+    )?;
     let reference = joint
         .poses
         .iter()

@@ -21,6 +21,16 @@ use crate::io::measurements::{JointMeasurements, Pose};
 /// `--max-condition`, which only says what the paper's method accepts.
 pub const FLAT_CONDITION: f64 = 20.0;
 
+/// Which point the last row of eq. 10a, e^T s0 = 0, takes the axis point nearest (see
+/// [`axis_point`]: the choice moves the line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AxisPin {
+    /// The paper's: the measurement frame's origin.
+    MeasurementOrigin,
+    /// The centre of the joint's markers (their mean over the poses used, rounded to the mm).
+    DataCentre,
+}
+
 /// How each pose's rotation from the reference is estimated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RotationEstimator {
@@ -37,6 +47,16 @@ impl RotationEstimator {
         match self {
             RotationEstimator::LeastSquaresPolar => 4,
             RotationEstimator::Kabsch => 3,
+        }
+    }
+
+    /// Where eq. 10a pins the axis point: the paper's method as the paper states it, in the
+    /// measurement frame; Kabsch at the markers, where a seeded study (README, The method)
+    /// finds its axis positions more accurate.
+    pub fn axis_pin(self) -> AxisPin {
+        match self {
+            RotationEstimator::LeastSquaresPolar => AxisPin::MeasurementOrigin,
+            RotationEstimator::Kabsch => AxisPin::DataCentre,
         }
     }
 
@@ -87,11 +107,17 @@ pub fn axis_point_rhs(
 }
 
 /// Least-squares solution of the stacked (3n+1) x 3 system of eq. 9-10a: rows O_k - I with
-/// right-hand sides `rhs[k]`, and e^T s0 = 0, which picks the axis point nearest the origin.
+/// right-hand sides `rhs[k]`, and e^T s0 = e^T `pin`, which picks the axis point nearest `pin`
+/// (the paper's e^T s0 = 0 for a pin at the origin).
+///
+/// With noise the rows O_k - I are not exactly singular along e, so the pin moves the line,
+/// not only the point on it: by about the tilt between the per-pose axes and their mean times
+/// the pin's distance along the axis from the markers.
 pub fn axis_point(
     rotations: &[Matrix3<f64>],
     rhs: &[Vector3<f64>],
     direction: &Vector3<f64>,
+    pin: &Vector3<f64>,
 ) -> Option<Vector3<f64>> {
     let mut rows = Vec::with_capacity(3 * rotations.len() + 1);
     let mut b = Vec::with_capacity(3 * rotations.len() + 1);
@@ -103,7 +129,7 @@ pub fn axis_point(
         }
     }
     rows.push(*direction);
-    b.push(0.0);
+    b.push(direction.dot(pin));
     ThinQr::new(&rows)?.solve_in_place(&mut b)
 }
 
@@ -327,21 +353,24 @@ pub(crate) fn rigid_poses(
     })
 }
 
-/// One joint through the per-pose pipeline, after the rigid-body check.
+/// One joint through the per-pose pipeline, after the rigid-body check; `pin` (in the data's
+/// frame) is the point whose nearest axis point eq. 10a picks (the paper's: the origin).
 pub fn solve_joint_per_pose(
     joint: &JointMeasurements,
     marker_names: &[String],
     estimator: RotationEstimator,
     options: &SolveOptions,
+    pin: &Vector3<f64>,
 ) -> Result<AxisEstimate, SolveError> {
     let rigid = rigid_poses(joint, marker_names, options)?;
-    let mut estimate = solve_rigid_joint(&rigid.joint, estimator, options).map_err(|mut e| {
-        if let JointProblem::NoUsablePose { rejected } = &mut e.problem {
-            rejected.extend(rigid.rejected.iter().cloned());
-            rejected.sort_by_key(|r| r.pose);
-        }
-        e
-    })?;
+    let mut estimate =
+        solve_rigid_joint(&rigid.joint, estimator, options, pin).map_err(|mut e| {
+            if let JointProblem::NoUsablePose { rejected } = &mut e.problem {
+                rejected.extend(rigid.rejected.iter().cloned());
+                rejected.sort_by_key(|r| r.pose);
+            }
+            e
+        })?;
     estimate.rejected.extend(rigid.rejected);
     estimate.rejected.sort_by_key(|r| r.pose);
     estimate.distance_noise_mm = rigid.distance_noise_mm;
@@ -349,11 +378,12 @@ pub fn solve_joint_per_pose(
 }
 
 /// One joint through the per-pose pipeline, its poses taken as rigid (`poses[0]` the
-/// reference).
+/// reference), the axis point pinned nearest `pin`.
 pub(crate) fn solve_rigid_joint(
     joint: &JointMeasurements,
     estimator: RotationEstimator,
     options: &SolveOptions,
+    pin: &Vector3<f64>,
 ) -> Result<AxisEstimate, SolveError> {
     let j = joint.joint;
     let fail = |problem| SolveError { joint: j, problem };
@@ -518,7 +548,7 @@ pub(crate) fn solve_rigid_joint(
         .iter()
         .map(|f| axis_point_rhs(&f.rotation, &f.reference_centroid, &f.centroid, &direction))
         .collect();
-    let point = axis_point(&rotations, &rhs, &direction)
+    let point = axis_point(&rotations, &rhs, &direction, pin)
         .ok_or_else(|| fail(JointProblem::SingularAxisPoint))?;
 
     Ok(AxisEstimate {

@@ -97,7 +97,7 @@ fn corrected_eq_10b_recovers_the_axis_point_under_axial_shift() {
         let residual = (o - Matrix3::identity()) * s0 - printed.last().expect("pushed");
         assert!((residual.norm() - 2.0 * shift).abs() < 1e-9);
     }
-    let point = axis_point(&rotations, &corrected, &e).expect("solvable");
+    let point = axis_point(&rotations, &corrected, &e, &Vector3::zeros()).expect("solvable");
     assert!((point - s0).norm() < 1e-9, "corrected: {point} vs {s0}");
     // The stacked system's residual: zero with the corrected sign, 2 |d_k| per pose as printed
     // (the error lies along e, outside the range of O - I, so it corrupts the residual, which is
@@ -115,7 +115,7 @@ fn corrected_eq_10b_recovers_the_axis_point_under_axial_shift() {
         .map(|k| (5.0 * k as f64).powi(2))
         .sum::<f64>()
         .sqrt();
-    let wrong = axis_point(&rotations, &printed, &e).expect("solvable");
+    let wrong = axis_point(&rotations, &printed, &e, &Vector3::zeros()).expect("solvable");
     assert!((residual(&printed, &wrong) - expected).abs() < 1e-9);
 }
 
