@@ -80,7 +80,8 @@ fn transcribed(joint: &JointMeasurements) -> Line {
     }
     a.row_mut(3 * n).copy_from(&e.transpose());
     // The normal equations: A^T A is well conditioned (its eigenvalues lie near 1 and near
-    // sum 4 sin^2(phi_k / 2)).
+    // sum 4 sin^2(phi_k / 2)). nalgebra's SVD solve of this 19 x 3 system, whose two larger
+    // singular values nearly coincide, came out 0.6 mm off here (7e-4 mm off the line).
     let s0 = (a.transpose() * &a).try_inverse().expect("solvable") * a.transpose() * b;
     // With noise the last row is not met exactly: the line's point nearest the origin.
     let line = Line::new(Vector3::new(s0[0], s0[1], s0[2]), e);
@@ -244,13 +245,15 @@ fn position_errors(estimate: &Line, truth: &Line, markers: &Vector3<f64>) -> (f6
     (at_origin, (crossing - foot).norm())
 }
 
+/// One parameter of a DH row.
+type DhField = fn(&DhRow) -> Option<f64>;
+
 /// RMS of the DH parameters' errors over trials, by name ("a4", "b5", ...): `rows[t]` are
 /// trial t's rows, `truth` the true ones.
 fn dh_rms(rows: &[Vec<DhRow>], truth: &[DhRow]) -> Vec<(String, f64)> {
     let mut out = Vec::new();
     for want in truth {
-        let pick: [(&str, fn(&DhRow) -> Option<f64>); 2] =
-            [("a", |r| r.a_signed_mm), ("b", |r| r.b_mm)];
+        let pick: [(&str, DhField); 2] = [("a", |r| r.a_signed_mm), ("b", |r| r.b_mm)];
         for (name, field) in pick {
             let Some(w) = field(want) else { continue };
             let errors: Vec<f64> = rows

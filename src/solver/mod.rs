@@ -266,8 +266,8 @@ pub fn solve(
 /// Where the per-pose axis point is pinned (eq. 10a's last row, [`per_pose::AxisPin`]) moves
 /// the line. The paper's method pins it at the measurement frame's origin, as the paper
 /// states it: its line is eq. 9-10's in the measurement frame, which depends on where that
-/// origin lies. Kabsch pins it at the centre of the poses the fit used, so that its axes and
-/// those of `ml` solve as the same data near the origin do; a centre that counted a rejected
+/// origin lies. Kabsch pins it at the centre of the poses the fit used, so that its axes (like
+/// `ml`'s, which need no pin) solve as the same data near the origin do; a centre that counted a rejected
 /// pose's markers would let that pose move the point (by 7e-4 mm for one marker off by 25 mm
 /// under 0.3 mm of noise), so such a joint is solved once more about the centre of the others.
 pub fn solve_each(

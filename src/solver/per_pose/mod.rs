@@ -51,8 +51,8 @@ impl RotationEstimator {
     }
 
     /// Where eq. 10a pins the axis point: the paper's method as the paper states it, in the
-    /// measurement frame; Kabsch at the markers, where a seeded study (README, The method)
-    /// finds its axis positions more accurate.
+    /// measurement frame; Kabsch at the markers, where the axis is observed and where a seeded
+    /// study (README, The method) finds its line 1.1 to 3.7 times more accurate so pinned.
     pub fn axis_pin(self) -> AxisPin {
         match self {
             RotationEstimator::LeastSquaresPolar => AxisPin::MeasurementOrigin,
