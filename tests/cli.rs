@@ -353,6 +353,23 @@ fn the_study_writes_its_tables_plots_and_findings() {
     // 2 factors (3 + 4 levels) x 3 trials x 3 estimators x 4 joints, plus the header.
     assert_eq!(trials.lines().count(), 7 * 3 * 3 * 4 + 1);
     assert!(trials.starts_with("factor,level,x,estimator,trial,joint,direction_error_deg"));
+    // The summary as JSON names its format, with what was run.
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("json");
+    assert_eq!(summary["format"], "axiscal-study-summary");
+    assert_eq!(summary["format_version"], 1);
+    assert_eq!(
+        summary["factors"],
+        serde_json::json!(["bracket", "arc_deg"])
+    );
+    assert_eq!(summary["trials"], 3);
+    let csv = std::fs::read_to_string(out_dir.join("summary.csv")).expect("summary.csv");
+    assert_eq!(
+        summary["rows"].as_array().expect("rows").len(),
+        csv.lines().count() - 1
+    );
 }
 
 #[test]

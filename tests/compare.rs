@@ -1,10 +1,13 @@
 //! `compare` on calibrations of known robots: unchanged robots are flagged in about alpha of
 //! seeded pairs, with d^2 distributed as chi-squared with 4 degrees of freedom; one tilted
 //! axis is found, alone, with the DH change it must make; a camera set up anew is refused, or
-//! fitted away with --align without the tilted axis dragging the fit.
+//! fitted away with --align without the tilted axis dragging the fit, and without a model it
+//! is said to be one rigid motion; a report whose covariance is not one, or of a newer format,
+//! is refused by name.
 
 mod common;
 
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use axiscal::calibration::compare::{CompareError, CompareOptions, compare};
@@ -13,7 +16,7 @@ use axiscal::calibration::{CalibrationOptions, Method, calibrate};
 use axiscal::experiment::montecarlo::Scenario;
 use axiscal::experiment::simulate::{MountedRobot, Noise};
 use axiscal::robot::{Chain, RobotModel, XacroInputs, aid810, load_model_or_bundled};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
 
 /// The paper's protocol with 50 samples per pose: a joint's direction sigma near 0.01 deg.
 fn scenario() -> Scenario {
@@ -219,4 +222,199 @@ fn the_command_exits_3_on_a_change_and_0_without() {
     );
     let out = run(&[&old, &same], &["--alpha", "1.5"]);
     assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn a_moved_camera_without_a_model_is_said_to_be_one_rigid_motion() {
+    // Without --model no base fit tells the frames apart: every joint is flagged, but one
+    // rigid motion lays every axis on its old one, and the comparison says so.
+    let moved_camera = Isometry3::from_parts(
+        Translation3::new(120.0, -60.0, 35.0),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.05, -0.1, 0.2)),
+    ) * scenario().measurement_from_base;
+    let moved = |scenario: Scenario| Scenario {
+        measurement_from_base: moved_camera,
+        ..scenario
+    };
+    let old = report(&scenario(), 41, None);
+    let new = report(&moved(scenario()), 42, None);
+    let c = compare(&old, &new, &CompareOptions::default()).expect("compares");
+    assert_eq!(c.changed, [3, 4, 5, 6], "{}", c.text());
+    let motion = c.one_rigid_motion.as_ref().expect("one rigid motion");
+    assert_eq!(motion.joints, [3, 4, 5, 6]);
+    let expected_deg = Vector3::new(0.05f64, -0.1, 0.2).norm().to_degrees();
+    assert!(
+        (motion.rotation_deg - expected_deg).abs() < 0.05,
+        "{}",
+        motion.rotation_deg
+    );
+    let text = c.text();
+    assert!(
+        text.contains("one rigid motion")
+            && text.contains("camera moved")
+            && text.contains("--align")
+            && text.contains("--model"),
+        "{text}"
+    );
+    // With --align the same reports show no change, and say nothing of a motion.
+    let aligned = CompareOptions {
+        align: true,
+        ..CompareOptions::default()
+    };
+    let c = compare(&old, &new, &aligned).expect("aligns");
+    assert!(c.changed.is_empty(), "{}", c.text());
+    assert!(c.one_rigid_motion.is_none());
+    // A robot that changed as well as the camera fits no one motion: nothing is said.
+    let both = report(&moved(tilted(0.2)), 43, None);
+    let c = compare(&old, &both, &CompareOptions::default()).expect("compares");
+    assert!(!c.changed.is_empty());
+    assert!(c.one_rigid_motion.is_none(), "{}", c.text());
+    // Unmoved and unchanged: nothing flagged, nothing to say.
+    let same = report(&scenario(), 44, None);
+    let c = compare(&old, &same, &CompareOptions::default()).expect("compares");
+    assert!(c.changed.is_empty() && c.one_rigid_motion.is_none());
+}
+
+/// `report` with joint `joint`'s covariance changed by `change`, written to `dir/name`.
+fn with_covariance(
+    dir: &Path,
+    name: &str,
+    report: &Report,
+    joint: u32,
+    change: impl Fn(&mut [[f64; 4]; 4]),
+) -> PathBuf {
+    let mut report = report.clone();
+    let axis = report
+        .axes
+        .iter_mut()
+        .find(|a| a.joint == joint)
+        .expect("the joint");
+    change(axis.covariance.as_mut().expect("a covariance"));
+    let path = dir.join(name);
+    std::fs::write(&path, serde_json::to_vec_pretty(&report).expect("json")).expect("write");
+    path
+}
+
+fn compare_files(old: &Path, new: &Path) -> (Option<i32>, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .arg("compare")
+        .args([old, new])
+        .output()
+        .expect("runs");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_report_whose_covariance_is_not_one_is_refused_naming_the_report_and_the_joint() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(&scenario(), 51, None);
+    let old = with_covariance(dir.path(), "old.json", &report, 3, |_| {});
+    // -I: used to be "covariances are singular together", naming neither report.
+    let minus_identity = with_covariance(dir.path(), "minus_identity.json", &report, 4, |c| {
+        *c = std::array::from_fn(|i| std::array::from_fn(|j| if i == j { -1.0 } else { 0.0 }))
+    });
+    // One entry off its mirror by 1e-6 of the scale.
+    let asymmetric = with_covariance(dir.path(), "asymmetric.json", &report, 5, |c| {
+        c[0][2] += 1e-6 * (c[0][0] * c[2][2]).sqrt()
+    });
+    // The smallest eigenvalue pushed just below zero: an indefinite matrix that looks right.
+    let indefinite = with_covariance(dir.path(), "indefinite.json", &report, 6, |c| {
+        let m = Matrix4::from_fn(|i, j| c[i][j]);
+        let eigen = m.symmetric_eigen();
+        let k = eigen.eigenvalues.imin();
+        let v = eigen.eigenvectors.column(k);
+        let shifted = m - v * v.transpose() * (eigen.eigenvalues[k] * 1.01);
+        assert!(shifted.symmetric_eigenvalues().min() < 0.0);
+        *c = std::array::from_fn(|i| {
+            std::array::from_fn(|j| 0.5 * (shifted[(i, j)] + shifted[(j, i)]))
+        });
+    });
+    for (path, joint, problem) in [
+        (
+            &minus_identity,
+            4,
+            "is not positive definite: the variance of tilt 0",
+        ),
+        (&asymmetric, 5, "is not symmetric: entry [0][2]"),
+        (
+            &indefinite,
+            6,
+            "is not positive definite: its correlation matrix",
+        ),
+    ] {
+        let (code, stderr) = compare_files(&old, path);
+        assert_eq!(code, Some(1), "{stderr}");
+        let name = path.file_name().and_then(|n| n.to_str()).expect("a name");
+        assert!(
+            stderr.contains(&format!("{name}: joint {joint}'s covariance {problem}")),
+            "{stderr}"
+        );
+        // Read by every command, not only compare.
+        let e = axiscal::calibration::report::read_report(path).expect_err("refused");
+        assert!(e.message.contains(problem), "{e}");
+    }
+    let (code, stderr) = compare_files(&old, &old);
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
+#[test]
+fn a_report_names_its_format_and_a_newer_major_version_is_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let report = report(&scenario(), 61, None);
+    let mut json: serde_json::Value = serde_json::to_value(&report).expect("json");
+    assert_eq!(json["format"], "axiscal-report");
+    assert_eq!(json["format_version"], 1);
+    let old = dir.path().join("old.json");
+    std::fs::write(&old, serde_json::to_vec_pretty(&json).expect("json")).expect("write");
+    // A report from before the fields existed reads as version 1.
+    let unversioned = dir.path().join("unversioned.json");
+    let object = json.as_object_mut().expect("an object");
+    object.remove("format");
+    object.remove("format_version");
+    std::fs::write(
+        &unversioned,
+        serde_json::to_vec_pretty(&json).expect("json"),
+    )
+    .expect("write");
+    let (code, stderr) = compare_files(&old, &unversioned);
+    assert_eq!(code, Some(0), "{stderr}");
+    // A newer major version is refused, with the file and what to do.
+    json["format"] = "axiscal-report".into();
+    json["format_version"] = 2.into();
+    let newer = dir.path().join("newer.json");
+    std::fs::write(&newer, serde_json::to_vec_pretty(&json).expect("json")).expect("write");
+    let (code, stderr) = compare_files(&old, &newer);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("newer.json: axiscal-report format_version 2 is newer than this axiscal")
+            && stderr.contains("reads versions up to 1")
+            && stderr.contains("hint: read it with a later axiscal"),
+        "{stderr}"
+    );
+    // Another of axiscal's files is named for what it is.
+    let comparison = dir.path().join("changes.json");
+    let out = Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .arg("compare")
+        .args([&old, &old])
+        .arg("-o")
+        .arg(&comparison)
+        .output()
+        .expect("runs");
+    assert!(out.status.success());
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&comparison).expect("written"))
+            .expect("json");
+    assert_eq!(written["format"], "axiscal-comparison");
+    assert_eq!(written["format_version"], 1);
+    let (code, stderr) = compare_files(&old, &comparison);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains(
+            "changes.json: not an axiscal report: its format is axiscal-comparison, which `axiscal compare -o CHANGES.json` writes"
+        ),
+        "{stderr}"
+    );
 }

@@ -267,3 +267,81 @@ fn the_bundled_measurements_parse() {
         }
     }
 }
+
+/// Marker names that a CSV must quote, or that hold spaces.
+const AWKWARD_NAMES: [&str; 4] = [
+    "L1, left",
+    "5\" bracket",
+    "top marker",
+    "\"quoted\",and, more",
+];
+
+#[test]
+fn marker_names_with_commas_quotes_and_spaces_survive_every_csv_axiscal_writes() {
+    use axiscal::experiment::simulate::{SimulatedRow, to_csv};
+    use axiscal::experiment::validation::{ValidationRow, validation_csv};
+    use axiscal::io::measurements::{measurements_csv, parse_validation};
+    use nalgebra::Vector3;
+
+    let names: Vec<String> = AWKWARD_NAMES.iter().map(|n| n.to_string()).collect();
+    let position = |pose: u32, marker: usize, sample: u32| {
+        Vector3::new(
+            10.0 * marker as f64 + f64::from(sample),
+            f64::from(pose),
+            -0.25 * marker as f64,
+        )
+    };
+    // simulate's measurement file: two poses, two samples each, one marker occluded once.
+    let mut rows = Vec::new();
+    for pose in 0..2 {
+        for marker in 0..names.len() {
+            for sample in 0..2 {
+                rows.push(SimulatedRow {
+                    joint: 2,
+                    pose,
+                    marker,
+                    sample,
+                    angle_deg: 10.0 * f64::from(pose),
+                    position: ((pose, marker, sample) != (1, 3, 1))
+                        .then(|| position(pose, marker, sample)),
+                });
+            }
+        }
+    }
+    let text = to_csv(&rows, &names, "awkward names", None);
+    let read = parse(&text).expect("simulate's file reads back");
+    assert_eq!(read.marker_names, names, "{text}");
+    assert_eq!(read.rows, rows.len() as u64);
+    let pose1 = &read.joints[0].poses[1];
+    assert_eq!(pose1.markers[3].as_ref().expect("seen once").samples, 1);
+    let mean = pose1.markers[2].as_ref().expect("seen").position;
+    assert!(
+        (mean - Vector3::new(20.5, 1.0, -0.5)).norm() < 1e-12,
+        "{mean}"
+    );
+
+    // import's measurement file, written from what was read: the same names and means.
+    let again = parse(&measurements_csv(&read, "written back")).expect("reads back");
+    assert_eq!(again.marker_names, names);
+    for (a, b) in read.joints[0].poses.iter().zip(&again.joints[0].poses) {
+        for (x, y) in a.markers.iter().zip(&b.markers) {
+            let (x, y) = (x.as_ref().expect("seen"), y.as_ref().expect("seen"));
+            assert!((x.position - y.position).norm() < 1e-12);
+        }
+    }
+
+    // The validation file.
+    let validation_rows: Vec<ValidationRow> = (0..names.len())
+        .map(|marker| ValidationRow {
+            pose: 0,
+            marker,
+            sample: 0,
+            q_deg: vec![0.0, 5.0],
+            position: position(0, marker, 0),
+        })
+        .collect();
+    let text = validation_csv(&validation_rows, &names, "awkward names", 3);
+    let data = parse_validation(text.as_bytes(), Path::new("v.csv")).expect("reads back");
+    assert_eq!(data.marker_names, names, "{text}");
+    assert_eq!(data.poses[0].q_deg, [0.0, 5.0]);
+}

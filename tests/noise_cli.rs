@@ -234,7 +234,7 @@ fn plan_takes_the_noise_models() {
         args.extend(noise);
         let out = axiscal(&args);
         assert!(out.status.success(), "{}", text(&out.stderr));
-        json(&out_path)[0]["axes"].clone()
+        json(&out_path)["marker_sets"][0]["axes"].clone()
     };
     // Three equal sigmas are the isotropic camera.
     let isotropic = plan(&["--sigma", "0.3"], "isotropic.json");

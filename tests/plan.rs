@@ -99,3 +99,58 @@ fn markers_must_move_with_the_joint() {
     let e = plan(&model, &elsewhere, &experiment()).expect_err("unknown link");
     assert!(e.to_string().contains("no_such_link"), "{e}");
 }
+
+#[test]
+fn plan_writes_an_object_that_names_its_format() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("plan.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_axiscal"))
+        .args([
+            "plan",
+            "--markers",
+            "t-bracket,cube",
+            "--samples",
+            "5",
+            "-o",
+        ])
+        .arg(&path)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("written")).expect("json");
+    assert_eq!(json["format"], "axiscal-plan");
+    assert_eq!(json["format_version"], 1);
+    assert_eq!(json["joints"], serde_json::json!([3, 4, 5, 6]));
+    assert_eq!(json["samples"], 5);
+    assert_eq!(json["noise"]["model"], "isotropic");
+    let sets = json["marker_sets"].as_array().expect("the marker sets");
+    let names: Vec<&str> = sets
+        .iter()
+        .filter_map(|s| s["marker_set"].as_str())
+        .collect();
+    assert_eq!(names, ["T-bracket", "cube"]);
+    // The bounds are the library's.
+    let model = parse_urdf(AID810_URDF, Path::new("aid810.urdf")).expect("urdf");
+    let experiment = Experiment {
+        samples: 5,
+        ..experiment()
+    };
+    let bounds = plan(&model, &load_marker_set("cube").expect("cube"), &experiment).expect("plan");
+    for (axis, written) in bounds
+        .axes
+        .iter()
+        .zip(sets[1]["axes"].as_array().expect("axes"))
+    {
+        assert_eq!(written["joint"], axis.joint);
+        let std = written["direction_std_deg"].as_f64().expect("a number");
+        assert!(
+            (std - axis.direction_std_deg).abs() <= 1e-12 * std,
+            "{std} {axis:?}"
+        );
+    }
+}

@@ -274,6 +274,40 @@ fn simulate_writes_validation_poses_that_validate_reads() {
             .expect("json");
     assert_eq!(json["poses"].as_array().expect("poses").len(), 8);
     assert_eq!(json["iso9283"].as_array().expect("iso").len(), 4);
+    assert_eq!(json["format"], "axiscal-validation");
+    assert_eq!(json["format_version"], 1);
+    assert_eq!(json["unknown_markers"], serde_json::json!([]));
+    assert!(
+        !String::from_utf8_lossy(&out.stderr).contains("warning"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let all_markers = json["overall"]["markers"].as_u64().expect("a count");
+
+    // A marker renamed since the calibration is not silently dropped: the warning names it
+    // and says how much of the data went.
+    let renamed = path("renamed.csv");
+    std::fs::write(&renamed, text.replace(",L1,", ",L1 (new),")).expect("write");
+    let out = axiscal(&["validate", &report, &renamed, "-o", &path("v2.json")]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path("v2.json")).expect("written"))
+            .expect("json");
+    let left_out = json["unknown_markers"][0]["observations"]
+        .as_u64()
+        .expect("a count");
+    assert_eq!(json["unknown_markers"][0]["marker"], "L1 (new)");
+    assert_eq!(
+        json["overall"]["markers"].as_u64().expect("a count") + left_out,
+        all_markers
+    );
+    assert!(
+        stderr.contains(&format!(
+            "warning: 1 of the validation file's markers are not in the report's home positions, so {left_out} of its {all_markers} observations were left out: L1 (new) ({left_out} observations)"
+        )),
+        "{stderr}"
+    );
 
     // A file with the wrong joint count is bad input, named.
     std::fs::write(path("bad.csv"), "pose,marker,x,y,z,q1_deg\n0,L1,1,2,3,0\n").expect("write");

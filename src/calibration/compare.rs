@@ -14,6 +14,7 @@
 use nalgebra::{Matrix2, Matrix3, Matrix4, Rotation3, Vector3, Vector4, Vector6};
 use serde::Serialize;
 
+use super::format::COMPARISON;
 use super::report::{AxisReport, DhReport, Report};
 use crate::geometry::{angle_between, proper_rotation, wrap_deg};
 use crate::limits::MAX_FRAME_FIT_ITERATIONS;
@@ -105,7 +106,8 @@ pub struct DhChange {
     pub std: Option<f64>,
 }
 
-/// The rigid motion that carries the new report's frame onto the old one (`--align`).
+/// The rigid motion that carries the new report's frame onto the old one (`--align`, or the
+/// one that would).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Alignment {
     /// 4 x 4, row-major, mm.
@@ -119,6 +121,9 @@ pub struct Alignment {
 /// The comparison, as `compare` prints it and writes it as JSON.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Comparison {
+    /// "axiscal-comparison", and the format's major version (see [`super::format`]).
+    pub format: &'static str,
+    pub format_version: u32,
     pub alpha: f64,
     /// The d^2 above which a joint is flagged: chi-squared (4 dof) quantile at 1 - alpha / m.
     pub threshold_d2: f64,
@@ -129,6 +134,11 @@ pub struct Comparison {
     pub dh: Vec<DhChange>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub alignment: Option<Alignment>,
+    /// Without `--align`, where joints were flagged: the one rigid motion that lays every
+    /// compared axis on its old one within its uncertainty. The measurement frame (the
+    /// camera) moved, not the robot, as far as the axes tell.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub one_rigid_motion: Option<Alignment>,
     /// The joints flagged.
     pub changed: Vec<u32>,
 }
@@ -419,32 +429,12 @@ pub fn compare(
         .collect::<Result<_, CompareError>>()?;
     let threshold_d2 = chi2_quantile_above(options.alpha / common.len() as f64, 4);
     let (pairs, alignment) = if options.align {
-        let RigidFit {
-            rotation,
-            translation,
-            joints: used,
-        } = align(&pairs, options.alpha)?;
+        let fit = align(&pairs, options.alpha)?;
         let moved = pairs
             .iter()
-            .map(|(j, o, n)| (*j, *o, n.moved(&rotation, &translation)))
+            .map(|(j, o, n)| (*j, *o, n.moved(&fit.rotation, &fit.translation)))
             .collect::<Vec<_>>();
-        let mut h = [[0.0; 4]; 4];
-        for (i, row) in h.iter_mut().enumerate().take(3) {
-            for (j, cell) in row.iter_mut().enumerate().take(3) {
-                *cell = rotation[(i, j)];
-            }
-            row[3] = translation[i];
-        }
-        h[3][3] = 1.0;
-        let alignment = Alignment {
-            old_from_new: h,
-            rotation_deg: nalgebra::UnitQuaternion::from_rotation_matrix(&rotation)
-                .angle()
-                .to_degrees(),
-            translation_mm: translation.norm(),
-            joints: used,
-        };
-        (moved, Some(alignment))
+        (moved, Some(fit.alignment()))
     } else {
         (pairs, None)
     };
@@ -452,11 +442,15 @@ pub fn compare(
         .iter()
         .map(|(j, o, n)| joint_change(*j, o, n, threshold_d2))
         .collect::<Result<Vec<_>, _>>()?;
-    let changed = joints
+    let changed: Vec<u32> = joints
         .iter()
         .filter(|c| c.significant)
         .map(|c| c.joint)
         .collect();
+    let one_motion = match alignment.is_none() && !changed.is_empty() {
+        true => one_rigid_motion(&pairs, options.alpha, threshold_d2),
+        false => None,
+    };
     let only = |a: &Report, b: &Report| {
         joints_of(a)
             .into_iter()
@@ -464,6 +458,8 @@ pub fn compare(
             .collect::<Vec<_>>()
     };
     Ok(Comparison {
+        format: COMPARISON.name,
+        format_version: COMPARISON.version,
         alpha: options.alpha,
         threshold_d2,
         joints,
@@ -471,6 +467,7 @@ pub fn compare(
         only_new: only(new, old),
         dh: dh_changes(&old.dh, &new.dh),
         alignment,
+        one_rigid_motion: one_motion,
         changed,
     })
 }
@@ -485,48 +482,110 @@ fn align(pairs: &[(u32, Axis, Axis)], alpha: f64) -> Result<RigidFit, CompareErr
     let mut best: Option<(f64, RigidFit)> = None;
     for mask in 1u32..(1 << n) {
         let set: Vec<usize> = (0..n).filter(|k| mask & (1 << k) != 0).collect();
-        if set.len() < 2
-            || best.as_ref().is_some_and(|b| b.1.joints.len() > set.len())
-            || !non_parallel(&set, pairs)
-        {
+        if best.as_ref().is_some_and(|b| b.1.joints.len() > set.len()) {
             continue;
         }
-        let Some((rotation, translation)) = fit_lines(&set, pairs)? else {
+        let Some((total, fit)) = consistent_fit(&set, pairs, alpha)? else {
             continue;
         };
-        let total: f64 = set
-            .iter()
-            .map(|&k| {
-                let (joint, old, new) = &pairs[k];
-                joint_change(
-                    *joint,
-                    old,
-                    &new.moved(&rotation, &translation),
-                    f64::INFINITY,
-                )
-                .map_or(f64::INFINITY, |c| c.d2)
-            })
-            .sum();
-        let dof = 4 * set.len() as u32 - 6;
-        if total > chi2_quantile_above(alpha, dof) {
-            continue;
-        }
         let better = best
             .as_ref()
             .is_none_or(|b| set.len() > b.1.joints.len() || total < b.0);
         if better {
-            let joints = set.iter().map(|&k| pairs[k].0).collect();
-            best = Some((
-                total,
-                RigidFit {
-                    rotation,
-                    translation,
-                    joints,
-                },
-            ));
+            best = Some((total, fit));
         }
     }
     best.map(|(_, fit)| fit).ok_or(CompareError::NoAlignment)
+}
+
+/// The rigid motion that lays the new axes of `set` on their old ones, and their summed d^2
+/// after it, where it does so within their uncertainty (that sum under chi-squared with
+/// 4 m - 6 degrees of freedom at `alpha`); `None` for fewer than two axes, parallel axes,
+/// axes that fix no motion, or a fit that leaves them apart.
+fn consistent_fit(
+    set: &[usize],
+    pairs: &[(u32, Axis, Axis)],
+    alpha: f64,
+) -> Result<Option<(f64, RigidFit)>, CompareError> {
+    if set.len() < 2 || !non_parallel(set, pairs) {
+        return Ok(None);
+    }
+    let Some((rotation, translation)) = fit_lines(set, pairs)? else {
+        return Ok(None);
+    };
+    let total: f64 = set
+        .iter()
+        .map(|&k| {
+            let (joint, old, new) = &pairs[k];
+            joint_change(
+                *joint,
+                old,
+                &new.moved(&rotation, &translation),
+                f64::INFINITY,
+            )
+            .map_or(f64::INFINITY, |c| c.d2)
+        })
+        .sum();
+    let dof = 4 * set.len() as u32 - 6;
+    if total > chi2_quantile_above(alpha, dof) {
+        return Ok(None);
+    }
+    let joints = set.iter().map(|&k| pairs[k].0).collect();
+    Ok(Some((
+        total,
+        RigidFit {
+            rotation,
+            translation,
+            joints,
+        },
+    )))
+}
+
+/// Without `--align`, where joints were flagged: the one rigid motion that lays every
+/// compared axis on its old one within its uncertainty (their summed d^2, and each joint's
+/// own test), if there is one. Then the axes tell a
+/// camera that moved, not a robot that changed (the DH parameters would not have moved).
+fn one_rigid_motion(
+    pairs: &[(u32, Axis, Axis)],
+    alpha: f64,
+    threshold_d2: f64,
+) -> Option<Alignment> {
+    let all: Vec<usize> = (0..pairs.len()).collect();
+    // A fit that does not converge says nothing either way: no note.
+    let (_, fit) = consistent_fit(&all, pairs, alpha).ok()??;
+    // And after it no joint is flagged.
+    let cleared = pairs.iter().all(|(joint, old, new)| {
+        joint_change(
+            *joint,
+            old,
+            &new.moved(&fit.rotation, &fit.translation),
+            threshold_d2,
+        )
+        .is_ok_and(|c| !c.significant)
+    });
+    cleared.then(|| fit.alignment())
+}
+
+impl RigidFit {
+    /// The fit as the comparison reports it.
+    fn alignment(self) -> Alignment {
+        let mut h = [[0.0; 4]; 4];
+        for (i, row) in h.iter_mut().enumerate().take(3) {
+            for (j, cell) in row.iter_mut().enumerate().take(3) {
+                *cell = self.rotation[(i, j)];
+            }
+            row[3] = self.translation[i];
+        }
+        h[3][3] = 1.0;
+        Alignment {
+            old_from_new: h,
+            rotation_deg: nalgebra::UnitQuaternion::from_rotation_matrix(&self.rotation)
+                .angle()
+                .to_degrees(),
+            translation_mm: self.translation.norm(),
+            joints: self.joints,
+        }
+    }
 }
 
 /// A rigid motion: a rotation, then a translation (mm).
@@ -728,6 +787,15 @@ impl Comparison {
                 format!("changed: joint(s) {:?}", self.changed)
             }
         );
+        if let Some(m) = &self.one_rigid_motion {
+            let _ = writeln!(
+                out,
+                "but every compared axis (joints {:?}) moved by one rigid motion, {:.3} deg and {:.2} mm, within its uncertainty: \
+                 the camera moved, not the robot (the axes kept their places relative to one another, and so did the DH parameters). Compare with --align to fit the frames, \
+                 or solve both reports with --model, whose base fits tell a moved camera from a changed robot",
+                m.joints, m.rotation_deg, m.translation_mm
+            );
+        }
         out
     }
 }

@@ -793,6 +793,9 @@ impl Page {
         if let Some(note) = &v.home_note {
             let _ = writeln!(self.out, "<p class=\"note\">{}</p>", escape(note));
         }
+        if let Some(warning) = v.unknown_markers_warning() {
+            let _ = writeln!(self.out, "<p class=\"note\">{}</p>", escape(&warning));
+        }
         self.table_start(
             false,
             Some(&Row::head(&[

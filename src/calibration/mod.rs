@@ -4,6 +4,7 @@
 //! with markers measured at general configurations.
 
 pub mod compare;
+pub mod format;
 mod home;
 pub mod html;
 pub mod report;
@@ -214,6 +215,8 @@ pub fn calibrate(
         })
         .transpose()?;
     Ok(Report {
+        format: format::REPORT.name(),
+        format_version: format::REPORT.version,
         method: method.name().to_string(),
         axiscal_version: env!("CARGO_PKG_VERSION").to_string(),
         measurements: measurements.source.display().to_string(),

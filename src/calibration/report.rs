@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::format::{Format, REPORT, check_format};
 use crate::geometry::wrap_deg;
 use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM};
 use crate::robot::dh::{DhOptions, DhRow, DhStd};
@@ -31,6 +32,12 @@ use crate::solver::{
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
+    /// "axiscal-report", and the format's major version (see [`super::format`]); a report
+    /// written before they existed reads as version 1.
+    #[serde(default = "report_format")]
+    pub format: String,
+    #[serde(default = "first_version")]
+    pub format_version: u32,
     pub method: String,
     pub axiscal_version: String,
     /// The measurement file this report was computed from.
@@ -49,6 +56,15 @@ pub struct Report {
     /// The nominal table from `--model`, when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nominal: Option<NominalReport>,
+}
+
+fn report_format() -> String {
+    super::format::REPORT.name()
+}
+
+/// The version of a file written before versions were: 1.
+pub(crate) fn first_version() -> u32 {
+    1
 }
 
 /// Where the markers were at the home configuration (mm, measurement frame): the mean of the
@@ -378,45 +394,51 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// Reads a report that `solve -o` wrote; a file that is not one, or whose geometry is out of
-/// range, is an error at its line.
+/// Reads a report that `solve -o` wrote; a file that is not one, of a newer format version,
+/// whose geometry is out of range or whose covariances are not covariances is an error.
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
     let text = crate::io::text::read_text(path, "report")?;
     parse_report(&text, path)
 }
 
-/// Parses a report's JSON text; `path` names it in errors, which give the line at fault, and
-/// geometry out of range is refused.
+/// Parses a report's JSON text; `path` names it in errors, which give the line at fault.
+/// Geometry out of range is refused, and so is a covariance that is not symmetric positive
+/// definite (a comparison or a validation would weigh by it).
 pub fn parse_report(text: &str, path: &std::path::Path) -> Result<Report, crate::io::InputError> {
-    let report: Report = parse_json(text, path, "report", REPORT_HINT)?;
+    let report: Report = parse_json(text, path, "report", REPORT)?;
     report
         .check_geometry()
+        .and_then(|()| report.check_covariances())
         .map_err(|problem| crate::io::InputError::new(path, problem, REPORT_HINT))?;
     Ok(report)
 }
 
 const REPORT_HINT: &str = "pass a report that `axiscal solve -o REPORT.json` wrote";
 
-/// Reads a JSON file axiscal wrote (a report, a validation): `what` names it in the errors
-/// and `hint` says which command writes one, so every such file fails the same way.
+/// Reads a JSON file axiscal wrote (a report, a validation) in `format`: `what` names it in
+/// the errors, and the hint says which command writes one, so every such file fails the
+/// same way.
 pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
     path: &std::path::Path,
     what: &str,
-    hint: &str,
+    format: Format,
 ) -> Result<T, crate::io::InputError> {
     let text = crate::io::text::read_text(path, what)?;
-    parse_json(&text, path, what, hint)
+    parse_json(&text, path, what, format)
 }
 
-/// [`read_json`] on text already read; an error gives the line at fault.
+/// [`read_json`] on text already read: its format and version are checked first, and an
+/// error gives the line at fault.
 fn parse_json<T: serde::de::DeserializeOwned>(
     text: &str,
     path: &std::path::Path,
     what: &str,
-    hint: &str,
+    format: Format,
 ) -> Result<T, crate::io::InputError> {
     use crate::io::InputError;
+    check_format(text, path, format)?;
     serde_json::from_str(text).map_err(|e| {
+        let hint = format!("pass a {what} that `{}` wrote", format.written_by);
         let located = InputError::new(path, format!("not an axiscal {what}: {e}"), hint);
         match e.line() {
             0 => located,
@@ -478,6 +500,89 @@ impl Report {
         }
         Ok(())
     }
+}
+
+impl Report {
+    /// Every axis' covariance as `compare` and `validate` weigh by it: given with its basis
+    /// (two unit vectors normal to the axis and to each other), symmetric and positive
+    /// definite. A covariance of -I used to surface as "singular together" in a comparison,
+    /// naming neither report; a slightly indefinite one was used as it was.
+    fn check_covariances(&self) -> Result<(), String> {
+        for axis in &self.axes {
+            let joint = axis.joint;
+            let (c, basis) = match (axis.covariance, axis.covariance_basis) {
+                (None, None) => continue,
+                (Some(c), Some(basis)) => (c, basis),
+                (Some(_), None) => {
+                    return Err(format!(
+                        "joint {joint} has a covariance but no covariance_basis to read it in"
+                    ));
+                }
+                (None, Some(_)) => {
+                    return Err(format!(
+                        "joint {joint} has a covariance_basis but no covariance"
+                    ));
+                }
+            };
+            covariance_problem(&c, &basis, &axis.direction)
+                .map_or(Ok(()), |problem| Err(format!("joint {joint}'s {problem}")))?;
+        }
+        Ok(())
+    }
+}
+
+/// What is wrong with a 4 x 4 covariance in `basis` of an axis along `direction`, if anything.
+fn covariance_problem(
+    c: &[[f64; 4]; 4],
+    basis: &[[f64; 3]; 2],
+    direction: &[f64; 3],
+) -> Option<String> {
+    use nalgebra::Vector3;
+    let [b0, b1] = basis.map(Vector3::from);
+    let d = Vector3::from(*direction);
+    let unit = |v: &Vector3<f64>| (v.norm() - 1.0).abs() <= 1e-6;
+    if !unit(&b0)
+        || !unit(&b1)
+        || [b0.dot(&b1), b0.dot(&d), b1.dot(&d)]
+            .iter()
+            .any(|x| x.abs() > 1e-6)
+    {
+        return Some(
+            "covariance_basis is not two unit vectors normal to each other and to the axis"
+                .to_string(),
+        );
+    }
+    const NAMES: [&str; 4] = ["tilt 0", "tilt 1", "shift 0", "shift 1"];
+    if let Some(i) = (0..4).find(|&i| c[i][i] <= 0.0) {
+        return Some(format!(
+            "covariance is not positive definite: the variance of {} (entry [{i}][{i}]) is {}",
+            NAMES[i], c[i][i]
+        ));
+    }
+    // Relative to the entries' scale (rad^2 beside mm^2): the solver writes it symmetric to
+    // rounding.
+    for i in 0..4 {
+        for j in i + 1..4 {
+            let scale = (c[i][i] * c[j][j]).sqrt();
+            if (c[i][j] - c[j][i]).abs() > 1e-9 * scale {
+                return Some(format!(
+                    "covariance is not symmetric: entry [{i}][{j}] is {} but [{j}][{i}] is {}",
+                    c[i][j], c[j][i]
+                ));
+            }
+        }
+    }
+    // The correlations, whose Cholesky factor exists exactly when the covariance is positive
+    // definite, without the units' scales in the way.
+    let correlation =
+        nalgebra::Matrix4::from_fn(|i, j| 0.5 * (c[i][j] + c[j][i]) / (c[i][i] * c[j][j]).sqrt());
+    if correlation.cholesky().is_none() {
+        let smallest = correlation.symmetric_eigenvalues().min();
+        return Some(format!(
+            "covariance is not positive definite: its correlation matrix has the eigenvalue {smallest:.3e}"
+        ));
+    }
+    None
 }
 
 /// A 4 x 4 matrix as rows, the report's row-major layout.

@@ -152,6 +152,11 @@ pub struct Iso9283Pose {
 /// The validation, as `validate -o` writes it. Field names are a contract like the report's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Validation {
+    /// "axiscal-validation", and the format's major version (see [`super::format`]).
+    #[serde(default = "validation_format")]
+    pub format: String,
+    #[serde(default = "super::report::first_version")]
+    pub format_version: u32,
     pub validation: String,
     pub report: String,
     pub model: String,
@@ -169,6 +174,22 @@ pub struct Validation {
     #[serde(default)]
     pub iso9283: Vec<Iso9283Pose>,
     pub markers: Vec<MarkerPrediction>,
+    /// The validation file's markers that the report's home positions do not hold (a marker
+    /// renamed since the calibration): left out of every figure above.
+    #[serde(default)]
+    pub unknown_markers: Vec<UnknownMarker>,
+}
+
+fn validation_format() -> String {
+    super::format::VALIDATION.name()
+}
+
+/// A marker of the validation file that the report does not know, and how many of the file's
+/// observations it had.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnknownMarker {
+    pub marker: String,
+    pub observations: usize,
 }
 
 /// A calibrated axis with its covariance: tilt along the basis (rad), then shift (mm).
@@ -374,7 +395,24 @@ pub fn validate(
             list(&home.other_homes.iter().map(|o| o.joint).collect::<Vec<_>>())
         )
     });
+    let unknown_markers = data
+        .marker_names
+        .iter()
+        .zip(&home_markers)
+        .enumerate()
+        .filter(|(_, (_, home))| home.is_none())
+        .map(|(m, (name, _))| UnknownMarker {
+            marker: name.clone(),
+            observations: data
+                .poses
+                .iter()
+                .filter(|p| p.markers.get(m).is_some_and(Option::is_some))
+                .count(),
+        })
+        .collect();
     Ok(Validation {
+        format: super::format::VALIDATION.name(),
+        format_version: super::format::VALIDATION.version,
         validation: data.source.display().to_string(),
         report: report_name.to_string(),
         model: model.source.display().to_string(),
@@ -387,7 +425,31 @@ pub fn validate(
         iso9283: iso9283(&data.poses, &markers),
         poses,
         markers,
+        unknown_markers,
     })
+}
+
+impl Validation {
+    /// The warning about markers the report does not know, naming them; `None` where every
+    /// marker of the file was predicted.
+    pub fn unknown_markers_warning(&self) -> Option<String> {
+        if self.unknown_markers.is_empty() {
+            return None;
+        }
+        let left_out: usize = self.unknown_markers.iter().map(|m| m.observations).sum();
+        let names: Vec<String> = self
+            .unknown_markers
+            .iter()
+            .map(|m| format!("{} ({} observations)", m.marker, m.observations))
+            .collect();
+        Some(format!(
+            "{} of the validation file's markers are not in the report's home positions, so {left_out} of its {} observations were left out: {}; \
+             name them as the calibration's measurements did",
+            self.unknown_markers.len(),
+            left_out + self.overall.markers,
+            names.join(", ")
+        ))
+    }
 }
 
 /// Numbers as "3, 4, 5".
@@ -515,11 +577,7 @@ pub fn iso9283_summary(v: &Validation) -> Option<[(f64, f64); 3]> {
 /// Reads a validation that `validate -o` wrote; a file that is not one is an error at its
 /// line.
 pub fn read_validation_json(path: &std::path::Path) -> Result<Validation, crate::io::InputError> {
-    super::report::read_json(
-        path,
-        "validation",
-        "pass a validation that `axiscal validate -o VALIDATION.json` wrote",
-    )
+    super::report::read_json(path, "validation", super::format::VALIDATION)
 }
 
 /// The before/after table, for people; with `per_pose`, a line for every pose first.

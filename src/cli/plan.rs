@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use axiscal::experiment::paper;
-use axiscal::experiment::plan::{Experiment, plan, render_plans};
+use axiscal::experiment::plan::{Experiment, PlanFile, plan, render_plans};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::output::{refuse_overwrite, write_atomic};
 use axiscal::robot::load_model_or_bundled;
@@ -69,7 +69,8 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         .collect::<Result<Vec<_>>>()?;
     print!("{}", render_plans(&plans, &experiment));
     if let Some(path) = &args.output {
-        let json = serde_json::to_string_pretty(&plans).context("cannot encode the plan")?;
+        let file = PlanFile::new(&model, &experiment, plans);
+        let json = serde_json::to_string_pretty(&file).context("cannot encode the plan")?;
         write_atomic(path, json.as_bytes(), args.force)?;
         println!("\nplan written to {}", path.display());
     }

@@ -78,6 +78,9 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode> {
     let model = nominal_model(args.model.as_deref(), &args.xacro.inputs(), &report)?;
     let data = read_validation(&args.validation)?;
     let validation = validate(&report, &model, &data, &args.report.display().to_string())?;
+    if let Some(warning) = validation.unknown_markers_warning() {
+        eprintln!("warning: {warning}");
+    }
     #[cfg(feature = "plots")]
     let plots = match histogram.is_empty() {
         true => None,

@@ -5,6 +5,8 @@ use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
 use super::ExperimentError;
+use crate::calibration::format::PLAN;
+use crate::calibration::report::NoiseReport;
 use crate::calibration::text::cell;
 use crate::geometry::Line;
 use crate::io::markers::MarkerSet;
@@ -52,6 +54,44 @@ pub struct Plan {
     pub markers: usize,
     pub axes: Vec<AxisBound>,
     pub dh: Vec<DhBound>,
+}
+
+/// What `plan -o` writes: the experiment, and the bounds of each marker set.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanFile {
+    /// "axiscal-plan", and the format's major version (see [`crate::calibration::format`]).
+    pub format: &'static str,
+    pub format_version: u32,
+    pub axiscal_version: &'static str,
+    /// The robot model the experiment is planned on.
+    pub model: String,
+    pub joints: Vec<u32>,
+    pub home_deg: Vec<f64>,
+    pub steps: usize,
+    pub step_deg: f64,
+    /// The camera's noise per sample, as a report records it.
+    pub noise: NoiseReport,
+    pub samples: usize,
+    /// The bounds, one entry per marker set, in the order given.
+    pub marker_sets: Vec<Plan>,
+}
+
+impl PlanFile {
+    pub fn new(model: &RobotModel, experiment: &Experiment, plans: Vec<Plan>) -> Self {
+        PlanFile {
+            format: PLAN.name,
+            format_version: PLAN.version,
+            axiscal_version: env!("CARGO_PKG_VERSION"),
+            model: model.source.display().to_string(),
+            joints: experiment.joints.clone(),
+            home_deg: experiment.home_deg.clone(),
+            steps: experiment.steps,
+            step_deg: experiment.step_deg,
+            noise: NoiseReport::new(Some(&experiment.noise)),
+            samples: experiment.samples,
+            marker_sets: plans,
+        }
+    }
 }
 
 /// The Cramer-Rao bounds of `experiment` with `markers` on `model`.

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::ExperimentError;
 use crate::calibration::report::rows_of;
-use crate::io::measurements::{JointMeasurements, Measurements, Pose, SampleMean};
+use crate::io::measurements::{CsvWriter, JointMeasurements, Measurements, Pose, SampleMean};
 use crate::robot::dh::{DhLink, DhOptions, DhTable, dh_from_axes};
 use crate::robot::{Chain, RobotModel};
 use crate::solver::NoiseModel;
@@ -265,13 +265,19 @@ pub fn to_csv(
     header_comment: &str,
     decimals: Option<usize>,
 ) -> String {
-    let mut out = String::with_capacity(rows.len() * 64);
-    for line in header_comment.lines() {
-        out.push_str("# ");
-        out.push_str(line);
-        out.push('\n');
-    }
-    out.push_str("joint,pose,marker,sample,angle_deg,x,y,z\n");
+    let mut out = CsvWriter::new(
+        header_comment,
+        &[
+            "joint",
+            "pose",
+            "marker",
+            "sample",
+            "angle_deg",
+            "x",
+            "y",
+            "z",
+        ],
+    );
     let coordinate = |v: f64| match decimals {
         Some(d) => format!("{v:.d$}"),
         None => format!("{v}"),
@@ -281,12 +287,17 @@ pub fn to_csv(
             Some(p) => [coordinate(p.x), coordinate(p.y), coordinate(p.z)],
             None => Default::default(),
         };
-        out.push_str(&format!(
-            "{},{},{},{},{},{x},{y},{z}\n",
-            row.joint, row.pose, marker_names[row.marker], row.sample, row.angle_deg,
-        ));
+        out.field(row.joint)
+            .field(row.pose)
+            .field(&marker_names[row.marker])
+            .field(row.sample)
+            .field(row.angle_deg)
+            .field(x)
+            .field(y)
+            .field(z)
+            .end_row();
     }
-    out
+    out.finish()
 }
 
 /// What a simulation was made from: the file `simulate --truth` writes.

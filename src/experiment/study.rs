@@ -14,10 +14,12 @@ use serde::Serialize;
 
 use super::ExperimentError;
 use super::montecarlo::{Scenario, axis_errors, rms};
+use crate::calibration::format::{STUDY_SUMMARY, check_format};
 use crate::calibration::html::{Image, ImageContent, StudySection};
 use crate::geometry::{Line, wrap_deg};
 use crate::io::InputError;
 use crate::io::markers::load_marker_set;
+use crate::io::measurements::serialized_csv;
 use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped, read_text};
 use crate::robot::dh::{DhOptions, DhRow, dh_from_axes};
 use crate::solver::checks::centred;
@@ -503,9 +505,15 @@ pub fn findings(summary: &[SummaryRow], software: &[SoftwareTestRow]) -> String 
 /// The files a study writes into its folder: the CSVs, the findings and (where plots are
 /// built in) one plot per factor as PNG and as SVG.
 pub fn file_names(factors: &[Factor]) -> Vec<String> {
-    let mut names: Vec<String> = ["trials.csv", SUMMARY, "software_test.csv", FINDINGS]
-        .map(String::from)
-        .to_vec();
+    let mut names: Vec<String> = [
+        "trials.csv",
+        SUMMARY,
+        SUMMARY_JSON,
+        "software_test.csv",
+        FINDINGS,
+    ]
+    .map(String::from)
+    .to_vec();
     if cfg!(feature = "plots") {
         for factor in factors {
             names.extend(plot_names(*factor));
@@ -523,6 +531,23 @@ pub fn plot_names(factor: Factor) -> [String; 2] {
 pub const FINDINGS: &str = "findings.txt";
 /// The summary's file: RMS errors per factor, level and estimator.
 pub const SUMMARY: &str = "summary.csv";
+/// The summary as JSON, with the study's settings: [`StudySummary`].
+pub const SUMMARY_JSON: &str = "summary.json";
+
+/// A study's `summary.json`: what was run, and the rows of `summary.csv`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudySummary<'a> {
+    /// "axiscal-study-summary", and the format's major version (see
+    /// [`crate::calibration::format`]).
+    pub format: &'static str,
+    pub format_version: u32,
+    pub axiscal_version: &'static str,
+    pub factors: Vec<&'static str>,
+    pub trials: u64,
+    pub seed: u64,
+    /// RMS errors per factor, level and estimator (NaN, where nothing succeeded, is null).
+    pub rows: &'a [SummaryRow],
+}
 
 /// A study's folder read back for the HTML report: its findings and, where it has them, its
 /// plots (each factor's SVG, else its PNG, in the order of [`Factor::ALL`]). A folder without
@@ -551,6 +576,11 @@ pub fn read_study_folder(folder: &Path) -> Result<StudySection, InputError> {
             HINT,
         )
         .at_line(1));
+    }
+    // A summary.json (studies since formats were versioned) of a newer format is refused.
+    let json = folder.join(SUMMARY_JSON);
+    if json.is_file() {
+        check_format(&read(SUMMARY_JSON)?, &json, STUDY_SUMMARY)?;
     }
     let findings = read(FINDINGS)?;
     let mut plots = Vec::new();
@@ -583,13 +613,7 @@ pub struct StudyResults {
 }
 
 fn csv_of<T: Serialize>(rows: &[T]) -> Result<Vec<u8>, ExperimentError> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    for row in rows {
-        writer.serialize(row)?;
-    }
-    writer
-        .into_inner()
-        .map_err(|e| ExperimentError::Csv(e.into_error().into()))
+    Ok(serialized_csv(rows)?)
 }
 
 /// Summarises the trials of a study of `factors` and makes its files.
@@ -605,6 +629,18 @@ pub fn results(
     let mut files = vec![
         ("trials.csv".to_string(), csv_of(records)?),
         (SUMMARY.to_string(), csv_of(&summary)?),
+        (
+            SUMMARY_JSON.to_string(),
+            serde_json::to_vec_pretty(&StudySummary {
+                format: STUDY_SUMMARY.name,
+                format_version: STUDY_SUMMARY.version,
+                axiscal_version: env!("CARGO_PKG_VERSION"),
+                factors: factors.iter().map(|f| f.name()).collect(),
+                trials,
+                seed,
+                rows: &summary,
+            })?,
+        ),
         ("software_test.csv".to_string(), csv_of(&software)?),
         (FINDINGS.to_string(), text.clone().into_bytes()),
     ];
@@ -646,4 +682,36 @@ fn plots(
     _: &[SummaryRow],
 ) -> Result<Vec<(String, Vec<u8>)>, ExperimentError> {
     Ok(Vec::new())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_study_folder_of_a_newer_summary_format_is_refused() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let folder = dir.path();
+        std::fs::write(folder.join(SUMMARY), "factor,level,x,estimator,rms\n").expect("write");
+        std::fs::write(folder.join(FINDINGS), "found\n").expect("write");
+        // A folder from before summary.json is read as it was.
+        assert_eq!(read_study_folder(folder).expect("read").findings, "found\n");
+        let json = folder.join(SUMMARY_JSON);
+        std::fs::write(
+            &json,
+            r#"{"format": "axiscal-study-summary", "format_version": 1}"#,
+        )
+        .expect("write");
+        assert!(read_study_folder(folder).is_ok());
+        std::fs::write(
+            &json,
+            r#"{"format": "axiscal-study-summary", "format_version": 2}"#,
+        )
+        .expect("write");
+        let Err(e) = read_study_folder(folder) else {
+            panic!("a newer summary.json was read");
+        };
+        assert_eq!(e.path, json);
+        assert!(e.message.contains("format_version 2 is newer"), "{e}");
+    }
 }

@@ -8,6 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::simulate::{MountedRobot, Noise};
+use crate::io::measurements::CsvWriter;
 use crate::solver::NoiseModel;
 
 /// Which configurations to measure: `count` of them, each measured `repeats` times (ISO 9283
@@ -115,34 +116,26 @@ pub fn validation_csv(
     header_comment: &str,
     decimals: usize,
 ) -> String {
-    let mut out = String::with_capacity(rows.len() * 80);
-    for line in header_comment.lines() {
-        out.push_str("# ");
-        out.push_str(line);
-        out.push('\n');
-    }
     let joints = rows.first().map_or(0, |r| r.q_deg.len());
-    out.push_str("pose,marker,sample");
-    for j in 1..=joints {
-        out.push_str(&format!(",q{j}_deg"));
-    }
-    out.push_str(",x,y,z\n");
+    let angles: Vec<String> = (1..=joints).map(|j| format!("q{j}_deg")).collect();
+    let header: Vec<&str> = ["pose", "marker", "sample"]
+        .into_iter()
+        .chain(angles.iter().map(String::as_str))
+        .chain(["x", "y", "z"])
+        .collect();
+    let mut out = CsvWriter::new(header_comment, &header);
     for row in rows {
-        out.push_str(&format!(
-            "{},{},{}",
-            row.pose, marker_names[row.marker], row.sample
-        ));
+        out.field(row.pose)
+            .field(&marker_names[row.marker])
+            .field(row.sample);
         for q in &row.q_deg {
-            out.push_str(&format!(",{q}"));
+            out.field(q);
         }
         let p = row.position;
-        out.push_str(&format!(
-            ",{:.d$},{:.d$},{:.d$}\n",
-            p.x,
-            p.y,
-            p.z,
-            d = decimals
-        ));
+        for c in [p.x, p.y, p.z] {
+            out.field(format_args!("{c:.decimals$}"));
+        }
+        out.end_row();
     }
-    out
+    out.finish()
 }

@@ -13,7 +13,7 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
 pub use validation::{ValidationData, ValidationPose, parse_validation, read_validation};
-pub use write::measurements_csv;
+pub use write::{CsvWriter, measurements_csv, serialized_csv};
 
 /// The averaged position of one marker in one pose.
 #[derive(Debug, Clone, PartialEq)]
