@@ -560,11 +560,11 @@ fn covariance_problem(
         ));
     }
     // Relative to the entries' scale (rad^2 beside mm^2): the solver writes it symmetric to
-    // rounding.
+    // rounding. Square roots first, so that no product overflows.
+    let scale = |i: usize, j: usize| c[i][i].sqrt() * c[j][j].sqrt();
     for i in 0..4 {
         for j in i + 1..4 {
-            let scale = (c[i][i] * c[j][j]).sqrt();
-            if (c[i][j] - c[j][i]).abs() > 1e-9 * scale {
+            if (c[i][j] - c[j][i]).abs() > 1e-9 * scale(i, j) {
                 return Some(format!(
                     "covariance is not symmetric: entry [{i}][{j}] is {} but [{j}][{i}] is {}",
                     c[i][j], c[j][i]
@@ -574,13 +574,17 @@ fn covariance_problem(
     }
     // The correlations, whose Cholesky factor exists exactly when the covariance is positive
     // definite, without the units' scales in the way.
-    let correlation =
-        nalgebra::Matrix4::from_fn(|i, j| 0.5 * (c[i][j] + c[j][i]) / (c[i][i] * c[j][j]).sqrt());
+    let correlation = nalgebra::Matrix4::from_fn(|i, j| 0.5 * (c[i][j] + c[j][i]) / scale(i, j));
     if correlation.cholesky().is_none() {
-        let smallest = correlation.symmetric_eigenvalues().min();
-        return Some(format!(
-            "covariance is not positive definite: its correlation matrix has the eigenvalue {smallest:.3e}"
-        ));
+        // Bounded: an eigen-decomposition may iterate for ever on a matrix it cannot reduce.
+        let smallest = correlation
+            .try_symmetric_eigen(f64::EPSILON, crate::limits::MAX_ITERATIONS)
+            .map(|e| e.eigenvalues.min())
+            .filter(|v| v.is_finite())
+            .map_or_else(String::new, |v| {
+                format!(": its correlation matrix has the eigenvalue {v:.3e}")
+            });
+        return Some(format!("covariance is not positive definite{smallest}"));
     }
     None
 }
