@@ -9,7 +9,9 @@
 //! and the summed covariance `S` give the Mahalanobis distance d^2 = v^T S^-1 v, which is
 //! chi-squared with 4 degrees of freedom when nothing changed. A joint is flagged where d^2
 //! passes the chi-squared quantile at `alpha / m` (Bonferroni over the m joints compared), so
-//! that a robot that did not change is flagged in at most `alpha` of comparisons.
+//! that a robot that did not change is flagged in at most `alpha` of comparisons. Where every
+//! flagged change is one rigid motion of all the axes (a camera set up anew, which without a
+//! model no base fit tells apart), the comparison says so.
 
 use nalgebra::{Matrix2, Matrix3, Matrix4, Rotation3, Vector3, Vector4, Vector6};
 use serde::Serialize;
@@ -447,9 +449,10 @@ pub fn compare(
         .filter(|c| c.significant)
         .map(|c| c.joint)
         .collect();
-    let one_motion = match alignment.is_none() && !changed.is_empty() {
-        true => one_rigid_motion(&pairs, options.alpha, threshold_d2),
-        false => None,
+    let one_motion = if alignment.is_none() && !changed.is_empty() {
+        one_rigid_motion(&pairs, options.alpha, threshold_d2)
+    } else {
+        None
     };
     let only = |a: &Report, b: &Report| {
         joints_of(a)

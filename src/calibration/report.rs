@@ -562,15 +562,14 @@ fn covariance_problem(
     // Relative to the entries' scale (rad^2 beside mm^2): the solver writes it symmetric to
     // rounding. Square roots first, so that no product overflows.
     let scale = |i: usize, j: usize| c[i][i].sqrt() * c[j][j].sqrt();
-    for i in 0..4 {
-        for j in i + 1..4 {
-            if (c[i][j] - c[j][i]).abs() > 1e-9 * scale(i, j) {
-                return Some(format!(
-                    "covariance is not symmetric: entry [{i}][{j}] is {} but [{j}][{i}] is {}",
-                    c[i][j], c[j][i]
-                ));
-            }
-        }
+    let asymmetric = (0..4)
+        .flat_map(|i| (i + 1..4).map(move |j| (i, j)))
+        .find(|&(i, j)| (c[i][j] - c[j][i]).abs() > 1e-9 * scale(i, j));
+    if let Some((i, j)) = asymmetric {
+        return Some(format!(
+            "covariance is not symmetric: entry [{i}][{j}] is {} but [{j}][{i}] is {}",
+            c[i][j], c[j][i]
+        ));
     }
     // The correlations, whose Cholesky factor exists exactly when the covariance is positive
     // definite, without the units' scales in the way.
