@@ -315,7 +315,7 @@ pub fn read(path: &Path, bytes: &[u8], take: &TakeArgs) -> Result<Recording> {
         recording.rate_hz
     );
     for warning in &recording.warnings {
-        eprintln!("warning: {}: {warning}", path.display());
+        tell!("warning: {}: {warning}", path.display());
     }
     Ok(recording)
 }

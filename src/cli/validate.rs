@@ -93,6 +93,9 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode> {
     )?;
     let data = read_validation(&args.validation)?;
     let validation = validate(&report, &model, &data, &args.report.display().to_string())?;
+    if let Some(warning) = validation.unknown_markers_warning() {
+        tell!("warning: {warning}");
+    }
     #[cfg(feature = "plots")]
     let plots = match histogram.is_empty() {
         true => None,
