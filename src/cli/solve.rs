@@ -71,7 +71,8 @@ pub struct SolveArgs {
     /// --model).
     #[arg(long, value_name = "FILE.yaml")]
     export_yaml: Option<PathBuf>,
-    /// Layout of --export-yaml.
+    /// Layout of --export-yaml (`ur`: Universal Robots' kinematics file for ur_description,
+    /// with a hash calib_axiscal_... that no controller has).
     #[arg(long, value_parser = choice::<YamlStyle>(), default_value = "joints")]
     yaml_style: YamlStyle,
     /// Overwrite existing output files.
@@ -153,6 +154,9 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
         .as_deref()
         .map(|path| load_model(path, &xacro))
         .transpose()?;
+    if let (Some(_), Some(model)) = (&args.export_yaml, &model) {
+        args.yaml_style.check(&model.chain)?;
+    }
     let noise_model = match args.noise {
         Some(NoiseEstimate::FromSamples) => Some(pooled_sample_covariance(&measurements).with_context(|| {
             format!(

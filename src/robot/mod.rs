@@ -22,7 +22,7 @@ pub use urdf::{
     RobotModel, load_model, load_model_or_bundled, load_urdf, parse_urdf, pose_to_isometry,
 };
 pub use xacro::{XacroInputs, expand_xacro, is_xacro};
-pub use yaml::{YamlStyle, kinematics_yaml};
+pub use yaml::{YamlStyle, kinematics_yaml, ur_hash};
 
 use crate::io::InputError;
 
@@ -44,6 +44,8 @@ pub enum RobotError {
     UnknownJoint { joint: u32 },
     #[error("cannot write the calibrated URDF: {message}")]
     Write { message: String },
+    #[error("cannot write the kinematics YAML (--export-yaml): {message}")]
+    Yaml { message: String },
     #[error(
         "the fit of the robot base into the measurement frame did not converge in {iterations} Gauss-Newton iterations \
          (limits::MAX_FRAME_FIT_ITERATIONS): the measured axes fit no rigid placement of the model's axes; \
