@@ -31,9 +31,7 @@ pub fn shared_data(path: &str) -> Option<PathBuf> {
 pub fn shared_data_or_skip(path: &str) -> Option<PathBuf> {
     let found = shared_data(path);
     if found.is_none() {
-        eprintln!(
-            "../shared/data is absent (a clone without the project's shared data): not checked"
-        );
+        eprintln!("../shared/data is absent (a clone without the project's shared data): not checked");
     }
     found
 }
