@@ -68,7 +68,14 @@ fn tilted(report: &Report, deg: f64) -> Report {
         .expect("joint 6");
     let d = Vector3::from(axis.direction);
     let normal = d.cross(&Vector3::z()).normalize();
-    axis.direction = (Rotation3::new(normal * deg.to_radians()) * d).into();
+    let tilt = Rotation3::new(normal * deg.to_radians());
+    axis.direction = (tilt * d).into();
+    // The covariance's basis turns with the axis: a report's basis is normal to its axis.
+    if let Some(basis) = axis.covariance_basis.as_mut() {
+        for b in basis.iter_mut() {
+            *b = (tilt * Vector3::from(*b)).into();
+        }
+    }
     tilted
 }
 

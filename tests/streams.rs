@@ -18,7 +18,6 @@ use common::{axiscal, ok, repo, text};
 const MEASUREMENTS: &str = "tests/data/aid810_wrist.csv";
 const MODEL: &str = "models/motoman_aid810.urdf";
 const TRC: &str = "tests/data/recordings/pose2sim_Standing_for_Scaling.trc";
-const C3D: &str = "tests/data/c3d/pc_real.c3d";
 
 /// Longer than any of these runs takes on a loaded machine; a run that opens a FIFO twice
 /// waits forever, and is killed at this.
@@ -121,6 +120,15 @@ fn axiscal_with_stdin(args: &[&str], input: &[u8]) -> Output {
     out
 }
 
+/// A binary recording: a short take of axiscal's own C3D writer in `dir` (the third-party C3D
+/// samples live in ../shared, which a user's clone lacks; what is tested here is that the
+/// format is told from the bytes read once, whoever wrote them).
+fn c3d_take(dir: &Path) -> String {
+    let path = dir.join("take.c3d");
+    ok(&["simulate", "--take", "--rate-hz", "60", "-o", s(&path)]);
+    s(&path).to_owned()
+}
+
 fn read(path: &str) -> Vec<u8> {
     std::fs::read(repo(path)).expect("a repository file")
 }
@@ -167,7 +175,8 @@ fn a_fifo_is_read_once_for_every_kind_of_input() {
     );
 
     // Recordings, text and binary: their format is told from the bytes read.
-    for (name, recording) in [("take.fifo", TRC), ("c3d.fifo", C3D)] {
+    let c3d = c3d_take(dir.path());
+    for (name, recording) in [("take.fifo", TRC), ("c3d.fifo", c3d.as_str())] {
         let fifo = dir.path().join(name);
         let frames = dir.path().join(format!("{name}.csv"));
         let out = with_fifos(&[(fifo.clone(), read(recording))], || {
@@ -267,7 +276,10 @@ fn dash_and_dev_stdin_read_standard_input() {
     }
     let dir = tempfile::tempdir().expect("temp dir");
     let frames = dir.path().join("frames.csv");
-    let out = axiscal_with_stdin(&["import", "-", "--frames", "-o", s(&frames)], &read(C3D));
+    let out = axiscal_with_stdin(
+        &["import", "-", "--frames", "-o", s(&frames)],
+        &read(&c3d_take(dir.path())),
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(
         text(&std::fs::read(&frames).expect("written")).starts_with("frame,time_s,marker,x,y,z\n")

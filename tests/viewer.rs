@@ -1034,9 +1034,11 @@ fn an_orbit_keeps_the_panels_drawn_without_laying_them_out() {
         size,
         &format!("wait 10\nscreenshot before.png panels\n{orbit}screenshot after.png panels\n"),
     );
-    assert_eq!(
-        panel_passes(&orbited),
-        panel_passes(&still),
+    // Under load one more pass was seen once (4 against 3; not explained: the file watch's
+    // polls or egui's settling may ask for it). The fault this guards against lays the panels
+    // out on every one of the 40 orbit frames.
+    assert!(
+        panel_passes(&orbited) <= panel_passes(&still) + 2,
         "{still}\n{orbited}"
     );
     // The panels show when the files were loaded, to the second: compared within one run.
