@@ -233,3 +233,146 @@ fn a_joint_log_names_the_joints_and_gives_the_commanded_angles() {
     let joints: Vec<u64> = axes(&json(&report)).iter().map(|(j, _)| *j).collect();
     assert_eq!(joints, [3, 4, 5, 6]);
 }
+
+#[test]
+fn a_joint_log_without_a_swept_joint_is_refused_naming_the_sweep() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (take, log) = (path(dir.path(), "take.c3d"), path(dir.path(), "log.csv"));
+    ok(&["simulate", "--take", "-o", &take, "--joint-log", &log]);
+    // The take turns joints 3, 4, 5 and 6; this log stops at q4 (time_s,q1_deg..q4_deg).
+    let short_log = path(dir.path(), "q1-q4.csv");
+    let lines: Vec<String> = std::fs::read_to_string(&log)
+        .expect("log")
+        .lines()
+        .map(|line| line.split(',').take(5).collect::<Vec<_>>().join(","))
+        .collect();
+    assert_eq!(lines[0], "time_s,q1_deg,q2_deg,q3_deg,q4_deg");
+    std::fs::write(&short_log, lines.join("\n") + "\n").expect("write");
+    let out_csv = path(dir.path(), "m.csv");
+    for command in [
+        vec!["import", &take, "-o", &out_csv, "--joint-log", &short_log],
+        vec!["solve", &take, "-o", &out_csv, "--joint-log", &short_log],
+    ] {
+        let out = axiscal(&command);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{command:?}: {stderr}");
+        // Joint 5's sweep (pose 0 at its home, 30 deg, then 40 to 90): the third, still
+        // poses 15 to 21, which 0.1 numbered joint 4 with "commanded" angles of joint 4.
+        assert!(
+            stderr.contains("the sweep of 7 poses at ")
+                && stderr.contains("(still poses 15 to 21)")
+                && stderr.contains("its markers turn by 60.")
+                && stderr.contains("no angle of the joint log changes by more than 0.0 deg")
+                && stderr.contains("the log gives joints 1 to 4"),
+            "{command:?}: {stderr}"
+        );
+        assert!(!Path::new(&out_csv).exists());
+    }
+}
+
+#[test]
+fn a_sweep_the_joint_log_gives_to_a_joint_already_swept_is_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (take, log) = (path(dir.path(), "take.c3d"), path(dir.path(), "log.csv"));
+    ok(&["simulate", "--take", "-o", &take, "--joint-log", &log]);
+    // A log whose q4 column mixes in joint 5's angles (q4 + 2 (q5 - 30)): over joint 5's
+    // sweep it changes more than q5 does.
+    let mixed = path(dir.path(), "mixed.csv");
+    let lines: Vec<String> = std::fs::read_to_string(&log)
+        .expect("log")
+        .lines()
+        .map(|line| {
+            let mut fields: Vec<String> = line.split(',').map(str::to_owned).collect();
+            if let (Ok(q4), Ok(q5)) = (fields[4].parse::<f64>(), fields[5].parse::<f64>()) {
+                fields[4] = (q4 + 2.0 * (q5 - 30.0)).to_string();
+            }
+            fields.join(",")
+        })
+        .collect();
+    std::fs::write(&mixed, lines.join("\n") + "\n").expect("write");
+    let out = axiscal(&[
+        "import",
+        &take,
+        "-o",
+        &path(dir.path(), "m.csv"),
+        "--joint-log",
+        &mixed,
+    ]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("(still poses 15 to 21)")
+            && stderr
+                .contains("the joint log says it turns joint 4, as does the sweep of 7 poses at")
+            && stderr.contains("(still poses 8 to 14)"),
+        "{stderr}"
+    );
+}
+
+/// `take` (a TRC file) with every marker of frames `first..=last` (TRC frame numbers) left
+/// empty, as a tracker writes frames in which it saw none.
+fn hide_frames(take: &str, first: u64, last: u64) -> String {
+    let text = std::fs::read_to_string(take).expect("take");
+    let mut out = String::new();
+    for line in text.lines() {
+        let fields: Vec<&str> = line.split('\t').collect();
+        let frame = fields[0].parse::<u64>().ok();
+        if frame.is_some_and(|frame| (first..=last).contains(&frame)) && fields.len() > 2 {
+            let empty = vec![""; fields.len() - 2];
+            out.push_str(&[&fields[..2], &empty].concat().join("\t"));
+        } else {
+            out.push_str(line);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn a_hold_no_camera_saw_makes_no_still_pose() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let take = path(dir.path(), "take.trc");
+    ok(&["simulate", "--take", "-o", &take, "--dropouts", "0"]);
+    // 240 Hz, 2 s holds, 10 deg steps at 10 deg/s: joint 3's second step (to 20 deg) moves
+    // over frames 1201-1440 and holds over frames 1441-1920. Hide the whole hold.
+    let hidden = path(dir.path(), "hidden.trc");
+    std::fs::write(&hidden, hide_frames(&take, 1441, 1920)).expect("write");
+    let out_csv = path(dir.path(), "m.csv");
+    let summary = text(
+        &ok(&[
+            "import",
+            &hidden,
+            "-o",
+            &out_csv,
+            "--protocol",
+            "joints=3,4,5,6",
+        ])
+        .stdout,
+    );
+    // 28 of the 29 holds: the frames before the hidden one, in motion, made no pose of it.
+    assert!(summary.contains("28 still poses"), "{summary}");
+    assert!(
+        summary.contains("joint 3: still poses 1, 2, 3, 4, 5, 6 ("),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("6.00-8.00 s (480 frames): no marker seen in any of these frames"),
+        "{summary}"
+    );
+    // With the protocol's steps, the sweep is short of a pose: an error, not a made-up pose.
+    let out = axiscal(&[
+        "import",
+        &hidden,
+        "-o",
+        &out_csv,
+        "--protocol",
+        PROTOCOL,
+        "--force",
+    ]);
+    let stderr = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the sweep of joint 3 (") && stderr.contains("6 still poses"),
+        "{stderr}"
+    );
+}

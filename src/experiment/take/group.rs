@@ -52,6 +52,11 @@ fn step(a: &StillPose, b: &StillPose) -> Option<Step> {
     })
 }
 
+/// The angle of the rotation from pose `a` to pose `b`, degrees (see [`step`]).
+pub(super) fn turn_deg(a: &StillPose, b: &StillPose) -> Option<f64> {
+    step(a, b).map(|step| step.angle_deg)
+}
+
 /// Whether two steps turn about one axis: directions within the tolerance (either sign) and
 /// the lines near each other where the second passes.
 fn same_axis(a: &Line, b: &Line, options: &GroupOptions) -> bool {

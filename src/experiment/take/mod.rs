@@ -94,7 +94,9 @@ pub(crate) fn take_error(part: String, problem: String, expected: String) -> Exp
 }
 
 /// Which joint each sweep turns: the protocol's order, else the joint whose logged angle
-/// changes most over the sweep, else 1, 2, ...
+/// changes most over the sweep, else 1, 2, ... A sweep over which no logged angle changes
+/// by half the turn its markers show is refused (the log lacks the joint it turns), and so
+/// are two sweeps of one joint.
 fn joint_numbers(
     recording: &Recording,
     segmentation: &Segmentation,
@@ -102,51 +104,99 @@ fn joint_numbers(
     protocol: &TakeProtocol,
     log: Option<&JointLog>,
 ) -> Result<Vec<u32>, ExperimentError> {
-    let describe = || {
-        sweeps
-            .iter()
-            .map(|sweep| {
-                let poses = &segmentation.poses;
-                let frames = poses[sweep[0]].frames.start..poses[sweep[sweep.len() - 1]].frames.end;
-                format!("{} poses at {}", sweep.len(), span(recording, &frames))
-            })
-            .collect::<Vec<_>>()
-            .join("; ")
+    let poses = &segmentation.poses;
+    let frames =
+        |sweep: &[usize]| poses[sweep[0]].frames.start..poses[sweep[sweep.len() - 1]].frames.end;
+    let describe = |sweep: &[usize]| {
+        format!(
+            "{} poses at {} (still poses {} to {})",
+            sweep.len(),
+            span(recording, &frames(sweep)),
+            sweep[0] + 1,
+            sweep[sweep.len() - 1] + 1
+        )
     };
-    if let Some(joints) = &protocol.joints {
+    let joints = if let Some(joints) = &protocol.joints {
         if joints.len() != sweeps.len() {
             return Err(take_error(
                 "the whole take".into(),
                 format!(
                     "{} sweeps about distinct axes ({})",
                     sweeps.len(),
-                    describe()
+                    sweeps
+                        .iter()
+                        .map(|sweep| describe(sweep))
+                        .collect::<Vec<_>>()
+                        .join("; ")
                 ),
                 format!("{} sweeps, one per joint {joints:?}", joints.len()),
             ));
         }
-        return Ok(joints.clone());
-    }
-    let Some(log) = log else {
-        return Ok((1..=sweeps.len() as u32).collect());
+        joints.clone()
+    } else if let Some(log) = log {
+        sweeps
+            .iter()
+            .map(|sweep| logged_joint(recording, segmentation, log, sweep, &describe(sweep)))
+            .collect::<Result<_, _>>()?
+    } else {
+        (1..=sweeps.len() as u32).collect()
     };
-    sweeps
-        .iter()
-        .map(|sweep| {
-            let angles: Vec<Vec<f64>> = sweep
-                .iter()
-                .map(|&pose| logged_angles(recording, segmentation, log, pose))
-                .collect::<Result<_, _>>()?;
-            let range = |joint: usize| {
-                let values = angles.iter().map(|a| a[joint]);
-                values.clone().fold(f64::MIN, f64::max) - values.fold(f64::MAX, f64::min)
+    for (later, joint) in joints.iter().enumerate() {
+        if let Some(earlier) = joints[..later].iter().position(|j| j == joint) {
+            let by = if protocol.joints.is_some() {
+                "the protocol"
+            } else {
+                "the joint log"
             };
-            let moving = (0..log.joints())
-                .max_by(|&a, &b| range(a).total_cmp(&range(b)))
-                .unwrap_or(0);
-            Ok(moving as u32 + 1)
-        })
-        .collect()
+            return Err(take_error(
+                format!("the sweep of {}", describe(&sweeps[later])),
+                format!(
+                    "{by} says it turns joint {joint}, as does the sweep of {}",
+                    describe(&sweeps[earlier])
+                ),
+                "one sweep per joint: each joint's axis is found from one sweep".into(),
+            ));
+        }
+    }
+    Ok(joints)
+}
+
+/// The joint whose logged angle changes most over `sweep` (`described` for messages); an
+/// error where that change is under half the largest turn of the sweep's markers from its
+/// pose 0 (no logged angle follows the motion).
+fn logged_joint(
+    recording: &Recording,
+    segmentation: &Segmentation,
+    log: &JointLog,
+    sweep: &[usize],
+    described: &str,
+) -> Result<u32, ExperimentError> {
+    let angles: Vec<Vec<f64>> = sweep
+        .iter()
+        .map(|&pose| logged_angles(recording, segmentation, log, pose))
+        .collect::<Result<_, _>>()?;
+    let range = |joint: usize| {
+        let values = angles.iter().map(|a| a[joint]);
+        values.clone().fold(f64::MIN, f64::max) - values.fold(f64::MAX, f64::min)
+    };
+    let moving = (0..log.joints()).max_by(|&a, &b| range(a).total_cmp(&range(b)));
+    let change = moving.map_or(0.0, range);
+    let poses = &segmentation.poses;
+    let turn = sweep[1..]
+        .iter()
+        .filter_map(|&pose| group::turn_deg(&poses[sweep[0]], &poses[pose]))
+        .fold(0.0, f64::max);
+    match moving {
+        Some(moving) if change > 0.0 && change >= turn / 2.0 => Ok(moving as u32 + 1),
+        _ => Err(take_error(
+            format!("the sweep of {described}"),
+            format!(
+                "its markers turn by {turn:.1} deg, but no angle of the joint log changes by more than {change:.1} deg over it (the log gives joints 1 to {})",
+                log.joints()
+            ),
+            "a joint log with the angle of every joint the take turns, or a protocol that numbers the sweeps".into(),
+        )),
+    }
 }
 
 fn logged_angles(

@@ -202,28 +202,47 @@ fn medians(recording: &Recording, frames: std::ops::Range<usize>) -> Vec<Option<
         .collect()
 }
 
-/// Whether every visible marker of frame `index` lies within `threshold` of `reference`
-/// (markers without a reference pass).
-fn within(
-    recording: &Recording,
-    index: usize,
-    reference: &[Option<[f64; 3]>],
-    threshold: f64,
-) -> bool {
-    frame(recording, index)
-        .iter()
-        .zip(reference)
-        .all(|(point, centre)| match centre {
-            Some(centre) if visible(point) => {
-                (0..3).all(|axis| (point[axis] - centre[axis]).abs() <= threshold)
-            }
-            _ => true,
-        })
+/// How one frame compares with a run's reference positions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Fit {
+    /// No marker is visible: the frame says nothing about where the markers are.
+    Unseen,
+    /// Every visible marker that has a reference is within the threshold of it, and at least
+    /// one has.
+    Still,
+    /// A visible marker is off its reference, or no visible marker has one to be compared
+    /// with (it could be anywhere).
+    Off,
 }
 
-/// The runs of frames that stay within `threshold` of the run's median, in time order,
-/// covering the take; each run's leading and trailing frames that are off its final median
-/// (settling, setting off) are trimmed from it.
+/// How frame `index` compares with `reference` at `threshold`: only a frame in which a
+/// marker is seen and found in place is still; one with none visible proves nothing.
+fn fit(recording: &Recording, index: usize, reference: &[Option<[f64; 3]>], threshold: f64) -> Fit {
+    let (mut seen, mut compared) = (false, false);
+    for (point, centre) in frame(recording, index).iter().zip(reference) {
+        if !visible(point) {
+            continue;
+        }
+        seen = true;
+        if let Some(centre) = centre {
+            if (0..3).any(|axis| (point[axis] - centre[axis]).abs() > threshold) {
+                return Fit::Off;
+            }
+            compared = true;
+        }
+    }
+    match (seen, compared) {
+        (false, _) => Fit::Unseen,
+        (true, true) => Fit::Still,
+        (true, false) => Fit::Off,
+    }
+}
+
+/// The runs of frames that stay within `threshold` of the run's median, in time order; each
+/// run's leading and trailing frames that are off its final median (settling, setting off)
+/// or show no marker are trimmed from it. Frames that show no marker neither end a run nor
+/// start one (a frame lost by the cameras is no motion), but they are no evidence of rest
+/// either: [`still_frames`] leaves them out of a run's length.
 fn still_runs(recording: &Recording, threshold: f64) -> Vec<std::ops::Range<usize>> {
     let frames = recording.frames();
     let mut runs = Vec::new();
@@ -237,31 +256,46 @@ fn still_runs(recording: &Recording, threshold: f64) -> Vec<std::ops::Range<usiz
                 reference = medians(recording, start..end);
                 refresh = start + 2 * (end - start);
             }
-            if !within(recording, end, &reference, threshold) {
-                break;
-            }
-            for (centre, point) in reference.iter_mut().zip(frame(recording, end)) {
-                if centre.is_none() && visible(point) {
-                    *centre = Some(*point);
+            match fit(recording, end, &reference, threshold) {
+                Fit::Off => break,
+                Fit::Unseen => {}
+                Fit::Still => {
+                    for (centre, point) in reference.iter_mut().zip(frame(recording, end)) {
+                        if centre.is_none() && visible(point) {
+                            *centre = Some(*point);
+                        }
+                    }
                 }
             }
             end += 1;
         }
         if end - start > FIRST_REFRESH_FRAMES {
             let reference = medians(recording, start..end);
+            let still = |index: usize| fit(recording, index, &reference, threshold) == Fit::Still;
             let mut first = start;
-            while first < end && !within(recording, first, &reference, threshold) {
+            while first < end && !still(first) {
                 first += 1;
             }
             let mut last = end;
-            while last > first && !within(recording, last - 1, &reference, threshold) {
+            while last > first && !still(last - 1) {
                 last -= 1;
             }
-            runs.push(first..last);
+            if first < last {
+                runs.push(first..last);
+            }
         }
         start = end;
     }
     runs
+}
+
+/// The frames of `frames` in which at least one marker is seen: a still run is as long as
+/// these, however many frames the cameras lost inside it.
+fn still_frames(recording: &Recording, frames: &std::ops::Range<usize>) -> usize {
+    frames
+        .clone()
+        .filter(|&index| frame(recording, index).iter().any(visible))
+        .count()
 }
 
 /// Whether two runs hold one pose: their medians agree within `threshold` for every marker
@@ -403,6 +437,44 @@ fn still_pose(recording: &Recording, frames: std::ops::Range<usize>, threshold: 
     }
 }
 
+/// Adds `frames` to `dropped` for `reason`, except each stretch of at least `min_frames` in
+/// which no marker is seen: those are dropped for that, so that a hold hidden from every
+/// camera is told from motion.
+fn drop_frames(
+    recording: &Recording,
+    dropped: &mut Vec<DroppedFrames>,
+    frames: std::ops::Range<usize>,
+    reason: &str,
+    min_frames: usize,
+) {
+    let seen = |index: usize| frame(recording, index).iter().any(visible);
+    let mut push = |frames: std::ops::Range<usize>, reason: &str| {
+        if !frames.is_empty() {
+            dropped.push(DroppedFrames {
+                frames,
+                reason: reason.to_owned(),
+            });
+        }
+    };
+    let (mut from, mut index) = (frames.start, frames.start);
+    while index < frames.end {
+        if seen(index) {
+            index += 1;
+            continue;
+        }
+        let unseen = index;
+        while index < frames.end && !seen(index) {
+            index += 1;
+        }
+        if index - unseen >= min_frames {
+            push(from..unseen, reason);
+            push(unseen..index, "no marker seen in any of these frames");
+            from = index;
+        }
+    }
+    push(from..frames.end, reason);
+}
+
 /// The still poses of `recording`, in time order.
 pub fn segment(recording: &Recording, options: &StillOptions) -> Segmentation {
     let min_frames = ((options.min_still_s * recording.rate_hz).ceil() as usize).max(2);
@@ -414,8 +486,7 @@ pub fn segment(recording: &Recording, options: &StillOptions) -> Segmentation {
     let mut dropped = Vec::new();
     let mut covered = 0;
     for run in still_runs(recording, threshold) {
-        let seen = |index: usize| frame(recording, index).iter().any(visible);
-        if run.len() < min_frames || !run.clone().any(seen) {
+        if still_frames(recording, &run) < min_frames {
             continue;
         }
         match kept.last_mut() {
@@ -430,26 +501,29 @@ pub fn segment(recording: &Recording, options: &StillOptions) -> Segmentation {
                 last.end = run.end;
             }
             _ => {
-                if run.start > covered {
-                    dropped.push(DroppedFrames {
-                        frames: covered..run.start,
-                        reason: format!(
-                            "in motion: no {} s in which every marker stays within {:.3} mm ({} sigma)",
-                            options.min_still_s, threshold, options.k_sigma
-                        ),
-                    });
-                }
+                let reason = format!(
+                    "in motion: no {} s in which every marker stays within {:.3} mm ({} sigma)",
+                    options.min_still_s, threshold, options.k_sigma
+                );
+                drop_frames(
+                    recording,
+                    &mut dropped,
+                    covered..run.start,
+                    &reason,
+                    min_frames,
+                );
                 kept.push(run);
             }
         }
         covered = kept.last().map_or(0, |last| last.end);
     }
-    if covered < recording.frames() {
-        dropped.push(DroppedFrames {
-            frames: covered..recording.frames(),
-            reason: "in motion, or still for less than the minimum at the end of the take".into(),
-        });
-    }
+    drop_frames(
+        recording,
+        &mut dropped,
+        covered..recording.frames(),
+        "in motion, or still for less than the minimum at the end of the take",
+        min_frames,
+    );
     let poses = kept
         .into_iter()
         .map(|frames| still_pose(recording, frames, threshold))
@@ -563,6 +637,83 @@ mod tests {
             segmentation.poses[0].frames.len() - 31
         );
         assert!(segmentation.dropped.iter().any(|d| d.frames.contains(&200)));
+    }
+
+    /// Holds at x = 0, 10 and 20 mm of `hold` frames each, moves of 120 frames between them
+    /// (linear, 20 mm/s at 240 Hz), independent noise of 0.1 mm.
+    fn three_holds(hold: usize, seed: u64) -> Recording {
+        let mut random = ChaCha8Rng::seed_from_u64(seed);
+        let mut points = Vec::new();
+        for index in 0..3 * hold + 240 {
+            let (leg, at) = (index / (hold + 120), index % (hold + 120));
+            let x = 10.0 * leg as f64
+                + if at < hold {
+                    0.0
+                } else {
+                    (at - hold) as f64 / 12.0
+                };
+            let mut noise = || 0.1 * random.sample::<f64, _>(StandardNormal);
+            points.push([x + noise(), 100.0 + noise(), noise()]);
+        }
+        Recording {
+            format: "test".into(),
+            rate_hz: 240.0,
+            first_frame: 1,
+            start_time_s: 0.0,
+            labels: vec!["A".into()],
+            points,
+        }
+    }
+
+    #[test]
+    fn frames_without_a_visible_marker_make_and_lengthen_no_still_pose() {
+        let mut recording = three_holds(480, 5);
+        let reference = segment(&recording, &StillOptions::default());
+        assert_eq!(reference.poses.len(), 3);
+        // The middle hold, frames 600-1079, seen by no camera: the moving frames before it
+        // (the last a few tenths of a mm from the hold) are no still pose, however long the
+        // run of empty frames after them.
+        for point in &mut recording.points[600..1080] {
+            *point = [f64::NAN; 3];
+        }
+        let segmentation = segment(&recording, &StillOptions::default());
+        let xs: Vec<f64> = segmentation
+            .poses
+            .iter()
+            .map(|pose| pose.positions[0].unwrap().x)
+            .collect();
+        assert_eq!(xs.len(), 2, "{xs:?} {:?}", segmentation.dropped);
+        assert!(xs[0].abs() < 0.02 && (xs[1] - 20.0).abs() < 0.02, "{xs:?}");
+        assert!(
+            segmentation
+                .dropped
+                .iter()
+                .any(|d| d.frames == (600..1080) && d.reason.contains("no marker seen")),
+            "{:?}",
+            segmentation.dropped
+        );
+        // The first hold's last 300 frames and the move after it unseen: the pose ends at
+        // its last frame with a marker seen, all its frames are seen ones.
+        let mut recording = three_holds(480, 5);
+        for point in &mut recording.points[180..600] {
+            *point = [f64::NAN; 3];
+        }
+        let segmentation = segment(&recording, &StillOptions::default());
+        assert_eq!(segmentation.poses.len(), 3);
+        let first = &segmentation.poses[0];
+        assert!(first.frames.end <= 180, "{:?}", first.frames);
+        assert_eq!(first.seen[0], first.frames.len());
+        assert_eq!(first.frames.start, reference.poses[0].frames.start);
+        // Only seen frames count: a hold seen in one frame of five, 96 frames (0.4 s), is no
+        // pose of 0.5 s, however long the unseen frames between them.
+        let mut recording = three_holds(480, 5);
+        for (index, point) in recording.points.iter_mut().enumerate() {
+            if (600..1080).contains(&index) && index % 5 != 0 {
+                *point = [f64::NAN; 3];
+            }
+        }
+        let segmentation = segment(&recording, &StillOptions::default());
+        assert_eq!(segmentation.poses.len(), 2, "{:?}", segmentation.dropped);
     }
 
     #[test]
