@@ -2,7 +2,8 @@
 //! independent geometry says they are. Each is one case mesh-loader 0.1.13 got wrong
 //! silently or failed on (vendor/mesh-loader/PATCHES.md): a three-part COLLADA (UR3), a 3 mm
 //! node offset (Panda link 4), a binary STL whose header starts with `solid` (Solo's foot),
-//! and a `package:///` name (three slashes, as TALOS writes them).
+//! an empty `<geometry>` taken for a part without triangles (ANYmal B's hip) and a
+//! `package:///` name (three slashes, as TALOS writes them).
 //!
 //! Each case is a one-link URDF fixture beside the meshes, drawn through the figure and the
 //! renderer as `axiscal render` draws it, in red, by near-orthographic cameras aimed from the
@@ -51,10 +52,16 @@ const MESHES: &str = "tests/data/robots/example-robot-data/robots";
 struct Geometry3d {
     whole: Part,
     parts: Vec<Part>,
+    /// COLLADA: every `<geometry>` of the file, with triangles or not.
+    geometries: Option<usize>,
 }
 
 #[derive(serde::Deserialize)]
 struct Part {
+    /// COLLADA: the `<geometry>` id.
+    geometry: Option<String>,
+    /// COLLADA: the triangles of each of its primitives.
+    triangle_sets: Option<Vec<usize>>,
     triangles: usize,
     bbox_min: [f32; 3],
     bbox_max: [f32; 3],
@@ -186,6 +193,11 @@ fn wall_behind(scene: &Scene, camera: &Camera, point: Vec3, behind: f32, size: f
 /// point's depth, or something in front of it, can make it so: a part drawn elsewhere, or
 /// not at all, leaves the wall's blue where nothing else is in front.
 fn look(name: &str, scene: &Scene, geometry: &Geometry3d) -> Findings {
+    look_at(name, scene, geometry, true)
+}
+
+/// [`look`], with the `spread_points` probed too or not (the `surface_points` always).
+fn look_at(name: &str, scene: &Scene, geometry: &Geometry3d, spread: bool) -> Findings {
     let whole = &geometry.whole;
     let (lo, hi) = (Vec3::from(whole.bbox_min), Vec3::from(whole.bbox_max));
     let mut findings = Findings::default();
@@ -228,7 +240,8 @@ fn look(name: &str, scene: &Scene, geometry: &Geometry3d) -> Findings {
         let (mut probes, mut found) = (0, 0);
         for direction in OBLIQUE_VIEWS {
             let camera = camera_at(lo, hi, direction);
-            for point in part.surface_points.iter().chain(&part.spread_points) {
+            let spread_points = if spread { &part.spread_points[..] } else { &[] };
+            for point in part.surface_points.iter().chain(spread_points) {
                 let point = Vec3::from(*point);
                 let probed = wall_behind(scene, &camera, point, 5e-4, wall);
                 let image = renderer()
@@ -403,6 +416,57 @@ fn solo_foot_binary_stl_with_a_solid_header_is_drawn() {
     assert!(now.good(), "{now:#?}");
     // 0.1.13 failed on the file ("expected facet normal or endsolid"): a grey 50 mm
     // placeholder box stood in, and not one red pixel was drawn.
+}
+
+#[test]
+fn anymal_hip_draws_every_part_and_counts_no_empty_geometry_as_one() {
+    let mesh = "anymal_b_simple_description/meshes/hip/anymal_hip_l.dae";
+    let geometry = geometry(mesh);
+    // pycollada: 14 <geometry>, one of them empty (no <triangles> at all), another with two
+    // triangle sets: 14 triangle sets of 60 to 19,258 triangles in 13 parts, 36,608 in all.
+    assert_eq!(geometry.geometries, Some(14));
+    let sets: Vec<usize> = geometry
+        .parts
+        .iter()
+        .flat_map(|p| p.triangle_sets.clone().expect("COLLADA"))
+        .collect();
+    assert_eq!((sets.len(), geometry.parts.len()), (14, 13));
+    assert_eq!(
+        sets.iter().min().zip(sets.iter().max()),
+        Some((&60, &19258))
+    );
+    assert_eq!(sets.iter().sum::<usize>(), geometry.whole.triangles);
+    // mesh-loader's parts (geometry by geometry, by id) against them; the empty geometry was
+    // a 14th part without triangles, which axiscal warned "is not drawn".
+    let mut reference: Vec<(&str, usize)> = geometry
+        .parts
+        .iter()
+        .map(|p| (p.geometry.as_deref().expect("an id"), p.triangles))
+        .collect();
+    reference.sort();
+    let loaded = parts(mesh);
+    let got: Vec<(&str, usize)> = loaded
+        .iter()
+        .map(|m| (m.name.as_str(), m.faces.len()))
+        .collect();
+    assert_eq!(got, reference);
+    let library = MeshLibrary::new(
+        &repo("tests/data/robots/anymal_hip_l.urdf"),
+        PackageFinder::default(),
+    );
+    let file = library
+        .mesh(&format!("package://example-robot-data/robots/{mesh}"))
+        .expect("loads");
+    assert_eq!((file.parts, file.empty_parts), (13, 0));
+    let (scene, warnings) = figure("anymal_hip_l.urdf");
+    assert!(warnings.is_empty(), "{warnings:#?}");
+    assert_eq!(mesh_triangles(&scene), vec![36_608]);
+    // Every part where pycollada puts it; measured: silhouettes within 0.86 px at 2.9 px/mm,
+    // all 13 x 32 probes of the parts' largest triangles found. Not the spread points: the
+    // probes' 0.6 px/mm leave some of a 160 mm part's thin ribs between pixels (measured 127
+    // of the largest part's 128 with them), and 13 parts of them take minutes.
+    let now = look_at("ANYmal hip", &scene, &geometry, false);
+    assert!(now.good(), "{now:#?}");
 }
 
 #[test]

@@ -16,6 +16,8 @@ solid of an STL):
   centroid         mean of the triangles' corners (3 per triangle); mesh-loader stores
                    COLLADA and STL vertices once per triangle corner, so this is the mean of
                    its vertex positions for that part
+  triangle_sets    (COLLADA) the triangles of each of the part's primitives (<triangles>,
+                   <polylist>, ...), in document order: a <geometry> may hold several
   area             surface area
   surface_points   centres of the part's 8 largest triangles: points ON the part's surface,
                    where a render must show that part unless something is in front of it
@@ -23,7 +25,9 @@ solid of an STL):
                    k-th of the triangles at least as large as the part's median one): more
                    points on its surface, from all of it, not only where its largest
                    triangles are (tests/published_meshes.rs probes them)
-and the same box, centroid and triangle count over the whole file.
+and the same box, centroid and triangle count over the whole file. A COLLADA file's record
+also counts its <geometry> elements and names those without a triangle (no part is made of
+them; mesh-loader, patched, makes none either).
 
 Usage:  python3 make_geometry.py            (from anywhere; files are relative to this folder)
 Needs:  numpy, pycollada (pip install numpy pycollada); tested with numpy 2.4.6, pycollada 0.9.3.
@@ -43,6 +47,7 @@ FILES = [
     "example-robot-data/robots/ur_description/meshes/ur3/visual/wrist1.dae",
     "example-robot-data/robots/panda_description/meshes/visual/link4.dae",
     "example-robot-data/robots/solo_description/meshes/stl/with_foot/solo_foot.stl",
+    "example-robot-data/robots/anymal_b_simple_description/meshes/hip/anymal_hip_l.dae",
 ]
 
 SURFACE_POINTS = 8
@@ -79,22 +84,33 @@ def collada_parts(path):
     # (parent times child) into the geometry's vertices.
     for bound in dae.scene.objects("geometry"):
         tris = []
+        sets = []
         for prim in bound.primitives():
             if not isinstance(prim, collada.triangleset.BoundTriangleSet):
                 prim = prim.triangleset()
             if len(prim.vertex_index) == 0:
                 continue
             tris.append(np.asarray(prim.vertex, dtype=np.float64)[prim.vertex_index])
+            sets.append(len(prim.vertex_index))
         if not tris:
             continue
         tris = np.concatenate(tris) * unit
-        part = {"geometry": bound.original.id, "node_transform": None}
+        part = {"geometry": bound.original.id, "node_transform": None, "triangle_sets": sets}
         part.update(summary(tris))
         parts.append((part, tris))
     # The node transform of each instance, for the record (row-major 4x4, unit not applied).
     for part, _ in parts:
         part["node_transform"] = node_transforms(dae).get(part["geometry"])
-    meta = {"format": "COLLADA", "unit_meter": unit, "up_axis": up_axis}
+    # Every <geometry> of the library, and those that hold no triangle at all (Blender writes
+    # an empty <mesh> for an object without faces): those are no part.
+    empty = [g.id for g in dae.geometries if sum(len(p) for p in g.primitives) == 0]
+    meta = {
+        "format": "COLLADA",
+        "unit_meter": unit,
+        "up_axis": up_axis,
+        "geometries": len(dae.geometries),
+        "geometries_without_triangles": empty,
+    }
     return meta, parts
 
 
