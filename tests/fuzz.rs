@@ -178,7 +178,78 @@ fn targets() -> Vec<Target> {
         &[File("tests/data/fuzz/view_script.txt")],
         |b, p| done(axiscal::viewer::script::parse(&utf8(b), p)),
     ));
+    #[cfg(feature = "rosbag")]
+    all.extend([
+        text("rosbag-mcap", "bag.mcap", MCAPS, |_, p| bag(p)),
+        text("rosbag-db3", "bag.db3", DB3S, |_, p| bag(p)),
+        text("cdr", "message.cdr", CDRS, |b, _| {
+            // Decoded as every readable type: each must answer, none panic.
+            let decoded = axiscal::io::rosbag::READABLE
+                .iter()
+                .filter_map(|t| axiscal::io::rosbag::decode(t, b))
+                .filter(Result::is_ok)
+                .count();
+            if decoded > 0 {
+                Ok(())
+            } else {
+                Err("no type decodes it".to_owned())
+            }
+        }),
+    ]);
     all
+}
+
+/// The committed bags of tests/data/rosbag (make_bags.py: written by rosbags and mcap).
+#[cfg(feature = "rosbag")]
+const MCAPS: &[Seed] = &[
+    File("tests/data/rosbag/joints_pose_zstd.mcap"),
+    File("tests/data/rosbag/tf_lz4.mcap"),
+    File("tests/data/rosbag/joints_points_mcap/joints_points_mcap.mcap"),
+    File("tests/data/rosbag/schema_differs.mcap"),
+];
+#[cfg(feature = "rosbag")]
+const DB3S: &[Seed] = &[
+    File("tests/data/rosbag/markers_db3/markers_db3.db3"),
+    File("tests/data/rosbag/joints_points_db3/joints_points_db3.db3"),
+];
+/// Single CDR messages of each readable type, taken from the committed bags.
+#[cfg(feature = "rosbag")]
+const CDRS: &[Seed] = &[
+    Made(|| first_message("markers_db3", "/markers")),
+    Made(|| first_message("markers_db3", "/marker_array")),
+    Made(|| first_message("markers_db3", "/big_endian/point")),
+    Made(|| first_message("joints_points_db3", "/joint_states")),
+    Made(|| first_message("tf_lz4.mcap", "/tf")),
+    Made(|| first_message("tf_lz4.mcap", "/flange/transform")),
+    Made(|| first_message("joints_pose_zstd.mcap", "/vrpn_mocap/flange/pose")),
+];
+
+/// Opens a bag, summarizes it and decodes every message of a readable type.
+#[cfg(feature = "rosbag")]
+fn bag(path: &Path) -> Result<(), String> {
+    let bag = axiscal::io::rosbag::Bag::open(path).map_err(|e| e.to_string())?;
+    done(bag.summary())?;
+    done(bag.read(None, |_, _, _, _| Ok(())))
+}
+
+/// The bytes of the first message of `topic` in a committed bag.
+#[cfg(feature = "rosbag")]
+fn first_message(bag: &str, topic: &str) -> Vec<u8> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/rosbag")
+        .join(bag);
+    let mut first = None;
+    axiscal::io::rosbag::Bag::open(&path)
+        .and_then(|bag| {
+            bag.for_each_message(|m| {
+                if first.is_none() && m.topic.name == topic {
+                    first = Some(m.data.to_vec());
+                }
+                Ok(())
+            })
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    first.unwrap_or_else(|| panic!("{bag} has no message on {topic}"))
 }
 
 const REPORTS: &[Seed] = &[Made(report_json)];

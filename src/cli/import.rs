@@ -75,8 +75,12 @@ pub struct ImportArgs {
     #[arg(long)]
     frames: bool,
     /// Write here.
-    #[arg(short, long, value_name = "FILE.csv")]
-    output: PathBuf,
+    #[arg(short, long, value_name = "FILE.csv", required_unless_present = "list")]
+    output: Option<PathBuf>,
+    /// Print a ROS 2 bag's topics, types, message counts, rates and time span, as
+    /// `ros2 bag info` does, and write nothing.
+    #[arg(long, conflicts_with_all = ["output", "frames"])]
+    list: bool,
     #[command(flatten)]
     take: TakeArgs,
     /// Overwrite the output file.
@@ -340,7 +344,11 @@ pub fn measure(path: &Path, recording: &Recording, take: &TakeArgs) -> Result<Ta
 }
 
 pub fn run(args: ImportArgs) -> Result<ExitCode> {
-    refuse_overwrite([args.output.as_path()], args.force)?;
+    if args.list {
+        return list_bag(&args.recording);
+    }
+    let output = args.output.as_deref().context("--output is needed")?;
+    refuse_overwrite([output], args.force)?;
     let input = args
         .take
         .input(&args.recording, Input::PointList, Input::Recording);
@@ -360,11 +368,11 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
                 args.recording.display()
             );
             write_atomic(
-                &args.output,
+                output,
                 measurements_csv(&measurements, &comment).as_bytes(),
                 args.force,
             )?;
-            println!("wrote {}", args.output.display());
+            println!("wrote {}", output.display());
             return Ok(ExitCode::SUCCESS);
         }
         Input::Recording => {}
@@ -374,7 +382,7 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
         if args.take.protocol.is_some() || args.take.joint_log.is_some() {
             bail!("--frames writes the frames as read: --protocol and --joint-log do not apply");
         }
-        write_atomic(&args.output, &frames_csv(&recording), args.force)?;
+        write_atomic(output, &frames_csv(&recording), args.force)?;
     } else {
         let measured = measure(&args.recording, &recording, &args.take)?;
         let comment = format!(
@@ -384,12 +392,12 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
             recording.format
         );
         write_atomic(
-            &args.output,
+            output,
             measurements_csv(&measured.measurements, &comment).as_bytes(),
             args.force,
         )?;
     }
-    println!("wrote {}", args.output.display());
+    println!("wrote {}", output.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -410,4 +418,26 @@ mod tests {
         assert!(protocol("joints=0").is_err());
         assert!(protocol("speed=1").is_err());
     }
+}
+
+/// `import BAG --list`: the bag's summary, as `ros2 bag info` prints it.
+#[cfg(feature = "rosbag")]
+fn list_bag(path: &Path) -> Result<ExitCode> {
+    use axiscal::io::rosbag::{Bag, detect_bag};
+    if !detect_bag(path) {
+        bail!(
+            "{}: --list shows a ROS 2 bag (a folder with metadata.yaml, an MCAP or a SQLite3 .db3 file): this is none",
+            path.display()
+        );
+    }
+    print!("{}", Bag::open(path)?.summary()?);
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(not(feature = "rosbag"))]
+fn list_bag(path: &Path) -> Result<ExitCode> {
+    bail!(
+        "{}: this axiscal was built without ROS 2 bags (cargo feature rosbag)",
+        path.display()
+    )
 }

@@ -1,5 +1,5 @@
 //! Measurements in, files out: the measurement CSV, marker sets, recordings of
-//! motion-capture systems and laser trackers, and atomic output. Every
+//! motion-capture systems and laser trackers, ROS 2 bags, and atomic output. Every
 //! reader reports a bad input as an [`InputError`] naming the file, the line and what to do.
 
 mod error;
@@ -8,6 +8,8 @@ pub mod measurements;
 pub mod noise;
 pub mod output;
 pub mod recordings;
+#[cfg(feature = "rosbag")]
+pub mod rosbag;
 pub mod text;
 pub mod xml;
 
