@@ -6,7 +6,6 @@ use std::fs::File;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
-use mcap::records::Record;
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use rusqlite::{Connection, OpenFlags};
 
@@ -462,20 +461,42 @@ fn mcap_messages(
                 reader.notify_read(read);
             }
             LinearReadEvent::Record { opcode, data } => {
-                match mcap::parse_record(opcode, data).map_err(mcap)? {
-                    Record::Schema { header, data } => {
-                        let text = String::from_utf8_lossy(&data).into_owned();
-                        schemas.insert(header.id, (header.name, header.encoding, text));
+                let mut fields = RecordFields { bytes: data, at: 0 };
+                let malformed = |what: &str| BagError::Unsupported {
+                    path: path.to_path_buf(),
+                    what: format!("a malformed MCAP {what} record"),
+                };
+                match opcode {
+                    SCHEMA => {
+                        let parsed = (|| {
+                            let id = fields.u16()?;
+                            let name = fields.string()?;
+                            let encoding = fields.string()?;
+                            let text = fields.string()?;
+                            Some((id, name, encoding, text))
+                        })();
+                        let (id, name, encoding, text) =
+                            parsed.ok_or_else(|| malformed("schema"))?;
+                        schemas.insert(id, (name, encoding, text));
                     }
-                    Record::Channel(channel) => {
-                        if channels.contains_key(&channel.id) {
+                    CHANNEL => {
+                        let parsed = (|| {
+                            let id = fields.u16()?;
+                            let schema_id = fields.u16()?;
+                            let topic = fields.string()?;
+                            let encoding = fields.string()?;
+                            Some((id, schema_id, topic, encoding))
+                        })();
+                        let (id, schema_id, name, serialization_format) =
+                            parsed.ok_or_else(|| malformed("channel"))?;
+                        if channels.contains_key(&id) {
                             continue;
                         }
-                        let schema = schemas.get(&channel.schema_id);
+                        let schema = schemas.get(&schema_id);
                         let info = TopicInfo {
-                            name: channel.topic,
+                            name,
                             type_name: schema.map(|s| s.0.clone()).unwrap_or_default(),
-                            serialization_format: channel.message_encoding,
+                            serialization_format,
                             schema: schema
                                 .filter(|s| !s.2.is_empty())
                                 .map(|s| (s.1.clone(), s.2.clone())),
@@ -487,15 +508,23 @@ fn mcap_messages(
                                 topics.len() - 1
                             }
                         };
-                        channels.insert(channel.id, at);
+                        channels.insert(id, at);
                     }
-                    Record::Message { header, data } => {
-                        let Some(&at) = channels.get(&header.channel_id) else {
+                    MESSAGE => {
+                        let parsed = (|| {
+                            let channel_id = fields.u16()?;
+                            fields.u32()?; // sequence
+                            let log_time = fields.u64()?;
+                            fields.u64()?; // publish time
+                            Some((channel_id, log_time))
+                        })();
+                        let (channel_id, log_time_ns) =
+                            parsed.ok_or_else(|| malformed("message"))?;
+                        let Some(&at) = channels.get(&channel_id) else {
                             return Err(BagError::Unsupported {
                                 path: path.to_path_buf(),
                                 what: format!(
-                                    "a message of channel {} before that channel's record",
-                                    header.channel_id
+                                    "a message of channel {channel_id} before that channel's record"
                                 ),
                             });
                         };
@@ -507,8 +536,8 @@ fn mcap_messages(
                             file: path,
                             topic,
                             index,
-                            log_time_ns: header.log_time,
-                            data: &data,
+                            log_time_ns,
+                            data: &data[fields.at..],
                         })?;
                     }
                     _ => {}
@@ -517,6 +546,52 @@ fn mcap_messages(
         }
     }
     Ok(topics)
+}
+
+/// MCAP's opcodes of the records read here; the `mcap` reader frames every record and
+/// decompresses the chunks.
+const SCHEMA: u8 = 0x03;
+const CHANNEL: u8 = 0x04;
+const MESSAGE: u8 = 0x05;
+
+/// The little-endian fields of one MCAP record, each length checked against the record's
+/// bytes (parsed here, not by `mcap::parse_record`, whose strings allocate the length they
+/// read before checking it against the record).
+struct RecordFields<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl RecordFields<'_> {
+    fn take<const N: usize>(&mut self) -> Option<[u8; N]> {
+        let bytes = self
+            .bytes
+            .get(self.at..self.at.checked_add(N)?)?
+            .try_into()
+            .ok()?;
+        self.at += N;
+        Some(bytes)
+    }
+
+    fn u16(&mut self) -> Option<u16> {
+        self.take().map(u16::from_le_bytes)
+    }
+
+    fn u32(&mut self) -> Option<u32> {
+        self.take().map(u32::from_le_bytes)
+    }
+
+    fn u64(&mut self) -> Option<u64> {
+        self.take().map(u64::from_le_bytes)
+    }
+
+    /// A u32 length and that many bytes, as text (a ros2msg schema's data is text too).
+    fn string(&mut self) -> Option<String> {
+        let length = self.u32()? as usize;
+        let bytes = self.bytes.get(self.at..self.at.checked_add(length)?)?;
+        self.at += length;
+        Some(String::from_utf8_lossy(bytes).into_owned())
+    }
 }
 
 fn sqlite_open(path: &Path) -> Result<Connection, BagError> {
