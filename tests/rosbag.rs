@@ -310,4 +310,21 @@ fn import_list_prints_the_summary() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("this is none"));
+    // Importing a bag's topics is not there yet: said, and nothing written.
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("m.csv");
+    let out = Command::new(axiscal)
+        .arg("import")
+        .arg(data("tf_lz4.mcap"))
+        .arg("-o")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("is a ROS 2 bag: `import BAG --list`"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!csv.exists());
 }

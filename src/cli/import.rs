@@ -347,6 +347,13 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
     if args.list {
         return list_bag(&args.recording);
     }
+    #[cfg(feature = "rosbag")]
+    if axiscal::io::rosbag::detect_bag(&args.recording) {
+        bail!(
+            "{} is a ROS 2 bag: `import BAG --list` shows its topics; importing them comes next",
+            args.recording.display()
+        );
+    }
     let output = args.output.as_deref().context("--output is needed")?;
     refuse_overwrite([output], args.force)?;
     let input = args
@@ -401,25 +408,6 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_protocol_reads_keys_and_their_lists() {
-        let p = protocol("joints=3,4,5,6,steps=6,step-deg=10,home-deg=0,0,0,0,30,0").unwrap();
-        assert_eq!(p.joints, Some(vec![3, 4, 5, 6]));
-        assert_eq!((p.steps, p.step_deg), (Some(6), Some(10.0)));
-        assert_eq!(p.home_deg, [0.0, 0.0, 0.0, 0.0, 30.0, 0.0]);
-        assert!(protocol("3,4").is_err());
-        assert!(protocol("joints=3,steps=2,3").is_err());
-        // A point list's names give the joints; a recording's refusal is in tests/import.rs.
-        assert_eq!(protocol("step-deg=10").unwrap().step_deg, Some(10.0));
-        assert!(protocol("joints=0").is_err());
-        assert!(protocol("speed=1").is_err());
-    }
-}
-
 /// `import BAG --list`: the bag's summary, as `ros2 bag info` prints it.
 #[cfg(feature = "rosbag")]
 fn list_bag(path: &Path) -> Result<ExitCode> {
@@ -440,4 +428,23 @@ fn list_bag(path: &Path) -> Result<ExitCode> {
         "{}: this axiscal was built without ROS 2 bags (cargo feature rosbag)",
         path.display()
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_protocol_reads_keys_and_their_lists() {
+        let p = protocol("joints=3,4,5,6,steps=6,step-deg=10,home-deg=0,0,0,0,30,0").unwrap();
+        assert_eq!(p.joints, Some(vec![3, 4, 5, 6]));
+        assert_eq!((p.steps, p.step_deg), (Some(6), Some(10.0)));
+        assert_eq!(p.home_deg, [0.0, 0.0, 0.0, 0.0, 30.0, 0.0]);
+        assert!(protocol("3,4").is_err());
+        assert!(protocol("joints=3,steps=2,3").is_err());
+        // A point list's names give the joints; a recording's refusal is in tests/import.rs.
+        assert_eq!(protocol("step-deg=10").unwrap().step_deg, Some(10.0));
+        assert!(protocol("joints=0").is_err());
+        assert!(protocol("speed=1").is_err());
+    }
 }
