@@ -328,3 +328,56 @@ fn import_list_prints_the_summary() {
     );
     assert!(!csv.exists());
 }
+
+/// Where the content of the first chunk record of an MCAP file begins.
+fn first_chunk(bytes: &[u8]) -> usize {
+    let mut at = 8;
+    loop {
+        let length = u64::from_le_bytes(bytes[at + 1..at + 9].try_into().unwrap()) as usize;
+        if bytes[at] == 0x06 {
+            return at + 9;
+        }
+        at += 9 + length;
+    }
+}
+
+/// `file` with `change` applied to its bytes and the first chunk's content offset, written
+/// to `dir`, and the error reading it gives.
+fn read_changed(dir: &Path, file: &str, change: impl Fn(&mut [u8], usize)) -> String {
+    let mut bytes = std::fs::read(data(file)).unwrap();
+    let chunk = first_chunk(&bytes);
+    change(&mut bytes, chunk);
+    let changed = dir.join(file);
+    std::fs::write(&changed, &bytes).unwrap();
+    Bag::open(&changed)
+        .and_then(|bag| bag.read(None, |_, _, _, _| Ok(())))
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn a_damaged_compressed_chunk_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    for file in ["joints_pose_zstd.mcap", "tf_lz4.mcap"] {
+        // The chunk's uncompressed_size (after the two times) one more than it is.
+        let error = read_changed(dir.path(), file, |bytes, chunk| {
+            bytes[chunk + 16] = bytes[chunk + 16].wrapping_add(1);
+        });
+        assert!(error.contains("decompresses to"), "{file}: {error}");
+        // Its uncompressed_crc changed.
+        let error = read_changed(dir.path(), file, |bytes, chunk| bytes[chunk + 24] ^= 1);
+        assert!(error.contains("fails its CRC-32 check"), "{file}: {error}");
+    }
+}
+
+#[test]
+fn a_record_length_past_the_end_of_the_file_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let error = read_changed(dir.path(), "tf_lz4.mcap", |bytes, chunk| {
+        bytes[chunk - 8..chunk].copy_from_slice(&(1u64 << 40).to_le_bytes());
+    });
+    assert!(
+        error.contains("tf_lz4.mcap") && error.contains("past the end of the file"),
+        "{error}"
+    );
+}

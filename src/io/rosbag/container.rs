@@ -6,20 +6,15 @@ use std::fs::File;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
-use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use rusqlite::{Connection, OpenFlags};
 
+use super::mcap::{MAGIC as MCAP_MAGIC, for_each_record};
 use super::messages::{Message, READABLE, check_schema, decode};
 use super::{BagError, TopicSummary};
-
-/// The longest MCAP record (a chunk, compressed or not, or a message) read: far above what
-/// rosbag2 writes (chunks of about 1 MiB), so a corrupt length fails instead of allocating.
-pub const MAX_RECORD_BYTES: usize = 256 << 20;
 
 /// The longest `metadata.yaml` read (rosbag2's are a few kilobytes).
 const MAX_METADATA_BYTES: u64 = 16 << 20;
 
-const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
 const SQLITE_MAGIC: &[u8] = b"SQLite format 3\0";
 
 /// A bag's storage format.
@@ -447,116 +442,104 @@ fn mcap_messages(
         path: path.to_path_buf(),
         source,
     };
-    let mut file = File::open(path).map_err(io)?;
-    let mut reader = LinearReader::new_with_options(
-        LinearReaderOptions::default().with_record_length_limit(MAX_RECORD_BYTES),
-    );
+    let file = File::open(path).map_err(io)?;
     let mut schemas: HashMap<u16, (String, String, String)> = HashMap::new();
     let mut channels: HashMap<u16, usize> = HashMap::new();
     let mut topics: Vec<TopicInfo> = Vec::new();
-    while let Some(event) = reader.next_event() {
-        match event.map_err(mcap)? {
-            LinearReadEvent::ReadRequest(need) => {
-                let read = file.read(reader.insert(need)).map_err(io)?;
-                reader.notify_read(read);
+    let read = for_each_record(file, |opcode, data| {
+        let mut fields = RecordFields { bytes: data, at: 0 };
+        let malformed = |what: &str| BagError::Unsupported {
+            path: path.to_path_buf(),
+            what: format!("a malformed MCAP {what} record"),
+        };
+        match opcode {
+            SCHEMA => {
+                let parsed = (|| {
+                    let id = fields.u16()?;
+                    let name = fields.string()?;
+                    let encoding = fields.string()?;
+                    let text = fields.string()?;
+                    Some((id, name, encoding, text))
+                })();
+                let (id, name, encoding, text) = parsed.ok_or_else(|| malformed("schema"))?;
+                schemas.insert(id, (name, encoding, text));
             }
-            LinearReadEvent::Record { opcode, data } => {
-                let mut fields = RecordFields { bytes: data, at: 0 };
-                let malformed = |what: &str| BagError::Unsupported {
-                    path: path.to_path_buf(),
-                    what: format!("a malformed MCAP {what} record"),
-                };
-                match opcode {
-                    SCHEMA => {
-                        let parsed = (|| {
-                            let id = fields.u16()?;
-                            let name = fields.string()?;
-                            let encoding = fields.string()?;
-                            let text = fields.string()?;
-                            Some((id, name, encoding, text))
-                        })();
-                        let (id, name, encoding, text) =
-                            parsed.ok_or_else(|| malformed("schema"))?;
-                        schemas.insert(id, (name, encoding, text));
-                    }
-                    CHANNEL => {
-                        let parsed = (|| {
-                            let id = fields.u16()?;
-                            let schema_id = fields.u16()?;
-                            let topic = fields.string()?;
-                            let encoding = fields.string()?;
-                            Some((id, schema_id, topic, encoding))
-                        })();
-                        let (id, schema_id, name, serialization_format) =
-                            parsed.ok_or_else(|| malformed("channel"))?;
-                        if channels.contains_key(&id) {
-                            continue;
-                        }
-                        let schema = schemas.get(&schema_id);
-                        let info = TopicInfo {
-                            name,
-                            type_name: schema.map(|s| s.0.clone()).unwrap_or_default(),
-                            serialization_format,
-                            schema: schema
-                                .filter(|s| !s.2.is_empty())
-                                .map(|s| (s.1.clone(), s.2.clone())),
-                        };
-                        let at = match topics.iter().position(|t| t.name == info.name) {
-                            Some(at) => at,
-                            None => {
-                                topics.push(info);
-                                topics.len() - 1
-                            }
-                        };
-                        channels.insert(id, at);
-                    }
-                    MESSAGE => {
-                        let parsed = (|| {
-                            let channel_id = fields.u16()?;
-                            fields.u32()?; // sequence
-                            let log_time = fields.u64()?;
-                            fields.u64()?; // publish time
-                            Some((channel_id, log_time))
-                        })();
-                        let (channel_id, log_time_ns) =
-                            parsed.ok_or_else(|| malformed("message"))?;
-                        let Some(&at) = channels.get(&channel_id) else {
-                            return Err(BagError::Unsupported {
-                                path: path.to_path_buf(),
-                                what: format!(
-                                    "a message of channel {channel_id} before that channel's record"
-                                ),
-                            });
-                        };
-                        let topic = &topics[at];
-                        let count = counts.entry(topic.name.clone()).or_insert(0);
-                        let index = *count;
-                        *count += 1;
-                        each(BagMessage {
-                            file: path,
-                            topic,
-                            index,
-                            log_time_ns,
-                            data: &data[fields.at..],
-                        })?;
-                    }
-                    _ => {}
+            CHANNEL => {
+                let parsed = (|| {
+                    let id = fields.u16()?;
+                    let schema_id = fields.u16()?;
+                    let topic = fields.string()?;
+                    let encoding = fields.string()?;
+                    Some((id, schema_id, topic, encoding))
+                })();
+                let (id, schema_id, name, serialization_format) =
+                    parsed.ok_or_else(|| malformed("channel"))?;
+                if channels.contains_key(&id) {
+                    return Ok(());
                 }
+                let schema = schemas.get(&schema_id);
+                let info = TopicInfo {
+                    name,
+                    type_name: schema.map(|s| s.0.clone()).unwrap_or_default(),
+                    serialization_format,
+                    schema: schema
+                        .filter(|s| !s.2.is_empty())
+                        .map(|s| (s.1.clone(), s.2.clone())),
+                };
+                let at = match topics.iter().position(|t| t.name == info.name) {
+                    Some(at) => at,
+                    None => {
+                        topics.push(info);
+                        topics.len() - 1
+                    }
+                };
+                channels.insert(id, at);
             }
+            MESSAGE => {
+                let parsed = (|| {
+                    let channel_id = fields.u16()?;
+                    fields.u32()?; // sequence
+                    let log_time = fields.u64()?;
+                    fields.u64()?; // publish time
+                    Some((channel_id, log_time))
+                })();
+                let (channel_id, log_time_ns) = parsed.ok_or_else(|| malformed("message"))?;
+                let Some(&at) = channels.get(&channel_id) else {
+                    return Err(BagError::Unsupported {
+                        path: path.to_path_buf(),
+                        what: format!(
+                            "a message of channel {channel_id} before that channel's record"
+                        ),
+                    });
+                };
+                let topic = &topics[at];
+                let count = counts.entry(topic.name.clone()).or_insert(0);
+                let index = *count;
+                *count += 1;
+                each(BagMessage {
+                    file: path,
+                    topic,
+                    index,
+                    log_time_ns,
+                    data: &data[fields.at..],
+                })?;
+            }
+            _ => {}
         }
-    }
+        Ok(())
+    });
+    read.map_err(mcap)??;
     Ok(topics)
 }
 
-/// MCAP's opcodes of the records read here; the `mcap` reader frames every record and
+/// MCAP's opcodes of the records read here; `super::mcap` frames every record and
 /// decompresses the chunks.
 const SCHEMA: u8 = 0x03;
 const CHANNEL: u8 = 0x04;
 const MESSAGE: u8 = 0x05;
 
 /// The little-endian fields of one MCAP record, each length checked against the record's
-/// bytes (parsed here, not by `mcap::parse_record`, whose strings allocate the length they
-/// read before checking it against the record).
+/// bytes.
 struct RecordFields<'a> {
     bytes: &'a [u8],
     at: usize,

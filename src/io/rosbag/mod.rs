@@ -1,19 +1,22 @@
 //! ROS 2 bags as `ros2 bag record` writes them: a rosbag2 folder (its `metadata.yaml` and
 //! the storage files it lists) or one storage file, MCAP (Iron's default; chunks plain,
 //! zstd or lz4) or SQLite3 `.db3` (Humble's). Messages are streamed, never read whole: MCAP
-//! through the `mcap` crate's sans-I/O reader over the file, each record bounded by
-//! [`MAX_RECORD_BYTES`]; SQLite row by row. Their CDR is decoded for the types of
+//! record by record by axiscal's own reader (`mcap.rs`), every length checked against the
+//! bytes left and [`MAX_RECORD_BYTES`], each chunk's size and CRC-32 checked; SQLite row by
+//! row. Their CDR is decoded for the types of
 //! [`READABLE`], checked against the bag's own schema where it carries one (MCAP).
 
 mod cdr;
 mod container;
+mod mcap;
 mod messages;
 mod summary;
 
 use std::path::PathBuf;
 
 pub use cdr::CdrError;
-pub use container::{Bag, BagMessage, MAX_RECORD_BYTES, Storage, TopicInfo, detect_bag};
+pub use container::{Bag, BagMessage, Storage, TopicInfo, detect_bag};
+pub use mcap::{MAX_RECORD_BYTES, McapError};
 pub use messages::{
     Header, JointState, Message, MocapMarker, MocapMarkers, PointStamped, Pose, PoseStamped,
     READABLE, TransformStamped, VisualMarker, check_schema, decode,
