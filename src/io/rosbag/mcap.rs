@@ -251,7 +251,8 @@ mod tests {
                 found.push((opcode, content.to_vec()));
                 Ok(())
             })?;
-        read.map(|()| found).or_else(|never| match never {})
+        let Ok(()) = read;
+        Ok(found)
     }
 
     #[test]
