@@ -75,8 +75,12 @@ pub struct ImportArgs {
     #[arg(long)]
     frames: bool,
     /// Write here.
-    #[arg(short, long, value_name = "FILE.csv")]
-    output: PathBuf,
+    #[arg(short, long, value_name = "FILE.csv", required_unless_present = "list")]
+    output: Option<PathBuf>,
+    /// Print a ROS 2 bag's topics, types, message counts, rates and time span, as
+    /// `ros2 bag info` does, and write nothing.
+    #[arg(long, conflicts_with_all = ["output", "frames"])]
+    list: bool,
     #[command(flatten)]
     take: TakeArgs,
     /// Overwrite the output file.
@@ -347,8 +351,19 @@ pub fn measure(path: &Path, recording: &Recording, take: &TakeArgs) -> Result<Ta
 }
 
 pub fn run(args: ImportArgs) -> Result<ExitCode> {
+    if args.list {
+        return list_bag(&args.recording);
+    }
+    #[cfg(feature = "rosbag")]
+    if axiscal::io::rosbag::detect_bag(&args.recording) {
+        bail!(
+            "{} is a ROS 2 bag: `import BAG --list` shows its topics; importing them comes next",
+            args.recording.display()
+        );
+    }
+    let output = args.output.as_deref().context("--output is needed")?;
     outputs::check(
-        [args.output.as_path()],
+        [output],
         std::iter::once(args.recording.as_path()).chain(args.take.inputs()),
         args.force,
     )?;
@@ -371,11 +386,11 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
                 args.recording.display()
             );
             outputs::write(
-                &args.output,
+                output,
                 measurements_csv(&measurements, &comment).as_bytes(),
                 args.force,
             )?;
-            say!("wrote {}", outputs::named(&args.output));
+            say!("wrote {}", outputs::named(output));
             return Ok(ExitCode::SUCCESS);
         }
         Input::Recording => {}
@@ -385,7 +400,7 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
         if args.take.protocol.is_some() || args.take.joint_log.is_some() {
             bail!("--frames writes the frames as read: --protocol and --joint-log do not apply");
         }
-        outputs::write(&args.output, &frames_csv(&recording), args.force)?;
+        outputs::write(output, &frames_csv(&recording), args.force)?;
     } else {
         let measured = measure(&args.recording, &recording, &args.take)?;
         let comment = format!(
@@ -395,13 +410,35 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
             recording.format
         );
         outputs::write(
-            &args.output,
+            output,
             measurements_csv(&measured.measurements, &comment).as_bytes(),
             args.force,
         )?;
     }
-    say!("wrote {}", outputs::named(&args.output));
+    say!("wrote {}", outputs::named(output));
     Ok(ExitCode::SUCCESS)
+}
+
+/// `import BAG --list`: the bag's summary, as `ros2 bag info` prints it.
+#[cfg(feature = "rosbag")]
+fn list_bag(path: &Path) -> Result<ExitCode> {
+    use axiscal::io::rosbag::{Bag, detect_bag};
+    if !detect_bag(path) {
+        bail!(
+            "{}: --list shows a ROS 2 bag (a folder with metadata.yaml, an MCAP or a SQLite3 .db3 file): this is none",
+            path.display()
+        );
+    }
+    console::print_text(&Bag::open(path)?.summary()?);
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(not(feature = "rosbag"))]
+fn list_bag(path: &Path) -> Result<ExitCode> {
+    bail!(
+        "{}: this axiscal was built without ROS 2 bags (cargo feature rosbag)",
+        path.display()
+    )
 }
 
 #[cfg(test)]
