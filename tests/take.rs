@@ -370,6 +370,7 @@ fn a_take_with_a_repeated_label_imports_into_measurements_that_solve() {
         .map(|marker| marker["marker"].as_str().expect("a name").to_owned())
         .collect();
     assert_eq!(markers, ["L1", "L2", "L3", "L3 (2)", "L5"]);
+}
 
 #[test]
 fn a_joint_log_without_a_swept_joint_is_refused_naming_the_sweep() {

@@ -429,7 +429,7 @@ fn list_bag(path: &Path) -> Result<ExitCode> {
             path.display()
         );
     }
-    console::print_text(&Bag::open(path)?.summary()?);
+    console::print_text(&Bag::open(path)?.summary()?.to_string());
     Ok(ExitCode::SUCCESS)
 }
 

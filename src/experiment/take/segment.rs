@@ -663,6 +663,7 @@ mod tests {
             start_time_s: 0.0,
             labels: vec!["A".into()],
             points,
+            warnings: Vec::new(),
         }
     }
 
