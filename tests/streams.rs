@@ -456,22 +456,16 @@ fn every_command_piped_into_head_writes_all_its_files_complete() {
     );
 
     // The folders: every file, and a manifest that lets the next run replace them.
-    assert_eq!(
-        into_head(
-            d,
-            &[
-                "study",
-                "--factors",
-                "noise",
-                "--trials",
-                "1",
-                "--out",
-                "study"
-            ]
-        ),
-        0,
-        "study"
-    );
+    let study = [
+        "study",
+        "--factors",
+        "noise",
+        "--trials",
+        "1",
+        "--out",
+        "study",
+    ];
+    assert_eq!(into_head(d, &study), 0, "study");
     for name in axiscal::experiment::study::file_names(&[axiscal::experiment::study::Factor::Noise])
     {
         assert!(d.join("study").join(&name).is_file(), "study wrote {name}");
@@ -479,18 +473,7 @@ fn every_command_piped_into_head_writes_all_its_files_complete() {
     axiscal::experiment::study::read_study_folder(&d.join("study"))
         .expect("the study's files are complete");
     assert_eq!(
-        into_head(
-            d,
-            &[
-                "study",
-                "--factors",
-                "noise",
-                "--trials",
-                "1",
-                "--out",
-                "study"
-            ]
-        ),
+        into_head(d, &study),
         0,
         "a second study into its own folder"
     );
