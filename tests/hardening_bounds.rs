@@ -76,8 +76,8 @@ fn transformed_bundled(dir: &Path, name: &str, f: impl Fn(f64, usize) -> String)
 // ----------------------------------------------------------------------------------------
 // The limits are documented, in one place.
 
-/// Every `pub const` of `src/limits.rs` with its value, as the README's Limits table must
-/// give it.
+/// Every `pub const` of `src/limits.rs` with its value, as the Limits table of docs/cli.md
+/// must give it.
 fn limit_values() -> Vec<(&'static str, f64)> {
     vec![
         ("MAX_JOINTS", limits::MAX_JOINTS as f64),
@@ -109,7 +109,7 @@ fn limit_values() -> Vec<(&'static str, f64)> {
 }
 
 #[test]
-fn the_readme_limits_table_gives_every_limit_with_its_value() {
+fn the_limits_table_gives_every_limit_with_its_value() {
     let source = std::fs::read_to_string(common::repo("src/limits.rs")).expect("limits.rs");
     let declared: Vec<&str> = source
         .lines()
@@ -123,17 +123,17 @@ fn the_readme_limits_table_gives_every_limit_with_its_value() {
         "this test lists every constant of src/limits.rs"
     );
 
-    let readme = std::fs::read_to_string(common::repo("README.md")).expect("README");
-    let table = readme
-        .split("### Limits")
+    let reference = std::fs::read_to_string(common::repo("docs/cli.md")).expect("docs/cli.md");
+    let table = reference
+        .split("## Limits")
         .nth(1)
-        .expect("a Limits section in the README");
+        .expect("a Limits section in docs/cli.md");
     for (name, value) in values {
         let row = table
             .lines()
             .take_while(|l| !l.starts_with('#'))
             .find(|l| l.contains(&format!("`{name}`")))
-            .unwrap_or_else(|| panic!("the README's Limits table has no row for {name}"));
+            .unwrap_or_else(|| panic!("the Limits table of docs/cli.md has no row for {name}"));
         // | what | value unit | `NAME` | where |
         let cell = row.split('|').nth(2).expect("a value column").trim();
         let number = cell.split_whitespace().next().expect("a value");
@@ -141,7 +141,7 @@ fn the_readme_limits_table_gives_every_limit_with_its_value() {
             .replace(',', "")
             .parse()
             .unwrap_or_else(|_| panic!("{name}: '{number}' is not a number"));
-        assert_eq!(documented, value, "{name} in the README: {row}");
+        assert_eq!(documented, value, "{name} in docs/cli.md: {row}");
     }
 }
 

@@ -498,7 +498,7 @@ fn with_point_scale(mut bytes: Vec<u8>, scale: f32) -> Vec<u8> {
 }
 
 /// A take whose points lie beyond the coordinate range every input keeps to (1e9 mm, the
-/// README's Limits) is misread: refused where it is read, naming the frame and the marker,
+/// Limits of docs/cli.md) is misread: refused where it is read, naming the frame and the marker,
 /// before a take's segmentation or --protocol could be blamed.
 #[test]
 fn points_beyond_the_coordinate_range_are_refused_where_they_are_read() {
