@@ -5,8 +5,8 @@
 use std::path::Path;
 
 use axiscal::figure::framing::View;
-use axiscal::figure::pick::{JointAxis, pick};
-use axiscal::figure::scene::{Camera, Layer, Scene};
+use axiscal::figure::pick::pick;
+use axiscal::figure::scene::{Camera, JointAxis, Layer, Scene};
 use axiscal::viewer::controls::{Button, Effect, FileState, Input, Key, PanelPasses, ViewState};
 use axiscal::viewer::script::{Step, parse};
 use glam::Vec3;

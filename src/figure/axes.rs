@@ -6,20 +6,15 @@
 use glam::{Mat4, Quat, Vec3};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
-use super::mm_to_m;
-use super::pick::JointAxis;
-use super::scene::{Geometry, Label, Layer, LegendEntry, Primitive, Scene, Shading, along};
+use super::scene::{Geometry, JointAxis, Layer, LegendEntry, Primitive, Scene, Shading, along};
 use super::style::{
-    AXIS_LENGTH_M, CALIBRATED, CALIBRATED_RADIUS_M, LABEL_INK, NOMINAL, NOMINAL_RADIUS_M,
-    PERPENDICULAR,
+    AXIS_LENGTH_M, CALIBRATED, CALIBRATED_RADIUS_M, HEAD_LENGTH, HEAD_RADIUS, NOMINAL,
+    NOMINAL_RADIUS_M, PERPENDICULAR,
 };
+use super::units::mm_to_m;
 use crate::calibration::report::Report;
 use crate::geometry::{Line, feet_of_common_perpendicular};
 use crate::robot::RobotModel;
-
-/// An arrowhead's radius and length, in shaft radii.
-const HEAD_RADIUS: f32 = 3.0;
-const HEAD_LENGTH: f32 = HEAD_RADIUS * 3.5;
 
 /// An axis as a shaft centred on `centre` along `direction` with an arrowhead at its positive
 /// end; returns the segment it covers, from the shaft's start to the arrowhead's tip.
@@ -56,18 +51,6 @@ pub fn add_axis(
     (from, to + d * radius * HEAD_LENGTH)
 }
 
-/// `axis`'s label, J1..Jn, anchored halfway along its arrowhead (where the layout puts it
-/// beside, or ties it back with a leader line), shown with the axis's layer.
-pub fn axis_label(axis: &JointAxis) -> Label {
-    let d = (axis.to - axis.from).normalize_or_zero();
-    Label {
-        anchor: axis.to - d * axis.radius * HEAD_LENGTH * 0.5,
-        text: format!("J{}", axis.joint),
-        colour: LABEL_INK,
-        layer: axis.layer,
-    }
-}
-
 /// The nominal axes at their joints, labelled J1..Jn.
 pub fn add_nominal(scene: &mut Scene, model: &RobotModel, nominal_axes: &[(u32, Line)]) {
     for (joint, line) in nominal_axes {
@@ -90,7 +73,7 @@ pub fn add_nominal(scene: &mut Scene, model: &RobotModel, nominal_axes: &[(u32, 
             layer: Layer::Nominal,
         };
         scene.joint_axes.push(axis);
-        scene.labels.push(axis_label(&axis));
+        scene.labels.push(axis.label());
     }
     scene.legend.push(LegendEntry {
         colour: NOMINAL,

@@ -8,7 +8,8 @@ use super::axes::add_axis;
 use super::robot::add_visuals;
 use super::scene::{Geometry, KeepClear, Layer, Primitive, Scene, Shading};
 use super::style::{FRAME_AXES, GRID};
-use super::{Warning, mm_to_m};
+use super::units::mm_to_m;
+use super::warning::Warning;
 
 /// The ground grid: 4 x 4 m in 0.25 m squares around the base, each line a flat strip on
 /// the floor. (Thin cylinders across the whole image cost lavapipe half of a frame's time:

@@ -12,11 +12,11 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-use super::Warning;
 use super::meshes::MeshLibrary;
 use super::robot::add_visuals;
 use super::scene::{Layer, LegendEntry, Scene, Shading};
 use super::style::{GHOST, GHOST_OPACITY};
+use super::warning::Warning;
 use crate::calibration::calibrated_urdf;
 use crate::calibration::report::Report;
 use crate::robot::{RobotModel, parse_urdf};

@@ -4,9 +4,9 @@
 use glam::{Mat4, Quat, Vec3};
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use super::mm_to_m;
 use super::scene::{Geometry, Layer, LegendEntry, Primitive, Scene, Shading, along};
 use super::style::{ARC, BRACKET, MARKER_RADIUS_M, pose_colour};
+use super::units::mm_to_m;
 use crate::io::measurements::Measurements;
 
 /// The markers of `measurements` (measurement frame) placed in the robot base frame.

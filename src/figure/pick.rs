@@ -6,19 +6,7 @@
 
 use glam::Vec3;
 
-use super::scene::{Camera, Layer, Scene};
-
-/// One joint axis as drawn: a segment with its radius, on its layer.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointAxis {
-    /// The joint's number, 1 at the base (J1).
-    pub joint: u32,
-    pub from: Vec3,
-    pub to: Vec3,
-    pub radius: f32,
-    /// Nominal or calibrated.
-    pub layer: Layer,
-}
+use super::scene::{Camera, Scene};
 
 /// How many pixels beside an axis a click still picks it.
 pub const PICK_TOLERANCE_PX: f32 = 6.0;

@@ -7,7 +7,8 @@ use nalgebra::Isometry3;
 use super::meshes::{MeshError, MeshLibrary};
 use super::scene::{Geometry, Layer, Primitive, Scene, Shading};
 use super::style::{LINK_DEFAULT, srgb_to_linear};
-use super::{Warning, to_mat4};
+use super::units::to_mat4;
+use super::warning::Warning;
 use crate::robot::pose_to_isometry;
 
 /// The colour of a visual: its own material, the robot's named material, or a neutral grey.

@@ -6,6 +6,9 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec3, Vec4};
 
+use super::error::FigureError;
+use super::style::{HEAD_LENGTH, LABEL_INK};
+
 /// Unit shapes the renderer keeps meshes of; an item scales and places one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Primitive {
@@ -199,6 +202,32 @@ pub struct Label {
     pub layer: Layer,
 }
 
+/// One joint axis as drawn: a segment with its radius, on its layer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointAxis {
+    /// The joint's number, 1 at the base (J1).
+    pub joint: u32,
+    pub from: Vec3,
+    pub to: Vec3,
+    pub radius: f32,
+    /// Nominal or calibrated.
+    pub layer: Layer,
+}
+
+impl JointAxis {
+    /// The axis' label, J1..Jn, anchored halfway along its arrowhead (where the layout puts
+    /// it beside, or ties it back with a leader line), shown with the axis' layer.
+    pub fn label(&self) -> Label {
+        let d = (self.to - self.from).normalize_or_zero();
+        Label {
+            anchor: self.to - d * self.radius * HEAD_LENGTH * 0.5,
+            text: format!("J{}", self.joint),
+            colour: LABEL_INK,
+            layer: self.layer,
+        }
+    }
+}
+
 /// A small thing in the world that labels must not cover (a survey target on a cube corner),
 /// kept clear while its layer is shown.
 #[derive(Debug, Clone, PartialEq)]
@@ -229,7 +258,7 @@ impl Camera {
     /// Refuses a camera nothing can be drawn from: one not finite (its direction and distance
     /// included, which overflow for eyes near f32's limits), or one whose eye is within a
     /// micrometre of its target (no direction to look in). Either gave an empty image.
-    pub fn check(&self) -> Result<(), super::FigureError> {
+    pub fn check(&self) -> Result<(), FigureError> {
         let distance = (self.target - self.eye).length();
         let finite = self.eye.is_finite()
             && self.target.is_finite()
@@ -238,14 +267,14 @@ impl Camera {
             && self.fov_y_deg > 0.0
             && self.fov_y_deg < 180.0;
         if !finite {
-            return Err(super::FigureError::CameraNotFinite {
+            return Err(FigureError::CameraNotFinite {
                 eye: self.eye.to_array(),
                 target: self.target.to_array(),
                 fov_y_deg: self.fov_y_deg,
             });
         }
         if distance < 1e-6 {
-            return Err(super::FigureError::CameraAtTarget {
+            return Err(FigureError::CameraAtTarget {
                 point: self.target.to_array(),
             });
         }
@@ -319,7 +348,7 @@ pub struct Scene {
     /// Whether to draw a scale bar (true for length at the camera target).
     pub scale_bar: bool,
     /// The joint axes as drawn (nominal and calibrated), for picking them with the mouse.
-    pub joint_axes: Vec<super::pick::JointAxis>,
+    pub joint_axes: Vec<JointAxis>,
 }
 
 impl Scene {
@@ -361,17 +390,17 @@ impl Scene {
     /// Only the pose-tagged items of `pose` (untagged items all stay).
     /// [`Scene::only_pose`], refused for a pose the scene does not have: a figure without
     /// markers, drawn as if asked for, would look like a pose where nothing was seen.
-    pub fn only_existing_pose(&self, pose: usize) -> Result<Scene, super::FigureError> {
+    pub fn only_existing_pose(&self, pose: usize) -> Result<Scene, FigureError> {
         self.check_pose(pose)?;
         Ok(self.only_pose(pose))
     }
 
     /// Refuses a pose the scene does not have, naming those it has (`render --pose` and
     /// `view --pose` alike).
-    pub fn check_pose(&self, pose: usize) -> Result<(), super::FigureError> {
+    pub fn check_pose(&self, pose: usize) -> Result<(), FigureError> {
         let poses = self.poses();
         if pose >= poses {
-            return Err(super::FigureError::NoSuchPose { pose, poses });
+            return Err(FigureError::NoSuchPose { pose, poses });
         }
         Ok(())
     }
@@ -391,7 +420,7 @@ impl Scene {
     fn keeping(
         &self,
         keep: impl Fn(&Item) -> bool,
-        keep_axis: impl Fn(&super::pick::JointAxis) -> bool,
+        keep_axis: impl Fn(&JointAxis) -> bool,
         labels: Vec<Label>,
         legend: Vec<LegendEntry>,
     ) -> Scene {
@@ -439,7 +468,7 @@ impl Scene {
                     self.joint_axes
                         .iter()
                         .filter(|a| a.layer == Layer::Calibrated)
-                        .map(super::axes::axis_label),
+                        .map(JointAxis::label),
                 );
             }
         }
@@ -486,8 +515,6 @@ pub fn along(from: Vec3, to: Vec3, radius: f32, centred: bool) -> Mat4 {
 
 #[cfg(test)]
 mod tests {
-    use super::super::axes::axis_label;
-    use super::super::pick::JointAxis;
     use super::*;
 
     /// A scene with joint 3's nominal and calibrated axes, the nominal one labelled.
@@ -502,7 +529,7 @@ mod tests {
         let nominal = axis(Layer::Nominal, 0.0);
         let mut scene = Scene::new();
         scene.joint_axes = vec![nominal, axis(Layer::Calibrated, 0.05)];
-        scene.labels = vec![axis_label(&nominal)];
+        scene.labels = vec![nominal.label()];
         scene
     }
 

@@ -140,7 +140,7 @@ impl Sources {
         if let (Some(validation), Some(base_from_measurement)) =
             (&self.validation, base_from_measurement)
         {
-            super::errors::add_errors(&mut scene, validation, &base_from_measurement, exaggerate);
+            super::misses::add_misses(&mut scene, validation, &base_from_measurement, exaggerate);
         }
         if let Some(report) = &self.report {
             warnings.extend(super::ghost::add_ghost(

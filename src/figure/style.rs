@@ -37,6 +37,9 @@ pub const CALIBRATED_RADIUS_M: f32 = 0.007;
 /// The rods from a validation marker to its predictions.
 pub const ERROR_RADIUS_M: f32 = 0.002;
 pub const MARKER_RADIUS_M: f32 = 0.007;
+/// A joint axis' arrowhead's radius and length, in shaft radii.
+pub const HEAD_RADIUS: f32 = 3.0;
+pub const HEAD_LENGTH: f32 = HEAD_RADIUS * 3.5;
 
 /// Text sizes in pixels at a 1080-pixel-high image; other sizes scale with the height.
 pub const LABEL_PX: f32 = 26.0;

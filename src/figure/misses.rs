@@ -6,14 +6,14 @@
 use glam::{Mat4, Quat, Vec3};
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use super::mm_to_m;
 use super::scene::{Geometry, Layer, LegendEntry, Primitive, Scene, Shading, along};
 use super::style::{CALIBRATED, ERROR_RADIUS_M, MARKER_RADIUS_M, NOMINAL, VALIDATION_MARKER};
+use super::units::mm_to_m;
 use crate::calibration::validation::Validation;
 
 /// The markers of `validation` (measurement frame) and both models' misses, in the robot
 /// base frame.
-pub fn add_errors(
+pub fn add_misses(
     scene: &mut Scene,
     validation: &Validation,
     base_from_measurement: &Isometry3<f64>,
