@@ -324,7 +324,7 @@ fn a_line_longer_than_the_limit_is_refused_at_its_number() {
     let mut bytes = b"joint,pose,marker,x,y,z\n1,0,A,0,0,0\n1,0,".to_vec();
     bytes.extend(std::iter::repeat_n(
         b'x',
-        axiscal::io::text::MAX_LINE_BYTES + 1,
+        axiscal::io::lines::MAX_LINE_BYTES + 1,
     ));
     bytes.extend(b",0,0,0\n");
     let error = measurement_error(&bytes);
@@ -338,7 +338,7 @@ fn solve_refuses_a_file_larger_than_the_limit_before_reading_it() {
     let path = dir.path().join("huge.csv");
     // Sparse: no disk is used, and nothing is read.
     std::fs::File::create(&path)
-        .and_then(|f| f.set_len(axiscal::io::text::MAX_FILE_BYTES + 1))
+        .and_then(|f| f.set_len(axiscal::io::lines::MAX_FILE_BYTES + 1))
         .expect("sized");
     let started = std::time::Instant::now();
     let out = axiscal(&["solve", path.to_str().expect("utf-8")]);

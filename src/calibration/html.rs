@@ -21,7 +21,7 @@ use super::text::{
 };
 use super::validation::{Validation, iso9283_summary};
 use crate::io::InputError;
-use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped};
+use crate::io::lines::{MAX_FILE_BYTES, Shape, read_shaped};
 
 /// A picture in the report.
 pub struct Image {

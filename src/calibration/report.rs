@@ -397,7 +397,7 @@ fn xyz(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 /// Reads a report that `solve -o` wrote; a file that is not one, of a newer format version,
 /// whose geometry is out of range or whose covariances are not covariances is an error.
 pub fn read_report(path: &std::path::Path) -> Result<Report, crate::io::InputError> {
-    let text = crate::io::text::read_text(path, "report")?;
+    let text = crate::io::lines::read_text(path, "report")?;
     parse_report(&text, path)
 }
 
@@ -423,7 +423,7 @@ pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
     what: &str,
     format: Format,
 ) -> Result<T, crate::io::InputError> {
-    let text = crate::io::text::read_text(path, what)?;
+    let text = crate::io::lines::read_text(path, what)?;
     parse_json(&text, path, what, format)
 }
 

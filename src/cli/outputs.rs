@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Result, bail};
 use axiscal::io::output::{refuse_overwrite, refuse_replacing_inputs, write_atomic};
-use axiscal::io::text::is_standard_stream;
+use axiscal::io::lines::is_standard_stream;
 
 use super::console;
 

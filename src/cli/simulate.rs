@@ -14,7 +14,7 @@ use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joi
 use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::recordings::{Limits, c3d_bytes, trc_text};
-use axiscal::io::text::is_standard_stream;
+use axiscal::io::lines::is_standard_stream;
 use axiscal::limits;
 use axiscal::robot::{Chain, XacroInputs, aid810, load_model, load_model_or_bundled};
 use clap::Args;

@@ -51,7 +51,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         .script
         .as_ref()
         .map(|path| -> Result<_> {
-            let text = axiscal::io::text::read_text(path, "viewer script")?;
+            let text = axiscal::io::lines::read_text(path, "viewer script")?;
             Ok(axiscal::viewer::script::parse(&text, path)?)
         })
         .transpose()?;

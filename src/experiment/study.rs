@@ -20,7 +20,7 @@ use crate::geometry::{Line, wrap_deg};
 use crate::io::InputError;
 use crate::io::markers::load_marker_set;
 use crate::io::measurements::serialized_csv;
-use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped, read_text};
+use crate::io::lines::{MAX_FILE_BYTES, Shape, read_shaped, read_text};
 use crate::robot::dh::{DhOptions, DhRow, dh_from_axes};
 use crate::solver::checks::centred;
 use crate::solver::lsq::ThinQr;

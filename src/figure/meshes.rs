@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::scene::TriangleMesh;
-use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped};
+use crate::io::lines::{MAX_FILE_BYTES, Shape, read_shaped};
 use crate::io::xml::too_deep;
 use crate::limits::MAX_XML_DEPTH;
 use crate::robot::PackageFinder;

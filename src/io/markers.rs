@@ -112,7 +112,7 @@ pub fn load_marker_set(name_or_path: &str) -> Result<MarkerSet, InputError> {
         return parse_marker_set(text, Path::new(&format!("models/markers/{name}")));
     }
     let path = Path::new(name_or_path);
-    let text = crate::io::text::read_text(path, "marker set").map_err(|e| InputError {
+    let text = crate::io::lines::read_text(path, "marker set").map_err(|e| InputError {
         hint: format!(
             "{}; or name one of the bundled sets: {}",
             e.hint,

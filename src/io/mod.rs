@@ -3,6 +3,7 @@
 //! reader reports a bad input as an [`InputError`] naming the file, the line and what to do.
 
 mod error;
+pub mod lines;
 pub mod markers;
 pub mod measurements;
 pub mod noise;
@@ -10,7 +11,6 @@ pub mod output;
 pub mod recordings;
 #[cfg(feature = "rosbag")]
 pub mod rosbag;
-pub mod text;
 pub mod xml;
 
 pub use error::{InputError, OutputError};

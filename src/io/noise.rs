@@ -36,7 +36,7 @@ pub fn parse_noise_covariance(text: &str, path: &Path) -> Result<NoiseModel, Inp
 
 /// Reads a noise covariance file.
 pub fn read_noise_covariance(path: &Path) -> Result<NoiseModel, InputError> {
-    let text = crate::io::text::read_text(path, "noise covariance")?;
+    let text = crate::io::lines::read_text(path, "noise covariance")?;
     parse_noise_covariance(&text, path)
 }
 

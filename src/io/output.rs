@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::error::OutputError;
-use super::text::{
+use super::lines::{
     MAX_FILE_BYTES, MAX_LINE_BYTES, Shape, is_standard_stream, read_lines_file, read_shaped,
 };
 

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped};
+use crate::io::lines::{MAX_FILE_BYTES, Shape, read_shaped};
 
 use super::RenderError;
 

@@ -62,7 +62,7 @@ pub fn load_model(path: &Path, xacro: &XacroInputs) -> Result<RobotModel, InputE
     if is_xacro(path) {
         return parse_urdf(&expand_xacro(path, xacro)?, path);
     }
-    parse_urdf(&crate::io::text::read_text(path, "URDF file")?, path)
+    parse_urdf(&crate::io::lines::read_text(path, "URDF file")?, path)
 }
 
 /// The model at `path` (a URDF, or a xacro template expanded with `xacro`), or the bundled

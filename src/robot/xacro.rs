@@ -65,7 +65,7 @@ impl xacro_rs::extensions::ExtensionHandler for Find {
 pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputError> {
     // xacro-rs recurses per element: a template nested too deep is refused before it runs, and
     // one that is no text (or never ends) before it is read unbounded.
-    let text = crate::io::text::read_text(path, "xacro template")?;
+    let text = crate::io::lines::read_text(path, "xacro template")?;
     crate::io::xml::check_xml_depth(&text, path)?;
     let start = std::fs::canonicalize(path)
         .ok()
@@ -81,7 +81,7 @@ pub fn expand_xacro(path: &Path, inputs: &XacroInputs) -> Result<String, InputEr
             start,
         }))
         .with_include_reader(|included: &Path| {
-            let text = crate::io::text::read_text(included, "included xacro file")
+            let text = crate::io::lines::read_text(included, "included xacro file")
                 .map_err(|e| e.to_string())?;
             crate::io::xml::check_xml_depth(&text, included).map_err(|e| e.to_string())?;
             Ok(text)

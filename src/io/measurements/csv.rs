@@ -3,7 +3,7 @@
 //! One row per marker per sample: `joint,pose,marker,x,y,z` (millimetres), optionally `sample`,
 //! `angle_deg` (the commanded angle of the moving joint) and `effective_samples` (a row that is
 //! a mean worth that many independent samples, as `import` writes a recording's still pose).
-//! The file is read and split into lines by the one text reader ([`crate::io::text`]: its
+//! The file is read and split into lines by the one text reader ([`crate::io::lines`]: its
 //! size and line length bounded, lines numbered as an editor shows them); samples of one
 //! marker in one pose are averaged as the rows are read, so memory beyond the file's bytes
 //! grows with poses x markers, not with rows.
@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 
 use super::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::InputError;
-use crate::io::text::{Lines, MAX_LINE_BYTES, Separator, read_lines_file};
+use crate::io::lines::{Lines, MAX_LINE_BYTES, Separator, read_lines_file};
 use crate::limits::{
     MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_EFFECTIVE_SAMPLES, MAX_JOINTS, MAX_MARKERS,
     MAX_POSE_MARKERS, MAX_POSES,

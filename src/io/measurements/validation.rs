@@ -11,7 +11,7 @@ use super::csv::{
 };
 use super::{MarkerObservation, SampleMean};
 use crate::io::InputError;
-use crate::io::text::{MAX_LINE_BYTES, read_lines_file};
+use crate::io::lines::{MAX_LINE_BYTES, read_lines_file};
 use crate::limits::{MAX_ANGLE_DEG, MAX_JOINTS};
 
 const COLUMN_HINT: &str = "the header must name the columns pose,marker,x,y,z and q1_deg,q2_deg,... (one per joint, numbered from 1 without gaps) and may add sample, in any order";

@@ -7,7 +7,7 @@ use std::fmt::{Display, Write as _};
 use super::Measurements;
 
 /// The one writer of axiscal's CSV files: `#` comment lines, then rows whose fields are quoted
-/// where they need it (a comma, a quote, a line end), as [`crate::io::text`] reads them
+/// where they need it (a comma, a quote, a line end), as [`crate::io::lines`] reads them
 /// back. A marker named `L1, left` or `5"` used to break the file it was written to.
 pub struct CsvWriter {
     writer: csv::Writer<Vec<u8>>,

@@ -18,7 +18,7 @@ pub enum Format {
 }
 
 /// How many bytes of a file's start [`detect`] looks at, at most.
-pub const DETECT_BYTES: usize = crate::io::text::HEAD_BYTES;
+pub const DETECT_BYTES: usize = crate::io::lines::HEAD_BYTES;
 
 /// The section names that a Vicon Nexus CSV export starts with.
 const VICON_SECTIONS: [&str; 5] = [

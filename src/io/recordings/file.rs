@@ -14,7 +14,7 @@ use super::trc::read_trc;
 use super::vicon::read_vicon;
 use super::{LengthUnit, Limits, ReadError, Recording};
 use crate::io::InputError;
-use crate::io::text::{MAX_FILE_BYTES, Shape, read_lines_file, read_shaped};
+use crate::io::lines::{MAX_FILE_BYTES, Shape, read_lines_file, read_shaped};
 use crate::limits::MAX_COORDINATE_MM;
 
 /// The columns of a frames file, one row per point per frame.

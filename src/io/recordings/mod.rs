@@ -3,7 +3,7 @@
 //! checks before it allocates, the [`ReadError`] of the text readers (line, column, what was
 //! wrong, what to do) and [`LengthUnit`].
 //!
-//! The text readers read and split their files with the one reader of [`crate::io::text`].
+//! The text readers read and split their files with the one reader of [`crate::io::lines`].
 
 use std::fmt;
 use std::str::FromStr;
@@ -18,8 +18,8 @@ pub mod trc;
 pub mod vicon;
 mod write;
 
-pub use crate::io::text::ReadError;
-pub(crate) use crate::io::text::{
+pub use crate::io::lines::ReadError;
+pub(crate) use crate::io::lines::{
     Line, Lines, Separator, coordinate, label, number, parse_f64, shown, whole_number,
 };
 pub use detect::Format;
@@ -84,7 +84,7 @@ pub struct Limits {
     /// Points in all frames together, or rows of a point list; default 10^8, 2.4 GB as
     /// `[f64; 3]`.
     pub max_total_points: u64,
-    /// Bytes in one line of a text file; default [`crate::io::text::MAX_LINE_BYTES`].
+    /// Bytes in one line of a text file; default [`crate::io::lines::MAX_LINE_BYTES`].
     pub max_line_bytes: usize,
 }
 
@@ -94,7 +94,7 @@ impl Default for Limits {
             max_points: 10_000,
             max_frames: 100_000_000,
             max_total_points: 100_000_000,
-            max_line_bytes: crate::io::text::MAX_LINE_BYTES,
+            max_line_bytes: crate::io::lines::MAX_LINE_BYTES,
         }
     }
 }
