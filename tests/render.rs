@@ -239,7 +239,7 @@ mod figures {
         let base_from_measurement = m.inverse();
         let scene_at = |exaggerate: f64| {
             let mut scene = Scene::new();
-            axiscal::figure::errors::add_errors(&mut scene, &v, &base_from_measurement, exaggerate);
+            axiscal::figure::misses::add_misses(&mut scene, &v, &base_from_measurement, exaggerate);
             scene
         };
         let exaggerated = scene_at(10.0);
@@ -423,7 +423,7 @@ mod legibility {
     use super::*;
     use axiscal::figure::overlay::{FigureLayout, PANEL, Rect, figure_layout};
     use axiscal::figure::scene::{KeepClear, Label};
-    use axiscal::render::text::Atlas;
+    use axiscal::render::glyphs::Atlas;
 
     fn atlas() -> Atlas {
         Atlas::new(axiscal::assets::FONT).expect("the bundled font")
@@ -654,7 +654,7 @@ mod leaders {
         FigureLayout, LEADER, OverlayShape, PlacedLabel, figure_layout,
     };
     use axiscal::figure::scene::{KeepClear, Label};
-    use axiscal::render::text::Atlas;
+    use axiscal::render::glyphs::Atlas;
 
     const W: u32 = 1920;
     const H: u32 = 1080;

@@ -9,12 +9,12 @@
 //! [`targets`] holds the offscreen images and their readback, [`window`] a window's surface.
 
 pub mod difference;
+pub mod glyphs;
 pub mod mesh_pass;
 pub mod overlay_pass;
 pub mod pipelines;
 pub mod shapes;
 pub mod targets;
-pub mod text;
 pub mod window;
 
 use std::collections::HashMap;
@@ -27,13 +27,13 @@ use crate::assets::FONT;
 use crate::figure::overlay::{OverlayShape, figure_layout};
 use crate::figure::scene::{Camera, Layer, Primitive, Scene};
 use crate::limits::MAX_IMAGE_PIXELS;
+use glyphs::Atlas;
 pub use mesh_pass::DrawData;
-use mesh_pass::{GpuMesh, MeshCache, MeshPipelines, frame_uniform, upload_mesh};
-use pipelines::PipelineCache;
+use mesh_pass::{GpuMesh, MeshCache, MeshPass, frame_uniform, upload_mesh};
+use overlay_pass::OverlayPass;
 pub use pipelines::{GHOST_SHADER, MESH_SHADER, OVERLAY_SHADER, XRAY_SHADER};
 pub use targets::Image;
 use targets::{COLOUR_FORMAT, Targets, read_back};
-use text::Atlas;
 
 /// Samples per pixel of every figure and of a window's still frame (lavapipe offers 1 or 4).
 pub const SAMPLES: u32 = 4;
@@ -134,7 +134,8 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     adapter: wgpu::Adapter,
-    pipelines: PipelineCache,
+    mesh_pass: MeshPass,
+    overlay_pass: OverlayPass,
     atlas: Atlas,
     atlas_view: wgpu::TextureView,
     sampler: wgpu::Sampler,
@@ -182,7 +183,8 @@ impl Renderer {
         .map_err(|e| RenderError::NoDevice {
             message: e.to_string(),
         })?;
-        let pipelines = PipelineCache::new(&device);
+        let mesh_pass = MeshPass::new(&device);
+        let overlay_pass = OverlayPass::new(&device);
         let atlas = Atlas::new(FONT).map_err(|_| RenderError::Font)?;
         let atlas_texture = device.create_texture_with_data(
             &queue,
@@ -218,7 +220,8 @@ impl Renderer {
             adapter,
             device,
             queue,
-            pipelines,
+            mesh_pass,
+            overlay_pass,
             atlas,
             sampler,
             primitives,
@@ -362,7 +365,12 @@ impl Renderer {
         target: &FrameTarget,
     ) -> Result<(), RenderError> {
         let samples = if target.msaa.is_some() { SAMPLES } else { 1 };
-        let pipelines = self.pipelines.get(&self.device, target.format, samples)?;
+        let mesh_pipelines = self
+            .mesh_pass
+            .pipelines(&self.device, target.format, samples)?;
+        let overlay_pipeline = self
+            .overlay_pass
+            .pipeline(&self.device, target.format, samples)?;
         let (width, height) = (target.width, target.height);
         let radius = scene_radius(scene, camera);
         let view_proj = camera.view_projection(width, height, radius);
@@ -378,7 +386,7 @@ impl Renderer {
             });
         let frame_bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame"),
-            layout: &self.pipelines.frame_bind_layout,
+            layout: &self.mesh_pass.frame_bind_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
                 resource: frame_buffer.as_entire_binding(),
@@ -393,7 +401,7 @@ impl Renderer {
             });
         let overlay_bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("overlay"),
-            layout: &self.pipelines.overlay_bind_layout,
+            layout: &self.overlay_pass.bind_layout,
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
@@ -465,17 +473,11 @@ impl Renderer {
             &mut pass,
             data,
             &self.primitives,
-            &MeshPipelines {
-                primitive: &pipelines.primitive,
-                mesh: &pipelines.mesh,
-                xray: &pipelines.xray,
-                ghost_depth: &pipelines.ghost_depth,
-                ghost_colour: &pipelines.ghost_colour,
-            },
+            &mesh_pipelines,
             &frame_bind_group,
         );
         if let Some(buffer) = &overlay_buffer {
-            pass.set_pipeline(&pipelines.overlay);
+            pass.set_pipeline(&overlay_pipeline);
             pass.set_bind_group(0, &overlay_bind_group, &[]);
             pass.set_vertex_buffer(0, buffer.slice(..));
             pass.draw(0..overlay.len() as u32, 0..1);

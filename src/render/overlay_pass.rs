@@ -2,9 +2,14 @@
 //! lines) as textured quads over the 3D drawing, glyphs from the atlas, solid rectangles and
 //! lines from its fully covered corner.
 
+use std::sync::Arc;
+
 use bytemuck::{Pod, Zeroable};
 
-use super::text::{Atlas, Quad};
+use super::RenderError;
+use super::glyphs::{Atlas, Quad};
+use super::pipelines::{OVERLAY_SHADER, PerTarget, layout, shader, uniform_entry};
+use super::targets::DEPTH_FORMAT;
 use crate::figure::overlay::OverlayShape;
 
 #[repr(C)]
@@ -97,4 +102,99 @@ pub(super) fn vertices(shapes: &[OverlayShape], atlas: &Atlas) -> Vec<OverlayVer
         }
     }
     out
+}
+
+/// The overlay's shader and layouts, made once with the renderer, and its pipeline for each
+/// colour format and sample count drawn into so far.
+pub(super) struct OverlayPass {
+    module: wgpu::ShaderModule,
+    /// The overlay binds the screen size, the glyph atlas and its sampler.
+    pub bind_layout: wgpu::BindGroupLayout,
+    layout: wgpu::PipelineLayout,
+    built: PerTarget<wgpu::RenderPipeline>,
+}
+
+impl OverlayPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("overlay"),
+            entries: &[
+                uniform_entry(0, wgpu::ShaderStages::VERTEX),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        OverlayPass {
+            module: shader(device, "overlay.wgsl", OVERLAY_SHADER),
+            layout: layout(device, "overlay", &bind_layout),
+            bind_layout,
+            built: PerTarget::default(),
+        }
+    }
+
+    /// The pipeline drawing into `format` with `samples` per pixel, built on first use:
+    /// alpha blended over the 3D drawing, depth ignored.
+    pub fn pipeline(
+        &self,
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        samples: u32,
+    ) -> Result<Arc<wgpu::RenderPipeline>, RenderError> {
+        self.built.get(format, samples, || {
+            let attributes =
+                wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32x4];
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("overlay"),
+                layout: Some(&self.layout),
+                vertex: wgpu::VertexState {
+                    module: &self.module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<OverlayVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::Always),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &self.module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
+    }
 }

@@ -13,6 +13,9 @@ use wgpu::util::DeviceExt;
 
 use crate::figure::scene::{Geometry, Item, Primitive, Scene, Shading, TriangleMesh};
 use crate::figure::style::GHOST_OPACITY;
+pub(super) use pipelines::{MeshPass, MeshPipelines};
+
+mod pipelines;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -205,20 +208,6 @@ pub(super) fn prepare(device: &wgpu::Device, cache: &Mutex<MeshCache>, scene: &S
     data
 }
 
-/// The pipelines [`record`] draws with.
-pub(super) struct MeshPipelines<'a> {
-    /// Back faces culled, for the unit primitives.
-    pub primitive: &'a wgpu::RenderPipeline,
-    /// Two-sided, for the user's meshes.
-    pub mesh: &'a wgpu::RenderPipeline,
-    /// The see-through items where the opaque ones hide them (see [`super::pipelines`]).
-    pub xray: &'a wgpu::RenderPipeline,
-    /// The translucent items into depth only (see [`super::pipelines`]).
-    pub ghost_depth: &'a wgpu::RenderPipeline,
-    /// Their colour, blended where their depth is the nearest.
-    pub ghost_colour: &'a wgpu::RenderPipeline,
-}
-
 fn draw_batch(
     pass: &mut wgpu::RenderPass,
     batch: &Batch,
@@ -258,8 +247,8 @@ pub(super) fn record(
         pass,
         &data.opaque,
         primitives,
-        pipelines.primitive,
-        pipelines.mesh,
+        &pipelines.primitive,
+        &pipelines.mesh,
     );
     // Before the see-through items' own depth: one hides none of its own parts, nor another
     // (a calibrated axis on its nominal one), only what the opaque items hide is X-rayed, and
@@ -268,20 +257,20 @@ pub(super) fn record(
         pass,
         &data.seen_through,
         primitives,
-        pipelines.xray,
-        pipelines.xray,
+        &pipelines.xray,
+        &pipelines.xray,
     );
     draw_batch(
         pass,
         &data.seen_through,
         primitives,
-        pipelines.primitive,
-        pipelines.mesh,
+        &pipelines.primitive,
+        &pipelines.mesh,
     );
     if data.translucent.instances.is_empty() && data.translucent.meshes.is_empty() {
         return;
     }
-    for pipeline in [pipelines.ghost_depth, pipelines.ghost_colour] {
+    for pipeline in [&pipelines.ghost_depth, &pipelines.ghost_colour] {
         draw_batch(pass, &data.translucent, primitives, pipeline, pipeline);
     }
 }
