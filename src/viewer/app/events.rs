@@ -3,13 +3,27 @@
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow};
-use winit::keyboard::{Key as WinitKey, NamedKey};
+use winit::keyboard::{Key as WinitKey, ModifiersState, NamedKey};
 use winit::window::WindowId;
 
 use std::time::Instant;
 
-use super::{App, CLICK_SLOP_PX};
+use super::App;
 use crate::viewer::controls::{Button, Input, Key};
+
+/// A mouse press that moves less than this many pixels before its release is a click.
+const CLICK_SLOP_PX: f64 = 3.0;
+
+/// Where the mouse is, what it holds, and the modifier keys.
+#[derive(Default)]
+pub(super) struct Pointer {
+    pub cursor: Option<(f64, f64)>,
+    pub held: Option<Button>,
+    /// How far the mouse has moved since the left button went down, in pixels: a click when
+    /// it is released within [`CLICK_SLOP_PX`].
+    pub pressed_travel: Option<f64>,
+    pub modifiers: ModifiersState,
+}
 
 fn key_of(key: &WinitKey) -> Option<Key> {
     match key {
@@ -58,14 +72,14 @@ impl ApplicationHandler for App {
                     self.fail(e, event_loop);
                 }
             }
-            WindowEvent::ModifiersChanged(modifiers) => self.modifiers = modifiers.state(),
+            WindowEvent::ModifiersChanged(modifiers) => self.pointer.modifiers = modifiers.state(),
             WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
                 // Scripts drive the viewer alone, so that their screenshots are reproducible.
                 if self.options.script.is_some() {
                     return;
                 }
                 if let Some(key) = key_of(&event.logical_key) {
-                    let shift = self.modifiers.shift_key();
+                    let shift = self.pointer.modifiers.shift_key();
                     self.handle(Input::Key { key, shift }, event_loop);
                 }
             }
@@ -76,16 +90,18 @@ impl ApplicationHandler for App {
                     MouseButton::Right => Some(Button::Right),
                     _ => None,
                 };
-                self.held = match state {
-                    ElementState::Pressed => button.or(self.held),
+                self.pointer.held = match state {
+                    ElementState::Pressed => button.or(self.pointer.held),
                     ElementState::Released => None,
                 };
                 match (state, button) {
-                    (ElementState::Pressed, Some(Button::Left)) => self.pressed_travel = Some(0.0),
+                    (ElementState::Pressed, Some(Button::Left)) => {
+                        self.pointer.pressed_travel = Some(0.0)
+                    }
                     (ElementState::Released, Some(Button::Left)) => {
                         // Pressed and released without dragging: a click, which picks.
                         if let (Some(travel), Some((x, y))) =
-                            (self.pressed_travel.take(), self.cursor)
+                            (self.pointer.pressed_travel.take(), self.pointer.cursor)
                             && travel < CLICK_SLOP_PX
                             && self.options.script.is_none()
                         {
@@ -98,18 +114,18 @@ impl ApplicationHandler for App {
             }
             WindowEvent::CursorMoved { position, .. } => {
                 let now = (position.x, position.y);
-                if let (Some(button), Some(last)) = (self.held, self.cursor)
+                if let (Some(button), Some(last)) = (self.pointer.held, self.pointer.cursor)
                     && self.options.script.is_none()
                 {
                     let (dx, dy) = ((now.0 - last.0) as f32, (now.1 - last.1) as f32);
-                    if let Some(travel) = &mut self.pressed_travel {
+                    if let Some(travel) = &mut self.pointer.pressed_travel {
                         *travel += f64::from(dx.abs() + dy.abs());
                     }
                     self.handle(Input::Drag { button, dx, dy }, event_loop);
                 }
-                self.cursor = Some(now);
+                self.pointer.cursor = Some(now);
             }
-            WindowEvent::CursorLeft { .. } => self.cursor = None,
+            WindowEvent::CursorLeft { .. } => self.pointer.cursor = None,
             WindowEvent::MouseWheel { delta, .. } if self.options.script.is_none() => {
                 let lines = match delta {
                     MouseScrollDelta::LineDelta(_, y) => y,
@@ -131,7 +147,9 @@ impl ApplicationHandler for App {
         event_loop.set_control_flow(if self.automated() {
             ControlFlow::Poll
         } else {
-            ControlFlow::WaitUntil(still_due.map_or(self.next_poll, |due| due.min(self.next_poll)))
+            ControlFlow::WaitUntil(
+                still_due.map_or(self.watch.next_poll, |due| due.min(self.watch.next_poll)),
+            )
         });
     }
 }
@@ -168,14 +186,14 @@ impl App {
         let (theirs, matters) = match event {
             WindowEvent::CursorMoved { position, .. } => (
                 consumed,
-                consumed || over(Some((position.x, position.y))) || over(self.cursor),
+                consumed || over(Some((position.x, position.y))) || over(self.pointer.cursor),
             ),
             WindowEvent::MouseInput {
                 state: ElementState::Released,
                 ..
-            } => (false, consumed || over(self.cursor)),
+            } => (false, consumed || over(self.pointer.cursor)),
             WindowEvent::MouseInput { .. } | WindowEvent::MouseWheel { .. } => {
-                let theirs = over(self.cursor);
+                let theirs = over(self.pointer.cursor);
                 (theirs, theirs)
             }
             _ => (consumed, true),
@@ -189,11 +207,11 @@ impl App {
         // The panel has the pointer: keep track of it, but neither orbit nor click.
         match event {
             WindowEvent::CursorMoved { position, .. } => {
-                self.cursor = Some((position.x, position.y));
+                self.pointer.cursor = Some((position.x, position.y));
             }
             WindowEvent::MouseInput { .. } => {
-                self.held = None;
-                self.pressed_travel = None;
+                self.pointer.held = None;
+                self.pointer.pressed_travel = None;
             }
             _ => {}
         }
