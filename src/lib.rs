@@ -7,6 +7,7 @@
 //! - [`robot`]: URDF models, the one forward kinematics, DH geometry, the base fit, URDF out;
 //! - [`calibration`]: the solve job and its report;
 //! - [`experiment`]: the paper's protocol, the simulator, Monte Carlo, study, plan and demo;
+//! - [`present`]: every text, table, HTML page and plot people read, from the results above;
 //! - [`figure`]: the scene of a figure, built from a report (no GPU);
 //! - [`render`]: wgpu drawing a scene into pixels;
 //! - [`viewer`]: a window on the renderer.
@@ -24,6 +25,7 @@ pub mod figure;
 pub mod geometry;
 pub mod io;
 pub mod limits;
+pub mod present;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod robot;

@@ -470,7 +470,7 @@ fn every_command_piped_into_head_writes_all_its_files_complete() {
     {
         assert!(d.join("study").join(&name).is_file(), "study wrote {name}");
     }
-    axiscal::experiment::study::read_study_folder(&d.join("study"))
+    axiscal::present::study::read_study_folder(&d.join("study"))
         .expect("the study's files are complete");
     assert_eq!(
         into_head(d, &study),

@@ -93,7 +93,7 @@ fn every_marker_count_level_is_a_3d_cloud() {
 #[cfg(feature = "plots")]
 #[test]
 fn study_plots_draw_every_estimator_as_png_and_svg() {
-    use axiscal::experiment::plots::{HEIGHT, WIDTH, plot_factor};
+    use axiscal::present::plots::{HEIGHT, WIDTH, plot_factor};
     use axiscal::solver::Method;
     let records = run_study(&[Factor::Samples], 5, 1, &|| {}, &AtomicBool::new(false))
         .expect("runs")

@@ -361,7 +361,7 @@ fn a_joint_measured_from_elsewhere_and_an_uncalibrated_joint_are_said() {
         note.contains("joints 3, 4, 5") && note.contains("joints 6"),
         "{note}"
     );
-    let table = axiscal::calibration::validation::validation_text(&v, true);
+    let table = axiscal::present::validation_table::validation_table(&v, true);
     assert!(table.contains("joints 1 (not calibrated)"), "{table}");
 }
 
@@ -375,7 +375,7 @@ fn the_error_histograms_are_a_png_and_an_svg() {
     )
     .expect("a flange");
     let v = run(&robot, &paper::protocol(), paper::SAMPLES, 1).validation;
-    let (png, svg) = axiscal::experiment::plots::error_histograms(&v).expect("draws");
+    let (png, svg) = axiscal::present::plots::error_histograms(&v).expect("draws");
     let image = image::load_from_memory(&png).expect("a PNG");
     assert_eq!((image.width(), image.height()), (1200, 500));
     let doc = roxmltree::Document::parse(&svg).expect("an SVG");

@@ -21,6 +21,7 @@ use super::report::{AxisReport, DhReport, Report};
 use crate::geometry::{angle_between, proper_rotation, wrap_deg};
 use crate::limits::MAX_FRAME_FIT_ITERATIONS;
 use crate::solver::along;
+use crate::solver::statistics::{chi2_quantile_above, chi2_survival};
 
 /// How two reports are compared.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -143,52 +144,6 @@ pub struct Comparison {
     pub one_rigid_motion: Option<Alignment>,
     /// The joints flagged.
     pub changed: Vec<u32>,
-}
-
-/// The probability that a chi-squared variable with `dof` degrees of freedom (even, as every
-/// count here is: 4 per axis, less 6 for a fitted frame) exceeds `x`: e^(-x/2) times the
-/// first dof/2 terms of the series of e^(x/2).
-pub fn chi2_survival(x: f64, dof: u32) -> f64 {
-    debug_assert!(dof.is_multiple_of(2) && dof > 0, "dof {dof}");
-    if x <= 0.0 {
-        return 1.0;
-    }
-    let half = x / 2.0;
-    let (mut term, mut sum) = (1.0, 1.0);
-    for i in 1..dof / 2 {
-        term *= half / f64::from(i);
-        sum += term;
-    }
-    ((-half).exp() * sum).min(1.0)
-}
-
-/// The `x` that a chi-squared variable with `dof` (even) degrees of freedom exceeds with
-/// probability `p`, for `p` in (0, 1]; infinite for `p` of 0 or less (or NaN): no finite `x`
-/// is exceeded that rarely.
-pub fn chi2_quantile_above(p: f64, dof: u32) -> f64 {
-    if p.is_nan() || p <= 0.0 {
-        return f64::INFINITY;
-    }
-    let (mut low, mut high) = (0.0, 1.0);
-    // Doubling brackets the quantile: for the smallest positive p it is below 2^11, and
-    // f64::MAX_EXP doublings would reach infinity, so the loop always ends.
-    for _ in 0..f64::MAX_EXP {
-        if chi2_survival(high, dof) <= p {
-            break;
-        }
-        low = high;
-        high *= 2.0;
-    }
-    // A fixed count, not a bound: 200 halvings shrink any bracket to its rounding.
-    for _ in 0..200 {
-        let mid = 0.5 * (low + high);
-        if chi2_survival(mid, dof) > p {
-            low = mid;
-        } else {
-            high = mid;
-        }
-    }
-    0.5 * (low + high)
 }
 
 /// One axis as compared: direction, point, basis and covariance (at `point`).
@@ -727,114 +682,9 @@ fn gauss_newton_lines(
     Some((rotation, translation, false))
 }
 
-impl Comparison {
-    /// The table for people: every joint's change against its sigma, the verdict, then the
-    /// DH parameters for information.
-    pub fn text(&self) -> String {
-        use std::fmt::Write as _;
-        let mut out = String::new();
-        if let Some(a) = &self.alignment {
-            let _ = writeln!(
-                out,
-                "frames fitted by joints {:?}: the new frame is {:.3} deg and {:.2} mm from the old",
-                a.joints, a.rotation_deg, a.translation_mm
-            );
-        }
-        let _ = writeln!(
-            out,
-            "joint  direction change deg     position change mm         d2   p-value  verdict"
-        );
-        for c in &self.joints {
-            let _ = writeln!(
-                out,
-                "{:>5}  {:>8.4} +- {:<8.4}  {:>8.3} +- {:<8.3}  {:>9.2}  {:>8.2e}  {}",
-                c.joint,
-                c.direction_change_deg,
-                c.direction_std_deg,
-                c.position_change_mm,
-                c.position_std_mm,
-                c.d2,
-                c.p_value,
-                if c.significant { "CHANGED" } else { "same" }
-            );
-        }
-        for (joints, which) in [(&self.only_old, "old"), (&self.only_new, "new")] {
-            if !joints.is_empty() {
-                let _ = writeln!(out, "only in the {which} report (not compared): {joints:?}");
-            }
-        }
-        let _ = writeln!(
-            out,
-            "a joint changed where d2 > {:.2}: chi-squared (4 dof) at a false-alarm rate of {} for the {} joint(s) compared",
-            self.threshold_d2,
-            self.alpha,
-            self.joints.len()
-        );
-        if !self.dh.is_empty() {
-            let _ = writeln!(out, "\nDH parameters (for information):");
-            for c in &self.dh {
-                let std = c.std.map_or_else(String::new, |s| format!(" +- {s:.4}"));
-                let _ = writeln!(
-                    out,
-                    "  joint {} {:<9} {:>10.4} -> {:>10.4}  change {:+.4}{std}",
-                    c.joint, c.parameter, c.old, c.new, c.change
-                );
-            }
-        }
-        let _ = writeln!(
-            out,
-            "\n{}",
-            if self.changed.is_empty() {
-                "no joint changed beyond its uncertainty".to_string()
-            } else {
-                format!("changed: joint(s) {:?}", self.changed)
-            }
-        );
-        if let Some(m) = &self.one_rigid_motion {
-            let _ = writeln!(
-                out,
-                "but every compared axis (joints {:?}) moved by one rigid motion, {:.3} deg and {:.2} mm, within its uncertainty: \
-                 the camera moved, not the robot (the axes kept their places relative to one another, and so did the DH parameters). Compare with --align to fit the frames, \
-                 or solve both reports with --model, whose base fits tell a moved camera from a changed robot",
-                m.joints, m.rotation_deg, m.translation_mm
-            );
-        }
-        out
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn chi_squared_of_even_degrees_of_freedom() {
-        // Tabulated quantiles: 9.488 at 5%, 13.277 at 1%, 18.467 at 0.1% for 4 dof; 5.991 at
-        // 5% for 2; 21.026 at 5% for 12.
-        assert!((chi2_quantile_above(0.05, 4) - 9.4877).abs() < 1e-3);
-        assert!((chi2_quantile_above(0.01, 4) - 13.2767).abs() < 1e-3);
-        assert!((chi2_quantile_above(0.001, 4) - 18.4668).abs() < 1e-3);
-        assert!((chi2_quantile_above(0.05, 2) - 5.9915).abs() < 1e-3);
-        assert!((chi2_quantile_above(0.05, 12) - 21.0261).abs() < 1e-3);
-        assert_eq!(chi2_survival(0.0, 4), 1.0);
-        // The mean is the dof: the integral of the survival function.
-        for dof in [2, 4, 10] {
-            let mean: f64 = (0..400_000)
-                .map(|k| chi2_survival(k as f64 * 1e-3, dof) * 1e-3)
-                .sum();
-            assert!((mean - f64::from(dof)).abs() < 1e-3, "{dof}: {mean}");
-        }
-    }
-
-    #[test]
-    fn a_quantile_beyond_every_finite_value_ends() {
-        // p = 0 (or NaN) has no finite quantile; the doubling used to run forever on it.
-        assert_eq!(chi2_quantile_above(0.0, 4), f64::INFINITY);
-        assert_eq!(chi2_quantile_above(f64::NAN, 4), f64::INFINITY);
-        let rarest = chi2_quantile_above(f64::MIN_POSITIVE, 42);
-        assert!(rarest.is_finite() && rarest > 1000.0, "{rarest}");
-        assert!(chi2_survival(rarest, 42) <= f64::MIN_POSITIVE * 1.01);
-    }
 
     #[test]
     fn a_frame_fit_still_moving_at_its_bound_is_an_error() {

@@ -1,14 +1,12 @@
 //! The calibration job: measurements -> axes -> DH table -> report, and the calibrated URDF
-//! from a report. The report ([`report`]) is the JSON contract other tools read; [`text`] is
-//! the table people read and [`html`] the page they keep; [`validation`] compares the calibrated and nominal models' predictions
-//! with markers measured at general configurations.
+//! from a report. The report ([`report`]) is the JSON contract other tools read (its tables
+//! and page for people are in [`crate::present`]); [`validation`] compares the calibrated and
+//! nominal models' predictions with markers measured at general configurations.
 
 pub mod compare;
 pub mod format;
 mod home;
-pub mod html;
 pub mod report;
-pub mod text;
 pub mod validation;
 
 use nalgebra::Vector3;

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use axiscal::calibration::html::{HtmlInputs, ValidationSection, report_html};
 use axiscal::experiment::demo::{FILES, MANIFEST};
 use axiscal::io::output::OwnedFolder;
+use axiscal::present::html::{HtmlInputs, ValidationSection, report_html};
 use axiscal::robot::{XacroInputs, load_model_or_bundled};
 use clap::Args;
 
@@ -69,14 +69,14 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     };
     #[cfg(feature = "plots")]
     let (histogram_png, histogram_svg) =
-        axiscal::experiment::plots::error_histograms(&demo.validation)?;
+        axiscal::present::plots::error_histograms(&demo.validation)?;
     let html = {
         #[cfg(feature = "render")]
         let figures = figures
             .iter()
-            .map(|(name, png)| axiscal::calibration::html::Image {
+            .map(|(name, png)| axiscal::present::html::Image {
                 caption: name.to_string(),
-                content: axiscal::calibration::html::ImageContent::Encoded {
+                content: axiscal::present::html::ImageContent::Encoded {
                     mime: "image/png",
                     bytes: png.clone(),
                 },
@@ -85,7 +85,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
         #[cfg(not(feature = "render"))]
         let figures = Vec::new();
         #[cfg(feature = "plots")]
-        let histogram = Some(axiscal::calibration::html::Image::validation_histogram(
+        let histogram = Some(axiscal::present::html::Image::validation_histogram(
             histogram_svg.clone(),
         ));
         #[cfg(not(feature = "plots"))]
@@ -117,7 +117,7 @@ pub fn run(args: DemoArgs) -> Result<ExitCode> {
     }
     out.write(REPORT_HTML, html.as_bytes())?;
     let files = out.finish()?;
-    console::print_text(&demo.text);
+    console::print_text(&axiscal::present::demo_text::demo_text(&demo));
     say!();
     for file in &files {
         say!("wrote {}", file.display());

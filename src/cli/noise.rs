@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use axiscal::io::noise::read_noise_covariance;
+use axiscal::solver::noise_file::read_noise_covariance;
 use axiscal::solver::NoiseModel;
 use clap::Args;
 

@@ -5,8 +5,9 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use axiscal::experiment::paper;
-use axiscal::experiment::plan::{Experiment, PlanFile, plan, render_plans};
+use axiscal::experiment::plan::{Experiment, PlanFile, plan};
 use axiscal::io::markers::load_marker_set;
+use axiscal::present::plan_table::plan_table;
 use axiscal::robot::load_model_or_bundled;
 use axiscal::solver::NoiseModel;
 use clap::Args;
@@ -82,7 +83,7 @@ pub fn run(args: PlanArgs) -> Result<ExitCode> {
         .iter()
         .map(|name| Ok(plan(&model, &load_marker_set(name)?, &experiment)?))
         .collect::<Result<Vec<_>>>()?;
-    console::print_text(&render_plans(&plans, &experiment));
+    console::print_text(&plan_table(&plans, &experiment));
     if let Some(path) = &args.output {
         let file = PlanFile::new(&model, &experiment, plans);
         let json = serde_json::to_string_pretty(&file).context("cannot encode the plan")?;

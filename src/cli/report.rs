@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use axiscal::calibration::html::{HtmlInputs, Image, ValidationSection, report_html};
 use axiscal::calibration::report::read_report;
 use axiscal::calibration::validation::read_validation_json;
-use axiscal::experiment::study::read_study_folder;
+use axiscal::present::html::{HtmlInputs, Image, ValidationSection, report_html};
+use axiscal::present::study::read_study_folder;
 use clap::Args;
 
 use super::outputs;
@@ -84,7 +84,7 @@ pub fn run(args: ReportArgs) -> Result<ExitCode> {
 /// The validation's error histogram, drawn as SVG where the plots are built in.
 #[cfg(feature = "plots")]
 pub fn histogram(v: &axiscal::calibration::validation::Validation) -> Result<Option<Image>> {
-    let (_, svg) = axiscal::experiment::plots::error_histograms(v)?;
+    let (_, svg) = axiscal::present::plots::error_histograms(v)?;
     Ok(Some(Image::validation_histogram(svg)))
 }
 

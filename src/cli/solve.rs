@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use axiscal::calibration::text::report_text;
+use axiscal::present::report_tables::report_text;
 use axiscal::calibration::{
     CalibrationOptions, Method, calibrate, calibrated_urdf, calibration_yaml,
 };

@@ -7,8 +7,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
-use axiscal::experiment::study::{Factor, file_names, levels, results, run_study};
+use axiscal::experiment::study::{Factor, file_names, levels, run_study};
 use axiscal::io::output::OwnedFolder;
+use axiscal::present::study::results;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 

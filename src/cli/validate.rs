@@ -6,9 +6,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use axiscal::calibration::report::{Report, read_report};
-use axiscal::calibration::validation::{validate, validation_text};
+use axiscal::calibration::validation::validate;
 use axiscal::io::measurements::read_validation;
 use axiscal::io::output::refuse_replacing_inputs;
+use axiscal::present::validation_table::validation_table;
 use axiscal::robot::{RobotModel, XacroInputs, load_model, load_model_or_bundled};
 use clap::Args;
 
@@ -99,9 +100,9 @@ pub fn run(args: ValidateArgs) -> Result<ExitCode> {
     #[cfg(feature = "plots")]
     let plots = match histogram.is_empty() {
         true => None,
-        false => Some(axiscal::experiment::plots::error_histograms(&validation)?),
+        false => Some(axiscal::present::plots::error_histograms(&validation)?),
     };
-    console::print_text(&validation_text(&validation, true));
+    console::print_text(&validation_table(&validation, true));
     if let Some(path) = &args.output {
         let json = serde_json::to_string_pretty(&validation).context("cannot encode it")?;
         outputs::write(path, json.as_bytes(), args.force)?;

@@ -1,14 +1,12 @@
 //! Experiments with a known truth, before and instead of a real measurement: the paper's
 //! protocol and defaults, the simulator and its validation poses, Monte Carlo trials and the
-//! study built on them, the Cramer-Rao plan of an experiment, the study's plots, the demo, and
+//! study built on them, the Cramer-Rao plan of an experiment, the demo, and
 //! a recorded take turned into measurements.
 
 pub mod demo;
 pub mod montecarlo;
 pub mod paper;
 pub mod plan;
-#[cfg(feature = "plots")]
-pub mod plots;
 pub mod simulate;
 pub mod study;
 pub mod take;
@@ -53,6 +51,4 @@ pub enum ExperimentError {
     },
     #[error(transparent)]
     Validation(#[from] crate::calibration::validation::ValidationError),
-    #[error("cannot draw a plot: {message}")]
-    Plot { message: String },
 }

@@ -5,7 +5,6 @@
 mod error;
 pub mod markers;
 pub mod measurements;
-pub mod noise;
 pub mod output;
 pub mod recordings;
 #[cfg(feature = "rosbag")]

@@ -12,9 +12,11 @@ mod estimator;
 pub mod lsq;
 mod ml;
 pub mod noise;
+pub mod noise_file;
 pub mod per_pose;
 pub mod polar;
 pub mod rotation;
+pub mod statistics;
 #[cfg(test)]
 mod test_support;
 

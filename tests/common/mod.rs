@@ -274,11 +274,11 @@ pub fn svg_box(node: roxmltree::Node) -> Option<SvgBox> {
     }
 }
 
-/// The frame of a plot's legend (`experiment::plots::LEGEND_FRAME`'s colour), with its index
+/// The frame of a plot's legend (`present::plots::LEGEND_FRAME`'s colour), with its index
 /// among the SVG's descendants.
 #[cfg(feature = "plots")]
 pub fn legend_frame(doc: &roxmltree::Document) -> (usize, SvgBox) {
-    let [r, g, b] = axiscal::experiment::plots::LEGEND_FRAME;
+    let [r, g, b] = axiscal::present::plots::LEGEND_FRAME;
     let colour = format!("#{r:02X}{g:02X}{b:02X}");
     let frames: Vec<_> = doc
         .descendants()

@@ -1,21 +1,10 @@
-//! The report as people read it: axes, poses, rejections and the DH table(s).
+//! The report's tables as people read them: axes, poses, rejections and the DH table(s), and
+//! the DH parameters as both the text and the HTML tables show them.
 
 use std::fmt::Write as _;
 
-use super::report::{DhReport, Report};
-
-/// A table cell: the value, or the paper's asterisk where it is undetermined.
-pub fn cell(value: Option<f64>, decimals: usize) -> String {
-    value.map_or_else(|| "*".to_string(), |v| format!("{v:.decimals$}"))
-}
-
-/// A value with its standard deviation when there is one: "962.24 +-0.41".
-pub fn cell_std(value: Option<f64>, std: Option<f64>, decimals: usize) -> String {
-    match (value, std) {
-        (Some(v), Some(s)) => format!("{v:.decimals$} +-{s:.decimals$}"),
-        _ => cell(value, decimals),
-    }
-}
+use super::cells::{cell, cell_std, polar_cell};
+use crate::calibration::report::{DhReport, Report};
 
 /// A DH parameter as the tables show it: its symbol and unit, and where a report's row holds
 /// its value and its standard deviation. The text table and the HTML report read the rows
@@ -124,11 +113,6 @@ pub fn dh_lines(report: &Report) -> Vec<DhLine<'_>> {
             difference: find(nominal.map(|n| n.difference.as_slice()), row.joint),
         })
         .collect()
-}
-
-/// A pose's polar error as the tables show it: "-" for the methods without one.
-pub fn polar_cell(error: Option<f64>) -> String {
-    error.map_or_else(|| "-".to_string(), |e| format!("{e:.2e}"))
 }
 
 /// The report as text: axes, poses, rejections, and the DH table(s).

@@ -6,9 +6,9 @@ use std::path::Path;
 use nalgebra::Matrix3;
 use serde::Deserialize;
 
+use super::noise::check_covariance;
+use super::{CovarianceOrigin, NoiseModel};
 use crate::io::InputError;
-use crate::solver::noise::check_covariance;
-use crate::solver::{CovarianceOrigin, NoiseModel};
 
 const FORMAT_HINT: &str = "a noise covariance is JSON, per sample, in mm^2, in the measurement frame: \
      {\"covariance_mm2\": [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]}, symmetric and positive definite";
