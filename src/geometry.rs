@@ -2,7 +2,7 @@
 //! rotations about an axis and the rigid rotation that best maps one set of directions onto
 //! another. nalgebra, f64, millimetres and radians.
 
-use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Matrix4, Point3, Rotation3, Vector3};
 
 use crate::limits::MAX_ITERATIONS;
 
@@ -34,6 +34,42 @@ impl Line {
             (t * Point3::from(self.point)).coords,
             t.rotation * self.direction,
         )
+    }
+}
+
+/// A joint axis with its covariance, as the solver estimates it, a report keeps it and the DH
+/// propagation, the validation and the comparison read it: the tilt of the direction (rad)
+/// along `basis[0]` and `basis[1]`, then the shift (mm) along them of the line's point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UncertainLine {
+    pub joint: u32,
+    pub line: Line,
+    pub basis: [Vector3<f64>; 2],
+    /// Row/column order: tilt along basis[0], basis[1], shift along basis[0], basis[1].
+    pub covariance: Matrix4<f64>,
+}
+
+impl UncertainLine {
+    /// The line moved by `delta` (tilt, tilt, shift, shift) in its covariance's coordinates.
+    pub fn perturbed(&self, delta: &[f64; 4]) -> Line {
+        let [b0, b1] = self.basis;
+        Line::new(
+            self.line.point + b0 * delta[2] + b1 * delta[3],
+            self.line.direction + b0 * delta[0] + b1 * delta[1],
+        )
+    }
+
+    /// The axis in another frame: turned by `rotation`, then shifted by `translation` (mm). The
+    /// covariance, in the axis' own basis, moves with it unchanged.
+    pub fn moved(&self, rotation: &Rotation3<f64>, translation: &Vector3<f64>) -> Self {
+        Self {
+            line: Line {
+                point: rotation * self.line.point + translation,
+                direction: rotation * self.line.direction,
+            },
+            basis: self.basis.map(|b| rotation * b),
+            ..*self
+        }
     }
 }
 

@@ -135,7 +135,8 @@ fn reported_uncertainties_match_the_monte_carlo_spread() {
 #[test]
 fn reported_dh_standard_deviations_match_the_monte_carlo_spread() {
     use axiscal::geometry::Line;
-    use axiscal::robot::dh::{DhOptions, UncertainLine, dh_with_std};
+    use axiscal::geometry::UncertainLine;
+    use axiscal::robot::dh::{DhOptions, dh_with_std};
     let scenario = Scenario::paper();
     let options = SolveOptions::default();
     let trials = run_trials(

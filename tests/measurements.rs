@@ -279,7 +279,7 @@ const AWKWARD_NAMES: [&str; 4] = [
 #[test]
 fn marker_names_with_commas_quotes_and_spaces_survive_every_csv_axiscal_writes() {
     use axiscal::experiment::simulate::{SimulatedRow, to_csv};
-    use axiscal::experiment::validation::{ValidationRow, validation_csv};
+    use axiscal::experiment::validation_poses::{ValidationRow, validation_csv};
     use axiscal::io::measurements::{measurements_csv, parse_validation};
     use nalgebra::Vector3;
 

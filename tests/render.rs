@@ -187,10 +187,10 @@ mod figures {
 
     /// The demo's ml calibration validated at a few simulated configurations of its robot,
     /// the markers of one pose kept.
-    fn validation() -> axiscal::calibration::validation::Validation {
+    fn validation() -> axiscal::calibration::accuracy::Validation {
         use axiscal::experiment::montecarlo::Scenario;
         use axiscal::experiment::paper;
-        use axiscal::experiment::validation::{
+        use axiscal::experiment::validation_poses::{
             ValidationPlan, simulate_validation, validation_csv,
         };
         let f = demo();
@@ -220,7 +220,7 @@ mod figures {
             std::path::Path::new("v.csv"),
         )
         .expect("reads");
-        let mut v = axiscal::calibration::validation::validate(&f.report, &f.model, &data, "r")
+        let mut v = axiscal::calibration::accuracy::validate(&f.report, &f.model, &data, "r")
             .expect("validates");
         v.markers.retain(|m| m.pose == 1);
         v

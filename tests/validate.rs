@@ -6,13 +6,13 @@ mod common;
 
 use std::path::Path;
 
-use axiscal::calibration::validation::{Validation, validate};
+use axiscal::calibration::accuracy::{Validation, validate};
 use axiscal::calibration::{CalibrationOptions, Method, calibrate, calibrated_urdf};
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{
     Disturbances, MountedRobot, Noise, Protocol, measurements_from_rows, perturb, simulate,
 };
-use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
+use axiscal::experiment::validation_poses::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::measurements::parse_validation;
 use axiscal::robot::{Chain, RobotModel, XacroInputs, aid810, load_model_or_bundled, parse_urdf};
 use common::axiscal;

@@ -4,7 +4,8 @@
 use axiscal::experiment::montecarlo::{Scenario, rms, run_trials};
 use axiscal::geometry::{Line, wrap_deg};
 use axiscal::robot::Chain;
-use axiscal::robot::dh::{DhLink, DhOptions, DhTable, UncertainLine, dh_from_axes, dh_with_std};
+use axiscal::geometry::UncertainLine;
+use axiscal::robot::dh::{DhLink, DhOptions, DhTable, dh_from_axes, dh_with_std};
 use axiscal::solver::{Estimator, MlOptions, SolveOptions};
 
 fn link(a_mm: f64, b_mm: f64, alpha_deg: f64, theta_offset_deg: f64) -> DhLink {

@@ -1,19 +1,19 @@
 //! The calibration job: measurements -> axes -> DH table -> report, and the calibrated URDF
 //! from a report. The report ([`report`]) is the JSON contract other tools read (its tables
-//! and page for people are in [`crate::present`]); [`validation`] compares the calibrated and
+//! and page for people are in [`crate::present`]); [`accuracy`] compares the calibrated and
 //! nominal models' predictions with markers measured at general configurations.
 
+pub mod accuracy;
 pub mod compare;
 pub mod format;
 mod home;
 pub mod report;
-pub mod validation;
 
 use nalgebra::Vector3;
 
-use crate::geometry::Line;
+use crate::geometry::{Line, UncertainLine};
 use crate::io::measurements::Measurements;
-use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
+use crate::robot::dh::{DhOptions, dh_from_axes, dh_with_std};
 use crate::robot::{
     JointCount, RobotError, RobotModel, YamlStyle, calibrated_robot, calibrated_urdf_text,
     exported_robot, fit_measurement_from_base, kinematics_yaml,
@@ -157,14 +157,7 @@ pub fn calibrate(
     let uncertain: Option<Vec<UncertainLine>> = axes
         .iter()
         .zip(&lines)
-        .map(|(a, (joint, line))| {
-            a.uncertainty.map(|u| UncertainLine {
-                joint: *joint,
-                line: *line,
-                basis: u.covariance.basis,
-                covariance: u.covariance.covariance,
-            })
-        })
+        .map(|(a, (joint, line))| a.uncertainty.map(|u| u.covariance.on_line(*joint, *line)))
         .collect();
     let dh: Vec<DhReport> = match uncertain {
         Some(axes) => dh_with_std(&axes, nominal_rows.as_deref(), None, &options.dh)

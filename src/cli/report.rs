@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use axiscal::calibration::report::read_report;
-use axiscal::calibration::validation::read_validation_json;
+use axiscal::calibration::accuracy::read_validation_json;
 use axiscal::present::html::{HtmlInputs, Image, ValidationSection, report_html};
 use axiscal::present::study::read_study_folder;
 use clap::Args;
@@ -83,12 +83,12 @@ pub fn run(args: ReportArgs) -> Result<ExitCode> {
 
 /// The validation's error histogram, drawn as SVG where the plots are built in.
 #[cfg(feature = "plots")]
-pub fn histogram(v: &axiscal::calibration::validation::Validation) -> Result<Option<Image>> {
+pub fn histogram(v: &axiscal::calibration::accuracy::Validation) -> Result<Option<Image>> {
     let (_, svg) = axiscal::present::plots::error_histograms(v)?;
     Ok(Some(Image::validation_histogram(svg)))
 }
 
 #[cfg(not(feature = "plots"))]
-pub fn histogram(_: &axiscal::calibration::validation::Validation) -> Result<Option<Image>> {
+pub fn histogram(_: &axiscal::calibration::accuracy::Validation) -> Result<Option<Image>> {
     Ok(None)
 }

@@ -11,7 +11,7 @@ use axiscal::experiment::simulate::{
     table_truth, to_csv, truth,
 };
 use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
-use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
+use axiscal::experiment::validation_poses::{ValidationPlan, simulate_validation, validation_csv};
 use axiscal::io::markers::load_marker_set;
 use axiscal::io::recordings::{Limits, c3d_bytes, trc_text};
 use axiscal::io::text::is_standard_stream;

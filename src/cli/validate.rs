@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use axiscal::calibration::report::{Report, read_report};
-use axiscal::calibration::validation::validate;
+use axiscal::calibration::accuracy::validate;
 use axiscal::io::measurements::read_validation;
 use axiscal::io::output::refuse_replacing_inputs;
 use axiscal::present::validation_table::validation_table;

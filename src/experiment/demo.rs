@@ -8,9 +8,9 @@ use super::ExperimentError;
 use super::montecarlo::Scenario;
 use super::paper;
 use super::simulate::{measurements_from_rows, simulate, to_csv};
-use super::validation::{ValidationPlan, simulate_validation, validation_csv};
+use super::validation_poses::{ValidationPlan, simulate_validation, validation_csv};
+use crate::calibration::accuracy::{Validation, validate};
 use crate::calibration::report::Report;
-use crate::calibration::validation::{Validation, validate};
 use crate::calibration::{
     CalibrationOptions, Method, calibrate, calibrated_urdf, home_configuration,
 };

@@ -10,7 +10,7 @@ pub mod plan;
 pub mod simulate;
 pub mod study;
 pub mod take;
-pub mod validation;
+pub mod validation_poses;
 
 use crate::calibration::CalibrationError;
 use crate::io::InputError;
@@ -50,5 +50,5 @@ pub enum ExperimentError {
         expected: String,
     },
     #[error(transparent)]
-    Validation(#[from] crate::calibration::validation::ValidationError),
+    Validation(#[from] crate::calibration::accuracy::ValidationError),
 }

@@ -10,7 +10,7 @@ use crate::calibration::report::NoiseReport;
 use crate::geometry::Line;
 use crate::io::markers::MarkerSet;
 use crate::robot::RobotModel;
-use crate::robot::dh::{DhOptions, UncertainLine, dh_from_axes, dh_with_std};
+use crate::robot::dh::{DhOptions, dh_from_axes, dh_with_std};
 use crate::solver::{NoiseModel, cramer_rao_bound};
 
 /// A proposed experiment: one joint at a time turned from home while the camera looks.
@@ -162,12 +162,7 @@ pub fn plan(
             direction_std_deg: bound.direction_std_deg(),
             point_std_mm: bound.point_std_mm(),
         });
-        lines.push(UncertainLine {
-            joint,
-            line: Line::new(point, axis.direction),
-            basis: bound.basis,
-            covariance: bound.covariance,
-        });
+        lines.push(bound.on_line(joint, Line::new(point, axis.direction)));
     }
     let options = DhOptions::default();
     let nominal = dh_from_axes(&axes, None, Some(Vector3::zeros()), &[], &options);

@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use super::mm_to_m;
 use super::scene::{Geometry, Layer, LegendEntry, Primitive, Scene, Shading, along};
 use super::style::{CALIBRATED, ERROR_RADIUS_M, MARKER_RADIUS_M, NOMINAL, VALIDATION_MARKER};
-use crate::calibration::validation::Validation;
+use crate::calibration::accuracy::Validation;
 
 /// The markers of `validation` (measurement frame) and both models' misses, in the robot
 /// base frame.

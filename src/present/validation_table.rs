@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::cells::{cell, joint_list};
-use crate::calibration::validation::{Validation, iso9283_summary};
+use crate::calibration::accuracy::{Validation, iso9283_summary};
 
 /// The before/after table, for people; with `per_pose`, a line for every pose first.
 pub fn validation_table(v: &Validation, per_pose: bool) -> String {

@@ -9,7 +9,7 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::geometry::{Line, feet_of_common_perpendicular, normal_basis, wrap_deg};
+use crate::geometry::{Line, UncertainLine, feet_of_common_perpendicular, normal_basis, wrap_deg};
 
 /// One link of a distal DH chain (mm, degrees): frame i to i+1 is
 /// Rz(theta_offset + q_i) Tz(b) Tx(a) Rx(alpha).
@@ -287,16 +287,6 @@ pub struct DhStd {
     pub alpha_deg: Option<f64>,
     pub beta_deg: Option<f64>,
     pub theta_deg: Option<f64>,
-}
-
-/// An axis with its covariance: tilt (rad) and shift (mm) of its point along `basis`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UncertainLine {
-    pub joint: u32,
-    pub line: Line,
-    pub basis: [Vector3<f64>; 2],
-    /// Row/column order: tilt along basis[0], basis[1], shift along basis[0], basis[1].
-    pub covariance: nalgebra::Matrix4<f64>,
 }
 
 /// Central-difference steps: small against any real uncertainty, large against rounding.

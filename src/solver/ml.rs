@@ -14,7 +14,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 
 use super::checks::median_in_place;
 use super::noise::NoiseModel;
-use crate::geometry::{normal_basis, rotation_about};
+use crate::geometry::{Line, UncertainLine, normal_basis, rotation_about};
 use crate::limits::{MAX_ML_ITERATIONS, MAX_ROBUST_ROUNDS};
 
 /// One averaged marker position: marker `marker` seen in pose `pose` (indices into the fit's
@@ -96,6 +96,16 @@ impl AxisCovariance {
         (self.covariance[(2, 2)] + self.covariance[(3, 3)])
             .max(0.0)
             .sqrt()
+    }
+
+    /// This covariance on the axis `line` of `joint`, whose point it was taken at.
+    pub fn on_line(&self, joint: u32, line: Line) -> UncertainLine {
+        UncertainLine {
+            joint,
+            line,
+            basis: self.basis,
+            covariance: self.covariance,
+        }
     }
 }
 

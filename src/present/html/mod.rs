@@ -16,8 +16,8 @@ mod sections;
 
 use super::cells::{cell, sigma_cell};
 use super::report_tables::DhParameter;
+use crate::calibration::accuracy::Validation;
 use crate::calibration::report::{DhReport, Report};
-use crate::calibration::validation::Validation;
 use crate::io::InputError;
 use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped};
 

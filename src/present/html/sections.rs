@@ -6,8 +6,8 @@ use base64::Engine as _;
 
 use super::{HtmlInputs, Image, ImageContent, Page, Row, STYLE, StudySection, ValidationSection};
 use super::{calibrated_cells, calibrated_heads, escape, start, symbol};
+use crate::calibration::accuracy::iso9283_summary;
 use crate::calibration::report::{AxisReport, RejectedReport, Report};
-use crate::calibration::validation::iso9283_summary;
 use crate::present::cells::{cell, joint_list_or_none, polar_cell, sigma_cell};
 use crate::present::report_tables::{
     ALONE_DECIMALS, CALIBRATED_DECIMALS, DH_PARAMETERS, DhParameter, NOMINAL_DECIMALS,

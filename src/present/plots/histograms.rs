@@ -1,7 +1,7 @@
 //! A validation's position errors as two histograms on one log axis.
 
 use super::*;
-use crate::calibration::validation::Validation;
+use crate::calibration::accuracy::Validation;
 
 /// The nominal and calibrated models' colours: those of their axes in the figures (figure::style).
 const NOMINAL: RGBColor = RGBColor(77, 10, 140);

@@ -14,8 +14,8 @@ use std::path::PathBuf;
 use nalgebra::{Isometry3, Matrix4, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::report::Report;
-use crate::geometry::Line;
+use super::report::{AxisReport, Report};
+use crate::geometry::{Line, UncertainLine};
 use crate::io::measurements::ValidationData;
 use crate::robot::RobotModel;
 
@@ -191,25 +191,6 @@ pub struct UnknownMarker {
     pub observations: usize,
 }
 
-/// A calibrated axis with its covariance: tilt along the basis (rad), then shift (mm).
-struct UncertainAxis {
-    joint: u32,
-    line: Line,
-    basis: [Vector3<f64>; 2],
-    covariance: Matrix4<f64>,
-}
-
-impl UncertainAxis {
-    /// The axis moved by `delta` (tilt, tilt, shift, shift) in its covariance's coordinates.
-    fn perturbed(&self, delta: &[f64; 4]) -> Line {
-        let [b0, b1] = self.basis;
-        Line::new(
-            self.line.point + b0 * delta[2] + b1 * delta[3],
-            self.line.direction + b0 * delta[0] + b1 * delta[1],
-        )
-    }
-}
-
 /// One calibrated axis' motions at a pose with each parameter stepped up and down.
 struct Sensitivity {
     covariance: Matrix4<f64>,
@@ -284,19 +265,10 @@ pub fn validate(
         .iter()
         .map(|a| (a.joint, Line::new(a.point.into(), a.direction.into())))
         .collect();
-    let uncertain: Vec<UncertainAxis> = report
+    let uncertain: Vec<UncertainLine> = report
         .axes
         .iter()
-        .zip(&axes)
-        .filter_map(|(a, (joint, line))| {
-            let covariance = a.covariance?;
-            Some(UncertainAxis {
-                joint: *joint,
-                line: *line,
-                basis: a.covariance_basis?.map(Vector3::from),
-                covariance: Matrix4::from_fn(|i, j| covariance[i][j]),
-            })
-        })
+        .filter_map(AxisReport::uncertain_line)
         .collect();
     let sigma_mm = {
         let sigmas: Vec<f64> = report.axes.iter().filter_map(|a| a.sigma_mm).collect();
