@@ -400,29 +400,6 @@ pub fn validate(
     })
 }
 
-impl Validation {
-    /// The warning about markers the report does not know, naming them; `None` where every
-    /// marker of the file was predicted.
-    pub fn unknown_markers_warning(&self) -> Option<String> {
-        if self.unknown_markers.is_empty() {
-            return None;
-        }
-        let left_out: usize = self.unknown_markers.iter().map(|m| m.observations).sum();
-        let names: Vec<String> = self
-            .unknown_markers
-            .iter()
-            .map(|m| format!("{} ({} observations)", m.marker, m.observations))
-            .collect();
-        Some(format!(
-            "{} of the validation file's markers are not in the report's home positions, so {left_out} of its {} observations were left out: {}; \
-             name them as the calibration's measurements did",
-            self.unknown_markers.len(),
-            left_out + self.overall.markers,
-            names.join(", ")
-        ))
-    }
-}
-
 /// Numbers as "3, 4, 5".
 fn list(joints: &[u32]) -> String {
     let text: Vec<String> = joints.iter().map(u32::to_string).collect();

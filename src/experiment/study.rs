@@ -78,14 +78,6 @@ impl Factor {
             Factor::Bracket => "bracket",
         }
     }
-
-    /// The plot of this factor's summary: its file name and title.
-    pub fn plot_title(self, trials: u64) -> String {
-        format!(
-            "Axis errors against {}: joints 3-6 of the paper's experiment, {trials} trials per level",
-            self.description()
-        )
-    }
 }
 
 impl crate::Choice for Factor {

@@ -19,6 +19,16 @@ use crate::io::measurements::serialized_csv;
 use crate::io::text::{MAX_FILE_BYTES, Shape, read_shaped, read_text};
 use crate::solver::Method;
 
+impl Factor {
+    /// The title of the plot of this factor's summary.
+    pub fn plot_title(self, trials: u64) -> String {
+        format!(
+            "Axis errors against {}: joints 3-6 of the paper's experiment, {trials} trials per level",
+            self.description()
+        )
+    }
+}
+
 /// The study's text findings: the paper's claims against what the study measured.
 pub fn findings(summary: &[SummaryRow], software: &[SoftwareTestRow]) -> String {
     let mut out = String::new();
