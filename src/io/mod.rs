@@ -6,7 +6,6 @@ mod error;
 pub mod lines;
 pub mod markers;
 pub mod measurements;
-pub mod noise;
 pub mod output;
 pub mod recordings;
 #[cfg(feature = "rosbag")]
