@@ -9,7 +9,7 @@ use axiscal::figure::scene::Layer;
 use axiscal::render::Renderer;
 use criterion::{Criterion, criterion_group, criterion_main};
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/it/common/mod.rs"]
 mod common;
 
 fn demo_frame(c: &mut Criterion) {
