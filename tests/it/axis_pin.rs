@@ -5,7 +5,9 @@
 use axiscal::experiment::montecarlo::{Scenario, rms};
 use axiscal::experiment::simulate::Noise;
 use axiscal::geometry::Line;
-use axiscal::io::measurements::{JointMeasurements, Measurements, read_measurements};
+#[cfg(feature = "cli")]
+use axiscal::io::measurements::read_measurements;
+use axiscal::io::measurements::{JointMeasurements, Measurements};
 use axiscal::robot::dh::{DhOptions, DhRow, dh_from_axes};
 use axiscal::solver::per_pose::solve_joint_per_pose;
 use axiscal::solver::{
@@ -13,6 +15,7 @@ use axiscal::solver::{
 };
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
+#[cfg(feature = "cli")]
 use crate::common;
 
 /// The paper's experiment on all six joints, 20 samples per pose at 0.3 mm.

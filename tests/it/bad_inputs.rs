@@ -178,11 +178,14 @@ fn the_paper_method_refuses_three_reflectors_clearly() {
     );
 }
 
+#[cfg(feature = "cli")]
 fn stderr(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
+#[cfg(feature = "cli")]
 const MODEL: &str = "models/motoman_aid810.urdf";
+#[cfg(feature = "cli")]
 const JOINT_NAMES: &str = "joint_1, joint_2, joint_3, joint_4, joint_5, joint_6";
 
 #[cfg(feature = "cli")]

@@ -15,7 +15,9 @@ use axiscal::calibration::{CalibrationOptions, Method, calibrate};
 use axiscal::experiment::montecarlo::Scenario;
 use axiscal::experiment::simulate::{MountedRobot, Noise};
 use axiscal::robot::{Chain, RobotModel, XacroInputs, aid810, load_model_or_bundled};
-use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
+#[cfg(feature = "cli")]
+use nalgebra::Matrix4;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// The paper's protocol with 50 samples per pose: a joint's direction sigma near 0.01 deg.
 fn scenario() -> Scenario {
@@ -275,6 +277,7 @@ fn a_moved_camera_without_a_model_is_said_to_be_one_rigid_motion() {
     assert!(c.changed.is_empty() && c.one_rigid_motion.is_none());
 }
 
+#[cfg(feature = "cli")]
 /// `report` with joint `joint`'s covariance changed by `change`, written to `dir/name`.
 fn with_covariance(
     dir: &Path,

@@ -14,7 +14,7 @@ use common::repo as root;
 #[test]
 fn the_exported_model_puts_its_joints_on_the_measured_axes() {
     let common::Demo { model, report, .. } = common::demo();
-    let text = calibrated_urdf(&model, &report).expect("exports");
+    let text = calibrated_urdf(model, report).expect("exports");
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("calibrated.urdf");
     std::fs::write(&path, &text).expect("write");

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 #[cfg(feature = "cli")]
 use std::process::Output;
+#[cfg(any(feature = "cli", feature = "xacro"))]
 use std::time::{Duration, Instant};
 
 use axiscal::io::measurements::read_measurements;
@@ -39,6 +40,7 @@ fn refused(args: &[&str], expected: &[&str]) {
     }
 }
 
+#[cfg(feature = "cli")]
 fn path_str(path: &Path) -> &str {
     path.to_str().expect("utf-8 path")
 }

@@ -2,6 +2,7 @@
 
 use std::sync::atomic::AtomicBool;
 
+#[cfg(feature = "plots")]
 use crate::common;
 
 use axiscal::experiment::study::{Factor, bracket_with_depth, run_study, software_test, summarize};

@@ -2,6 +2,7 @@
 
 use super::*;
 
+#[cfg(feature = "cli")]
 /// The bundled AID 810 with the first `from` in its joints replaced by `to`.
 fn edited_model(dir: &Path, name: &str, from: &str, to: &str) -> PathBuf {
     let text = std::fs::read_to_string(common::repo("models/motoman_aid810.urdf")).expect("urdf");
