@@ -5,6 +5,7 @@
 //! is said to be one rigid motion; a report whose covariance is not one, or of a newer format,
 //! is refused by name.
 
+#[cfg(feature = "cli")]
 use std::path::{Path, PathBuf};
 #[cfg(feature = "cli")]
 use std::process::Command;
