@@ -32,9 +32,6 @@ fn without_a_display_the_viewer_says_what_to_do() {
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
-/// Real X11 input (xdotool through the XTEST extension, as a keyboard and mouse would give it):
-/// the keys reach the controls, and an idle window draws nothing.
-
 /// Bad input is said as such before any display is looked for: without one, a pose the
 /// measurements do not have is still the pose's error (exit 1), not "no display".
 #[test]

@@ -3,6 +3,8 @@
 
 use super::*;
 
+/// Real X11 input (xdotool through the XTEST extension, as a keyboard and mouse would give it):
+/// the keys reach the controls, and an idle window draws nothing.
 #[test]
 fn x11_keys_and_drags_reach_the_viewer_and_idle_draws_nothing() {
     let display = Display::x11();
