@@ -4,10 +4,10 @@
 use std::hint::black_box;
 use std::path::Path;
 
+use axiscal::acquire::{GroupOptions, StillOptions, TakeProtocol, take_measurements};
 use axiscal::experiment::montecarlo::Scenario;
 use axiscal::experiment::paper;
-use axiscal::experiment::take::simulate::{TakeRecording, simulate_take};
-use axiscal::experiment::take::{GroupOptions, StillOptions, TakeProtocol, take_measurements};
+use axiscal::experiment::take::{TakeRecording, simulate_take};
 use axiscal::io::recordings::{Format, Limits, c3d_bytes, parse_recording};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector3;

@@ -3,6 +3,7 @@
 //! Data flows one way, and the modules are its stages:
 //!
 //! - [`io`]: measurements in (the measurement CSV, marker sets), files out atomically;
+//! - [`acquire`]: a file in (a recording, a point list, a measurement file), measurements out;
 //! - [`solver`]: the numeric core, marker measurements to joint axes with uncertainties;
 //! - [`robot`]: URDF models, the one forward kinematics, DH geometry, the base fit, URDF out;
 //! - [`calibration`]: the solve job and its report;
@@ -16,6 +17,7 @@
 //! `solver`, `robot`, `calibration`, `experiment`) builds without the `render`, `viewer` and
 //! `plots` features, and knows nothing of rendering or of the command line.
 
+pub mod acquire;
 pub mod assets;
 pub mod calibration;
 pub mod experiment;

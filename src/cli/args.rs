@@ -4,6 +4,7 @@
 use axiscal::Choice;
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::Protocol;
+use axiscal::experiment::simulation::ProtocolSpec;
 use axiscal::limits;
 use axiscal::robot::{Chain, JointCount, PackageFinder, XacroInputs};
 use clap::Args;
@@ -259,22 +260,18 @@ pub struct ProtocolArgs {
 }
 
 impl ProtocolArgs {
-    /// The protocol on `chain`: a `--home-deg` given must have one angle per joint of it.
-    pub fn protocol(&self, chain: &Chain) -> Result<Protocol, JointCount> {
-        let home_deg = match &self.home_deg {
-            Some(given) => {
-                chain.check_angles(given)?;
-                given.clone()
-            }
-            None => (0..chain.len().max(paper::HOME_DEG.len()))
-                .map(|i| paper::HOME_DEG.get(i).copied().unwrap_or(0.0))
-                .collect(),
-        };
-        Ok(Protocol {
+    /// The protocol as these flags ask for it.
+    pub fn spec(&self) -> ProtocolSpec {
+        ProtocolSpec {
             joints: self.joints.clone(),
-            home_deg,
+            home_deg: self.home_deg.clone(),
             steps: self.steps,
             step_deg: self.step_deg,
-        })
+        }
+    }
+
+    /// The protocol on `chain`: a `--home-deg` given must have one angle per joint of it.
+    pub fn protocol(&self, chain: &Chain) -> Result<Protocol, JointCount> {
+        self.spec().on(chain)
     }
 }

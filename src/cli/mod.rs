@@ -16,6 +16,7 @@ mod report;
 mod simulate;
 mod solve;
 mod study;
+mod take;
 mod validate;
 #[cfg(feature = "viewer")]
 mod view;

@@ -5,18 +5,16 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use axiscal::experiment::paper;
-use axiscal::experiment::simulate::{
-    Disturbances, MountedRobot, Noise, Protocol, model_truth, perturb, simulate_camera,
-    table_truth, to_csv, truth,
+use axiscal::experiment::simulate::{Disturbances, Noise};
+use axiscal::experiment::simulation::{
+    self, Described, SimulatedData, SimulatedRobot, SimulationSpec,
 };
-use axiscal::experiment::take::simulate::{TakeRecording, simulate_take, take_joint_log};
-use axiscal::experiment::validation::{ValidationPlan, simulate_validation, validation_csv};
+use axiscal::experiment::take::TakeRecording;
+use axiscal::experiment::{ExperimentError, paper};
 use axiscal::io::markers::load_marker_set;
-use axiscal::io::recordings::{Limits, c3d_bytes, trc_text};
 use axiscal::io::text::is_standard_stream;
 use axiscal::limits;
-use axiscal::robot::{Chain, XacroInputs, aid810, load_model, load_model_or_bundled};
+use axiscal::robot::load_model;
 use clap::Args;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
@@ -26,39 +24,6 @@ use super::args::{
 };
 use super::noise::NoiseModelArgs;
 use super::outputs;
-
-/// Refuses a file of more than [`limits::MAX_SIMULATED_ROWS`] rows before simulating any.
-fn check_rows(what: &str, rows: u64) -> Result<()> {
-    if rows > limits::MAX_SIMULATED_ROWS {
-        anyhow::bail!(
-            "the {what} file would have {rows} rows, more than the limit of {}: use fewer samples, steps, configurations or repeats",
-            limits::MAX_SIMULATED_ROWS
-        );
-    }
-    Ok(())
-}
-
-/// Refuses a take that `import` would refuse as too long (more frames, or points in all
-/// frames, than its reader's [`Limits`]), before recording any of it: the frames of the
-/// still holds and of the moves between them, as the take's schedule counts them.
-fn check_take_size(args: &SimulateArgs, protocol: &Protocol, markers: u64) -> Result<()> {
-    let still = (args.still_s * args.rate_hz).round().max(1.0);
-    let moving = (protocol.step_deg.abs() / args.speed_deg_s * args.rate_hz).ceil();
-    let joints = protocol.joints.len() as f64;
-    let steps = protocol.steps as f64;
-    // Home, then per joint each step's move and hold, the move back home and its hold.
-    let frames = still * (1.0 + joints * (steps + 1.0)) + joints * 2.0 * steps * moving;
-    let limits = Limits::default();
-    if frames > limits.max_frames as f64 || frames * markers as f64 > limits.max_total_points as f64
-    {
-        anyhow::bail!(
-            "the take would have {frames:.0} frames of {markers} markers, more than a take may have ({} frames, {} points in all): use a shorter --still-s, a lower --rate-hz or a faster --speed-deg-s",
-            limits.max_frames,
-            limits.max_total_points
-        );
-    }
-    Ok(())
-}
 
 /// Decimals per coordinate, 0 to [`limits::MAX_DECIMALS`].
 fn decimals(text: &str) -> Result<usize, String> {
@@ -77,30 +42,8 @@ fn correlation(text: &str) -> Result<f64, String> {
     Ok(value)
 }
 
-/// The recording format a take is written in, from the output's extension.
-enum TakeFormat {
-    C3d,
-    Trc,
-}
-
-fn take_format(path: &std::path::Path) -> Result<TakeFormat> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("c3d") => Ok(TakeFormat::C3d),
-        Some("trc") => Ok(TakeFormat::Trc),
-        _ => anyhow::bail!(
-            "{}: a take is written as C3D or TRC; name the output TAKE.c3d or TAKE.trc",
-            path.display()
-        ),
-    }
-}
-
 #[derive(Clone, Copy, clap::ValueEnum)]
-enum SimulatedRobot {
+enum RobotArg {
     /// The AID 810 whose wrist is the paper's Table 2 (the calibrated values).
     Table2,
     /// The nominal AID 810 of the paper's Table 1.
@@ -143,7 +86,7 @@ pub struct SimulateArgs {
     truth: Option<PathBuf>,
     /// The robot, as DH parameters.
     #[arg(long, value_enum, default_value = "table2")]
-    robot: SimulatedRobot,
+    robot: RobotArg,
     /// Simulate this URDF robot (or xacro template) exactly instead (the markers go on their
     /// set's frame link).
     #[arg(long, value_name = "FILE.urdf", conflicts_with = "robot")]
@@ -262,235 +205,105 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         ),
         _ => paper::measurement_from_base(),
     };
-    let (robot, truth_dh, limits_deg, protocol) = match &args.model {
-        Some(path) => {
-            let model = load_model(path, &args.xacro.inputs())?;
-            let protocol = args.protocol.protocol(&model.chain)?;
-            let dh = model_truth(&model, &protocol.home_deg);
-            let described = model.source.display().to_string();
-            let limits = model.limits_deg();
-            (
-                MountedRobot::new(model.chain, &markers.frame, described)?,
-                dh,
-                limits,
-                protocol,
-            )
-        }
-        None => {
-            let (table, described) = match args.robot {
-                SimulatedRobot::Table2 => (
-                    aid810::table2(),
-                    "the Motoman AID 810 of the paper's Table 2".to_string(),
-                ),
-                SimulatedRobot::Nominal => (
-                    aid810::nominal(),
-                    "the nominal Motoman AID 810 (Table 1)".to_string(),
-                ),
-                SimulatedRobot::Random => (
-                    perturb(
-                        &aid810::nominal(),
-                        args.dh_error_mm,
-                        args.dh_error_deg,
-                        args.dh_seed,
-                    ),
-                    format!(
-                        "the Motoman AID 810 with random DH errors (seed {}, {} mm, {} deg)",
-                        args.dh_seed, args.dh_error_mm, args.dh_error_deg
-                    ),
-                ),
-            };
-            let dh = table_truth(&table);
-            // The DH robots are AID 810s: the bundled model's limits are theirs.
-            let limits = load_model_or_bundled(None, &XacroInputs::default())?.limits_deg();
-            let chain = Chain::from_dh(&table);
-            let protocol = args.protocol.protocol(&chain)?;
-            (
-                MountedRobot::new(chain, &markers.frame, described)?,
-                dh,
-                limits,
-                protocol,
-            )
-        }
+    let robot = match &args.model {
+        Some(path) => SimulatedRobot::Model(load_model(path, &args.xacro.inputs())?),
+        None => match args.robot {
+            RobotArg::Table2 => SimulatedRobot::Table2,
+            RobotArg::Nominal => SimulatedRobot::Nominal,
+            RobotArg::Random => SimulatedRobot::Random {
+                seed: args.dh_seed,
+                error_mm: args.dh_error_mm,
+                error_deg: args.dh_error_deg,
+            },
+        },
     };
-    let available = robot.chain.len();
-    if let Some(j) = protocol
-        .joints
-        .iter()
-        .find(|&&j| j == 0 || j as usize > available)
-    {
-        anyhow::bail!("joint {j} does not exist: the robot has joints 1 to {available}");
-    }
-    let camera = args.noise_model.model()?;
-    let markers_count = markers.markers.len() as u64;
-    let poses = protocol.joints.len() as u64 * (protocol.steps as u64 + 1);
-    if args.take {
-        check_take_size(&args, &protocol, markers_count)?;
+    let data = if args.take {
+        SimulatedData::Take {
+            recording: TakeRecording {
+                rate_hz: args.rate_hz,
+                still_s: args.still_s,
+                speed_deg_s: args.speed_deg_s,
+                sigma_mm: args.sigma,
+                correlation: args.correlation,
+                dropout_rate: args.dropouts,
+                dropout_frames: (args.rate_hz / 10.0).ceil() as usize,
+            },
+            joint_log: args.joint_log.is_some(),
+        }
     } else {
-        let samples = args.samples as u64 * markers_count;
-        check_rows("measurement", poses.saturating_mul(samples))?;
-        if let Some(count) = args.validation {
-            let configurations = count as u64 * args.validation_repeats as u64;
-            if configurations > limits::MAX_POSES as u64 {
-                anyhow::bail!(
-                    "--validation {count} x --validation-repeats {} is {configurations} poses, more than a validation file may have ({})",
-                    args.validation_repeats,
-                    limits::MAX_POSES
-                );
-            }
-            check_rows("validation", configurations.saturating_mul(samples))?;
+        SimulatedData::Measurements {
+            validation: args.validation,
+            validation_repeats: args.validation_repeats,
         }
-    }
-    if args.take {
-        if camera.is_some() {
-            anyhow::bail!(
-                "a take's noise is isotropic (--sigma); --sigma-xyz, --noise-cov and --camera-at make measurement files"
-            );
-        }
-        let format = take_format(&args.output)?;
-        let take = TakeRecording {
-            rate_hz: args.rate_hz,
-            still_s: args.still_s,
-            speed_deg_s: args.speed_deg_s,
+    };
+    let spec = SimulationSpec {
+        robot,
+        markers,
+        protocol: args.protocol.spec(),
+        measurement_from_base,
+        noise: Noise {
             sigma_mm: args.sigma,
-            correlation: args.correlation,
-            dropout_rate: args.dropouts,
-            dropout_frames: (args.rate_hz / 10.0).ceil() as usize,
-        };
-        let recording = simulate_take(
-            &robot,
-            &measurement_from_base,
-            &markers.markers,
-            &protocol,
-            &take,
-            args.seed,
-        );
-        let bytes = match format {
-            TakeFormat::C3d => c3d_bytes(&recording),
-            TakeFormat::Trc => {
-                let name = args
-                    .output
-                    .file_name()
-                    .map(|n| n.to_string_lossy().into_owned());
-                trc_text(&recording, &name.unwrap_or_default()).into_bytes()
-            }
-        };
-        outputs::write(&args.output, &bytes, args.force)?;
-        say!(
-            "a take of {} frames ({:.1} s at {} Hz) of {} markers written to {}",
-            recording.frames(),
-            recording.frames() as f64 / args.rate_hz,
-            args.rate_hz,
-            recording.labels.len(),
-            args.output.display()
-        );
-        if let Some(path) = &args.joint_log {
-            let log = take_joint_log(&robot, &protocol, &take, 4);
-            outputs::write(path, log.as_bytes(), args.force)?;
-            say!("joint log written to {}", outputs::named(path));
-        }
-        if let Some(path) = &args.truth {
-            let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
-            let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
-            outputs::write(path, json.as_bytes(), args.force)?;
-            say!("truth written to {}", outputs::named(path));
-        }
-        return Ok(ExitCode::SUCCESS);
-    }
-    let noise = Noise {
-        sigma_mm: args.sigma,
-        samples: args.samples,
-    };
-    let disturbances = Disturbances {
-        occlusion: args.occlusion,
-        outlier_rate: args.outliers,
-        outlier_mm: args.outlier_mm,
-        gain_error: args.gain_error,
-    };
-    let rows = simulate_camera(
-        &robot,
-        &measurement_from_base,
-        &markers.markers,
-        &protocol,
-        &noise,
-        camera.as_ref(),
-        &disturbances,
-        args.seed,
-    );
-    let noise_words = match &camera {
-        Some(model) => format!(
-            "{} noise of {:.4} mm RMS (principal sigmas)",
-            model.kind(),
-            model.rms_sigma_mm()
-        ),
-        None => format!("sigma {} mm", args.sigma),
-    };
-    let names: Vec<String> = markers.markers.iter().map(|(n, _)| n.clone()).collect();
-    let comment = format!(
-        "Simulated by axiscal {}: the paper's joint-by-joint protocol on {}.\n\
-         {} with {} LEDs, joints {:?} turned {} x {} deg from home {:?} deg, {}, {} samples, seed {}.\n\
-         Millimetres in the measurement frame (the calibration cube's edges).",
-        env!("CARGO_PKG_VERSION"),
-        robot.described,
-        markers.name,
-        markers.markers.len(),
-        protocol.joints,
-        protocol.steps,
-        protocol.step_deg,
-        protocol.home_deg,
-        noise_words,
-        args.samples,
-        args.seed
-    );
-    let csv = to_csv(&rows, &names, &comment, Some(args.decimals));
-    outputs::write(&args.output, csv.as_bytes(), args.force)?;
-    say!(
-        "{} rows written to {}",
-        rows.len(),
-        outputs::named(&args.output)
-    );
-    if let (Some(count), Some(path)) = (args.validation, &validation_output) {
-        let plan = ValidationPlan {
-            joints: protocol.joints.clone(),
-            home_deg: protocol.home_deg.clone(),
-            limits_deg,
-            count,
-            repeats: args.validation_repeats,
+            samples: args.samples,
+        },
+        camera: args.noise_model.model()?,
+        disturbances: Disturbances {
+            occlusion: args.occlusion,
+            outlier_rate: args.outliers,
+            outlier_mm: args.outlier_mm,
             gain_error: args.gain_error,
-        };
-        let rows = simulate_validation(
-            &robot,
-            &measurement_from_base,
-            &markers.markers,
-            &plan,
-            &noise,
-            camera.as_ref(),
-            args.seed,
-        );
-        let comment = format!(
-            "Validation poses simulated by axiscal {} for {}: {count} random configurations of joints {:?} within the model's limits\n\
-             (the others at home {:?} deg), each measured {} time(s), same robot, base, {} and noise ({noise_words}, {} samples, seed {}).",
-            env!("CARGO_PKG_VERSION"),
-            args.output.display(),
-            protocol.joints,
-            protocol.home_deg,
-            args.validation_repeats,
-            markers.name,
-            args.samples,
-            args.seed
-        );
-        let csv = validation_csv(&rows, &names, &comment, args.decimals);
-        outputs::write(path, csv.as_bytes(), args.force)?;
-        say!(
-            "{} validation rows written to {}",
-            rows.len(),
-            outputs::named(path)
-        );
+        },
+        seed: args.seed,
+        decimals: args.decimals,
+        output: args.output.clone(),
+        data,
+    };
+    let made = simulation::run(&spec).map_err(explained)?;
+    outputs::write(&args.output, &made.data, args.force)?;
+    match made.described {
+        Described::Take {
+            frames,
+            rate_hz,
+            markers,
+        } => say!(
+            "a take of {frames} frames ({:.1} s at {rate_hz} Hz) of {markers} markers written to {}",
+            frames as f64 / rate_hz,
+            args.output.display()
+        ),
+        Described::Rows(rows) => say!("{rows} rows written to {}", outputs::named(&args.output)),
+    }
+    if let (Some(log), Some(path)) = (&made.joint_log, &args.joint_log) {
+        outputs::write(path, log, args.force)?;
+        say!("joint log written to {}", outputs::named(path));
+    }
+    if let (Some((csv, rows)), Some(path)) = (&made.validation, &validation_output) {
+        outputs::write(path, csv, args.force)?;
+        say!("{rows} validation rows written to {}", outputs::named(path));
     }
     if let Some(path) = &args.truth {
-        let truth = truth(&robot, &measurement_from_base, &protocol.home_deg, truth_dh);
-        let json = serde_json::to_string_pretty(&truth).context("cannot encode the truth")?;
+        let json = serde_json::to_string_pretty(&made.truth).context("cannot encode the truth")?;
         outputs::write(path, json.as_bytes(), args.force)?;
         say!("truth written to {}", outputs::named(path));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The simulation's error, told with the flags that set what it refused; the errors that
+/// have a hint of their own (home angles, input files) as themselves.
+fn explained(error: ExperimentError) -> anyhow::Error {
+    match error {
+        ExperimentError::Input(error) => error.into(),
+        ExperimentError::JointCount(error) => error.into(),
+        ExperimentError::TooManyValidationPoses { count, repeats } => anyhow::anyhow!(
+            "--validation {count} x --validation-repeats {repeats} is {} poses, more than a validation file may have ({})",
+            count as u64 * repeats as u64,
+            limits::MAX_POSES
+        ),
+        error @ ExperimentError::TakeTooLong { .. } => anyhow::anyhow!(
+            "{error}: use a shorter --still-s, a lower --rate-hz or a faster --speed-deg-s"
+        ),
+        ExperimentError::AnisotropicTake => anyhow::anyhow!(
+            "a take's noise is isotropic (--sigma); --sigma-xyz, --noise-cov and --camera-at make measurement files"
+        ),
+        error => error.into(),
+    }
 }

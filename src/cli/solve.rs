@@ -4,13 +4,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
+use axiscal::acquire::measurements_from_file;
 use axiscal::calibration::text::report_text;
 use axiscal::calibration::{
     CalibrationOptions, Method, calibrate, calibrated_urdf, calibration_yaml,
 };
-use axiscal::io::measurements::parse_measurements;
-use axiscal::io::recordings::Format;
-use axiscal::io::recordings::detect::detect;
 use axiscal::robot::dh::DhOptions;
 use axiscal::robot::{YamlStyle, load_model, parse_urdf};
 use axiscal::solver::noise::pooled_sample_covariance;
@@ -18,8 +16,8 @@ use axiscal::solver::{MlOptions, RobustLoss, SolveOptions};
 use clap::Args;
 
 use super::args::{XacroArgs, angle_deg, choice, non_negative, sigma_mm};
-use super::import::{self, Input, TakeArgs};
 use super::noise::NoiseModelArgs;
+use super::take::{TakeArgs, explained, print_note};
 use super::{console, outputs};
 
 #[derive(Args)]
@@ -112,6 +110,7 @@ enum Robust {
 }
 
 pub fn run(args: SolveArgs) -> Result<ExitCode> {
+    let take = args.take.options();
     outputs::check(
         args.output
             .iter()
@@ -120,7 +119,7 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
             .map(PathBuf::as_path),
         std::iter::once(args.measurements.as_path())
             .chain(args.model.as_deref())
-            .chain(args.take.inputs())
+            .chain(take.inputs())
             .chain(args.noise_model.inputs()),
         args.force,
     )?;
@@ -130,28 +129,9 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
     if args.export_yaml.is_some() && args.model.is_none() {
         bail!("--export-yaml needs the nominal model: pass --model FILE.urdf");
     }
-    let file = args
-        .take
-        .read_file(&args.measurements, "measurement file", Input::Measurements)?;
-    let measurements = match file.input {
-        Input::Recording => {
-            let recording = import::read(&args.measurements, &file.bytes, &args.take)?;
-            import::measure(&args.measurements, &recording, &args.take)?.measurements
-        }
-        Input::PointList => import::read_points(&args.measurements, &file.bytes, &args.take)?,
-        Input::Measurements => {
-            args.take.check_for(&Input::Measurements)?;
-            parse_measurements(&file.bytes, &args.measurements).map_err(|error| {
-                let error = anyhow::Error::from(error);
-                match detect(&file.bytes) {
-                    Format::PointList => error.context(
-                        "neither a measurement file nor a recording (a laser tracker's point list is read with --naming RULE, --name-table FILE or --format point-list)",
-                    ),
-                    _ => error,
-                }
-            })?
-        }
-    };
+    let measurements = measurements_from_file(&args.measurements, &take, &mut print_note)
+        .map_err(explained)?
+        .measurements;
     let xacro = args.xacro.inputs();
     let model = args
         .model

@@ -8,8 +8,8 @@ use std::path::Path;
 use super::ExperimentError;
 use super::montecarlo::Scenario;
 use super::paper;
-use super::simulate::{measurements_from_rows, simulate, to_csv};
-use super::validation::{ValidationPlan, simulate_validation, validation_csv};
+use super::simulate::{measurements_from_rows, to_csv};
+use super::validation::{ValidationPlan, validation_csv};
 use crate::calibration::report::{DhReport, Report};
 use crate::calibration::text::cell;
 use crate::calibration::validation::{Validation, validate, validation_text};
@@ -73,15 +73,7 @@ pub fn run(model: &RobotModel, folder: &Path, seed: u64) -> Result<Demo, Experim
         noise: paper::noise(paper::SAMPLES),
         ..Scenario::paper()
     };
-    let rows = simulate(
-        &scenario.robot,
-        &scenario.measurement_from_base,
-        &scenario.markers,
-        &scenario.protocol,
-        &scenario.noise,
-        &scenario.disturbances,
-        seed,
-    );
+    let rows = scenario.simulate(seed);
     let mut measurements = measurements_from_rows(&rows, &scenario.markers);
     measurements.source = folder.join("measurements.csv");
     let names_only: Vec<String> = scenario.markers.iter().map(|(n, _)| n.clone()).collect();
@@ -111,15 +103,7 @@ pub fn run(model: &RobotModel, folder: &Path, seed: u64) -> Result<Demo, Experim
         repeats: VALIDATION_REPEATS,
         gain_error: 0.0,
     };
-    let validation_rows = simulate_validation(
-        &scenario.robot,
-        &scenario.measurement_from_base,
-        &scenario.markers,
-        &plan,
-        &scenario.noise,
-        None,
-        seed,
-    );
+    let validation_rows = scenario.simulate_validation(&plan, seed);
     let validation_text_csv = validation_csv(
         &validation_rows,
         &names_only,

@@ -1,12 +1,11 @@
 //! Seeded Monte Carlo of an estimator on simulated data with a known truth, in parallel.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Vector3;
 use rayon::prelude::*;
 
 use super::paper;
-use super::simulate::{
-    Disturbances, MountedRobot, Noise, Protocol, measurements_from_rows, simulate_camera,
-};
+pub use super::simulate::Scenario;
+use super::simulate::{Disturbances, MountedRobot, Noise, measurements_from_rows};
 use crate::geometry::{Line, angle_between};
 use crate::io::measurements::Measurements;
 use crate::robot::{Chain, aid810};
@@ -14,19 +13,6 @@ use crate::solver::{
     AxisCovariance, AxisEstimate, Estimator, NoiseModel, SolveError, SolveOptions,
     cramer_rao_bound, solve,
 };
-
-/// A simulated experiment: robot, where it stands, the bracket, the protocol and the camera.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Scenario {
-    pub robot: MountedRobot,
-    pub measurement_from_base: Isometry3<f64>,
-    pub markers: Vec<(String, Vector3<f64>)>,
-    pub protocol: Protocol,
-    pub noise: Noise,
-    /// A camera whose noise is not isotropic, in place of `noise.sigma_mm`.
-    pub camera: Option<NoiseModel>,
-    pub disturbances: Disturbances,
-}
 
 impl Scenario {
     /// The paper's experiment as METHOD.md simulates it: the Table 2 wrist, the T-bracket,
@@ -68,17 +54,7 @@ impl Scenario {
 
     /// Measurements for one seed, straight from the simulator (no CSV round trip).
     pub fn measure(&self, seed: u64) -> Measurements {
-        let rows = simulate_camera(
-            &self.robot,
-            &self.measurement_from_base,
-            &self.markers,
-            &self.protocol,
-            &self.noise,
-            self.camera.as_ref(),
-            &self.disturbances,
-            seed,
-        );
-        measurements_from_rows(&rows, &self.markers)
+        measurements_from_rows(&self.simulate(seed), &self.markers)
     }
 
     /// The Cramer-Rao bound of every measured axis, per joint.

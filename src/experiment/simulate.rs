@@ -108,8 +108,20 @@ pub fn perturb(table: &DhTable, sigma_mm: f64, sigma_deg: f64, seed: u64) -> DhT
     }
 }
 
-/// Simulates the protocol: marker positions in the measurement frame, with noise and the
-/// disturbances, for a seed. `measurement_from_base` places the robot base.
+/// A simulated experiment: robot, where it stands, the bracket, the protocol and the camera.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub robot: MountedRobot,
+    pub measurement_from_base: Isometry3<f64>,
+    pub markers: Vec<(String, Vector3<f64>)>,
+    pub protocol: Protocol,
+    pub noise: Noise,
+    /// A camera whose noise is not isotropic, in place of `noise.sigma_mm`.
+    pub camera: Option<NoiseModel>,
+    pub disturbances: Disturbances,
+}
+
+/// [`Scenario::simulate`] of an isotropic camera, the scenario given part by part.
 pub fn simulate(
     robot: &MountedRobot,
     measurement_from_base: &Isometry3<f64>,
@@ -119,82 +131,86 @@ pub fn simulate(
     disturbances: &Disturbances,
     seed: u64,
 ) -> Vec<SimulatedRow> {
-    simulate_camera(
-        robot,
-        measurement_from_base,
-        markers,
-        protocol,
-        noise,
-        None,
-        disturbances,
-        seed,
-    )
+    Scenario {
+        robot: robot.clone(),
+        measurement_from_base: *measurement_from_base,
+        markers: markers.to_vec(),
+        protocol: protocol.clone(),
+        noise: *noise,
+        camera: None,
+        disturbances: *disturbances,
+    }
+    .simulate(seed)
 }
 
-/// [`simulate`] with a camera whose noise is not isotropic: each sample's noise drawn from
-/// `camera`'s covariance at the marker's true position instead of `noise.sigma_mm` (its
-/// `samples` still apply). `None` is [`simulate`], draw for draw.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate_camera(
-    robot: &MountedRobot,
-    measurement_from_base: &Isometry3<f64>,
-    markers: &[(String, Vector3<f64>)],
-    protocol: &Protocol,
-    noise: &Noise,
-    camera: Option<&NoiseModel>,
-    disturbances: &Disturbances,
-    seed: u64,
-) -> Vec<SimulatedRow> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let gaussian = Normal::new(0.0, noise.sigma_mm.max(0.0)).expect("a non-negative sigma");
-    let unit = Normal::new(0.0, 1.0).expect("unit normal");
-    let mut rows = Vec::new();
-    let n = robot.chain.len();
-    for &joint in &protocol.joints {
-        let index = joint as usize - 1;
-        for pose in 0..=protocol.steps {
-            let mut q: Vec<f64> = (0..n)
-                .map(|i| protocol.home_deg.get(i).copied().unwrap_or(0.0))
-                .collect();
-            let commanded = q[index] + pose as f64 * protocol.step_deg;
-            q[index] += pose as f64 * protocol.step_deg * (1.0 + disturbances.gain_error);
-            let mount = measurement_from_base * robot.mount_pose(&q);
-            for (marker, (_, local)) in markers.iter().enumerate() {
-                let truth = mount * Point3::from(*local);
-                // The square root of the camera's covariance there (a zero one has none).
-                let root = camera.map(|c| {
-                    c.covariance_at(&truth.coords)
-                        .cholesky()
-                        .map_or_else(nalgebra::Matrix3::zeros, |l| l.l())
-                });
-                for sample in 0..noise.samples {
-                    let mut position = truth.coords
-                        + match &root {
-                            Some(root) => root * Vector3::from_fn(|_, _| unit.sample(&mut rng)),
-                            None => Vector3::from_fn(|_, _| gaussian.sample(&mut rng)),
-                        };
-                    // Drawn only when asked for, so that undisturbed files stay the same.
-                    if disturbances.outlier_rate > 0.0
-                        && rng.random::<f64>() < disturbances.outlier_rate
-                    {
-                        let direction = Vector3::from_fn(|_, _| unit.sample(&mut rng)).normalize();
-                        position += direction * disturbances.outlier_mm;
-                    }
-                    let occluded = disturbances.occlusion > 0.0
-                        && rng.random::<f64>() < disturbances.occlusion;
-                    rows.push(SimulatedRow {
-                        joint,
-                        pose: pose as u32,
-                        marker,
-                        sample: sample as u32,
-                        angle_deg: commanded,
-                        position: (!occluded).then_some(position),
+impl Scenario {
+    /// Simulates the protocol: marker positions in the measurement frame, with noise and the
+    /// disturbances, for a seed. A camera whose noise is not isotropic draws each sample's
+    /// noise from its covariance at the marker's true position instead of `noise.sigma_mm`
+    /// (its `samples` still apply); without one, the draws are those of an isotropic camera.
+    pub fn simulate(&self, seed: u64) -> Vec<SimulatedRow> {
+        let Scenario {
+            robot,
+            measurement_from_base,
+            markers,
+            protocol,
+            noise,
+            camera,
+            disturbances,
+        } = self;
+        let camera = camera.as_ref();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let gaussian = Normal::new(0.0, noise.sigma_mm.max(0.0)).expect("a non-negative sigma");
+        let unit = Normal::new(0.0, 1.0).expect("unit normal");
+        let mut rows = Vec::new();
+        let n = robot.chain.len();
+        for &joint in &protocol.joints {
+            let index = joint as usize - 1;
+            for pose in 0..=protocol.steps {
+                let mut q: Vec<f64> = (0..n)
+                    .map(|i| protocol.home_deg.get(i).copied().unwrap_or(0.0))
+                    .collect();
+                let commanded = q[index] + pose as f64 * protocol.step_deg;
+                q[index] += pose as f64 * protocol.step_deg * (1.0 + disturbances.gain_error);
+                let mount = measurement_from_base * robot.mount_pose(&q);
+                for (marker, (_, local)) in markers.iter().enumerate() {
+                    let truth = mount * Point3::from(*local);
+                    // The square root of the camera's covariance there (a zero one has none).
+                    let root = camera.map(|c| {
+                        c.covariance_at(&truth.coords)
+                            .cholesky()
+                            .map_or_else(nalgebra::Matrix3::zeros, |l| l.l())
                     });
+                    for sample in 0..noise.samples {
+                        let mut position = truth.coords
+                            + match &root {
+                                Some(root) => root * Vector3::from_fn(|_, _| unit.sample(&mut rng)),
+                                None => Vector3::from_fn(|_, _| gaussian.sample(&mut rng)),
+                            };
+                        // Drawn only when asked for, so that undisturbed files stay the same.
+                        if disturbances.outlier_rate > 0.0
+                            && rng.random::<f64>() < disturbances.outlier_rate
+                        {
+                            let direction =
+                                Vector3::from_fn(|_, _| unit.sample(&mut rng)).normalize();
+                            position += direction * disturbances.outlier_mm;
+                        }
+                        let occluded = disturbances.occlusion > 0.0
+                            && rng.random::<f64>() < disturbances.occlusion;
+                        rows.push(SimulatedRow {
+                            joint,
+                            pose: pose as u32,
+                            marker,
+                            sample: sample as u32,
+                            angle_deg: commanded,
+                            position: (!occluded).then_some(position),
+                        });
+                    }
                 }
             }
         }
+        rows
     }
-    rows
 }
 
 /// Averages simulated rows into measurements, as the CSV parser would (rows come grouped by

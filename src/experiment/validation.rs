@@ -56,7 +56,7 @@ pub fn configurations(plan: &ValidationPlan, joints: usize, seed: u64) -> Vec<Ve
 }
 
 /// Measures the markers at every configuration of `plan`, with the camera's noise (`camera`'s
-/// covariance at each marker where given, as [`super::simulate::simulate_camera`] draws it,
+/// covariance at each marker where given, as [`super::simulate::Scenario::simulate`] draws it,
 /// else `noise.sigma_mm`); its own random stream, so that the same seed as the calibration
 /// gives independent noise.
 pub fn simulate_validation(

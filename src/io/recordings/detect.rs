@@ -1,7 +1,10 @@
 //! Which reader a file needs, told from its content rather than its extension: Motive and
-//! Vicon exports, point lists and axiscal's own measurement CSV all end in `.csv`.
+//! Vicon exports, point lists and axiscal's own measurement CSV all end in `.csv`. A ROS 2
+//! bag is told here too, by the same first bytes (or, a rosbag2 folder, its metadata.yaml).
 
 use std::fmt;
+use std::io::Read;
+use std::path::Path;
 use std::str::FromStr;
 
 use super::{Limits, Line, Lines, Separator, parse_f64};
@@ -93,6 +96,35 @@ impl FromStr for Format {
             .find(|format| format.name() == name)
             .ok_or_else(|| UnknownFormat(text.trim().to_owned()))
     }
+}
+
+/// The first bytes of a ROS 2 bag's storage files: MCAP's magic, and SQLite3's header.
+const BAG_MAGICS: [&[u8]; 2] = [b"\x89MCAP0\r\n", b"SQLite format 3\0"];
+
+/// Whether a file that starts with `head` is a ROS 2 bag's storage file (MCAP or SQLite3).
+pub fn is_bag_start(head: &[u8]) -> bool {
+    BAG_MAGICS.iter().any(|magic| head.starts_with(magic))
+}
+
+/// Whether `path` is a rosbag2 folder: one with a `metadata.yaml`.
+pub fn is_bag_folder(path: &Path) -> bool {
+    path.is_dir() && path.join("metadata.yaml").is_file()
+}
+
+/// Whether `path` is a ROS 2 bag by its content: a rosbag2 folder, or a regular file that
+/// begins as a bag's storage file does. Only a regular file is opened to look: a FIFO or
+/// standard input is read once, by the reader that takes it, and no bag is a stream.
+pub fn is_bag(path: &Path) -> bool {
+    if path.is_dir() {
+        return is_bag_folder(path);
+    }
+    let longest = BAG_MAGICS.iter().map(|m| m.len()).max().unwrap_or(0);
+    let mut head = Vec::with_capacity(longest);
+    path.metadata().is_ok_and(|m| m.is_file())
+        && std::fs::File::open(path)
+            .and_then(|file| file.take(longest as u64).read_to_end(&mut head))
+            .is_ok()
+        && is_bag_start(&head)
 }
 
 /// The format of a file from its first bytes (the whole file, or its first [`DETECT_BYTES`]).

@@ -6,7 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 use super::c3d::{C3dError, check_start, read_c3d};
-use super::detect::{Format, detect};
+use super::detect::{Format, detect, is_bag_folder, is_bag_start};
 use super::joint_log::JointLog;
 use super::motive::read_motive;
 use super::point_list::{NameTable, Naming, PointList, read_point_list};
@@ -26,31 +26,76 @@ pub fn read_recording(
     format: Option<Format>,
     limits: &Limits,
 ) -> Result<(Format, Recording), InputError> {
-    let bytes = read_take_file(path, "recording", format, limits)?;
-    let format = format.unwrap_or_else(|| detect(&bytes));
-    parse_recording(&bytes, format, path, limits).map(|recording| (format, recording))
+    let file = match read_take_file(path, "recording", format, limits, false)? {
+        TakeFile::Read(file) => file,
+        TakeFile::Bag => unreachable!("bags are looked for only where asked"),
+    };
+    let format = format.unwrap_or(file.detected);
+    parse_recording(&file.bytes, format, path, limits).map(|recording| (format, recording))
+}
+
+/// A file that may be a recording, a point list or a measurement file, as read once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TakeBytes {
+    pub bytes: Vec<u8>,
+    /// The format its content shows, told once from its first bytes by [`detect`] (whatever
+    /// format the caller gave to read it in).
+    pub detected: Format,
+}
+
+/// What [`read_take_file`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TakeFile {
+    /// A ROS 2 bag (where bags were looked for): a rosbag2 folder, or a regular file that
+    /// begins as a bag's storage file does; no more of it than its first bytes was read.
+    Bag,
+    Read(TakeBytes),
 }
 
 /// The bytes of a file that may be a recording, a point list or a measurement file (`what`
-/// names it in errors), read once, so that a pipe or `-` (standard input) works: its format
-/// is then told from these bytes by [`detect`], never by opening it again. A C3D file (as
+/// names it in errors), read once, so that a pipe or `-` (standard input) works, and its format
+/// told once, by [`detect`] from the first bytes, never by opening it again. A C3D file (as
 /// `format` says, or its content) is binary, its start checked before the rest is read (so
 /// that `/dev/zero` named as C3D is refused at once, not after MAX_FILE_BYTES); any other is
 /// read line by line, so that one with no line end is refused at its first overlong line.
+/// With `bags`, a ROS 2 bag is told by the same first bytes (in a regular file: a stream is
+/// never a bag) or by its folder, whatever `format` says, and not read further.
 pub fn read_take_file(
     path: &Path,
     what: &str,
     format: Option<Format>,
     limits: &Limits,
-) -> Result<Vec<u8>, InputError> {
-    read_shaped(path, what, MAX_FILE_BYTES, |head| {
-        match format.unwrap_or_else(|| detect(head)) {
+    bags: bool,
+) -> Result<TakeFile, InputError> {
+    if bags && is_bag_folder(path) {
+        return Ok(TakeFile::Bag);
+    }
+    let regular = || path.metadata().is_ok_and(|m| m.is_file());
+    let mut detected = None;
+    let mut bag = false;
+    let read = read_shaped(path, what, MAX_FILE_BYTES, |head| {
+        if bags && is_bag_start(head) && regular() {
+            bag = true;
+            // Stops the read; the error is never shown.
+            return Err(InputError::new(path, "a ROS 2 bag", "read it as a bag"));
+        }
+        let found = detect(head);
+        detected = Some(found);
+        match format.unwrap_or(found) {
             Format::C3d => check_start(head)
                 .map(|_| Shape::Binary)
                 .map_err(|error| c3d_error(path, error)),
             _ => Ok(Shape::Lines(limits.max_line_bytes)),
         }
-    })
+    });
+    if bag {
+        return Ok(TakeFile::Bag);
+    }
+    let bytes = read?;
+    Ok(TakeFile::Read(TakeBytes {
+        detected: detected.expect("read_shaped looks at the head of every file it reads"),
+        bytes,
+    }))
 }
 
 /// Parses a recording's bytes in `format`; `path` names it in errors.

@@ -24,8 +24,8 @@ pub(crate) use crate::io::text::{
 };
 pub use detect::Format;
 pub use file::{
-    FRAMES_HEADER, csv_field, frames_csv, parse_recording, read_joint_log, read_name_table,
-    read_point_list_file, read_recording, read_take_file,
+    FRAMES_HEADER, TakeBytes, TakeFile, csv_field, frames_csv, parse_recording, read_joint_log,
+    read_name_table, read_point_list_file, read_recording, read_take_file,
 };
 pub use write::{c3d_bytes, trc_text};
 

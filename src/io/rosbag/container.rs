@@ -34,15 +34,11 @@ impl Storage {
     }
 }
 
-/// Whether `path` is a ROS 2 bag by its content: a folder with `metadata.yaml`, or a file
-/// that begins with MCAP's or SQLite's magic.
+/// Whether `path` is a ROS 2 bag by its content: a folder with `metadata.yaml`, or a regular
+/// file that begins with MCAP's or SQLite's magic, as [`crate::io::recordings::detect`] tells
+/// bags from recordings.
 pub fn detect_bag(path: &Path) -> bool {
-    if path.is_dir() {
-        return path.join("metadata.yaml").is_file();
-    }
-    // Only a regular file is opened to look: a FIFO or standard input is read once, by the
-    // recording readers, and no bag is a stream.
-    path.metadata().is_ok_and(|m| m.is_file()) && file_storage(path).is_some()
+    crate::io::recordings::detect::is_bag(path)
 }
 
 /// The storage of a single file, by its first bytes.

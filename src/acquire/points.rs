@@ -5,8 +5,8 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
-use super::{TakeProtocol, take_error};
-use crate::experiment::ExperimentError;
+use super::TakeError;
+use super::take::{TakeProtocol, take_error};
 use crate::io::measurements::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::recordings::point_list::PointList;
 
@@ -20,7 +20,7 @@ pub fn point_list_measurements(
     list: &PointList,
     protocol: &TakeProtocol,
     source: &Path,
-) -> Result<Measurements, ExperimentError> {
+) -> Result<Measurements, TakeError> {
     if protocol.joints.is_some() {
         return Err(take_error(
             "the protocol".into(),

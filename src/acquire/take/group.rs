@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{ExperimentError, GroupOptions, Segmentation, StillPose, span, take_error};
+use super::{GroupOptions, Segmentation, StillPose, TakeError, span, take_error};
 use crate::geometry::{Line, angle_between, proper_rotation};
 use crate::io::recordings::Recording;
 use crate::solver::rotation::axis_angle;
@@ -74,7 +74,7 @@ pub(super) fn group(
     segmentation: &Segmentation,
     options: &GroupOptions,
     notes: &mut Vec<String>,
-) -> Result<Vec<Vec<usize>>, ExperimentError> {
+) -> Result<Vec<Vec<usize>>, TakeError> {
     let poses = &segmentation.poses;
     if poses.len() < 2 {
         return Err(take_error(

@@ -8,18 +8,15 @@
 //! effective count, and the solver weighs each mean by it.
 
 mod group;
-mod points;
 pub mod segment;
-pub mod simulate;
 
 use std::fmt::Write;
 use std::path::Path;
 
 use group::group;
-pub use points::point_list_measurements;
 pub use segment::{DroppedFrames, Segmentation, StillOptions, StillPose, segment};
 
-use super::ExperimentError;
+use super::TakeError;
 use crate::io::measurements::{JointMeasurements, MarkerObservation, Measurements, Pose};
 use crate::io::recordings::Recording;
 use crate::io::recordings::joint_log::JointLog;
@@ -85,8 +82,8 @@ pub(crate) fn span(recording: &Recording, frames: &std::ops::Range<usize>) -> St
     )
 }
 
-pub(crate) fn take_error(part: String, problem: String, expected: String) -> ExperimentError {
-    ExperimentError::Take {
+pub(crate) fn take_error(part: String, problem: String, expected: String) -> TakeError {
+    TakeError {
         part,
         problem,
         expected,
@@ -103,7 +100,7 @@ fn joint_numbers(
     sweeps: &[Vec<usize>],
     protocol: &TakeProtocol,
     log: Option<&JointLog>,
-) -> Result<Vec<u32>, ExperimentError> {
+) -> Result<Vec<u32>, TakeError> {
     let poses = &segmentation.poses;
     let frames =
         |sweep: &[usize]| poses[sweep[0]].frames.start..poses[sweep[sweep.len() - 1]].frames.end;
@@ -170,7 +167,7 @@ fn logged_joint(
     log: &JointLog,
     sweep: &[usize],
     described: &str,
-) -> Result<u32, ExperimentError> {
+) -> Result<u32, TakeError> {
     let angles: Vec<Vec<f64>> = sweep
         .iter()
         .map(|&pose| logged_angles(recording, segmentation, log, pose))
@@ -204,7 +201,7 @@ fn logged_angles(
     segmentation: &Segmentation,
     log: &JointLog,
     pose: usize,
-) -> Result<Vec<f64>, ExperimentError> {
+) -> Result<Vec<f64>, TakeError> {
     let frames = &segmentation.poses[pose].frames;
     let (t0, t1) = (
         recording.time_s(frames.start),
@@ -228,7 +225,7 @@ pub fn take_measurements(
     grouping: &GroupOptions,
     protocol: &TakeProtocol,
     log: Option<&JointLog>,
-) -> Result<TakeMeasurements, ExperimentError> {
+) -> Result<TakeMeasurements, TakeError> {
     let segmentation = segment(recording, still);
     let mut notes = Vec::new();
     let groups = group(recording, &segmentation, grouping, &mut notes)?;
