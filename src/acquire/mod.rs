@@ -412,3 +412,6 @@ impl TakeFile {
         Ok(measurements)
     }
 }
+
+#[cfg(test)]
+mod tests;
