@@ -206,7 +206,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         _ => paper::measurement_from_base(),
     };
     let robot = match &args.model {
-        Some(path) => SimulatedRobot::Model(load_model(path, &args.xacro.inputs())?),
+        Some(path) => SimulatedRobot::Model(Box::new(load_model(path, &args.xacro.inputs())?)),
         None => match args.robot {
             RobotArg::Table2 => SimulatedRobot::Table2,
             RobotArg::Nominal => SimulatedRobot::Nominal,

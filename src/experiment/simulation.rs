@@ -34,7 +34,7 @@ pub enum SimulatedRobot {
         error_deg: f64,
     },
     /// A URDF robot, exactly (the markers go on their set's frame link).
-    Model(RobotModel),
+    Model(Box<RobotModel>),
 }
 
 /// The protocol as asked for: the home angles where given (one per joint of the robot), else
@@ -152,19 +152,29 @@ impl Scenario {
     }
 }
 
-/// The robot of `spec`, with its true DH rows and its joint limits (degrees), and the
+/// The robot of a simulation, its true DH rows and its joint limits (degrees), and the
 /// protocol on it.
-fn robot(
-    spec: &SimulationSpec,
-) -> Result<(MountedRobot, Vec<TruthDh>, Vec<(f64, f64)>, Protocol), ExperimentError> {
+struct PlacedProtocol {
+    robot: MountedRobot,
+    truth_dh: Vec<TruthDh>,
+    limits_deg: Vec<(f64, f64)>,
+    protocol: Protocol,
+}
+
+/// The robot of `spec` and the protocol on it.
+fn robot(spec: &SimulationSpec) -> Result<PlacedProtocol, ExperimentError> {
     let frame = &spec.markers.frame;
     let (table, described) = match &spec.robot {
         SimulatedRobot::Model(model) => {
             let protocol = spec.protocol.on(&model.chain)?;
             let dh = model_truth(model, &protocol.home_deg);
             let described = model.source.display().to_string();
-            let robot = MountedRobot::new(model.chain.clone(), frame, described)?;
-            return Ok((robot, dh, model.limits_deg(), protocol));
+            return Ok(PlacedProtocol {
+                robot: MountedRobot::new(model.chain.clone(), frame, described)?,
+                truth_dh: dh,
+                limits_deg: model.limits_deg(),
+                protocol,
+            });
         }
         SimulatedRobot::Table2 => (
             aid810::table2(),
@@ -190,12 +200,12 @@ fn robot(
     let limits = load_model_or_bundled(None, &XacroInputs::default())?.limits_deg();
     let chain = Chain::from_dh(&table);
     let protocol = spec.protocol.on(&chain)?;
-    Ok((
-        MountedRobot::new(chain, frame, described)?,
-        dh,
-        limits,
+    Ok(PlacedProtocol {
+        robot: MountedRobot::new(chain, frame, described)?,
+        truth_dh: dh,
+        limits_deg: limits,
         protocol,
-    ))
+    })
 }
 
 /// Refuses a file of more than [`limits::MAX_SIMULATED_ROWS`] rows before simulating any.
@@ -230,7 +240,12 @@ fn check_take_size(
 
 /// Runs the simulation `spec` asks for.
 pub fn run(spec: &SimulationSpec) -> Result<SimulationOutputs, ExperimentError> {
-    let (robot, truth_dh, limits_deg, protocol) = robot(spec)?;
+    let PlacedProtocol {
+        robot,
+        truth_dh,
+        limits_deg,
+        protocol,
+    } = robot(spec)?;
     let available = robot.chain.len();
     if let Some(&joint) = protocol
         .joints
