@@ -40,7 +40,7 @@ pub enum ImageContent {
 }
 
 impl Image {
-    /// The validation's error histogram (`experiment::plots::error_histograms`' SVG).
+    /// The validation's error histogram (`present::plots::error_histograms`' SVG).
     pub fn validation_histogram(svg: String) -> Image {
         Image {
             caption: "Position errors of the nominal and the calibrated model at every \
