@@ -182,6 +182,7 @@ fn targets() -> Vec<Target> {
     all.extend([
         text("rosbag-mcap", "bag.mcap", MCAPS, |_, p| bag(p)),
         text("rosbag-db3", "bag.db3", DB3S, |_, p| bag(p)),
+        text("rosbag-take", "take.mcap", TAKES, |_, p| bag_take(p)),
         text("cdr", "message.cdr", CDRS, |b, _| {
             // Decoded as every readable type: each must answer, none panic.
             let decoded = axiscal::io::rosbag::READABLE
@@ -212,6 +213,9 @@ const DB3S: &[Seed] = &[
     File("tests/data/rosbag/markers_db3/markers_db3.db3"),
     File("tests/data/rosbag/joints_points_db3/joints_points_db3.db3"),
 ];
+/// A committed take: joint states and markers, put on one clock.
+#[cfg(feature = "rosbag")]
+const TAKES: &[Seed] = &[File("tests/data/rosbag/clock_out_of_order.mcap")];
 /// Single CDR messages of each readable type, taken from the committed bags.
 #[cfg(feature = "rosbag")]
 const CDRS: &[Seed] = &[
@@ -230,6 +234,21 @@ fn bag(path: &Path) -> Result<(), String> {
     let bag = axiscal::io::rosbag::Bag::open(path).map_err(|e| e.to_string())?;
     done(bag.summary())?;
     done(bag.read(None, |_, _, _, _| Ok(())))
+}
+
+/// Reads a bag's joint states and marker topics as a take.
+#[cfg(feature = "rosbag")]
+fn bag_take(path: &Path) -> Result<(), String> {
+    use axiscal::io::rosbag::{Bag, BagTake, BagTakeOptions, Measured};
+    let options = BagTakeOptions {
+        joint_topic: "/joint_states".into(),
+        measured: Measured::Markers(vec!["/mocap/m1".into(), "/mocap/m2".into()]),
+        joint_names: None,
+        max_gap_s: 0.5,
+        limits: axiscal::io::recordings::Limits::default(),
+    };
+    let bag = Bag::open(path).map_err(|e| e.to_string())?;
+    done(BagTake::read(&bag, &options))
 }
 
 /// The bytes of the first message of `topic` in a committed bag.

@@ -83,6 +83,8 @@ pub struct ImportArgs {
     list: bool,
     #[command(flatten)]
     take: TakeArgs,
+    #[command(flatten)]
+    bag: super::bag::BagImportArgs,
     /// Overwrite the output file.
     #[arg(long)]
     force: bool,
@@ -108,6 +110,8 @@ pub enum Input {
     Recording,
     PointList,
     Measurements,
+    /// A ROS 2 bag (a folder or a file), read by the bag reader, not as bytes.
+    Bag,
 }
 
 /// A file given to `import` or `solve`, read once (a pipe or `-` cannot be read twice):
@@ -123,6 +127,11 @@ impl TakeArgs {
     /// naming or unit is given; otherwise it is read as `unknown` (`import` takes it for a
     /// point list, `solve` for a broken measurement file), whose reader says what is wrong.
     pub fn read_file(&self, path: &Path, what: &str, unknown: Input) -> Result<TakeFile> {
+        #[cfg(feature = "rosbag")]
+        if self.format.is_none() && axiscal::io::rosbag::detect_bag(path) {
+            let (bytes, input) = (Vec::new(), Input::Bag);
+            return Ok(TakeFile { bytes, input });
+        }
         let bytes = read_take_file(path, what, self.format, &Limits::default())?;
         let wants_list = self.naming.is_some() || self.name_table.is_some() || self.units.is_some();
         let input = match self.format.unwrap_or_else(|| detect(&bytes)) {
@@ -132,6 +141,19 @@ impl TakeArgs {
             _ => Input::Recording,
         };
         Ok(TakeFile { bytes, input })
+    }
+
+    /// The still-pose, grouping and protocol options, for a take read elsewhere (a bag).
+    pub fn options(&self) -> (StillOptions, GroupOptions, TakeProtocol) {
+        let still = StillOptions {
+            k_sigma: self.k_sigma,
+            min_still_s: self.min_still_s,
+        };
+        let grouping = GroupOptions {
+            axis_tol_deg: self.axis_tol_deg,
+            axis_tol_mm: self.axis_tol_mm,
+        };
+        (still, grouping, self.protocol.clone().unwrap_or_default())
     }
 
     /// The files besides the take that these options read.
@@ -167,6 +189,13 @@ impl TakeArgs {
                 if list_options {
                     bail!(
                         "--naming, --name-table and --units are for point lists; this file is read as a recording (--format point-list reads it as a list)"
+                    );
+                }
+            }
+            Input::Bag => {
+                if list_options || self.joint_log.is_some() {
+                    bail!(
+                        "--joint-log, --naming, --name-table and --units are not for ROS 2 bags: the bag's joint states give the angles"
                     );
                 }
             }
@@ -354,13 +383,6 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
     if args.list {
         return list_bag(&args.recording);
     }
-    #[cfg(feature = "rosbag")]
-    if axiscal::io::rosbag::detect_bag(&args.recording) {
-        bail!(
-            "{} is a ROS 2 bag: `import BAG --list` shows its topics; importing them comes next",
-            args.recording.display()
-        );
-    }
     let output = args.output.as_deref().context("--output is needed")?;
     outputs::check(
         [output],
@@ -392,6 +414,15 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
             )?;
             say!("wrote {}", outputs::named(output));
             return Ok(ExitCode::SUCCESS);
+        }
+        Input::Bag => {
+            if args.frames {
+                bail!(
+                    "--frames writes a recording's frames: a ROS 2 bag is imported by its topics"
+                );
+            }
+            args.take.check_for(&Input::Bag)?;
+            return super::bag::import(&args.recording, output, args.force, &args.bag, &args.take);
         }
         Input::Recording => {}
     }

@@ -4,6 +4,7 @@
 #[macro_use]
 mod console;
 mod args;
+mod bag;
 mod compare;
 mod demo;
 mod import;

@@ -30,6 +30,8 @@ pub struct SolveArgs {
     measurements: PathBuf,
     #[command(flatten)]
     take: TakeArgs,
+    #[command(flatten)]
+    bag: super::bag::BagTopicArgs,
     /// Estimator.
     #[arg(long, value_parser = choice::<Method>(), default_value = "ml")]
     method: Method,
@@ -139,6 +141,11 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
             import::measure(&args.measurements, &recording, &args.take)?.measurements
         }
         Input::PointList => import::read_points(&args.measurements, &file.bytes, &args.take)?,
+        Input::Bag => {
+            args.take.check_for(&Input::Bag)?;
+            let (path, model) = (&args.measurements, args.model.as_deref());
+            super::bag::measurements(path, &args.bag, model, &args.xacro.inputs(), &args.take)?
+        }
         Input::Measurements => {
             args.take.check_for(&Input::Measurements)?;
             parse_measurements(&file.bytes, &args.measurements).map_err(|error| {

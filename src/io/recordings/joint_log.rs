@@ -115,6 +115,27 @@ impl JointLog {
         Ok(log)
     }
 
+    /// A log of `joints` angles per row from rows already read (a ROS 2 bag's joint
+    /// states): `None` where a row's length is not `joints` or the times decrease.
+    pub fn from_rows(
+        joints: usize,
+        rows: impl IntoIterator<Item = (f64, Vec<f64>)>,
+    ) -> Option<Self> {
+        let mut log = Self {
+            joints,
+            times_s: Vec::new(),
+            angles_deg: Vec::new(),
+        };
+        for (time, angles) in rows {
+            if angles.len() != joints || log.times_s.last().is_some_and(|&last| time < last) {
+                return None;
+            }
+            log.times_s.push(time);
+            log.angles_deg.extend(angles);
+        }
+        (joints > 0 && !log.times_s.is_empty()).then_some(log)
+    }
+
     /// The number of joints the log gives angles of.
     pub fn joints(&self) -> usize {
         self.joints

@@ -10,7 +10,10 @@ mod cdr;
 mod container;
 mod mcap;
 mod messages;
+mod pose_file;
+mod sqlite;
 mod summary;
+mod timeline;
 
 use std::path::PathBuf;
 
@@ -21,7 +24,9 @@ pub use messages::{
     Header, JointState, Message, MocapMarker, MocapMarkers, PointStamped, Pose, PoseStamped,
     READABLE, TransformStamped, VisualMarker, check_schema, decode,
 };
+pub use pose_file::{PoseRow, pose_file_csv};
 pub use summary::{Summary, TopicSummary};
+pub use timeline::{BODY_POINT_MM, BagTake, BagTakeOptions, BodyPose, Clock, Measured};
 
 /// What was wrong with a bag: the file, and where in it (the topic and message) if anywhere.
 #[derive(Debug, thiserror::Error)]
@@ -81,6 +86,14 @@ pub enum BagError {
         type_name: String,
         what: String,
     },
+    #[error("{}: topic {topic} has no messages; the bag's topics: {}", path.display(), shown_topics(topics))]
+    EmptyTopic {
+        path: PathBuf,
+        topic: String,
+        topics: Vec<String>,
+    },
+    #[error("{}: {what}", path.display())]
+    Take { path: PathBuf, what: String },
     #[error("{}: no topic {topic} in the bag; it has {}", path.display(), shown_topics(topics))]
     UnknownTopic {
         path: PathBuf,
