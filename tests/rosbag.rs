@@ -502,7 +502,7 @@ fn point_stamped_markers_solve_to_the_axes_of_the_same_take_as_a_trc() {
     for said in [
         "paired by header stamp",
         "no model given: joints numbered in the order of /joint_states: 1 shoulder_pan_joint, 2 shoulder_lift_joint",
-        "15 still poses",
+        "16 still poses in 480 frames",
     ] {
         assert!(printed.contains(said), "{said}\n{printed}");
     }

@@ -364,15 +364,23 @@ def write_trc(path, labels, frames_mm):
 
 def calib_take():
     """The take's messages and its TRCs and joint log: markers as PointStamped on three
-    topics, the flange as a body (PoseStamped and /tf), joint states 3 ms after each frame."""
+    topics, the flange as a body (PoseStamped and /tf), and the joint states."""
     frames = calib_schedule()
     names = ["m1", "m2", "m3"]
     points_rows, pose_rows, tf_rows = [], [], []
     marker_frames, body_frames, log = [], [], ["time_s," + ",".join(
         f"q{j}_rad" for j in range(1, 7))]
-    for index, (q, v) in enumerate(frames):
+    # Joint states 3 ms after each frame, and one before the first: the log covers the take.
+    for index, (q, v) in [(-1, frames[0])] + list(enumerate(frames)):
         ns = START_NS + index * CALIB_PERIOD_NS
         joint_ns = ns + 3_000_000
+        if index < 0:
+            state = {"header": {"stamp": stamp(joint_ns), "frame_id": ""}, "name": JOINTS,
+                     "position": q, "velocity": v, "effort": []}
+            log.append(",".join([repr((joint_ns - START_NS) / 1e9)] + [repr(a) for a in q]))
+            for rows in (points_rows, pose_rows, tf_rows):
+                rows.append((joint_ns, "/joint_states", "sensor_msgs/msg/JointState", state))
+            continue
         state = {"header": {"stamp": stamp(joint_ns), "frame_id": ""}, "name": JOINTS,
                  "position": q, "velocity": v, "effort": []}
         log.append(",".join([repr((joint_ns - START_NS) / 1e9)] + [repr(a) for a in q]))
@@ -418,16 +426,18 @@ def clock_takes(points_rows):
     first = [r for r in points_rows if r[0] < START_NS + 40 * CALIB_PERIOD_NS]
 
     def restamped(rows, change):
-        out = []
-        for number, (ns, topic, type_name, m) in enumerate(rows):
+        """The m1 messages' stamps changed, by their number from 0."""
+        out, number = [], 0
+        for ns, topic, type_name, m in rows:
             if topic == "/mocap/m1":
-                m = dict(m, header={"stamp": stamp(change(number, ns)), "frame_id": "mocap"})
+                stamped = change(number, m["header"]["stamp"]["sec"] * 1_000_000_000
+                                 + m["header"]["stamp"]["nanosec"])
+                m = dict(m, header={"stamp": stamp(stamped), "frame_id": "mocap"})
+                number += 1
             out.append((ns, topic, type_name, m))
         return out
-    middle = len(first) // 2
-    jump = restamped(first, lambda n, ns: ns - 5_000_000_000 if n > middle else ns)
-    late = {middle - 40, middle, middle + 40}
-    out_of_order = restamped(first, lambda n, ns: ns - 55_000_000 if n in late else ns)
+    jump = restamped(first, lambda n, ns: ns - 5_000_000_000 if n > 20 else ns)
+    out_of_order = restamped(first, lambda n, ns: ns - 55_000_000 if n in (10, 20, 30) else ns)
     return jump, out_of_order
 
 

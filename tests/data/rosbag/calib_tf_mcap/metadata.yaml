@@ -3,22 +3,30 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 19162999000
+    nanoseconds: 19200000000
   files:
   - duration:
-      nanoseconds: 19162999000
-    message_count: 960
+      nanoseconds: 19200000000
+    message_count: 961
     path: calib_tf_mcap.mcap
     starting_time:
-      nanoseconds_since_epoch: 1700000000000001000
-  message_count: 960
+      nanoseconds_since_epoch: 1699999999963000000
+  message_count: 961
   relative_file_paths:
   - calib_tf_mcap.mcap
   ros_distro: rosbags
   starting_time:
-    nanoseconds_since_epoch: 1700000000000001000
+    nanoseconds_since_epoch: 1699999999963000000
   storage_identifier: mcap
   topics_with_message_count:
+  - message_count: 481
+    topic_metadata:
+      name: /joint_states
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
   - message_count: 480
     topic_metadata:
       name: /tf
@@ -27,12 +35,4 @@ rosbag2_bagfile_information:
       type: tf2_msgs/msg/TFMessage
       type_description_hash: 
         RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087
-  - message_count: 480
-    topic_metadata:
-      name: /joint_states
-      offered_qos_profiles: []
-      serialization_format: cdr
-      type: sensor_msgs/msg/JointState
-      type_description_hash: 
-        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
   version: 9
