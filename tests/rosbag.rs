@@ -416,8 +416,12 @@ fn os(items: &[&str]) -> Vec<std::ffi::OsString> {
     items.iter().map(Into::into).collect()
 }
 
+/// A joint's number and axis (direction and point).
+type Axis = (u64, [f64; 3], [f64; 3]);
+type Axes = Vec<Axis>;
+
 /// Each joint's axis (direction and point) in a JSON report.
-fn report_axes(path: &Path) -> Vec<(u64, [f64; 3], [f64; 3])> {
+fn report_axes(path: &Path) -> Axes {
     let report: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let vector = |v: &Value| [0, 1, 2].map(|i| v[i].as_f64().unwrap());
     report["axes"]
@@ -436,12 +440,7 @@ fn report_axes(path: &Path) -> Vec<(u64, [f64; 3], [f64; 3])> {
 
 /// Solves `input` with `extra` arguments into a report in `dir`, returning its axes and
 /// what axiscal printed.
-fn solved(
-    dir: &Path,
-    name: &str,
-    input: &Path,
-    extra: &[&str],
-) -> (Vec<(u64, [f64; 3], [f64; 3])>, String) {
+fn solved(dir: &Path, name: &str, input: &Path, extra: &[&str]) -> (Axes, String) {
     let report = dir.join(format!("{name}.json"));
     let mut args = vec!["solve".into(), input.as_os_str().to_owned()];
     args.extend(os(extra));
@@ -452,7 +451,7 @@ fn solved(
     (report_axes(&report), stdout + &stderr)
 }
 
-fn assert_same_axes(a: &[(u64, [f64; 3], [f64; 3])], b: &[(u64, [f64; 3], [f64; 3])], what: &str) {
+fn assert_same_axes(a: &[Axis], b: &[Axis], what: &str) {
     assert_eq!(
         a.iter().map(|x| x.0).collect::<Vec<_>>(),
         [4, 5, 6],
@@ -481,7 +480,7 @@ fn assert_same_axes(a: &[(u64, [f64; 3], [f64; 3])], b: &[(u64, [f64; 3], [f64; 
 }
 
 /// The TRC of the same take with its joint log, solved as any recording is.
-fn trc_axes(dir: &Path, trc: &str) -> Vec<(u64, [f64; 3], [f64; 3])> {
+fn trc_axes(dir: &Path, trc: &str) -> Axes {
     let log = data("calib_joints.csv");
     solved(
         dir,

@@ -227,16 +227,14 @@ mod read {
                     index + 1
                 )
             })?;
-            let mut sample = 0;
-            for body in frames.filter_map(|frame| poses[frame]) {
+            for (sample, body) in frames.filter_map(|frame| poses[frame]).enumerate() {
                 rows.push(PoseRow {
                     joint,
                     pose,
-                    sample,
+                    sample: sample as u32,
                     angles_deg: angles_deg.clone(),
                     body,
                 });
-                sample += 1;
             }
         }
         let comment = format!(

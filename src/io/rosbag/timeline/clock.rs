@@ -266,7 +266,7 @@ impl Collected {
         }
         .map(|name| (name, body_poses(&points, markers)));
         let format = format!(
-            "ROS 2 bag ({} storage), {} at {rate_hz:.1} Hz",
+            "ROS 2 bag topics {}, frames by {} at {rate_hz:.1} Hz",
             measured_topics.join(", "),
             match clock {
                 Clock::HeaderStamp => "header stamps",
