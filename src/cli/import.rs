@@ -111,6 +111,7 @@ pub enum Input {
     PointList,
     Measurements,
     /// A ROS 2 bag (a folder or a file), read by the bag reader, not as bytes.
+    #[cfg_attr(not(feature = "rosbag"), allow(dead_code))]
     Bag,
 }
 
@@ -144,6 +145,7 @@ impl TakeArgs {
     }
 
     /// The still-pose, grouping and protocol options, for a take read elsewhere (a bag).
+    #[cfg_attr(not(feature = "rosbag"), allow(dead_code))]
     pub fn options(&self) -> (StillOptions, GroupOptions, TakeProtocol) {
         let still = StillOptions {
             k_sigma: self.k_sigma,
