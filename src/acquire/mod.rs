@@ -42,8 +42,8 @@ pub enum AcquireError {
     /// A file that could not be read, or whose content its reader refused.
     #[error(transparent)]
     Input(#[from] InputError),
-    /// A ROS 2 bag, where bags were looked for: its topics are not read as a take yet.
-    #[error("{} is a ROS 2 bag, whose topics are not read as a take", path.display())]
+    /// A ROS 2 bag: its topics, not its bytes, are read as a take (`io::rosbag::BagTake`).
+    #[error("{} is a ROS 2 bag, read by its topics", path.display())]
     Bag { path: PathBuf },
     /// A joint log given for a point list, whose names give every pose.
     #[error("a joint log is for recordings: a point list's names give each pose")]
@@ -117,7 +117,7 @@ impl TakeOptions {
     }
 
     /// Whether a point list's options are given.
-    fn for_point_list(&self) -> bool {
+    pub fn for_point_list(&self) -> bool {
         self.naming.is_some() || self.name_table.is_some() || self.units.is_some()
     }
 
@@ -215,7 +215,7 @@ pub fn read_file(
     options: &TakeOptions,
     purpose: Purpose,
 ) -> Result<TakeFile, AcquireError> {
-    let bags = purpose == Purpose::Import && cfg!(feature = "rosbag");
+    let bags = cfg!(feature = "rosbag");
     let read = read_take_file(
         path,
         purpose.what(),

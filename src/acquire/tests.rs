@@ -118,21 +118,16 @@ fn a_bag_is_told_by_the_same_read_where_it_is_imported() {
             "{name}"
         );
     }
-    // Whatever --format says; solve reads it as the text it is not.
+    // Whatever --format says, and for solve as for import (`solve BAG` reads its topics).
     let path = repo("tests/data/rosbag/tf_lz4.mcap");
     let options = TakeOptions {
         format: Some(Format::Trc),
         ..TakeOptions::default()
     };
-    assert!(matches!(
-        read_file(&path, &options, Purpose::Import),
-        Err(AcquireError::Bag { .. })
-    ));
-    assert!(matches!(
-        read_file(&path, &TakeOptions::default(), Purpose::Solve),
-        Ok(TakeFile {
-            input: Input::Measurements,
-            ..
-        })
-    ));
+    for purpose in [Purpose::Import, Purpose::Solve] {
+        assert!(matches!(
+            read_file(&path, &options, purpose),
+            Err(AcquireError::Bag { .. })
+        ));
+    }
 }

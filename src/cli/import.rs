@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use axiscal::acquire::{Input, Purpose, read_file};
+use axiscal::acquire::{AcquireError, Input, Purpose, read_file};
 use axiscal::io::measurements::measurements_csv;
 use axiscal::io::recordings::frames_csv;
 use clap::Args;
@@ -33,6 +33,8 @@ pub struct ImportArgs {
     list: bool,
     #[command(flatten)]
     take: TakeArgs,
+    #[command(flatten)]
+    bag: super::bag::BagImportArgs,
     /// Overwrite the output file.
     #[arg(long)]
     force: bool,
@@ -49,7 +51,16 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
         std::iter::once(args.recording.as_path()).chain(options.inputs()),
         args.force,
     )?;
-    let file = read_file(&args.recording, &options, Purpose::Import).map_err(explained)?;
+    let file = match read_file(&args.recording, &options, Purpose::Import) {
+        Ok(file) => file,
+        Err(AcquireError::Bag { path }) => {
+            if args.frames {
+                bail!("--frames writes a recording's frames: a ROS 2 bag is imported by its topics");
+            }
+            return super::bag::import(&path, output, args.force, &args.bag, &options);
+        }
+        Err(error) => return Err(explained(error)),
+    };
     let bytes = match file.input {
         Input::Measurements => bail!(
             "{} is already an axiscal measurement file (joint, pose, marker, x, y, z): solve it as it is",

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use axiscal::acquire::measurements_from_file;
+use axiscal::acquire::{AcquireError, measurements_from_file};
 use axiscal::present::report_tables::report_text;
 use axiscal::calibration::{
     CalibrationOptions, Method, calibrate, calibrated_urdf, calibration_yaml,
@@ -28,6 +28,8 @@ pub struct SolveArgs {
     measurements: PathBuf,
     #[command(flatten)]
     take: TakeArgs,
+    #[command(flatten)]
+    bag: super::bag::BagTopicArgs,
     /// Estimator.
     #[arg(long, value_parser = choice::<Method>(), default_value = "ml")]
     method: Method,
@@ -129,9 +131,14 @@ pub fn run(args: SolveArgs) -> Result<ExitCode> {
     if args.export_yaml.is_some() && args.model.is_none() {
         bail!("--export-yaml needs the nominal model: pass --model FILE.urdf");
     }
-    let measurements = measurements_from_file(&args.measurements, &take, &mut print_note)
-        .map_err(explained)?
-        .measurements;
+    let measurements = match measurements_from_file(&args.measurements, &take, &mut print_note) {
+        Ok(acquired) => acquired.measurements,
+        Err(AcquireError::Bag { path }) => {
+            let (model, xacro) = (args.model.as_deref(), args.xacro.inputs());
+            super::bag::measurements(&path, &args.bag, model, &xacro, &take)?
+        }
+        Err(error) => return Err(explained(error)),
+    };
     let xacro = args.xacro.inputs();
     let model = args
         .model

@@ -93,7 +93,7 @@ pub fn explained(error: AcquireError) -> anyhow::Error {
     match error {
         AcquireError::Input(error) => error.into(),
         AcquireError::Bag { path } => anyhow!(
-            "{} is a ROS 2 bag: `import BAG --list` shows its topics; importing them comes next",
+            "{} is a ROS 2 bag: `import BAG --list` shows its topics",
             path.display()
         ),
         AcquireError::JointLogForPointList => anyhow!(
