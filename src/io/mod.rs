@@ -7,6 +7,7 @@ pub mod markers;
 pub mod measurements;
 pub mod noise;
 pub mod output;
+pub mod poses;
 pub mod recordings;
 #[cfg(feature = "rosbag")]
 pub mod rosbag;

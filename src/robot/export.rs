@@ -13,6 +13,7 @@ use super::RobotError;
 use super::urdf::{RobotModel, pose_to_isometry};
 use super::urdf_text::{as_exported, edit_urdf_text};
 use crate::geometry::{Line, angle_between};
+use crate::io::measurements::JointKind;
 
 /// URDF lengths are metres; axiscal works in millimetres.
 const M_PER_MM: f64 = 1e-3;
@@ -63,10 +64,12 @@ pub fn calibrated_robot(
                 }
                 let turn = UnitQuaternion::rotation_between(&nominal_axis, &in_base.direction)
                     .unwrap_or_else(UnitQuaternion::identity);
-                Isometry3::from_parts(
-                    Translation3::from(in_base.nearest_point(&nominal_frame.translation.vector)),
-                    turn * nominal_frame.rotation,
-                )
+                // A prismatic joint's line is a direction: where it passes is not measured.
+                let at = match joint.kind {
+                    JointKind::Revolute => in_base.nearest_point(&nominal_frame.translation.vector),
+                    JointKind::Prismatic => nominal_frame.translation.vector,
+                };
+                Isometry3::from_parts(Translation3::from(at), turn * nominal_frame.rotation)
             }
         };
         // joint.origin folds in the fixed joints before it; keep those, replace the joint's own.
@@ -81,7 +84,7 @@ pub fn calibrated_robot(
             .get(joint.number as usize - 1)
             .copied()
             .unwrap_or(0.0);
-        new_child = new_frame * UnitQuaternion::from_axis_angle(&joint.axis, q.to_radians());
+        new_child = joint.moved(&new_frame, q);
     }
     Ok(robot)
 }

@@ -9,15 +9,18 @@ mod chain;
 pub mod dh;
 mod export;
 mod packages;
+mod registration;
 mod urdf;
 mod urdf_text;
 mod xacro;
 mod yaml;
 
+pub use crate::io::measurements::JointKind;
 pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_measurement_from_base};
 pub use chain::{Chain, ChainJoint, JointCount, LinkPoses};
 pub use export::{calibrated_robot, calibrated_urdf_text, exported_robot};
 pub use packages::PackageFinder;
+pub use registration::{Registration, register_point};
 pub use urdf::{
     RobotModel, load_model, load_model_or_bundled, load_urdf, parse_urdf, pose_to_isometry,
 };
@@ -37,11 +40,17 @@ pub enum RobotError {
     #[error(
         "joint {joint}: the measured axis points {angle_deg:.1} deg away from the nominal one; \
          a calibration moves an axis by a few degrees, so the data or the joint numbering is wrong \
-         (check the sign of angle_deg and that joint numbers count the model's revolute joints from the base)"
+         (check the sign of angle_deg and that joint numbers count the model's revolute and prismatic joints from the base)"
     )]
     Reversed { joint: u32, angle_deg: f64 },
-    #[error("joint {joint} of the measurements is not a revolute joint of the model")]
+    #[error(
+        "joint {joint} of the measurements is not a revolute or prismatic joint of the model's chain"
+    )]
     UnknownJoint { joint: u32 },
+    #[error(transparent)]
+    JointCount(#[from] JointCount),
+    #[error("cannot register the model to the measured points: {message}")]
+    Registration { message: String },
     #[error("cannot write the calibrated URDF: {message}")]
     Write { message: String },
     #[error("cannot write the kinematics YAML (--export-yaml): {message}")]

@@ -8,6 +8,7 @@ use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3
 
 use crate::assets::{AID810_PATH, AID810_URDF};
 use crate::io::InputError;
+use crate::io::measurements::JointKind;
 use crate::io::xml::check_xml_depth;
 use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_JOINTS};
 use crate::robot::chain::{Chain, TreeJoint, TreeLink};
@@ -23,31 +24,68 @@ pub struct RobotModel {
     /// The description's text as read: the calibrated URDF is an edit of it.
     pub text: String,
     pub urdf: urdf_rs::Robot,
-    /// Root link to tip along the longest chain of revolute joints.
+    /// Root link to tip: the chain [`RobotModel::with_tip`] chose, or by default the path
+    /// with the most revolute joints, ending at its last one (so a gripper's sliding fingers
+    /// are not part of it), with every prismatic joint on the way (a lifting torso).
     pub chain: Chain,
 }
 
+/// The travel assumed for a prismatic joint whose URDF limit is unusable, mm either way.
+const DEFAULT_TRAVEL_MM: f64 = 1000.0;
+
 impl RobotModel {
-    /// Each chain joint's range (lower, upper), degrees, joint 1 first: a continuous joint, or
-    /// one without a usable limit, turns a full circle either way.
+    /// Each chain joint's range (lower, upper), joint 1 first: degrees for a revolute joint (a
+    /// continuous one, or one without a usable limit, turns a full circle either way), mm for a
+    /// prismatic one (+-1 m where its limit is unusable).
     pub fn limits_deg(&self) -> Vec<(f64, f64)> {
         self.chain
             .joints()
             .iter()
             .map(|chain_joint| {
-                self.urdf
-                    .joints
-                    .iter()
-                    .find(|j| j.name == chain_joint.name)
-                    .filter(|j| j.joint_type == urdf_rs::JointType::Revolute)
-                    .map(|j| (j.limit.lower.to_degrees(), j.limit.upper.to_degrees()))
+                let joint = self.urdf.joints.iter().find(|j| j.name == chain_joint.name);
+                let (range, scale) = match chain_joint.kind {
+                    JointKind::Revolute => ((-180.0, 180.0), 1f64.to_degrees()),
+                    JointKind::Prismatic => ((-DEFAULT_TRAVEL_MM, DEFAULT_TRAVEL_MM), MM_PER_M),
+                };
+                joint
+                    .filter(|j| j.joint_type != urdf_rs::JointType::Continuous)
+                    .map(|j| (j.limit.lower * scale, j.limit.upper * scale))
                     .filter(|(lower, upper)| {
                         lower.is_finite() && upper.is_finite() && lower < upper
                     })
-                    .unwrap_or((-180.0, 180.0))
+                    .unwrap_or(range)
             })
             .collect()
     }
+
+    /// The model with its chain ending at link `tip`: every revolute and prismatic joint from
+    /// the root down to it, numbered from 1 at the root (TIAGo's torso and arm to
+    /// `arm_7_link`, not its head). Errors name the links there are to choose from.
+    pub fn with_tip(mut self, tip: &str) -> Result<RobotModel, InputError> {
+        self.chain = kinematics(&self.urdf, &self.source, Some(tip))?;
+        Ok(self)
+    }
+
+    /// How many chain joints move link `mount` (see [`Chain::joints_moving`]), checking that
+    /// the model has it: the markers' link (`--mount`), any link of the robot.
+    pub fn mount_joints(&self, mount: &str) -> Result<usize, InputError> {
+        self.chain.joints_moving(mount).ok_or_else(|| {
+            InputError::new(
+                &self.source,
+                format!("the model has no link '{mount}' to mount the markers on"),
+                format!(
+                    "give --mount one of the model's links: {}",
+                    link_list(&self.urdf)
+                ),
+            )
+        })
+    }
+}
+
+/// The model's link names, for an error that asks for one.
+fn link_list(urdf: &urdf_rs::Robot) -> String {
+    let names: Vec<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
+    names.join(", ")
 }
 
 /// Reads a URDF file (or expands a xacro template, with no args) and finds its serial chain of
@@ -88,7 +126,7 @@ pub fn parse_urdf(text: &str, path: &Path) -> Result<RobotModel, InputError> {
         )
     })?;
     check_numbers(&urdf, path)?;
-    let chain = kinematics(&urdf, path)?;
+    let chain = kinematics(&urdf, path, None)?;
     Ok(RobotModel {
         source: path.to_path_buf(),
         text: text.to_string(),
@@ -167,13 +205,30 @@ fn is_revolute(joint: &urdf_rs::Joint) -> bool {
     )
 }
 
-/// The path from `root` down the tree of `children` with the most revolute joints (the first
-/// such child where several tie), ending at its last revolute joint. Depth first with an
+fn is_prismatic(joint: &urdf_rs::Joint) -> bool {
+    joint.joint_type == urdf_rs::JointType::Prismatic
+}
+
+/// How a joint moves; `None` for a fixed one (and a floating or planar one, which a serial
+/// chain does not have and which stays at zero).
+fn joint_kind(joint: &urdf_rs::Joint) -> Option<JointKind> {
+    if is_revolute(joint) {
+        Some(JointKind::Revolute)
+    } else if is_prismatic(joint) {
+        Some(JointKind::Prismatic)
+    } else {
+        None
+    }
+}
+
+/// The path from `root` down the tree of `children` with the most joints that `counts` (the
+/// first such child where several tie), ending at its last such joint. Depth first with an
 /// explicit stack, each link after its children: a chain as long as the file holds (its
 /// joint count bounds the stack) needs no call stack, which recursion would overflow.
 fn longest<'a>(
     root: &'a str,
     children: &HashMap<&str, Vec<&'a urdf_rs::Joint>>,
+    counts: fn(&urdf_rs::Joint) -> bool,
 ) -> Vec<&'a urdf_rs::Joint> {
     fn below<'m, 'a>(
         children: &'m HashMap<&str, Vec<&'a urdf_rs::Joint>>,
@@ -196,8 +251,8 @@ fn longest<'a>(
         }
         let mut choice = (0, None);
         for &joint in below(children, link) {
-            let count = usize::from(is_revolute(joint))
-                + best.get(joint.child.link.as_str()).map_or(0, |b| b.0);
+            let count =
+                usize::from(counts(joint)) + best.get(joint.child.link.as_str()).map_or(0, |b| b.0);
             if count > choice.0 {
                 choice = (count, Some(joint));
             }
@@ -213,7 +268,34 @@ fn longest<'a>(
     path
 }
 
-fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
+/// The path from `root` down to `tip`, through each link's one parent joint.
+fn path_to<'a>(
+    root: &str,
+    tip: &str,
+    has_parent: &HashMap<&str, &'a urdf_rs::Joint>,
+    urdf: &urdf_rs::Robot,
+    path: &Path,
+) -> Result<Vec<&'a urdf_rs::Joint>, InputError> {
+    if !urdf.links.iter().any(|l| l.name == tip) {
+        return Err(InputError::new(
+            path,
+            format!("the model has no link '{tip}' to end the chain at"),
+            format!("give --tip one of the model's links: {}", link_list(urdf)),
+        ));
+    }
+    let mut joints = Vec::new();
+    let mut link = tip;
+    // The tree was checked to have one root and one parent per link, so this ends there.
+    while link != root {
+        let joint = has_parent[link];
+        joints.push(joint);
+        link = joint.parent.link.as_str();
+    }
+    joints.reverse();
+    Ok(joints)
+}
+
+fn kinematics(urdf: &urdf_rs::Robot, path: &Path, tip: Option<&str>) -> Result<Chain, InputError> {
     let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
     let mut has_parent: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
     let declared: std::collections::HashSet<&str> =
@@ -264,47 +346,65 @@ fn kinematics(urdf: &urdf_rs::Robot, path: &Path) -> Result<Chain, InputError> {
             "connect every link to the base through joints",
         ));
     };
-    let path_joints = longest(root, &children);
-    let revolute = path_joints.iter().filter(|j| is_revolute(j)).count();
-    if revolute > MAX_JOINTS {
+    let mut path_joints = match tip {
+        Some(tip) => path_to(root, tip, &has_parent, urdf, path)?,
+        None => longest(root, &children, is_revolute),
+    };
+    if tip.is_none() && path_joints.is_empty() {
+        // A table of linear stages: no revolute joint, so the longest run of prismatic ones.
+        path_joints = longest(root, &children, is_prismatic);
+    }
+    let movable = path_joints
+        .iter()
+        .filter(|j| joint_kind(j).is_some())
+        .count();
+    if movable > MAX_JOINTS {
         return Err(InputError::new(
             path,
             format!(
-                "the URDF's chain has {revolute} revolute joints, more than the limit of {MAX_JOINTS}"
+                "the URDF's chain has {movable} revolute and prismatic joints, more than the limit of {MAX_JOINTS}"
             ),
-            "axiscal calibrates arms of up to that many joints: check the model",
+            "axiscal calibrates arms of up to that many joints: check the model (or choose a shorter chain with --tip)",
         ));
     }
-    if revolute == 0 {
-        return Err(InputError::new(
-            path,
-            "the URDF has no revolute joint",
-            "axiscal calibrates revolute joints: the model needs at least one",
-        ));
+    if movable == 0 {
+        let (what, hint) = match tip {
+            Some(tip) => (
+                format!("no revolute or prismatic joint lies between the root and link '{tip}'"),
+                "give --tip a link that the joints to calibrate move",
+            ),
+            None => (
+                "the URDF has no revolute or prismatic joint".to_string(),
+                "axiscal calibrates revolute and prismatic joints: the model needs at least one",
+            ),
+        };
+        return Err(InputError::new(path, what, hint));
     }
     let mut tree = Vec::with_capacity(urdf.links.len());
     for link in &urdf.links {
         let parent = match has_parent.get(link.name.as_str()) {
             None => None,
             Some(&joint) => {
-                let axis = match Vector3::from(*joint.axis.xyz).try_normalize(1e-12) {
-                    Some(axis) if is_revolute(joint) => Some(Unit::new_normalize(axis)),
-                    None if is_revolute(joint)
-                        && path_joints.iter().any(|p| std::ptr::eq(*p, joint)) =>
-                    {
+                let on_chain = path_joints.iter().any(|p| std::ptr::eq(*p, joint));
+                let motion = match (
+                    joint_kind(joint),
+                    Vector3::from(*joint.axis.xyz).try_normalize(1e-12),
+                ) {
+                    (Some(kind), Some(axis)) => Some((Unit::new_normalize(axis), kind)),
+                    (Some(_), None) if on_chain => {
                         return Err(InputError::new(
                             path,
                             format!("joint '{}' has a zero axis", joint.name),
                             "give the joint a non-zero <axis xyz=\"...\"/>",
                         ));
                     }
-                    // Off the chain a revolute joint stays at zero: its axis does not matter.
+                    // Off the chain a joint stays at zero: its axis does not matter.
                     _ => None,
                 };
                 Some(TreeJoint {
                     parent: joint.parent.link.as_str(),
                     origin: pose_to_isometry(&joint.origin),
-                    axis,
+                    motion,
                 })
             }
         };

@@ -237,7 +237,7 @@ pub fn parse_measurements(bytes: &[u8], path: &Path) -> Result<Measurements, Inp
 /// poses): a file may name at most
 /// [`MAX_POSES`] poses, [`MAX_MARKERS`] markers and [`MAX_POSE_MARKERS`] of both multiplied,
 /// checked as each new one is read, before anything is allocated for it.
-pub(super) fn check_table_size(
+pub(crate) fn check_table_size(
     poses: usize,
     markers: usize,
     path: &Path,
@@ -265,16 +265,16 @@ pub(super) fn check_table_size(
 /// The rows of a comma-separated file: its lines as a text editor numbers them, without
 /// blank lines and comment lines (whose first non-blank character is `#`), split into fields
 /// (a field in double quotes may hold commas).
-pub(super) struct Rows<'a> {
+pub(crate) struct Rows<'a> {
     lines: Lines<'a>,
     path: &'a Path,
 }
 
 /// One row's fields, trimmed of spaces.
-pub(super) type Record<'a> = Vec<Cow<'a, [u8]>>;
+pub(crate) type Record<'a> = Vec<Cow<'a, [u8]>>;
 
 impl<'a> Rows<'a> {
-    pub(super) fn new(bytes: &'a [u8], path: &'a Path) -> Self {
+    pub(crate) fn new(bytes: &'a [u8], path: &'a Path) -> Self {
         Rows {
             lines: Lines::new(bytes, MAX_LINE_BYTES),
             path,
@@ -282,7 +282,7 @@ impl<'a> Rows<'a> {
     }
 
     /// Splits the next row into `record`; returns its line number, or `None` at the end.
-    pub(super) fn next(&mut self, record: &mut Record<'a>) -> Result<Option<u64>, InputError> {
+    pub(crate) fn next(&mut self, record: &mut Record<'a>) -> Result<Option<u64>, InputError> {
         for line in self.lines.by_ref() {
             let line = line.map_err(|e| e.in_file(self.path))?;
             let text = line.text.trim_ascii_start();
@@ -298,7 +298,7 @@ impl<'a> Rows<'a> {
 }
 
 /// A row must have one field per header column.
-pub(super) fn check_field_count(
+pub(crate) fn check_field_count(
     record: &Record,
     names: &[String],
     path: &Path,
@@ -320,7 +320,7 @@ pub(super) fn check_field_count(
 }
 
 /// Field `column` of `record` as trimmed text.
-pub(super) fn text_field<'r>(
+pub(crate) fn text_field<'r>(
     record: &'r Record,
     column: usize,
     names: &[String],
@@ -339,7 +339,7 @@ pub(super) fn text_field<'r>(
 }
 
 /// The header's column names, lower case (a UTF-8 byte order mark is skipped by [`Lines`]).
-pub(super) fn header_names(
+pub(crate) fn header_names(
     record: &Record,
     line: u64,
     path: &Path,
@@ -413,7 +413,7 @@ fn parse_header(
     Ok((columns, names))
 }
 
-pub(super) fn parse_index(
+pub(crate) fn parse_index(
     text: &str,
     path: &Path,
     line: u64,
@@ -433,7 +433,7 @@ pub(super) fn parse_index(
 /// A row's point from its x, y and z columns (`field` gives a column's text), mm; `None`
 /// where any coordinate is empty or NaN (an occluded marker). Every coordinate is checked,
 /// in order, even after an empty one.
-pub(super) fn parse_point<'a>(
+pub(crate) fn parse_point<'a>(
     field: impl Fn(usize) -> Result<&'a str, InputError>,
     xyz: [usize; 3],
     path: &Path,
@@ -451,7 +451,7 @@ pub(super) fn parse_point<'a>(
 }
 
 /// A coordinate in mm; `None` for an occluded marker (empty field or NaN).
-pub(super) fn parse_coordinate(
+pub(crate) fn parse_coordinate(
     text: &str,
     path: &Path,
     line: u64,

@@ -13,7 +13,38 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
 pub use validation::{ValidationData, ValidationPose, parse_validation, read_validation};
+// The row rules the pose file shares.
+pub(crate) use csv::{
+    Record, Rows, check_field_count, check_table_size, header_names, parse_coordinate, parse_index,
+    text_field,
+};
+pub(crate) use validation::{joint_column, parse_joint_value};
 pub use write::{CsvWriter, measurements_csv, serialized_csv};
+
+/// How a joint moves, and so what its value in a configuration means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum JointKind {
+    /// Turns about its axis: its value is an angle in degrees (column `qN_deg`).
+    Revolute,
+    /// Slides along its axis: its value is a travel in millimetres (column `qN_mm`).
+    Prismatic,
+}
+
+impl JointKind {
+    /// The unit of the joint's value: `deg` or `mm`.
+    pub fn unit(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "deg",
+            JointKind::Prismatic => "mm",
+        }
+    }
+
+    /// The configuration column of joint `number` (1 for the joint at the base): `q3_deg`,
+    /// `q1_mm`.
+    pub fn column(self, number: usize) -> String {
+        format!("q{number}_{}", self.unit())
+    }
+}
 
 /// The averaged position of one marker in one pose.
 #[derive(Debug, Clone, PartialEq)]

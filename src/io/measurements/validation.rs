@@ -1,7 +1,8 @@
 //! The validation CSV that `validate` reads: markers measured at general configurations, one
-//! row per marker per sample, `pose,marker,x,y,z` with every joint's angle (`q1_deg`,
-//! `q2_deg`, ... as numbered in the calibration file) and optionally `sample`. It follows the
-//! measurement CSV's rules (see [`super::csv`]): errors name the file, line and column.
+//! row per marker per sample, `pose,marker,x,y,z` with every joint's value (`q1_deg`,
+//! `q2_deg`, ... as numbered in the calibration file; `qN_mm` for a prismatic joint, its
+//! travel in millimetres) and optionally `sample`. It follows the measurement CSV's rules (see
+//! [`super::csv`]): errors name the file, line and column.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -9,18 +10,19 @@ use std::path::{Path, PathBuf};
 use super::csv::{
     Rows, check_field_count, check_table_size, header_names, parse_index, parse_point, text_field,
 };
-use super::{MarkerObservation, SampleMean};
+use super::{JointKind, MarkerObservation, SampleMean};
 use crate::io::InputError;
 use crate::io::text::{MAX_LINE_BYTES, read_lines_file};
-use crate::limits::{MAX_ANGLE_DEG, MAX_JOINTS};
+use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_JOINTS};
 
-const COLUMN_HINT: &str = "the header must name the columns pose,marker,x,y,z and q1_deg,q2_deg,... (one per joint, numbered from 1 without gaps) and may add sample, in any order";
+const COLUMN_HINT: &str = "the header must name the columns pose,marker,x,y,z and q1_deg,q2_deg,... (one per joint, numbered from 1 without gaps; qN_mm for a prismatic joint) and may add sample, in any order";
 
 /// One validation pose: the commanded configuration and every marker seen in it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidationPose {
     pub pose: u32,
-    /// Commanded angle of every joint, degrees, joint 1 first.
+    /// Commanded value of every joint, joint 1 first: degrees, or millimetres for a prismatic
+    /// joint (see [`ValidationData::kinds`]).
     pub q_deg: Vec<f64>,
     /// Indexed by marker id (see [`ValidationData::marker_names`]); `None` where not seen.
     pub markers: Vec<Option<MarkerObservation>>,
@@ -35,6 +37,8 @@ pub struct ValidationData {
     pub marker_names: Vec<String>,
     /// How many joint columns the file has.
     pub joints: usize,
+    /// Each joint column's kind, joint 1 first: `qN_deg` revolute, `qN_mm` prismatic.
+    pub kinds: Vec<JointKind>,
     pub poses: Vec<ValidationPose>,
 }
 
@@ -51,24 +55,30 @@ struct Columns {
     marker: usize,
     xyz: [usize; 3],
     sample: Option<usize>,
-    /// Column of q1_deg, q2_deg, ...
+    /// Column of q1_deg (or q1_mm), q2_deg, ...
     q: Vec<usize>,
+    kinds: Vec<JointKind>,
 }
 
-/// The joint number of a `qN_deg` column name.
-fn joint_column(name: &str) -> Option<usize> {
-    let digits = name.strip_prefix('q')?.strip_suffix("_deg")?;
+/// The joint number and kind of a `qN_deg` or `qN_mm` column name.
+pub(crate) fn joint_column(name: &str) -> Option<(usize, JointKind)> {
+    let rest = name.strip_prefix('q')?;
+    let (digits, kind) = if let Some(digits) = rest.strip_suffix("_deg") {
+        (digits, JointKind::Revolute)
+    } else {
+        (rest.strip_suffix("_mm")?, JointKind::Prismatic)
+    };
     if digits.starts_with('0') || !digits.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
-    digits.parse().ok()
+    Some((digits.parse().ok()?, kind))
 }
 
 fn parse_header(names: &[String], line: u64, path: &Path) -> Result<Columns, InputError> {
     let mut index: HashMap<&str, usize> = HashMap::new();
-    let mut joints: Vec<(usize, usize)> = Vec::new();
+    let mut joints: Vec<(usize, usize, JointKind)> = Vec::new();
     for (i, name) in names.iter().enumerate() {
-        if let Some(joint) = joint_column(name) {
+        if let Some((joint, kind)) = joint_column(name) {
             if joint > MAX_JOINTS {
                 return Err(InputError::new(
                     path,
@@ -77,7 +87,18 @@ fn parse_header(names: &[String], line: u64, path: &Path) -> Result<Columns, Inp
                 )
                 .at_line(line));
             }
-            joints.push((joint, i));
+            if let Some(&(_, other, _)) = joints.iter().find(|(j, _, _)| *j == joint) {
+                return Err(InputError::new(
+                    path,
+                    format!(
+                        "the header has both '{}' and '{name}': joint {joint} is either revolute (deg) or prismatic (mm)",
+                        names[other]
+                    ),
+                    COLUMN_HINT,
+                )
+                .at_line(line));
+            }
+            joints.push((joint, i, kind));
         } else if !["pose", "marker", "x", "y", "z", "sample"].contains(&name.as_str()) {
             let what = if name.is_empty() {
                 "an empty column name".to_string()
@@ -114,17 +135,18 @@ fn parse_header(names: &[String], line: u64, path: &Path) -> Result<Columns, Inp
     if joints.is_empty() {
         return Err(InputError::new(
             path,
-            "the header has no joint angle column (q1_deg, q2_deg, ...)",
+            "the header has no joint angle column (q1_deg, q2_deg, ..., or qN_mm for a prismatic joint)",
             COLUMN_HINT,
         )
         .at_line(line));
     }
     if let Some(gap) = (1..=joints.len()).find(|&j| joints[j - 1].0 != j) {
+        let last = joints[joints.len() - 1];
         return Err(InputError::new(
             path,
             format!(
-                "the header has q{}_deg but no q{gap}_deg",
-                joints[joints.len() - 1].0
+                "the header has {} but no q{gap}_deg (or q{gap}_mm)",
+                names[last.1]
             ),
             COLUMN_HINT,
         )
@@ -135,18 +157,32 @@ fn parse_header(names: &[String], line: u64, path: &Path) -> Result<Columns, Inp
         marker: index["marker"],
         xyz: [index["x"], index["y"], index["z"]],
         sample: index.get("sample").copied(),
-        q: joints.into_iter().map(|(_, i)| i).collect(),
+        q: joints.iter().map(|&(_, i, _)| i).collect(),
+        kinds: joints.iter().map(|&(_, _, kind)| kind).collect(),
     })
 }
 
-fn parse_joint_angle(text: &str, path: &Path, line: u64, column: &str) -> Result<f64, InputError> {
+/// A joint's commanded value in its column's unit: an angle within [`MAX_ANGLE_DEG`] degrees
+/// or a travel within [`MAX_COORDINATE_MM`] millimetres.
+pub(crate) fn parse_joint_value(
+    text: &str,
+    kind: JointKind,
+    path: &Path,
+    line: u64,
+    column: &str,
+) -> Result<f64, InputError> {
+    let (limit, what, unit) = match kind {
+        JointKind::Revolute => (MAX_ANGLE_DEG, "angle", "degrees"),
+        JointKind::Prismatic => (MAX_COORDINATE_MM, "travel", "millimetres"),
+    };
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() && v.abs() <= MAX_ANGLE_DEG => Ok(v),
+        Ok(v) if v.is_finite() && v.abs() <= limit => Ok(v),
         _ => Err(InputError::new(
             path,
-            format!("'{text}' is not a joint angle"),
+            format!("'{text}' is not a joint {what}"),
             format!(
-                "every joint column holds the commanded angle in degrees (finite, within +-{MAX_ANGLE_DEG}), on every row"
+                "every {} column holds the commanded joint {what} in {unit} (finite, within +-{limit}), on every row",
+                kind.column(0).replace('0', "N")
             ),
         )
         .at_line(line)
@@ -206,7 +242,8 @@ pub fn parse_validation(bytes: &[u8], path: &Path) -> Result<ValidationData, Inp
         let q_deg = columns
             .q
             .iter()
-            .map(|&c| parse_joint_angle(field(c)?, path, line, &names[c]))
+            .zip(&columns.kinds)
+            .map(|(&c, &kind)| parse_joint_value(field(c)?, kind, path, line, &names[c]))
             .collect::<Result<Vec<f64>, InputError>>()?;
         let pose_count = poses.len() + usize::from(!poses.contains_key(&pose));
         check_table_size(pose_count, marker_names.len(), path, line)?;
@@ -219,8 +256,8 @@ pub fn parse_validation(bytes: &[u8], path: &Path) -> Result<ValidationData, Inp
             return Err(InputError::new(
                 path,
                 format!(
-                    "pose {pose} has q{}_deg {} here but {} on line {}",
-                    j + 1,
+                    "pose {pose} has {} {} here but {} on line {}",
+                    names[columns.q[j]],
                     q_deg[j],
                     info.q_deg[j],
                     info.first_line
@@ -277,6 +314,7 @@ pub fn parse_validation(bytes: &[u8], path: &Path) -> Result<ValidationData, Inp
     Ok(ValidationData {
         source: path.to_path_buf(),
         joints: columns.q.len(),
+        kinds: columns.kinds,
         poses: poses
             .into_iter()
             .map(|(pose, info)| ValidationPose {

@@ -1,23 +1,25 @@
 //! The one forward kinematics: a robot's tree of links built once, from a URDF or a DH table,
 //! and where every link and every joint axis is at a configuration. Millimetres, f64.
 //!
-//! A link's pose is its parent's pose, then its joint's fixed origin, then the joint's
-//! rotation about its axis. The movable joints of the serial chain from the root to the tip
-//! (the joints a calibration measures) are numbered from 1; a configuration gives their angles
-//! in that order. Joints off that chain (a gripper's fingers, another branch) stay at zero.
+//! A link's pose is its parent's pose, then its joint's fixed origin, then the joint's motion:
+//! a rotation about its axis (revolute) or a travel along it (prismatic). The movable joints of
+//! the serial chain from the root to the tip (the joints a calibration measures) are numbered
+//! from 1; a configuration gives their values in that order, degrees for a revolute joint and
+//! millimetres for a prismatic one. Joints off that chain (a gripper's fingers, another branch)
+//! stay at zero.
 
 use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::geometry::Line;
+use crate::io::measurements::JointKind;
 use crate::robot::dh::DhTable;
 
-/// One movable joint of the serial chain, numbered from 1 at the base.
-/// A configuration whose count of joint angles is not the chain's count of joints.
+/// A configuration whose count of joint values is not the chain's count of joints.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "{given} joint angles for a model with {} joints; it takes one per joint, in this order: {}",
+    "{given} joint angles for a model with {} joints; it takes one per joint (deg, or mm for a prismatic joint), in this order: {}",
     joints.len(),
     joints.join(", ")
 )]
@@ -27,15 +29,48 @@ pub struct JointCount {
     pub joints: Vec<String>,
 }
 
+/// One movable joint of the serial chain, numbered from 1 at the base.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainJoint {
     pub number: u32,
     pub name: String,
+    pub kind: JointKind,
     /// The joint frame in the frame of the previous chain joint's child link (mm), with every
     /// fixed joint between the two folded in.
     pub origin: Isometry3<f64>,
-    /// Unit axis in the joint frame.
+    /// Unit axis in the joint frame: what a revolute joint turns about and a prismatic one
+    /// slides along.
     pub axis: Unit<Vector3<f64>>,
+}
+
+impl ChainJoint {
+    /// `frame` (the joint frame) followed by the joint's own motion at `value`: deg for a
+    /// revolute joint, mm for a prismatic one.
+    pub fn moved(&self, frame: &Isometry3<f64>, value: f64) -> Isometry3<f64> {
+        moved(frame, self.kind, &self.axis, value)
+    }
+}
+
+/// `frame` then a rotation of `value` degrees about `axis`, or a travel of `value` mm along it.
+fn moved(
+    frame: &Isometry3<f64>,
+    kind: JointKind,
+    axis: &Unit<Vector3<f64>>,
+    value: f64,
+) -> Isometry3<f64> {
+    match kind {
+        JointKind::Revolute => frame * UnitQuaternion::from_axis_angle(axis, value.to_radians()),
+        JointKind::Prismatic => frame * Translation3::from(axis.into_inner() * value),
+    }
+}
+
+/// How a link's joint moves, if it moves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Motion {
+    axis: Unit<Vector3<f64>>,
+    kind: JointKind,
+    /// Which chain value moves it: `None` off the chain, where the joint stays at zero.
+    index: Option<usize>,
 }
 
 /// How a link hangs from its parent.
@@ -44,10 +79,8 @@ struct ParentJoint {
     link: usize,
     /// The joint frame in the parent link's frame.
     origin: Isometry3<f64>,
-    /// The axis it turns about and which chain angle turns it: `None` for a fixed joint (and
-    /// for prismatic joints, held at zero); a revolute joint off the chain has an axis but no
-    /// angle.
-    motion: Option<(Unit<Vector3<f64>>, Option<usize>)>,
+    /// `None` for a fixed joint.
+    motion: Option<Motion>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -106,17 +139,17 @@ pub(crate) struct TreeLink<'a> {
 pub(crate) struct TreeJoint<'a> {
     pub parent: &'a str,
     pub origin: Isometry3<f64>,
-    /// The axis of a revolute joint; `None` for a fixed one.
-    pub axis: Option<Unit<Vector3<f64>>>,
+    /// The axis of a revolute or prismatic joint, and which it is; `None` for a fixed one.
+    pub motion: Option<(Unit<Vector3<f64>>, JointKind)>,
 }
 
-/// The angle (deg) of chain joint `index` (0 first) in `q_deg`; missing ones are 0.
-fn angle(q_deg: &[f64], index: usize) -> f64 {
-    q_deg.get(index).copied().unwrap_or(0.0)
+/// The value of chain joint `index` (0 first) in `q`; missing ones are 0.
+fn value(q: &[f64], index: usize) -> f64 {
+    q.get(index).copied().unwrap_or(0.0)
 }
 
 impl Chain {
-    /// Orders `tree` from `root` and numbers the revolute joints along `serial`: the path from
+    /// Orders `tree` from `root` and numbers the movable joints along `serial`: the path from
     /// the root to the tip as (child link, joint name) pairs.
     pub(crate) fn from_tree(tree: &[TreeLink], root: &str, serial: &[(&str, &str)]) -> Chain {
         let mut children: HashMap<&str, Vec<&TreeLink>> = HashMap::new();
@@ -147,7 +180,11 @@ impl Chain {
                     parent: Some(ParentJoint {
                         link: next,
                         origin: joint.origin,
-                        motion: joint.axis.map(|a| (a, None)),
+                        motion: joint.motion.map(|(axis, kind)| Motion {
+                            axis,
+                            kind,
+                            index: None,
+                        }),
                     }),
                 });
             }
@@ -163,13 +200,14 @@ impl Chain {
                 .expect("a chain link has a parent");
             let origin = pending * parent.origin;
             match &mut parent.motion {
-                Some((axis, slot)) => {
-                    *slot = Some(joints.len());
+                Some(motion) => {
+                    motion.index = Some(joints.len());
                     joints.push(ChainJoint {
                         number: joints.len() as u32 + 1,
                         name: joint_name.to_string(),
+                        kind: motion.kind,
                         origin,
-                        axis: *axis,
+                        axis: motion.axis,
                     });
                     pending = Isometry3::identity();
                 }
@@ -202,13 +240,13 @@ impl Chain {
         let mut parent = "base";
         let mut origin = Isometry3::identity();
         for (i, name) in names.iter().enumerate() {
-            let axis = (i < table.links.len()).then(Vector3::z_axis);
+            let motion = (i < table.links.len()).then(|| (Vector3::z_axis(), JointKind::Revolute));
             tree.push(TreeLink {
                 name,
                 parent: Some(TreeJoint {
                     parent,
                     origin,
-                    axis,
+                    motion,
                 }),
             });
             if let Some(link) = table.links.get(i) {
@@ -233,9 +271,9 @@ impl Chain {
         &self.joints
     }
 
-    /// Checks that `angles` (a configuration, joint 1 first) has one angle per joint: a wrong
+    /// Checks that `angles` (a configuration, joint 1 first) has one value per joint: a wrong
     /// count is a slip (another robot's configuration), and padding with zeros or dropping
-    /// angles would silently use a configuration nobody gave.
+    /// values would silently use a configuration nobody gave.
     pub fn check_angles(&self, angles: &[f64]) -> Result<(), JointCount> {
         if angles.len() == self.joints.len() {
             return Ok(());
@@ -260,10 +298,10 @@ impl Chain {
         self.by_name.contains_key(name)
     }
 
-    /// The frame of each chain joint in the base frame at `q_deg` (angles by joint number,
-    /// missing ones 0), before its own rotation: its axis is `frame.rotation * axis` through
+    /// The frame of each chain joint in the base frame at `q` (values by joint number, deg or
+    /// mm, missing ones 0), before its own motion: its axis is `frame.rotation * axis` through
     /// `frame.translation`.
-    pub fn joint_frames(&self, q_deg: &[f64]) -> Vec<Isometry3<f64>> {
+    pub fn joint_frames(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
         let mut frame = Isometry3::identity();
         self.joints
             .iter()
@@ -271,14 +309,14 @@ impl Chain {
             .map(|(i, joint)| {
                 frame *= joint.origin;
                 let at = frame;
-                frame *= UnitQuaternion::from_axis_angle(&joint.axis, angle(q_deg, i).to_radians());
+                frame = joint.moved(&frame, value(q, i));
                 at
             })
             .collect()
     }
 
-    /// Every link's pose in the base frame at `q_deg`.
-    pub fn poses(&self, q_deg: &[f64]) -> LinkPoses<'_> {
+    /// Every link's pose in the base frame at `q`.
+    pub fn poses(&self, q: &[f64]) -> LinkPoses<'_> {
         let mut poses: Vec<Isometry3<f64>> = Vec::with_capacity(self.links.len());
         for link in &self.links {
             let pose = match &link.parent {
@@ -286,12 +324,11 @@ impl Chain {
                 Some(parent) => {
                     let at = poses[parent.link] * parent.origin;
                     match parent.motion {
-                        Some((axis, Some(index))) => {
-                            at * UnitQuaternion::from_axis_angle(
-                                &axis,
-                                angle(q_deg, index).to_radians(),
-                            )
-                        }
+                        Some(Motion {
+                            axis,
+                            kind,
+                            index: Some(index),
+                        }) => moved(&at, kind, &axis, value(q, index)),
                         _ => at,
                     }
                 }
@@ -301,14 +338,29 @@ impl Chain {
         LinkPoses { chain: self, poses }
     }
 
-    /// The pose of link `name` in the base frame at `q_deg`; `None` for an unknown link.
-    pub fn link_pose(&self, name: &str, q_deg: &[f64]) -> Option<Isometry3<f64>> {
-        self.has_link(name).then(|| self.poses(q_deg).get(name))?
+    /// The pose of link `name` in the base frame at `q`; `None` for an unknown link.
+    pub fn link_pose(&self, name: &str, q: &[f64]) -> Option<Isometry3<f64>> {
+        self.has_link(name).then(|| self.poses(q).get(name))?
     }
 
-    /// The chain joints' axes (mm) in the base frame at `q_deg`.
-    pub fn axes(&self, q_deg: &[f64]) -> Vec<(u32, Line)> {
-        self.joint_frames(q_deg)
+    /// How many chain joints move link `name` (joints 1 to that count do, the rest do not):
+    /// the chain's length for its last link and anything fixed to it, 0 for the base; `None`
+    /// for an unknown link. Markers may sit on any link: this is where their motion ends.
+    pub fn joints_moving(&self, name: &str) -> Option<usize> {
+        let mut link = *self.by_name.get(name)?;
+        while let Some(parent) = &self.links[link].parent {
+            if let Some(index) = parent.motion.and_then(|m| m.index) {
+                return Some(index + 1);
+            }
+            link = parent.link;
+        }
+        Some(0)
+    }
+
+    /// The chain joints' axes (mm) in the base frame at `q`: a prismatic joint's line is its
+    /// direction of travel through its joint frame's origin.
+    pub fn axes(&self, q: &[f64]) -> Vec<(u32, Line)> {
+        self.joint_frames(q)
             .iter()
             .zip(&self.joints)
             .map(|(frame, joint)| {
@@ -321,9 +373,10 @@ impl Chain {
     }
 
     /// Measured axes (base frame, at the configuration `home_deg` they were measured in) where
-    /// they are at `q_deg`: each joint turns everything after it about its own axis, measured
-    /// where it was and nominal elsewhere (the product of exponentials over the home axes).
-    /// Axes of joints the chain does not have stay where they were measured.
+    /// they are at `q_deg`: each joint turns everything after it about its own axis (or moves
+    /// it along its direction, for a prismatic joint), measured where it was and nominal
+    /// elsewhere (the product of exponentials over the home axes). Axes of joints the chain
+    /// does not have stay where they were measured.
     pub fn moved_axes(
         &self,
         home_deg: &[f64],
@@ -355,6 +408,21 @@ impl Chain {
         self.motions(home_deg, q_deg, measured).1
     }
 
+    /// The rigid motion (base frame) that moving from `home_deg` to `q_deg` gives link `mount`,
+    /// by the product of exponentials of [`Chain::tip_motion`] over the joints that move it
+    /// ([`Chain::joints_moving`]); `None` for an unknown link.
+    pub fn mount_motion(
+        &self,
+        mount: &str,
+        home_deg: &[f64],
+        q_deg: &[f64],
+        measured: &[(u32, Line)],
+    ) -> Option<Isometry3<f64>> {
+        let moving = self.joints_moving(mount)?;
+        let (before, all) = self.motions(home_deg, q_deg, measured);
+        Some(before.get(moving).copied().unwrap_or(all))
+    }
+
     /// The motion before each chain joint turns (joint 1 first), and after the last.
     fn motions(
         &self,
@@ -370,91 +438,34 @@ impl Chain {
                 .iter()
                 .find(|(j, _)| j == joint)
                 .map_or(*nominal, |(_, line)| *line);
-            let turn = (angle(q_deg, index) - angle(home_deg, index)).to_radians();
-            if turn != 0.0 {
-                let about = Translation3::from(home_line.point);
-                let rotation = UnitQuaternion::from_scaled_axis(home_line.direction * turn);
-                motion *= about * rotation * about.inverse();
+            let step = value(q_deg, index) - value(home_deg, index);
+            if step != 0.0 {
+                motion *= match self.joints[index].kind {
+                    JointKind::Revolute => {
+                        let about = Translation3::from(home_line.point);
+                        let rotation = UnitQuaternion::from_scaled_axis(
+                            home_line.direction * step.to_radians(),
+                        );
+                        about * rotation * about.inverse()
+                    }
+                    JointKind::Prismatic => {
+                        Translation3::from(home_line.direction * step) * Isometry3::identity()
+                    }
+                };
             }
         }
         (before, motion)
     }
 
-    /// The pose of the chain's last link (after its joint's rotation) in the base frame at
-    /// `q_deg`: the link a bracket beyond every joint hangs from; the base without joints.
-    pub fn tip_pose(&self, q_deg: &[f64]) -> Isometry3<f64> {
-        match (self.joint_frames(q_deg).last(), self.joints.last()) {
-            (Some(frame), Some(joint)) => {
-                let q = angle(q_deg, self.joints.len() - 1).to_radians();
-                frame * UnitQuaternion::from_axis_angle(&joint.axis, q)
-            }
+    /// The pose of the chain's last link (after its joint's motion) in the base frame at
+    /// `q`: the link a bracket beyond every joint hangs from; the base without joints.
+    pub fn tip_pose(&self, q: &[f64]) -> Isometry3<f64> {
+        match (self.joint_frames(q).last(), self.joints.last()) {
+            (Some(frame), Some(joint)) => joint.moved(frame, value(q, self.joints.len() - 1)),
             _ => Isometry3::identity(),
         }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::robot::dh::DhLink;
-
-    fn two_link_planar() -> Chain {
-        let link = |a_mm| DhLink {
-            a_mm,
-            b_mm: 0.0,
-            alpha_deg: 0.0,
-            theta_offset_deg: 0.0,
-        };
-        Chain::from_dh(&DhTable {
-            links: vec![link(100.0), link(50.0)],
-        })
-    }
-
-    #[test]
-    fn a_planar_arm_reaches_where_trigonometry_says() {
-        let chain = two_link_planar();
-        let flange = chain.link_pose("flange", &[30.0, 60.0]).expect("flange");
-        let (t1, t12) = (30f64.to_radians(), 90f64.to_radians());
-        let expected = Vector3::new(
-            100.0 * t1.cos() + 50.0 * t12.cos(),
-            100.0 * t1.sin() + 50.0 * t12.sin(),
-            0.0,
-        );
-        assert!((flange.translation.vector - expected).norm() < 1e-12);
-        assert_eq!(chain.link_pose("tool0", &[30.0, 60.0]), Some(flange));
-        assert_eq!(chain.link_pose("elbow", &[]), None);
-    }
-
-    #[test]
-    fn axes_sit_at_the_joint_frames() {
-        let chain = two_link_planar();
-        let axes = chain.axes(&[90.0, 0.0]);
-        assert_eq!(axes[0].0, 1);
-        assert!(axes[0].1.point.norm() < 1e-12);
-        assert!((axes[1].1.point - Vector3::new(0.0, 100.0, 0.0)).norm() < 1e-12);
-        assert!((axes[1].1.direction - Vector3::z()).norm() < 1e-12);
-    }
-
-    #[test]
-    fn moved_nominal_axes_are_the_axes_at_the_new_configuration() {
-        let chain = two_link_planar();
-        let home = [10.0, 20.0];
-        let q = [-35.0, 50.0];
-        let moved = chain.moved_axes(&home, &q, &chain.axes(&home));
-        for ((_, a), (_, b)) in moved.iter().zip(chain.axes(&q)) {
-            assert!((a.direction - b.direction).norm() < 1e-12);
-            assert!((a.nearest_point(&b.point) - b.point).norm() < 1e-9);
-        }
-    }
-
-    #[test]
-    fn the_tip_motion_over_nominal_axes_is_forward_kinematics() {
-        let chain = two_link_planar();
-        let home = [10.0, 20.0];
-        let q = [-35.0, 50.0];
-        let moved = chain.tip_motion(&home, &q, &[]) * chain.tip_pose(&home);
-        let expected = chain.link_pose("link_2", &q).expect("the last link");
-        assert!((moved.translation.vector - expected.translation.vector).norm() < 1e-9);
-        assert!(moved.rotation.angle_to(&expected.rotation) < 1e-12);
-    }
-}
+mod tests;
