@@ -76,6 +76,7 @@ fn the_published_pr2_template_expands_to_its_published_expansion() {
     let given = XacroInputs {
         args: Vec::new(),
         packages: PackageFinder::new(&[("xacro".to_string(), root("tests/data/xacro"))]),
+        tip: None,
     };
     let expanded = load_model(&root(PR2), &given).expect("expands");
     // The golden file is xacro 1.11.4's output, which wrote Python 2's str() of each float:
@@ -140,6 +141,7 @@ fn args_conditionals_macros_and_find_expand() {
         &XacroInputs {
             args: Vec::new(),
             packages: packages.clone(),
+            tip: None,
         },
     )
     .expect("expands");
@@ -164,6 +166,7 @@ fn args_conditionals_macros_and_find_expand() {
                 ("with_tool".to_string(), "true".to_string()),
             ],
             packages,
+            tip: None,
         },
     )
     .expect("expands");

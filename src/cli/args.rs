@@ -229,6 +229,11 @@ pub struct XacroArgs {
     /// after these, then the folders around the model.
     #[arg(long, value_name = "NAME=DIR", value_parser = package)]
     pub package_path: Vec<(String, std::path::PathBuf)>,
+    /// The link the calibrated chain ends at: every revolute and prismatic joint from the
+    /// model's root down to it, numbered from 1 (TIAGo's arm_7_link, not its head). By default
+    /// the path with the most revolute joints, ending at the last of them.
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
 }
 
 impl XacroArgs {
@@ -236,6 +241,7 @@ impl XacroArgs {
         XacroInputs {
             args: self.xacro_arg.clone(),
             packages: PackageFinder::from_env(&self.package_path),
+            tip: self.tip.clone(),
         }
     }
 }

@@ -105,6 +105,9 @@ fn render_command(paths: &axiscal::figure::sources::SourcePaths, shown: &Shown) 
     for (name, dir) in paths.xacro.packages.explicit() {
         args.extend(["--package-path".into(), format!("{name}={}", dir.display())]);
     }
+    if let Some(tip) = &paths.xacro.tip {
+        args.extend(["--tip".into(), tip.clone()]);
+    }
     let layers: Vec<&str> = shown.layers.iter().map(|l| l.name()).collect();
     args.extend(["--show".into(), layers.join(",")]);
     if let Some(pose) = shown.pose {

@@ -17,7 +17,7 @@ mod yaml;
 
 pub use crate::io::measurements::JointKind;
 pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_measurement_from_base};
-pub use chain::{Chain, ChainJoint, JointCount, LinkPoses};
+pub use chain::{Chain, ChainJoint, JointCount, JointKinds, LinkPoses};
 pub use export::{calibrated_robot, calibrated_urdf_text, exported_robot};
 pub use packages::PackageFinder;
 pub use registration::{Registration, register_point};

@@ -66,6 +66,14 @@ impl RobotModel {
         Ok(self)
     }
 
+    /// The model with the chain `inputs.tip` asks for, or as it is.
+    fn with_tip_given(self, inputs: &XacroInputs) -> Result<RobotModel, InputError> {
+        match &inputs.tip {
+            Some(tip) => self.with_tip(tip),
+            None => Ok(self),
+        }
+    }
+
     /// How many chain joints move link `mount` (see [`Chain::joints_moving`]), checking that
     /// the model has it: the markers' link (`--mount`), any link of the robot.
     pub fn mount_joints(&self, mount: &str) -> Result<usize, InputError> {
@@ -97,10 +105,12 @@ pub fn load_urdf(path: &Path) -> Result<RobotModel, InputError> {
 /// Reads a URDF file, or expands the xacro template at `path` (see [`is_xacro`]) with
 /// `xacro`'s args and packages, and finds its serial chain of revolute joints.
 pub fn load_model(path: &Path, xacro: &XacroInputs) -> Result<RobotModel, InputError> {
-    if is_xacro(path) {
-        return parse_urdf(&expand_xacro(path, xacro)?, path);
-    }
-    parse_urdf(&crate::io::text::read_text(path, "URDF file")?, path)
+    let model = if is_xacro(path) {
+        parse_urdf(&expand_xacro(path, xacro)?, path)?
+    } else {
+        parse_urdf(&crate::io::text::read_text(path, "URDF file")?, path)?
+    };
+    model.with_tip_given(xacro)
 }
 
 /// The model at `path` (a URDF, or a xacro template expanded with `xacro`), or the bundled
@@ -111,7 +121,7 @@ pub fn load_model_or_bundled(
 ) -> Result<RobotModel, InputError> {
     match path {
         Some(path) => load_model(path, xacro),
-        None => parse_urdf(AID810_URDF, Path::new(AID810_PATH)),
+        None => parse_urdf(AID810_URDF, Path::new(AID810_PATH))?.with_tip_given(xacro),
     }
 }
 

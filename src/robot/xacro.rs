@@ -9,11 +9,15 @@ use std::path::{Path, PathBuf};
 use super::PackageFinder;
 use crate::io::InputError;
 
-/// What a xacro expansion is given: its args (`name:=value`) and where packages are.
+/// How a model is read: what a xacro expansion is given (its args, `name:=value`, and where
+/// packages are), and the link its chain ends at, template or not.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct XacroInputs {
     pub args: Vec<(String, String)>,
     pub packages: PackageFinder,
+    /// The link the chain ends at (`--tip`, see [`crate::robot::RobotModel::with_tip`]);
+    /// `None` for the default chain.
+    pub tip: Option<String>,
 }
 
 /// Whether `path` names a xacro template (`.xacro`, as in `robot.urdf.xacro`).

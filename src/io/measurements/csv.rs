@@ -367,6 +367,14 @@ fn parse_header(
     let names = header_names(record, line, path)?;
     let mut index: HashMap<&str, usize> = HashMap::new();
     for (i, name) in names.iter().enumerate() {
+        if name == "travel_mm" || super::joint_column(name).is_some() {
+            return Err(InputError::new(
+                path,
+                format!("column '{name}': this file is one joint turned at a time, by angle_deg"),
+                "give whole configurations (and a prismatic joint's travel, qN_mm) in the configuration layout: pose,marker,x,y,z,q1_deg,q2_mm,... (see the validation file)",
+            )
+            .at_line(line));
+        }
         if !REQUIRED_COLUMNS.contains(&name.as_str()) && !OPTIONAL_COLUMNS.contains(&name.as_str())
         {
             let what = if name.is_empty() {

@@ -18,6 +18,7 @@
 //! The file follows the measurement CSV's rules (see [`crate::io::measurements`]): `#`
 //! comments, quoted fields, errors naming the file, line and column.
 
+mod motive;
 mod write;
 
 use std::collections::HashMap;
@@ -33,6 +34,7 @@ use crate::io::measurements::{
 use crate::io::text::{MAX_LINE_BYTES, read_lines_file};
 use crate::limits::{MAX_JOINTS, QUATERNION_NORM_TOLERANCE};
 
+pub use motive::{BodyFrame, BodyTrack, read_motive_rigid_bodies};
 pub use write::poses_csv;
 
 /// The pose columns, in the order the documentation lists them.

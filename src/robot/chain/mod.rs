@@ -29,6 +29,18 @@ pub struct JointCount {
     pub joints: Vec<String>,
 }
 
+/// A file's joint columns that are not the chain's joints, in kind or in number.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the joint columns {} do not match the model's joints {}: a revolute joint takes qN_deg, a prismatic one qN_mm",
+    given.join(","),
+    expected.join(", ")
+)]
+pub struct JointKinds {
+    pub given: Vec<String>,
+    pub expected: Vec<String>,
+}
+
 /// One movable joint of the serial chain, numbered from 1 at the base.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainJoint {
@@ -282,6 +294,31 @@ impl Chain {
             given: angles.len(),
             joints: self.joints.iter().map(|j| j.name.clone()).collect(),
         })
+    }
+
+    /// Checks that a file's joint columns (`qN_deg`, `qN_mm`, joint 1 first) are the chain's
+    /// joints' kinds: degrees given for a prismatic joint would be read as millimetres.
+    pub fn check_kinds(&self, kinds: &[JointKind]) -> Result<(), JointKinds> {
+        let wrong = self
+            .joints
+            .iter()
+            .zip(kinds)
+            .find(|(joint, kind)| joint.kind != **kind);
+        match wrong {
+            None if kinds.len() == self.joints.len() => Ok(()),
+            _ => Err(JointKinds {
+                given: kinds
+                    .iter()
+                    .enumerate()
+                    .map(|(i, kind)| kind.column(i + 1))
+                    .collect(),
+                expected: self
+                    .joints
+                    .iter()
+                    .map(|j| format!("{} ({})", j.kind.column(j.number as usize), j.name))
+                    .collect(),
+            }),
+        }
     }
 
     /// How many movable joints the chain has.
