@@ -384,7 +384,7 @@ fn kinematics(urdf: &urdf_rs::Robot, path: &Path, tip: Option<&str>) -> Result<C
                 "give --tip a link that the joints to calibrate move",
             ),
             None => (
-                "the URDF has no revolute or prismatic joint".to_string(),
+                "the URDF has no revolute joint, nor a prismatic one".to_string(),
                 "axiscal calibrates revolute and prismatic joints: the model needs at least one",
             ),
         };

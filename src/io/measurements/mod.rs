@@ -4,6 +4,7 @@
 //! ([`validation`]) holds markers at general configurations, read by the same rules.
 
 mod csv;
+mod rows;
 mod validation;
 mod write;
 
@@ -14,7 +15,7 @@ use nalgebra::{Matrix3, Vector3};
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
 pub use validation::{ValidationData, ValidationPose, parse_validation, read_validation};
 // The row rules the pose file shares.
-pub(crate) use csv::{
+pub(crate) use rows::{
     Record, Rows, check_field_count, check_table_size, header_names, parse_coordinate, parse_index,
     text_field,
 };

@@ -7,7 +7,7 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use super::csv::{
+use super::rows::{
     Rows, check_field_count, check_table_size, header_names, parse_index, parse_point, text_field,
 };
 use super::{JointKind, MarkerObservation, SampleMean};
