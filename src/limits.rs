@@ -73,11 +73,3 @@ pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// The longest line a text reader takes, bytes: 1 MiB, 30 times what a TRC line of 10,000
 /// markers needs. A longer line ends the file with an error at its line number.
 pub const MAX_LINE_BYTES: usize = 1 << 20;
-
-/// How far from 1 a pose file's quaternion norm may be (then it is normalised): a file that
-/// rounds its components to 6 decimals is off by about 1e-6; a quaternion scaled, garbled or
-/// read from Euler-angle columns is off by far more than 1e-3.
-pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
-/// Levenberg-Marquardt iterations of the registration of a nominal model to measured points
-/// (base frame and tool point, 9 parameters): from a Kabsch start they converge in under 20.
-pub const MAX_REGISTRATION_ITERATIONS: usize = 200;

@@ -11,7 +11,10 @@
 use nalgebra::{Isometry3, Matrix3, SMatrix, SVector, Translation3, UnitQuaternion, Vector3};
 
 use super::{Chain, RobotError};
-use crate::limits::MAX_REGISTRATION_ITERATIONS;
+
+/// Levenberg-Marquardt iterations of the registration (9 parameters): from a Kabsch start
+/// it converges in under 20.
+const MAX_REGISTRATION_ITERATIONS: usize = 200;
 
 /// The two frames that place a nominal model in the measurement frame.
 #[derive(Debug, Clone, PartialEq)]

@@ -32,10 +32,16 @@ use crate::io::measurements::{
     parse_coordinate, parse_index, parse_joint_value, text_field,
 };
 use crate::io::text::{MAX_LINE_BYTES, read_lines_file};
-use crate::limits::{MAX_JOINTS, QUATERNION_NORM_TOLERANCE};
+use crate::limits::MAX_JOINTS;
 
 pub use motive::{BodyFrame, BodyTrack, read_motive_rigid_bodies};
 pub use write::poses_csv;
+
+/// How far from 1 a quaternion's norm may be (then it is normalised): a file that rounds its
+/// components to 6 decimals is off by about 1e-6; a quaternion scaled, garbled or read from
+/// Euler-angle columns is off by far more than 1e-3. (A limit of the pose file alone, so it
+/// lives here rather than in [`crate::limits`].)
+pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
 
 /// The pose columns, in the order the documentation lists them.
 pub const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
@@ -246,7 +252,7 @@ fn parse_pose(
         return Err(InputError::new(
             path,
             format!(
-                "the quaternion ({w}, {i}, {j}, {k}) has norm {norm}, not 1 within {QUATERNION_NORM_TOLERANCE} (limits::QUATERNION_NORM_TOLERANCE)"
+                "the quaternion ({w}, {i}, {j}, {k}) has norm {norm}, not 1 within {QUATERNION_NORM_TOLERANCE} (io::poses::QUATERNION_NORM_TOLERANCE)"
             ),
             "qw,qx,qy,qz is the unit quaternion (scalar first) turning the body frame into the measurement frame: check the column order and that the file holds quaternions, not Euler angles",
         )

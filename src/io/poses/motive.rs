@@ -15,9 +15,9 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
+use super::QUATERNION_NORM_TOLERANCE;
 use crate::io::InputError;
 use crate::io::text::{Lines, MAX_LINE_BYTES, Separator, read_lines_file};
-use crate::limits::QUATERNION_NORM_TOLERANCE;
 
 const HINT: &str = "export the take from Motive as CSV with rigid bodies and Rotation Type Quaternion: a line of Format Version and other settings, the Type, Name and ID rows, the Rotation/Position row and Frame,Time,...";
 /// Header rows a Motive export has at most; more means this is no export.
@@ -269,7 +269,7 @@ pub fn read_motive_rigid_bodies(path: &Path) -> Result<BodyTrack, InputError> {
                 return Err(error(
                     line,
                     format!(
-                        "rigid body '{}' has a rotation of norm {}, not a unit quaternion (limits::QUATERNION_NORM_TOLERANCE)",
+                        "rigid body '{}' has a rotation of norm {}, not a unit quaternion (io::poses::QUATERNION_NORM_TOLERANCE)",
                         body.name,
                         q.norm()
                     ),
