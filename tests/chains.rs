@@ -313,7 +313,9 @@ fn the_validation_file_takes_a_prismatic_joint_in_mm() {
         .expect_err("not a number");
     let text = error.to_string();
     assert!(
-        text.contains("configurations.csv:2") && text.contains("q1_mm") && text.contains("millimetres"),
+        text.contains("configurations.csv:2")
+            && text.contains("q1_mm")
+            && text.contains("millimetres"),
         "{text}"
     );
 }
