@@ -6,13 +6,18 @@ use std::path::Path;
 use axiscal::experiment::montecarlo::{Scenario, run_trials};
 use axiscal::experiment::paper;
 use axiscal::experiment::simulate::{Disturbances, Noise, Protocol, simulate, to_csv};
-use axiscal::io::measurements::{Measurements, parse_measurements};
+use axiscal::io::measurements::{
+    Measurements, SampleMean, ValidationData, ValidationPose, parse_measurements,
+};
+use axiscal::solver::chain::{Nominal, solve_measured};
 use axiscal::solver::checks::centred;
 use axiscal::solver::lsq::ThinQr;
 use axiscal::solver::per_pose::fit_rotation;
 use axiscal::solver::{Estimator, MlOptions, NoiseModel, RotationEstimator, SolveOptions, solve};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use nalgebra::{Rotation3, Unit, Vector3};
+use nalgebra::{Point3, Rotation3, Unit, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// Twelve markers on a 200 mm bracket with depth, in the flange frame.
 fn twelve_markers() -> Vec<(String, Vector3<f64>)> {
@@ -203,5 +208,82 @@ fn maximum_likelihood(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, one_pose, parse, whole_dataset, maximum_likelihood);
+/// `count` general configurations of the paper's AID 810 (every joint within +-40 deg of
+/// home), its five bracket markers seen in each with 0.3 mm of noise.
+fn general_configurations(count: usize) -> ValidationData {
+    let scenario = Scenario::paper();
+    let mut rng = ChaCha8Rng::seed_from_u64(24);
+    let noise = rand_distr::Normal::new(0.0, 0.3).expect("a normal");
+    let poses = (0..count)
+        .map(|pose| {
+            let q_deg: Vec<f64> = paper::HOME_DEG
+                .iter()
+                .map(|h| h + rng.random_range(-40.0..40.0))
+                .collect();
+            let mount = scenario.measurement_from_base
+                * scenario.robot.chain.link_pose("flange", &q_deg).expect("a flange");
+            let markers = scenario
+                .markers
+                .iter()
+                .map(|(_, local)| {
+                    let jitter = Vector3::from_fn(|_, _| rand_distr::Distribution::sample(&noise, &mut rng));
+                    let mut mean = SampleMean::default();
+                    mean.add(&((mount * Point3::from(*local)).coords + jitter));
+                    mean.observation()
+                })
+                .collect();
+            ValidationPose {
+                pose: pose as u32,
+                q_deg,
+                markers,
+                first_line: 0,
+            }
+        })
+        .collect();
+    ValidationData {
+        source: "benchmark".into(),
+        marker_names: scenario.markers.iter().map(|(n, _)| n.clone()).collect(),
+        joints: 6,
+        poses,
+    }
+}
+
+/// The whole-chain fit of 6 joints and 5 markers from general configurations, started from
+/// the nominal model (the start's linear base fit included).
+fn whole_chain(c: &mut Criterion) {
+    let scenario = Scenario::paper();
+    let chain = &scenario.robot.chain;
+    let mount = |q: &[f64]| chain.link_pose("flange", q).expect("a flange");
+    let nominal = Nominal {
+        joints: chain.len(),
+        axes: chain.axes(&paper::HOME_DEG),
+        mount_pose: &mount,
+    };
+    let mut group = c.benchmark_group("chain");
+    for count in [100, 2000] {
+        let general = general_configurations(count);
+        let solve = || {
+            solve_measured(
+                None,
+                Some(black_box(&general)),
+                Some(&nominal),
+                &paper::HOME_DEG,
+                MlOptions::default(),
+                &SolveOptions::default(),
+            )
+            .expect("solvable")
+        };
+        let (_, fit) = solve();
+        assert_eq!(fit.joints.len(), 6, "{:?}", fit.failed);
+        if count == 2000 {
+            group.sample_size(10);
+        }
+        group.bench_function(format!("{count}_configurations_5_markers_6_joints"), |b| {
+            b.iter(solve)
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, one_pose, parse, whole_dataset, maximum_likelihood, whole_chain);
 criterion_main!(benches);

@@ -58,6 +58,9 @@ pub const MAX_ML_ITERATIONS: usize = 200;
 /// linearly: a 20 mm outlier among 0.03 mm residuals shrinks the weights' change by 0.75 a
 /// round, and settles (below 1e-6) in 30 to 60 rounds; this bound allows a rate of 0.93.
 pub const MAX_ROBUST_ROUNDS: usize = 200;
+/// Rounds of the whole-chain fit (`--method chain`) that estimate the noise covariance from
+/// the residuals and refit under it: the estimate settles (below 1e-6) in 3 to 6.
+pub const MAX_NOISE_ROUNDS: usize = 20;
 /// Gauss-Newton iterations of the base fit (`base_to_measurement`, and `compare --align`'s
 /// frame fit): from their closed-form starts they converge in 2 to 5.
 pub const MAX_FRAME_FIT_ITERATIONS: usize = 50;

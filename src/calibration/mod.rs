@@ -3,6 +3,7 @@
 //! the table people read and [`html`] the page they keep; [`validation`] compares the calibrated and nominal models' predictions
 //! with markers measured at general configurations.
 
+pub mod chain;
 pub mod compare;
 pub mod format;
 mod home;
@@ -131,10 +132,16 @@ pub fn calibrate(
     options: &CalibrationOptions,
 ) -> Result<Report, CalibrationError> {
     check_inputs(measurements, model, &options.home_deg)?;
-    let (axes, failed): (Vec<_>, Vec<_>) =
-        solve_each(measurements, method.estimator(options.ml), &options.solve)
-            .into_iter()
-            .partition(Result::is_ok);
+    let (solved, chain_fit) = match method {
+        Method::Chain => {
+            crate::solver::chain::solve_sweeps_fitted(measurements, options.ml, &options.solve)
+        }
+        _ => (
+            solve_each(measurements, method.estimator(options.ml), &options.solve),
+            None,
+        ),
+    };
+    let (axes, failed): (Vec<_>, Vec<_>) = solved.into_iter().partition(Result::is_ok);
     let axes: Vec<_> = axes.into_iter().filter_map(Result::ok).collect();
     let failed: Vec<SolveError> = failed.into_iter().filter_map(Result::err).collect();
     if axes.is_empty()
@@ -226,6 +233,7 @@ pub fn calibrate(
         failed_joints: failed.iter().map(FailedJointReport::from).collect(),
         home_markers: home::home_markers(measurements, &axes, &home_deg),
         nominal,
+        chain: chain_fit.as_ref().map(chain::ChainReport::from),
     })
 }
 

@@ -56,6 +56,9 @@ pub struct Report {
     /// The nominal table from `--model`, when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub nominal: Option<NominalReport>,
+    /// `--method chain`: its noise, identifiability and the covariance of all axes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<super::chain::ChainReport>,
 }
 
 fn report_format() -> String {

@@ -45,6 +45,14 @@ pub enum JointProblem {
         /// The constant of `axiscal::limits` that bounds it.
         limit: &'static str,
     },
+    /// The whole-chain fit: a sweep pose without a commanded angle.
+    NoCommandedAngles { pose: u32 },
+    /// The joint turned less than the minimum rotation over all the data.
+    NotMoved { range_deg: f64, min_deg: f64 },
+    /// The data leave the joint's axis undetermined (a marker on it, or no motion that shows it).
+    Unobservable { direction: String },
+    /// The whole-chain fit has no start for a joint seen only in general configurations.
+    NoStart,
 }
 
 impl JointProblem {
@@ -90,6 +98,16 @@ impl JointProblem {
             } => format!(
                 "the maximum-likelihood fit did not converge: its {fit} was still moving after {iterations} iterations (limits::{limit}), so its last iterate is no answer"
             ),
+            JointProblem::NoCommandedAngles { pose } => format!(
+                "pose {pose} has no commanded angle (angle_deg): the whole-chain fit predicts every configuration from its angles"
+            ),
+            JointProblem::NotMoved { range_deg, min_deg } => format!(
+                "the joint turned only {range_deg:.3} deg over all the data, less than min_rotation_deg {min_deg}: its axis is not determined, so it was not solved"
+            ),
+            JointProblem::Unobservable { direction } => format!(
+                "the data do not determine this joint's axis, so it was not solved: {direction}"
+            ),
+            JointProblem::NoStart => "the joint has no sweep that fixes a start (a circle of at least 3 angles) and no nominal model to start from".to_string(),
         }
     }
 
@@ -97,7 +115,7 @@ impl JointProblem {
     pub fn hint(&self) -> &'static str {
         match self {
             JointProblem::TooFewMarkers { .. } => {
-                "mount more markers on the bracket, or check that pose 0 of this joint saw them all; the paper's method needs 4 markers not in one plane, while kabsch and ml take 3 (a laser tracker's three reflectors)"
+                "mount more markers on the bracket, or check that pose 0 of this joint saw them all; the paper's method needs 4 markers not in one plane, while kabsch and ml take 3 (a laser tracker's three reflectors); with 1 or 2 markers solve with --method chain, which fits each marker's circle with the commanded angles"
             }
             JointProblem::FlatCloud { .. } | JointProblem::LineCloud { .. } => {
                 "use a bracket with depth, like the paper's bent T-bracket, or raise the max_condition limit if you accept the noise"
@@ -119,6 +137,18 @@ impl JointProblem {
             }
             JointProblem::NotConverged { .. } => {
                 "the data fit no single rotation axis well: check the marker labels and the angle_deg column, try --robust cauchy against outliers, or solve with --method kabsch, which does not iterate"
+            }
+            JointProblem::NoCommandedAngles { .. } => {
+                "give every pose its angle_deg, or solve with --method ml, which fits each pose's angle"
+            }
+            JointProblem::NotMoved { .. } => {
+                "turn the joint further in the measurements, or lower --min-rotation-deg"
+            }
+            JointProblem::Unobservable { .. } => {
+                "mount a marker off this joint's axis (a marker on the axis does not move when it turns), or measure configurations that move it"
+            }
+            JointProblem::NoStart => {
+                "sweep the joint alone (one joint at a time), or give the nominal model with --model FILE.urdf"
             }
         }
     }

@@ -12,11 +12,15 @@ pub enum Method {
     Kabsch,
     /// One maximum-likelihood fit over all poses and markers of a joint, started from kabsch.
     Ml,
+    /// One maximum-likelihood fit of the whole chain: every axis and marker at once.
+    Chain,
 }
 
 impl Method {
-    /// Every estimator, in the order tables and plots list them.
+    /// The per-joint estimators, in the order tables, plots and studies list them.
     pub const ALL: [Method; 3] = [Method::Paper, Method::Kabsch, Method::Ml];
+    /// Every estimator the command line takes: the per-joint ones and the whole chain.
+    pub const CHOICES: [Method; 4] = [Method::Paper, Method::Kabsch, Method::Ml, Method::Chain];
 
     /// The name reports record and the command line takes.
     pub fn name(self) -> &'static str {
@@ -24,12 +28,13 @@ impl Method {
             Method::Paper => "paper",
             Method::Kabsch => "kabsch",
             Method::Ml => "ml",
+            Method::Chain => "chain",
         }
     }
 
     /// The estimator a name stands for.
     pub fn from_name(name: &str) -> Option<Method> {
-        Method::ALL.into_iter().find(|m| m.name() == name)
+        Method::CHOICES.into_iter().find(|m| m.name() == name)
     }
 
     /// What the estimator does, in a line.
@@ -44,6 +49,9 @@ impl Method {
             Method::Ml => {
                 "one maximum-likelihood fit over all poses and markers of a joint, started from kabsch"
             }
+            Method::Chain => {
+                "one maximum-likelihood fit of the whole chain: every axis and marker at once, markers shared by all sweeps; takes 1 or more markers"
+            }
         }
     }
 
@@ -53,6 +61,7 @@ impl Method {
             Method::Paper => [214, 96, 77],
             Method::Kabsch => [244, 165, 40],
             Method::Ml => [33, 102, 172],
+            Method::Chain => [27, 158, 119],
         }
     }
 
@@ -62,12 +71,13 @@ impl Method {
             Method::Paper => Estimator::PerPose(RotationEstimator::LeastSquaresPolar),
             Method::Kabsch => Estimator::PerPose(RotationEstimator::Kabsch),
             Method::Ml => Estimator::MaximumLikelihood(ml),
+            Method::Chain => Estimator::Chain(ml),
         }
     }
 }
 
 impl crate::Choice for Method {
-    const ALL: &'static [Self] = &Method::ALL;
+    const ALL: &'static [Self] = &Method::CHOICES;
     fn name(self) -> &'static str {
         Method::name(self)
     }
@@ -82,7 +92,7 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for m in Method::ALL {
+        for m in Method::CHOICES {
             assert_eq!(Method::from_name(m.name()), Some(m));
         }
         assert_eq!(Method::from_name("svd"), None);

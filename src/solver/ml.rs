@@ -57,7 +57,7 @@ pub enum RobustLoss {
 pub const ROBUST_THRESHOLD: f64 = 3.0;
 /// Median of the chi distribution with 3 degrees of freedom: turns a median residual norm
 /// into a per-coordinate sigma.
-const CHI3_MEDIAN: f64 = 1.538;
+pub(crate) const CHI3_MEDIAN: f64 = 1.538;
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct MlOptions {
@@ -377,7 +377,7 @@ fn minimise(
     }
 }
 
-fn robust_weight(loss: RobustLoss, u: f64) -> f64 {
+pub(crate) fn robust_weight(loss: RobustLoss, u: f64) -> f64 {
     match loss {
         RobustLoss::Huber if u <= ROBUST_THRESHOLD => 1.0,
         RobustLoss::Huber => ROBUST_THRESHOLD / u,

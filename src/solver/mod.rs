@@ -5,6 +5,7 @@
 //! [`per_pose`], [`checks`]) so that each can be run and measured alone; the
 //! maximum-likelihood fit is internal, with its [`cramer_rao_bound`] public for planning.
 
+pub mod chain;
 pub mod checks;
 mod delta;
 mod error;
@@ -221,6 +222,8 @@ pub struct Outlier {
 pub enum Estimator {
     PerPose(RotationEstimator),
     MaximumLikelihood(MlOptions),
+    /// One fit of the whole chain over every joint at once ([`chain`]).
+    Chain(MlOptions),
 }
 
 /// Solves every joint in the file; the first joint that cannot be solved fails it all
@@ -280,6 +283,7 @@ pub fn solve_each(
         Estimator::PerPose(rotation) => rotation.axis_pin(),
         // The fit's line does not depend on the frame; its Kabsch start is pinned at the centre.
         Estimator::MaximumLikelihood(_) => per_pose::AxisPin::DataCentre,
+        Estimator::Chain(ml) => return chain::solve_sweeps(measurements, ml, options),
     };
     measurements
         .joints
@@ -303,6 +307,7 @@ pub fn solve_each(
                     Estimator::MaximumLikelihood(ml) => {
                         solve_joint_ml(&local, names, &options, &ml)
                     }
+                    Estimator::Chain(_) => unreachable!("the chain is solved whole, above"),
                 }?;
                 Ok(estimate.moved_by(&centre))
             };

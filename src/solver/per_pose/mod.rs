@@ -631,7 +631,7 @@ fn whole_turns(commanded_deg: Option<f64>, tolerance_deg: f64) -> bool {
     commanded_deg.is_some_and(|c| c.abs() >= 180.0 && wrap_deg(c).abs() < tolerance_deg)
 }
 
-fn summarize_samples(joint: &JointMeasurements) -> SampleSummary {
+pub(crate) fn summarize_samples(joint: &JointMeasurements) -> SampleSummary {
     let mut min_samples = usize::MAX;
     let mut max_samples = 0;
     let mut sum_sq = 0.0;
