@@ -11,7 +11,7 @@ use axiscal::solver::chain::{Nominal, solve_measured};
 use axiscal::solver::{
     AxisEstimate, Estimator, JointProblem, MlOptions, SolveError, SolveOptions, solve, solve_each,
 };
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -71,7 +71,10 @@ fn kabsch_and_the_paper_refuse_one_marker_naming_chain() {
         Estimator::PerPose(axiscal::solver::RotationEstimator::LeastSquaresPolar),
     ] {
         let error = solve(&data, estimator, &SolveOptions::default()).expect_err("one marker");
-        assert!(matches!(error.problem, JointProblem::TooFewMarkers { found: 1, .. }));
+        assert!(matches!(
+            error.problem,
+            JointProblem::TooFewMarkers { found: 1, .. }
+        ));
         assert!(error.to_string().contains("--method chain"), "{error}");
     }
 }
@@ -88,7 +91,11 @@ fn configurations(scenario: &Scenario, count: usize, seed: u64) -> ValidationDat
                 .map(|h| h + rng.random_range(-40.0..40.0))
                 .collect();
             let mount = scenario.measurement_from_base
-                * scenario.robot.chain.link_pose("flange", &q_deg).expect("a flange");
+                * scenario
+                    .robot
+                    .chain
+                    .link_pose("flange", &q_deg)
+                    .expect("a flange");
             let markers = scenario
                 .markers
                 .iter()
@@ -136,16 +143,15 @@ fn all_axes(scenario: &Scenario) -> Vec<(u32, Line)> {
         .collect()
 }
 
-fn assert_chain_exact(
-    scenario: &Scenario,
-    fit: &axiscal::solver::chain::ChainFit,
-    joints: &[u32],
-) {
+fn assert_chain_exact(scenario: &Scenario, fit: &axiscal::solver::chain::ChainFit, joints: &[u32]) {
     let solved: Vec<u32> = fit.joints.iter().map(|j| j.joint).collect();
     assert_eq!(solved, joints, "failed: {:?}", fit.failed);
     let truth = all_axes(scenario);
     for joint in &fit.joints {
-        let (_, line) = truth.iter().find(|(j, _)| *j == joint.joint).expect("a joint");
+        let (_, line) = truth
+            .iter()
+            .find(|(j, _)| *j == joint.joint)
+            .expect("a joint");
         let direction = angle_between(&joint.direction, &line.direction);
         let point = (line.nearest_point(&joint.point) - joint.point).norm();
         assert!(
@@ -172,7 +178,11 @@ fn exact_general_configurations_give_every_axis_from_the_nominal_start() {
             )
             .unwrap_or_else(|e| panic!("{markers} marker(s): {e}"));
             assert_chain_exact(&scenario, &fit, &[1, 2, 3, 4, 5, 6]);
-            assert!(fit.identifiability.weak.is_empty(), "{:?}", fit.identifiability.weak);
+            assert!(
+                fit.identifiability.weak.is_empty(),
+                "{:?}",
+                fit.identifiability.weak
+            );
             assert_eq!(fit.axes_covariance.nrows(), 24);
         });
     }
@@ -203,8 +213,17 @@ fn exact_sweeps_and_configurations_together_give_every_axis() {
 #[test]
 fn a_marker_on_the_last_axis_leaves_it_unobservable_and_named() {
     let mut scenario = perturbed(0.0, 1);
-    // On joint 6's axis, 80 mm out from the flange.
-    scenario.markers = vec![("tip".to_string(), Vector3::new(0.0, 0.0, 80.0))];
+    // On joint 6's axis, 80 mm from its point nearest the flange's origin.
+    let (_, axis6) = *scenario.true_axes().last().expect("joint 6");
+    let flange = scenario.measurement_from_base
+        * scenario
+            .robot
+            .chain
+            .link_pose("flange", &scenario.protocol.home_deg)
+            .expect("a flange");
+    let on_axis = axis6.nearest_point(&flange.translation.vector) + axis6.direction * 80.0;
+    let local = flange.inverse() * Point3::from(on_axis);
+    scenario.markers = vec![("tip".to_string(), local.coords)];
     let results = solve_each(&scenario.measure(1), CHAIN, &SolveOptions::default());
     let joint6 = results.last().expect("joint 6");
     match joint6 {
@@ -292,8 +311,7 @@ fn seeded_trials_match_the_reported_spread_and_beat_ml_on_sweeps_with_five_marke
         (1..=trials)
             .into_par_iter()
             .map(|seed| {
-                solve(&scenario.measure(seed), estimator, &SolveOptions::default())
-                    .expect("solves")
+                solve(&scenario.measure(seed), estimator, &SolveOptions::default()).expect("solves")
             })
             .collect()
     };

@@ -29,7 +29,10 @@ pub enum NoiseUsed {
     Given(NoiseModel),
     /// The full per-sample covariance pooled over every residual, with its degrees of
     /// freedom per coordinate (observations minus unknowns / 3).
-    Estimated { covariance_mm2: Matrix3<f64>, dof: f64 },
+    Estimated {
+        covariance_mm2: Matrix3<f64>,
+        dof: f64,
+    },
     /// One sigma estimated from the residuals, and why not a full covariance.
     EstimatedIsotropic {
         sigma_mm: f64,
@@ -44,7 +47,9 @@ impl NoiseUsed {
         match self {
             NoiseUsed::Given(model) => model.covariance_at(position),
             NoiseUsed::Estimated { covariance_mm2, .. } => *covariance_mm2,
-            NoiseUsed::EstimatedIsotropic { sigma_mm, .. } => Matrix3::identity() * sigma_mm.powi(2),
+            NoiseUsed::EstimatedIsotropic { sigma_mm, .. } => {
+                Matrix3::identity() * sigma_mm.powi(2)
+            }
         }
     }
 
@@ -52,7 +57,10 @@ impl NoiseUsed {
     pub fn model(&self) -> NoiseModel {
         match self {
             NoiseUsed::Given(model) => *model,
-            NoiseUsed::Estimated { covariance_mm2, dof } => NoiseModel::Covariance {
+            NoiseUsed::Estimated {
+                covariance_mm2,
+                dof,
+            } => NoiseModel::Covariance {
                 covariance_mm2: *covariance_mm2,
                 origin: crate::solver::CovarianceOrigin::FromSamples { dof: *dof },
             },
@@ -135,7 +143,12 @@ pub fn normal_equations(
         let information = information * w;
         cost += residual.dot(&(information * residual));
         weighted.clear();
-        weighted.extend(prediction.columns.iter().map(|(i, c)| (*i, information * c)));
+        weighted.extend(
+            prediction
+                .columns
+                .iter()
+                .map(|(i, c)| (*i, information * c)),
+        );
         for (a, (ia, wa)) in weighted.iter().enumerate() {
             gradient[*ia] += wa.dot(&residual);
             for (ib, cb) in &prediction.columns[a..] {
@@ -154,13 +167,19 @@ pub fn normal_equations(
     (normal, gradient, cost)
 }
 
-fn cost(problem: &ChainProblem, state: &ChainState, informations: &[Matrix3<f64>], weights: &[f64]) -> f64 {
+fn cost(
+    problem: &ChainProblem,
+    state: &ChainState,
+    informations: &[Matrix3<f64>],
+    weights: &[f64],
+) -> f64 {
     problem
         .observations
         .iter()
         .zip(informations.iter().zip(weights))
         .map(|(o, (information, w))| {
-            let r = o.position - state.position(&problem.configurations[o.configuration].turns, o.marker);
+            let r = o.position
+                - state.position(&problem.configurations[o.configuration].turns, o.marker);
             w * r.dot(&(information * r))
         })
         .sum()
@@ -209,7 +228,8 @@ fn minimise(
             if improvement <= 1e-15 * current.max(f64::MIN_POSITIVE) {
                 return Ok((state, iterations));
             }
-            (normal, gradient, current) = normal_equations(problem, &state, layout, informations, weights);
+            (normal, gradient, current) =
+                normal_equations(problem, &state, layout, informations, weights);
         } else {
             lambda *= 10.0;
         }
@@ -220,13 +240,20 @@ fn residuals(problem: &ChainProblem, state: &ChainState) -> Vec<Vector3<f64>> {
     problem
         .observations
         .iter()
-        .map(|o| o.position - state.position(&problem.configurations[o.configuration].turns, o.marker))
+        .map(|o| {
+            o.position - state.position(&problem.configurations[o.configuration].turns, o.marker)
+        })
         .collect()
 }
 
 /// The noise estimated from `residuals` (weighted): the full covariance where the degrees of
 /// freedom allow, else one sigma; `unknowns` is the parameter count.
-fn estimate_noise(problem: &ChainProblem, residuals: &[Vector3<f64>], weights: &[f64], unknowns: usize) -> NoiseUsed {
+fn estimate_noise(
+    problem: &ChainProblem,
+    residuals: &[Vector3<f64>],
+    weights: &[f64],
+    unknowns: usize,
+) -> NoiseUsed {
     let mut scatter = Matrix3::zeros();
     let mut count = 0.0;
     for ((o, r), w) in problem.observations.iter().zip(residuals).zip(weights) {
@@ -237,7 +264,9 @@ fn estimate_noise(problem: &ChainProblem, residuals: &[Vector3<f64>], weights: &
     // A floor far below any camera's noise, so that exact data keep a finite information.
     const FLOOR_MM2: f64 = 1e-24;
     let isotropic = |why: String| NoiseUsed::EstimatedIsotropic {
-        sigma_mm: (scatter.trace() / (3.0 * dof).max(1.0)).max(FLOOR_MM2).sqrt(),
+        sigma_mm: (scatter.trace() / (3.0 * dof).max(1.0))
+            .max(FLOOR_MM2)
+            .sqrt(),
         dof: 3.0 * dof,
         why,
     };
@@ -248,9 +277,15 @@ fn estimate_noise(problem: &ChainProblem, residuals: &[Vector3<f64>], weights: &
     }
     let covariance_mm2 = scatter / dof;
     match check_covariance(&covariance_mm2) {
-        Ok(()) if covariance_mm2.trace() > 3.0 * FLOOR_MM2 => NoiseUsed::Estimated { covariance_mm2, dof },
+        Ok(()) if covariance_mm2.trace() > 3.0 * FLOOR_MM2 => NoiseUsed::Estimated {
+            covariance_mm2,
+            dof,
+        },
         Ok(()) => isotropic("the residuals vanish (exact data)".to_string()),
-        Err(problem) => isotropic(format!("the residual covariance is no covariance ({}); one sigma was estimated", problem.message())),
+        Err(problem) => isotropic(format!(
+            "the residual covariance is no covariance ({}); one sigma was estimated",
+            problem.message()
+        )),
     }
 }
 
@@ -262,7 +297,9 @@ pub fn fit(
     settings: &FitSettings,
 ) -> Result<Fitted, FitFailure> {
     let n = problem.observations.len();
-    let dof = (3 * n).checked_sub(layout.len).ok_or(FitFailure::Underdetermined)?;
+    let dof = (3 * n)
+        .checked_sub(layout.len)
+        .ok_or(FitFailure::Underdetermined)?;
     let mut noise = match settings.noise {
         Some(model) => NoiseUsed::Given(model),
         None => NoiseUsed::EstimatedIsotropic {
@@ -277,7 +314,14 @@ pub fn fit(
     let mut settled_noise = false;
     for _ in 0..MAX_NOISE_ROUNDS {
         let infos = informations(problem, &noise);
-        let (fitted, more) = minimise(problem, state, layout, &infos, &weights, settings.max_iterations)?;
+        let (fitted, more) = minimise(
+            problem,
+            state,
+            layout,
+            &infos,
+            &weights,
+            settings.max_iterations,
+        )?;
         state = fitted;
         iterations += more;
         if let Some(loss) = settings.robust {
@@ -298,10 +342,24 @@ pub fn fit(
                 } else {
                     1.0
                 };
-                let next: Vec<f64> = norms.iter().map(|u| robust_weight(loss, u / scale)).collect();
-                let change = next.iter().zip(&weights).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                let next: Vec<f64> = norms
+                    .iter()
+                    .map(|u| robust_weight(loss, u / scale))
+                    .collect();
+                let change = next
+                    .iter()
+                    .zip(&weights)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
                 weights = next;
-                let (refit, more) = minimise(problem, state, layout, &infos, &weights, settings.max_iterations)?;
+                let (refit, more) = minimise(
+                    problem,
+                    state,
+                    layout,
+                    &infos,
+                    &weights,
+                    settings.max_iterations,
+                )?;
                 state = refit;
                 iterations += more;
                 if change < 1e-6 {
@@ -322,8 +380,12 @@ pub fn fit(
             break;
         }
         let next = estimate_noise(problem, &residuals(problem, &state), &weights, layout.len);
-        let change = (next.covariance_at(&Vector3::zeros()) - noise.covariance_at(&Vector3::zeros())).amax()
-            / next.covariance_at(&Vector3::zeros()).amax().max(f64::MIN_POSITIVE);
+        let change =
+            (next.covariance_at(&Vector3::zeros()) - noise.covariance_at(&Vector3::zeros())).amax()
+                / next
+                    .covariance_at(&Vector3::zeros())
+                    .amax()
+                    .max(f64::MIN_POSITIVE);
         let isotropic = matches!(next, NoiseUsed::EstimatedIsotropic { .. });
         noise = next;
         // An isotropic estimate does not change the minimiser; a full one does until it settles.

@@ -100,7 +100,10 @@ pub fn parameters(problem: &ChainProblem, state: &ChainState, layout: &Layout) -
             for (i, w) in basis.iter().enumerate() {
                 names[first + i] = Parameter {
                     joint: Some(number),
-                    words: format!("joint {number}'s axis direction tilted towards {}", vector_words(w)),
+                    words: format!(
+                        "joint {number}'s axis direction tilted towards {}",
+                        vector_words(w)
+                    ),
                 };
                 if joint.kind == JointKind::Revolute {
                     names[first + 2 + i] = Parameter {
@@ -146,7 +149,12 @@ pub fn length_scales(layout: &Layout, reach_mm: f64) -> Vec<f64> {
 /// The RMS distance of the observed positions from their mean (at least 1 mm).
 pub fn reach_mm(problem: &ChainProblem) -> f64 {
     let n = problem.observations.len().max(1) as f64;
-    let centre: Vector3<f64> = problem.observations.iter().map(|o| o.position).sum::<Vector3<f64>>() / n;
+    let centre: Vector3<f64> = problem
+        .observations
+        .iter()
+        .map(|o| o.position)
+        .sum::<Vector3<f64>>()
+        / n;
     let spread = problem
         .observations
         .iter()
@@ -163,11 +171,16 @@ pub fn identifiability(
     scales: &[f64],
     reach_mm: f64,
 ) -> Identifiability {
-    let scaled = DMatrix::from_fn(normal.nrows(), normal.ncols(), |i, j| normal[(i, j)] * scales[i] * scales[j]);
+    let scaled = DMatrix::from_fn(normal.nrows(), normal.ncols(), |i, j| {
+        normal[(i, j)] * scales[i] * scales[j]
+    });
     let eigen = scaled.symmetric_eigen();
     let mut order: Vec<usize> = (0..eigen.eigenvalues.len()).collect();
     order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
-    let singular_values: Vec<f64> = order.iter().map(|&k| eigen.eigenvalues[k].max(0.0).sqrt()).collect();
+    let singular_values: Vec<f64> = order
+        .iter()
+        .map(|&k| eigen.eigenvalues[k].max(0.0).sqrt())
+        .collect();
     let largest = singular_values.first().copied().unwrap_or(0.0);
     let smallest = singular_values.last().copied().unwrap_or(0.0);
     let weak = order
@@ -188,7 +201,11 @@ pub fn identifiability(
         })
         .collect();
     Identifiability {
-        condition: if smallest > 0.0 { largest / smallest } else { f64::INFINITY },
+        condition: if smallest > 0.0 {
+            largest / smallest
+        } else {
+            f64::INFINITY
+        },
         singular_values,
         reach_mm,
         weak,

@@ -132,11 +132,20 @@ fn estimate(
     let reference_turn = problem
         .configurations
         .iter()
-        .find(|c| c.source == Source::Sweep { joint: joint.joint, pose: reference.pose })?
+        .find(|c| {
+            c.source
+                == Source::Sweep {
+                    joint: joint.joint,
+                    pose: reference.pose,
+                }
+        })?
         .turns[index];
-    let seen_positions = |pose: &crate::io::measurements::Pose, ids: &[usize]| -> Vec<Vector3<f64>> {
-        ids.iter().filter_map(|&id| pose.markers[id].as_ref().map(|o| o.position)).collect()
-    };
+    let seen_positions =
+        |pose: &crate::io::measurements::Pose, ids: &[usize]| -> Vec<Vector3<f64>> {
+            ids.iter()
+                .filter_map(|&id| pose.markers[id].as_ref().map(|o| o.position))
+                .collect()
+        };
     let reference_ids: Vec<usize> = reference.seen().collect();
     let (_, reference_cloud) = centred(&seen_positions(reference, &reference_ids));
     let singular_values = cloud_singular_values(&reference_cloud);
@@ -146,10 +155,13 @@ fn estimate(
         .iter()
         .skip(1)
         .filter_map(|pose| {
-            let k = problem
-                .configurations
-                .iter()
-                .position(|c| c.source == Source::Sweep { joint: joint.joint, pose: pose.pose })?;
+            let k = problem.configurations.iter().position(|c| {
+                c.source
+                    == Source::Sweep {
+                        joint: joint.joint,
+                        pose: pose.pose,
+                    }
+            })?;
             let commanded = problem.configurations[k].turns[index] - reference_turn;
             let residuals: Vec<f64> = problem
                 .observations
@@ -158,7 +170,10 @@ fn estimate(
                 .filter(|(o, _)| o.configuration == k)
                 .map(|(_, r)| r.norm_squared())
                 .collect();
-            let common: Vec<usize> = pose.seen().filter(|id| reference.markers[*id].is_some()).collect();
+            let common: Vec<usize> = pose
+                .seen()
+                .filter(|id| reference.markers[*id].is_some())
+                .collect();
             let (reference_centroid, _) = centred(&seen_positions(reference, &common));
             let (centroid, _) = centred(&seen_positions(pose, &common));
             Some(PoseFit {
@@ -166,7 +181,8 @@ fn estimate(
                 angle_deg: (gain * commanded).to_degrees(),
                 commanded_deg: Some(commanded.to_degrees()),
                 polar_error: None,
-                rms_residual_mm: (residuals.iter().sum::<f64>() / residuals.len().max(1) as f64).sqrt(),
+                rms_residual_mm: (residuals.iter().sum::<f64>() / residuals.len().max(1) as f64)
+                    .sqrt(),
                 markers: residuals.len(),
                 rotation: rotation_about(&solved.direction, gain * commanded),
                 axis: solved.direction,

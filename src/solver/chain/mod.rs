@@ -13,10 +13,10 @@
 
 pub mod fit;
 pub mod identify;
+mod inputs;
 pub mod model;
 pub mod problem;
 pub mod start;
-mod inputs;
 #[cfg(test)]
 mod tests;
 
@@ -129,7 +129,9 @@ pub fn solve_chain(
         .map(|(joint, why)| SolveError {
             joint: *joint,
             problem: match why {
-                LeftOut::NoCommandedAngles { pose } => JointProblem::NoCommandedAngles { pose: *pose },
+                LeftOut::NoCommandedAngles { pose } => {
+                    JointProblem::NoCommandedAngles { pose: *pose }
+                }
             },
         })
         .collect();
@@ -137,7 +139,11 @@ pub fn solve_chain(
     let mut free = vec![false; problem.joints.len()];
     for (j, joint) in problem.joints.iter().enumerate() {
         let (range, floor, shown) = match joint.kind {
-            JointKind::Revolute => (ranges[j], options.min_rotation_deg.to_radians(), ranges[j].to_degrees()),
+            JointKind::Revolute => (
+                ranges[j],
+                options.min_rotation_deg.to_radians(),
+                ranges[j].to_degrees(),
+            ),
             JointKind::Prismatic => (ranges[j], MIN_TRAVEL_MM, ranges[j]),
         };
         if range < floor {
@@ -161,7 +167,12 @@ pub fn solve_chain(
     let usable: Vec<bool> = problem
         .configurations
         .iter()
-        .map(|c| c.turns.iter().zip(starts).all(|(t, s)| *t == 0.0 || s.is_ok()))
+        .map(|c| {
+            c.turns
+                .iter()
+                .zip(starts)
+                .all(|(t, s)| *t == 0.0 || s.is_ok())
+        })
         .collect();
     let mut problem = problem.clone();
     problem.observations.retain(|o| usable[o.configuration]);
@@ -191,14 +202,18 @@ pub fn solve_chain(
             max_iterations: MAX_ML_ITERATIONS,
             max_robust_rounds: MAX_ROBUST_ROUNDS,
         };
-        let named = free.iter().position(|&f| f).map_or(first_joint, |j| problem.joints[j].joint);
+        let named = free
+            .iter()
+            .position(|&f| f)
+            .map_or(first_joint, |j| problem.joints[j].joint);
         if !free.iter().any(|&f| f) {
             return Err(failed.into_iter().next().unwrap_or(SolveError {
                 joint: first_joint,
                 problem: JointProblem::Underdetermined,
             }));
         }
-        let fitted = fit::fit(&problem, state, &layout, &settings).map_err(|f| failure(named, f))?;
+        let fitted =
+            fit::fit(&problem, state, &layout, &settings).map_err(|f| failure(named, f))?;
         let reach = reach_mm(&problem);
         let names = parameters(&problem, &fitted.state, &layout);
         let scales = length_scales(&layout, reach);
@@ -211,11 +226,17 @@ pub fn solve_chain(
             .rev()
             .find_map(|w| w.main_joint().map(|j| (w, j)))
         {
-            let index = problem.joints.iter().position(|j| j.joint == joint).expect("a problem joint");
+            let index = problem
+                .joints
+                .iter()
+                .position(|j| j.joint == joint)
+                .expect("a problem joint");
             free[index] = false;
             failed.push(SolveError {
                 joint,
-                problem: JointProblem::Unobservable { direction: weak.words() },
+                problem: JointProblem::Unobservable {
+                    direction: weak.words(),
+                },
             });
             continue;
         }
@@ -234,7 +255,8 @@ fn start_markers(problem: &ChainProblem, joints: Vec<JointState>) -> ChainState 
     let mut counts = vec![0usize; problem.marker_names.len()];
     let mut sums = vec![Vector3::zeros(); problem.marker_names.len()];
     for o in &problem.observations {
-        sums[o.marker] += state.home_of(&problem.configurations[o.configuration].turns, &o.position);
+        sums[o.marker] +=
+            state.home_of(&problem.configurations[o.configuration].turns, &o.position);
         counts[o.marker] += 1;
     }
     for ((marker, sum), count) in state.markers.iter_mut().zip(sums).zip(counts) {
@@ -259,7 +281,9 @@ fn assemble(
         .cholesky()
         .map(|c| c.inverse())
         .unwrap_or_else(|| pseudo_inverse(&fitted.normal));
-    let solved: Vec<usize> = (0..problem.joints.len()).filter(|&j| layout.line[j].is_some()).collect();
+    let solved: Vec<usize> = (0..problem.joints.len())
+        .filter(|&j| layout.line[j].is_some())
+        .collect();
     // Rows of the axes' covariance: each joint's tilts and shifts moved to its point.
     let mut transform = DMatrix::zeros(4 * solved.len(), layout.len);
     let mut joints = Vec::with_capacity(solved.len());
@@ -281,7 +305,13 @@ fn assemble(
             }
         }
         let at_s = Matrix4::from_fn(|a, b| {
-            let index = |k: usize| if k < 2 || state.kind == JointKind::Revolute { Some(first + k) } else { None };
+            let index = |k: usize| {
+                if k < 2 || state.kind == JointKind::Revolute {
+                    Some(first + k)
+                } else {
+                    None
+                }
+            };
             match (index(a), index(b)) {
                 (Some(x), Some(y)) => covariance[(x, y)],
                 _ => 0.0,
@@ -301,7 +331,13 @@ fn assemble(
     }
     let axes_covariance = &transform * &covariance * transform.transpose();
     let n = fitted.residuals.len().max(1) as f64;
-    let rms_residual_mm = (fitted.residuals.iter().map(|r| r.norm_squared()).sum::<f64>() / n).sqrt();
+    let rms_residual_mm = (fitted
+        .residuals
+        .iter()
+        .map(|r| r.norm_squared())
+        .sum::<f64>()
+        / n)
+        .sqrt();
     ChainFit {
         joints,
         failed,

@@ -116,10 +116,9 @@ impl ChainProblem {
                     .position(|&n| n == joint.joint)
                     .expect("every swept joint is a problem joint");
                 if let Some(pose) = joint.poses.iter().find(|p| p.commanded_deg.is_none()) {
-                    problem.left_out.push((
-                        joint.joint,
-                        LeftOut::NoCommandedAngles { pose: pose.pose },
-                    ));
+                    problem
+                        .left_out
+                        .push((joint.joint, LeftOut::NoCommandedAngles { pose: pose.pose }));
                     continue;
                 }
                 for pose in &joint.poses {

@@ -3,7 +3,9 @@
 //! in general configurations: the nominal model's axis, placed in the measurement frame by a
 //! linear fit of the base and of one marker on the last link.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{
+    DMatrix, DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
 
 use super::problem::ChainProblem;
 use crate::geometry::{Line, normal_basis, rotation_about};
@@ -23,7 +25,12 @@ pub fn circle_point_line(problem: &ChainProblem, index: usize) -> Result<Line, J
                 .observations
                 .iter()
                 .filter(|o| o.marker == marker && configurations.contains(&o.configuration))
-                .map(|o| (problem.configurations[o.configuration].turns[index], o.position))
+                .map(|o| {
+                    (
+                        problem.configurations[o.configuration].turns[index],
+                        o.position,
+                    )
+                })
                 .collect()
         })
         .collect();
@@ -149,9 +156,13 @@ pub fn nominal_placement(
         fixed.column_mut(2).neg_mut();
         rotation = fixed * v_t;
     }
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rotation));
+    let rotation =
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rotation));
     let translation = Vector3::new(solution[(12, 0)], solution[(12, 1)], solution[(12, 2)]);
-    Some(Isometry3::from_parts(Translation3::from(translation), rotation))
+    Some(Isometry3::from_parts(
+        Translation3::from(translation),
+        rotation,
+    ))
 }
 
 /// A start for every joint of `problem` from the `nominal` model: its axes at home,
@@ -163,7 +174,12 @@ pub fn nominal_starts(
     home_deg: &[f64],
 ) -> Vec<Result<Line, JointProblem>> {
     let general: Vec<usize> = (0..problem.configurations.len())
-        .filter(|&k| matches!(problem.configurations[k].source, super::problem::Source::General { .. }))
+        .filter(|&k| {
+            matches!(
+                problem.configurations[k].source,
+                super::problem::Source::General { .. }
+            )
+        })
         .collect();
     let busiest = (0..problem.marker_names.len()).max_by_key(|&m| {
         problem

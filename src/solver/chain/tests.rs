@@ -15,15 +15,24 @@ fn joints() -> Vec<JointState> {
         gain: 1.0,
     };
     vec![
-        revolute(Vector3::new(0.1, 0.05, 1.0), Vector3::new(100.0, -20.0, 0.0)),
+        revolute(
+            Vector3::new(0.1, 0.05, 1.0),
+            Vector3::new(100.0, -20.0, 0.0),
+        ),
         JointState {
             kind: JointKind::Prismatic,
             direction: Vector3::new(0.2, 1.0, -0.1).normalize(),
             point: Vector3::zeros(),
             gain: 1.0,
         },
-        revolute(Vector3::new(1.0, -0.1, 0.2), Vector3::new(50.0, 300.0, 400.0)),
-        revolute(Vector3::new(-0.05, 1.0, 0.3), Vector3::new(80.0, 320.0, 600.0)),
+        revolute(
+            Vector3::new(1.0, -0.1, 0.2),
+            Vector3::new(50.0, 300.0, 400.0),
+        ),
+        revolute(
+            Vector3::new(-0.05, 1.0, 0.3),
+            Vector3::new(80.0, 320.0, 600.0),
+        ),
     ]
 }
 
@@ -39,7 +48,10 @@ fn exact_problem(configurations: usize) -> (ChainProblem, ChainState) {
     let mut problem = ChainProblem {
         joints: kinds
             .enumerate()
-            .map(|(i, kind)| ChainJoint { joint: i as u32 + 1, kind })
+            .map(|(i, kind)| ChainJoint {
+                joint: i as u32 + 1,
+                kind,
+            })
             .collect(),
         marker_names: vec!["A".into(), "B".into()],
         configurations: Vec::new(),
@@ -84,9 +96,13 @@ fn the_analytic_jacobian_matches_central_differences() {
                 let h = 1e-6;
                 let mut delta = DVector::zeros(layout.len);
                 delta[index] = h;
-                let plus = state.stepped(&layout, &delta).position(&configuration.turns, marker);
+                let plus = state
+                    .stepped(&layout, &delta)
+                    .position(&configuration.turns, marker);
                 delta[index] = -h;
-                let minus = state.stepped(&layout, &delta).position(&configuration.turns, marker);
+                let minus = state
+                    .stepped(&layout, &delta)
+                    .position(&configuration.turns, marker);
                 let numeric = (plus - minus) / (2.0 * h);
                 let column = analytic
                     .columns
@@ -98,7 +114,9 @@ fn the_analytic_jacobian_matches_central_differences() {
                     "parameter {index}: analytic {column} numeric {numeric}"
                 );
             }
-            assert!((analytic.position - state.position(&configuration.turns, marker)).norm() < 1e-12);
+            assert!(
+                (analytic.position - state.position(&configuration.turns, marker)).norm() < 1e-12
+            );
         }
     }
 }
@@ -112,7 +130,10 @@ fn exact_general_configurations_give_revolute_and_prismatic_joints_exactly() {
         .enumerate()
         .map(|(i, j)| {
             let tilt = Vector3::new(0.02, -0.03, 0.01) * (i as f64 + 1.0);
-            Ok(Line::new(j.point + Vector3::new(2.0, -1.0, 1.5), j.direction + tilt))
+            Ok(Line::new(
+                j.point + Vector3::new(2.0, -1.0, 1.5),
+                j.direction + tilt,
+            ))
         })
         .collect();
     let fit = solve_chain(&problem, &starts, &ChainOptions::default()).expect("solves");
@@ -138,8 +159,22 @@ fn a_joint_never_turned_enough_is_listed_not_solved() {
     for o in &mut problem.observations {
         o.position = truth.position(&problem.configurations[o.configuration].turns, o.marker);
     }
-    let starts: Vec<Result<Line, JointProblem>> = truth.joints.iter().map(|j| Ok(Line::new(j.point, j.direction))).collect();
+    let starts: Vec<Result<Line, JointProblem>> = truth
+        .joints
+        .iter()
+        .map(|j| Ok(Line::new(j.point, j.direction)))
+        .collect();
     let fit = solve_chain(&problem, &starts, &ChainOptions::default()).expect("the others solve");
     assert_eq!(fit.joints.len(), 3);
-    assert!(matches!(fit.failed[..], [crate::solver::SolveError { joint: 4, problem: JointProblem::NotMoved { .. } }]), "{:?}", fit.failed);
+    assert!(
+        matches!(
+            fit.failed[..],
+            [crate::solver::SolveError {
+                joint: 4,
+                problem: JointProblem::NotMoved { .. }
+            }]
+        ),
+        "{:?}",
+        fit.failed
+    );
 }
