@@ -53,7 +53,7 @@ pub fn circle_point_line(problem: &ChainProblem, index: usize) -> Result<Line, J
     let mut direction: Vector3<f64> = eigen.eigenvectors.column(smallest).into_owned();
     let values = eigen.eigenvalues;
     let middle = values.sum() - values.max() - values.min();
-    if !(values.max().max(0.0).sqrt() > 1e-9 * reach) {
+    if values.max().max(0.0).sqrt() <= 1e-9 * reach {
         return Err(JointProblem::Unobservable {
             direction: format!(
                 "no marker moves when joint {joint} turns: every marker lies on its axis"
