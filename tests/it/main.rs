@@ -9,6 +9,7 @@ mod common;
 // The numeric core: solver, models, files and the experiments.
 mod axis_pin;
 mod bad_inputs;
+mod chain;
 mod chains;
 mod compare;
 mod datasets;
