@@ -221,12 +221,17 @@ fn general_configurations(count: usize) -> ValidationData {
                 .map(|h| h + rng.random_range(-40.0..40.0))
                 .collect();
             let mount = scenario.measurement_from_base
-                * scenario.robot.chain.link_pose("flange", &q_deg).expect("a flange");
+                * scenario
+                    .robot
+                    .chain
+                    .link_pose("flange", &q_deg)
+                    .expect("a flange");
             let markers = scenario
                 .markers
                 .iter()
                 .map(|(_, local)| {
-                    let jitter = Vector3::from_fn(|_, _| rand_distr::Distribution::sample(&noise, &mut rng));
+                    let jitter =
+                        Vector3::from_fn(|_, _| rand_distr::Distribution::sample(&noise, &mut rng));
                     let mut mean = SampleMean::default();
                     mean.add(&((mount * Point3::from(*local)).coords + jitter));
                     mean.observation()
@@ -286,5 +291,12 @@ fn whole_chain(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, one_pose, parse, whole_dataset, maximum_likelihood, whole_chain);
+criterion_group!(
+    benches,
+    one_pose,
+    parse,
+    whole_dataset,
+    maximum_likelihood,
+    whole_chain
+);
 criterion_main!(benches);

@@ -109,7 +109,12 @@ fn targets() -> Vec<Target> {
             "noise-covariance",
             "noise.json",
             &[File("tests/data/fuzz/noise_covariance.json")],
-            |b, p| done(axiscal::solver::noise_file::parse_noise_covariance(&utf8(b), p)),
+            |b, p| {
+                done(axiscal::solver::noise_file::parse_noise_covariance(
+                    &utf8(b),
+                    p,
+                ))
+            },
         ),
         text("report", "report.json", REPORTS, |b, p| {
             done(axiscal::calibration::report::parse_report(&utf8(b), p))

@@ -143,10 +143,7 @@ mod read {
         Ok(measured)
     }
 
-    fn stills(
-        take: &BagTake,
-        segmentation: &axiscal::acquire::Segmentation,
-    ) -> Vec<(f64, f64)> {
+    fn stills(take: &BagTake, segmentation: &axiscal::acquire::Segmentation) -> Vec<(f64, f64)> {
         segmentation
             .poses
             .iter()

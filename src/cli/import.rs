@@ -55,7 +55,9 @@ pub fn run(args: ImportArgs) -> Result<ExitCode> {
         Ok(file) => file,
         Err(AcquireError::Bag { path }) => {
             if args.frames {
-                bail!("--frames writes a recording's frames: a ROS 2 bag is imported by its topics");
+                bail!(
+                    "--frames writes a recording's frames: a ROS 2 bag is imported by its topics"
+                );
             }
             return super::bag::import(&path, output, args.force, &args.bag, &options);
         }

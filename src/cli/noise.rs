@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use axiscal::solver::noise_file::read_noise_covariance;
 use axiscal::solver::NoiseModel;
+use axiscal::solver::noise_file::read_noise_covariance;
 use clap::Args;
 
 use super::args::{point_mm, sigma_mm, sigmas_mm};

@@ -5,8 +5,8 @@ use std::borrow::Cow;
 use std::path::Path;
 
 use anyhow::{Result, bail};
-use axiscal::io::output::{refuse_overwrite, refuse_replacing_inputs, write_atomic};
 use axiscal::io::lines::is_standard_stream;
+use axiscal::io::output::{refuse_overwrite, refuse_replacing_inputs, write_atomic};
 
 use super::console;
 

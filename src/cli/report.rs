@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use axiscal::calibration::report::read_report;
 use axiscal::calibration::accuracy::read_validation_json;
+use axiscal::calibration::report::read_report;
 use axiscal::present::html::{HtmlInputs, Image, ValidationSection, report_html};
 use axiscal::present::study::read_study_folder;
 use clap::Args;

@@ -5,10 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use axiscal::acquire::{AcquireError, measurements_from_file};
-use axiscal::present::report_tables::report_text;
 use axiscal::calibration::{
     CalibrationOptions, Method, calibrate, calibrated_urdf, calibration_yaml,
 };
+use axiscal::present::report_tables::report_text;
 use axiscal::robot::dh::DhOptions;
 use axiscal::robot::{YamlStyle, load_model, parse_urdf};
 use axiscal::solver::noise::pooled_sample_covariance;

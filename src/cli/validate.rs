@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use axiscal::calibration::report::{Report, read_report};
 use axiscal::calibration::accuracy::validate;
+use axiscal::calibration::report::{Report, read_report};
 use axiscal::io::measurements::read_validation;
 use axiscal::io::output::refuse_replacing_inputs;
 use axiscal::present::validation_table::validation_table;

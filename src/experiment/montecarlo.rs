@@ -15,7 +15,7 @@ use crate::solver::{
 };
 
 impl Scenario {
-    /// The paper's experiment as METHOD.md simulates it: the Table 2 wrist, the T-bracket,
+    /// The paper's experiment as docs/method.md simulates it: the Table 2 wrist, the T-bracket,
     /// 6 x 10 degrees per joint, 0.3 mm noise, one sample per pose.
     pub fn paper() -> Self {
         Scenario {

@@ -19,7 +19,7 @@ pub const SIGMA_MM: f64 = 0.3;
 pub const SAMPLES: usize = 50;
 /// The bundled marker set of the paper's bent T-bracket.
 pub const BRACKET: &str = "t-bracket";
-/// METHOD.md's Monte Carlo of the estimators measures one sample per pose.
+/// docs/method.md's Monte Carlo of the estimators measures one sample per pose.
 pub const MONTE_CARLO_SAMPLES: usize = 1;
 
 /// The paper's protocol: wrist joints 3-6, six steps of 10 degrees from home.

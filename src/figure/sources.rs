@@ -8,8 +8,8 @@ use std::time::SystemTime;
 use super::meshes::MeshLibrary;
 use super::scene::Scene;
 use super::{FigureError, FigureInputs, Warning, bundled_cube};
-use crate::calibration::report::{Report, read_report};
 use crate::calibration::accuracy::{Validation, read_validation_json};
+use crate::calibration::report::{Report, read_report};
 use crate::io::measurements::{Measurements, read_measurements};
 use crate::robot::{RobotModel, XacroInputs, load_model_or_bundled};
 

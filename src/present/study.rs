@@ -15,8 +15,8 @@ use crate::experiment::study::{
     TrialRecord, plot_names, software_test, summarize,
 };
 use crate::io::InputError;
-use crate::io::measurements::serialized_csv;
 use crate::io::lines::{MAX_FILE_BYTES, Shape, read_shaped, read_text};
+use crate::io::measurements::serialized_csv;
 use crate::solver::Method;
 
 impl Factor {

@@ -1,4 +1,4 @@
-//! Denavit-Hartenberg parameters from joint axis lines (paper section 5, METHOD.md conventions).
+//! Denavit-Hartenberg parameters from joint axis lines (paper section 5, docs/method.md conventions).
 //!
 //! Distal DH in Angeles' notation: frame i to i+1 is Rz(theta_i) Tz(b_i) Tx(a_i) Rx(alpha_i).
 //! a_i and alpha_i come from axes i and i+1; b_i needs axes i-1, i and i+1. For nearly parallel

@@ -1,6 +1,6 @@
 //! Maximum-likelihood fit of one revolute axis over all poses and markers of a joint.
 //!
-//! Model (METHOD.md): x_jk = R(e, phi_k) (p_j - s) + s, with phi_0 = 0, under Gaussian noise
+//! Model (docs/method.md): x_jk = R(e, phi_k) (p_j - s) + s, with phi_0 = 0, under Gaussian noise
 //! whose covariance is the camera's per-sample one divided by the samples averaged: every
 //! residual is weighed by its inverse (whitened), so a camera that sees depth worse than across
 //! counts each direction for what it is worth. Unknowns: the axis (2 for the

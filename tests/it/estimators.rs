@@ -1,5 +1,5 @@
 //! The estimators against the truth and against the Cramer-Rao bound, by seeded Monte Carlo
-//! on the paper's protocol (METHOD.md: T-bracket, 6 x 10 deg, sigma 0.3 mm, one sample).
+//! on the paper's protocol (docs/method.md: T-bracket, 6 x 10 deg, sigma 0.3 mm, one sample).
 
 use axiscal::experiment::montecarlo::{Scenario, axis_errors, rms, run_trials};
 use axiscal::solver::{Estimator, MlOptions, RotationEstimator, SolveOptions};

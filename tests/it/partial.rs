@@ -7,7 +7,7 @@ use axiscal::experiment::montecarlo::Scenario;
 #[test]
 fn a_joint_whose_poses_all_fail_the_polar_test_leaves_the_others() {
     // The paper's method at one sample per pose and 0.3 mm: every pose of a joint can exceed
-    // its 1% polar threshold (METHOD.md). Find such a seed, deterministically.
+    // its 1% polar threshold (docs/method.md). Find such a seed, deterministically.
     let scenario = Scenario::paper();
     let options = CalibrationOptions::default();
     let (seed, report) = (1..60)

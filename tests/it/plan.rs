@@ -52,7 +52,7 @@ fn bounds_scale_with_noise_samples_and_arc() {
         assert!((b.direction_std_deg / a.direction_std_deg - 1.0 / 9.0).abs() < 1e-9);
         assert!((b.point_std_mm / a.point_std_mm - 1.0 / 9.0).abs() < 1e-9);
     }
-    // Doubling the arc (6 x 20 deg) helps the direction by between arc^-1 and arc^-2 (METHOD.md:
+    // Doubling the arc (6 x 20 deg) helps the direction by between arc^-1 and arc^-2 (docs/method.md:
     // roughly arc^-1.5; the exponent depends on how far the markers sit from the axis).
     let wider = plan(
         &model,

@@ -42,7 +42,7 @@ fn paper_method_errors_match_the_known_figures_and_scale_with_noise() {
     let at_01 = paper_errors(0.1, 100);
     println!("sigma 0.3: {at_03:?}\nsigma 0.1: {at_01:?}");
     for ((d3, p3), (d1, p1)) in at_03.iter().zip(&at_01) {
-        // METHOD.md measured 0.58-0.73 deg and 2.0-6.6 mm on a similar T-bracket.
+        // docs/method.md measured 0.58-0.73 deg and 2.0-6.6 mm on a similar T-bracket.
         assert!((0.45..1.2).contains(d3), "direction RMS {d3} deg");
         assert!((0.5..10.0).contains(p3), "position RMS {p3} mm");
         // Linear in sigma: a third of the noise, a third of the error (within Monte Carlo spread).

@@ -2,9 +2,9 @@
 //! a DH robot with known thetas, and their standard deviations against the Monte Carlo spread.
 
 use axiscal::experiment::montecarlo::{Scenario, rms, run_trials};
+use axiscal::geometry::UncertainLine;
 use axiscal::geometry::{Line, wrap_deg};
 use axiscal::robot::Chain;
-use axiscal::geometry::UncertainLine;
 use axiscal::robot::dh::{DhLink, DhOptions, DhTable, dh_from_axes, dh_with_std};
 use axiscal::solver::{Estimator, MlOptions, SolveOptions};
 

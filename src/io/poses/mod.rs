@@ -27,11 +27,11 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3, Vector4};
 
 use crate::io::InputError;
+use crate::io::lines::{MAX_LINE_BYTES, read_lines_file};
 use crate::io::measurements::{
     JointKind, Record, Rows, check_field_count, check_table_size, header_names, joint_column,
     parse_coordinate, parse_index, parse_joint_value, text_field,
 };
-use crate::io::lines::{MAX_LINE_BYTES, read_lines_file};
 use crate::limits::MAX_JOINTS;
 
 pub use motive::{BodyFrame, BodyTrack, read_motive_rigid_bodies};

@@ -93,7 +93,7 @@ pub fn least_squares_map(qr: &ThinQr, moved: &[Vector3<f64>]) -> Option<Matrix3<
     Some(q)
 }
 
-/// The right-hand side b_k of eq. 10b, with the sign corrected (METHOD.md): from
+/// The right-hand side b_k of eq. 10b, with the sign corrected (docs/method.md): from
 /// x' = O (x - s0) + s0 + d e and e^T O = e^T, d = e^T (c'_k - c) and
 /// (O - I) s0 = O c - c' + d e.
 pub fn axis_point_rhs(

@@ -85,7 +85,9 @@ fn markers_and_cube_corner_are_drawn_where_they_are() {
 fn validation() -> axiscal::calibration::accuracy::Validation {
     use axiscal::experiment::montecarlo::Scenario;
     use axiscal::experiment::paper;
-    use axiscal::experiment::validation_poses::{ValidationPlan, simulate_validation, validation_csv};
+    use axiscal::experiment::validation_poses::{
+        ValidationPlan, simulate_validation, validation_csv,
+    };
     let f = demo();
     let scenario = Scenario::paper();
     let plan = ValidationPlan {
