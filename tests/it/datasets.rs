@@ -1,5 +1,5 @@
 //! The real calibration data sets of `../shared/data/` read by axiscal, each through the
-//! conversion `docs/incoming/robot.md` gives (the layouts are the publishers' own), and each
+//! conversion `docs/datasets.md` gives (the layouts are the publishers' own), and each
 //! checked against its independent reference: the published "registration only" errors of
 //! FIGAROH for TIAGo (3.37 / 4.87 mm) and UR10 (3.46 mm), the line and circle fits of the
 //! SScanSS table (11-18 um RMS) and the laser tracker's own base frame.
