@@ -340,5 +340,5 @@ fn bag_options(
         );
     }
     let protocol = take.protocol.clone().unwrap_or_default();
-    Ok((take.still.clone(), take.grouping.clone(), protocol))
+    Ok((take.still, take.grouping, protocol))
 }

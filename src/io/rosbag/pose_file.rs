@@ -79,7 +79,7 @@ mod tests {
             body,
         };
         assert_eq!(
-            pose_file_csv("flange", 2, &[row.clone()], "from a bag"),
+            pose_file_csv("flange", 2, std::slice::from_ref(&row), "from a bag"),
             "# from a bag\njoint,pose,body,sample,q1_deg,q2_deg,x,y,z,qw,qx,qy,qz\n\
              1,0,flange,0,0,0,512.25,10.5,300,1,0,0,0\n"
         );

@@ -154,7 +154,7 @@ fn exact_general_configurations_give_revolute_and_prismatic_joints_exactly() {
 fn a_joint_never_turned_enough_is_listed_not_solved() {
     let (mut problem, truth) = exact_problem(30);
     for c in &mut problem.configurations {
-        c.turns[3] = 0.001 * c.turns[3];
+        c.turns[3] *= 0.001;
     }
     for o in &mut problem.observations {
         o.position = truth.position(&problem.configurations[o.configuration].turns, o.marker);
