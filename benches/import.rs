@@ -41,7 +41,7 @@ fn long_take() -> Vec<u8> {
     };
     let mut recording = simulate_take(
         &scenario.robot,
-        &paper::measurement_from_base(),
+        &paper::base_to_measurement(),
         &twenty_markers(),
         &protocol,
         &take,

@@ -41,7 +41,7 @@ fn six_joint_csv(samples: usize) -> String {
     };
     let rows = simulate(
         &Scenario::paper().robot,
-        &paper::measurement_from_base(),
+        &paper::base_to_measurement(),
         &markers,
         &protocol,
         &Noise {
@@ -220,7 +220,7 @@ fn general_configurations(count: usize) -> ValidationData {
                 .iter()
                 .map(|h| h + rng.random_range(-40.0..40.0))
                 .collect();
-            let mount = scenario.measurement_from_base
+            let mount = scenario.base_to_measurement
                 * scenario
                     .robot
                     .chain

@@ -6,6 +6,9 @@ use nalgebra::{Isometry3, Matrix3, Matrix4, Point3, Rotation3, Vector3};
 
 use crate::limits::MAX_ITERATIONS;
 
+/// Millimetres in a metre: axiscal measures in millimetres, URDF and the renderer in metres.
+pub const MM_PER_M: f64 = 1000.0;
+
 /// An infinite line: a joint axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Line {

@@ -226,7 +226,7 @@ pub fn validate(
         .home_markers
         .as_ref()
         .ok_or(ValidationError::NoHomeMarkers)?;
-    let measurement_from_base = report
+    let base_to_measurement = report
         .nominal
         .as_ref()
         .and_then(|n| n.measurement_from_base_isometry())
@@ -259,7 +259,7 @@ pub fn validate(
     let home_deg: Vec<f64> = (0..chain.len())
         .map(|i| home.home_deg.get(i).copied().unwrap_or(0.0))
         .collect();
-    let base_from_measurement = measurement_from_base.inverse();
+    let measurement_to_base = base_to_measurement.inverse();
     let axes: Vec<(u32, Line)> = report
         .axes
         .iter()
@@ -282,12 +282,12 @@ pub fn validate(
     let calibrated = |q: &[f64], axes: &[(u32, Line)]| -> Isometry3<f64> {
         let in_base: Vec<(u32, Line)> = axes
             .iter()
-            .map(|(j, l)| (*j, l.transformed(&base_from_measurement)))
+            .map(|(j, l)| (*j, l.transformed(&measurement_to_base)))
             .collect();
-        measurement_from_base * chain.tip_motion(&home_deg, q, &in_base) * base_from_measurement
+        base_to_measurement * chain.tip_motion(&home_deg, q, &in_base) * measurement_to_base
     };
     // A point at home in the measurement frame, in the frame of the nominal model's last link.
-    let tip_from_measurement = chain.tip_pose(&home_deg).inverse() * base_from_measurement;
+    let tip_from_measurement = chain.tip_pose(&home_deg).inverse() * measurement_to_base;
 
     let mut markers = Vec::new();
     let mut poses = Vec::new();
@@ -295,7 +295,7 @@ pub fn validate(
     for pose in &data.poses {
         let q = &pose.q_deg;
         let cal = calibrated(q, &axes);
-        let nom = measurement_from_base * chain.tip_pose(q) * tip_from_measurement;
+        let nom = base_to_measurement * chain.tip_pose(q) * tip_from_measurement;
         // Each calibrated axis' motion with its parameters moved either way by STEPS.
         let sensitivities: Vec<Sensitivity> = match covariances {
             Some(_) => uncertain

@@ -17,7 +17,7 @@ use crate::io::measurements::Measurements;
 use crate::robot::dh::{DhOptions, dh_from_axes, dh_with_std};
 use crate::robot::{
     JointCount, RobotError, RobotModel, YamlStyle, calibrated_robot, calibrated_urdf_text,
-    exported_robot, fit_measurement_from_base, kinematics_yaml,
+    exported_robot, fit_base_to_measurement, kinematics_yaml,
 };
 use crate::solver::{MlOptions, SolveError, SolveOptions, solve_each};
 use report::{
@@ -188,15 +188,15 @@ pub fn calibrate(
                     Some((*joint, *nominal, *measured))
                 })
                 .collect();
-            let fit = fit_measurement_from_base(&pairs)?;
+            let fit = fit_base_to_measurement(&pairs)?;
             Ok(NominalReport {
                 model: m.source.display().to_string(),
                 home_deg: home_deg.clone(),
                 difference: dh_difference(&dh, &nominal_dh),
                 dh: nominal_dh,
-                measurement_from_base: fit
+                base_to_measurement: fit
                     .as_ref()
-                    .map(|f| rows_of(&f.measurement_from_base.to_homogeneous())),
+                    .map(|f| rows_of(&f.base_to_measurement.to_homogeneous())),
                 base_fit_residuals: fit
                     .map(|f| {
                         f.residuals
@@ -290,7 +290,7 @@ fn calibrated(
         .nominal
         .as_ref()
         .ok_or(CalibrationError::NoNominalModel)?;
-    let measurement_from_base = nominal
+    let base_to_measurement = nominal
         .measurement_from_base_isometry()
         .ok_or(CalibrationError::NoBaseFit)?;
     let measured: Vec<(u32, Line)> = report
@@ -298,7 +298,7 @@ fn calibrated(
         .iter()
         .map(|a| (a.joint, Line::new(a.point.into(), a.direction.into())))
         .collect();
-    let robot = calibrated_robot(model, &nominal.home_deg, &measurement_from_base, &measured)?;
+    let robot = calibrated_robot(model, &nominal.home_deg, &base_to_measurement, &measured)?;
     Ok((robot, measured.iter().map(|(j, _)| *j).collect()))
 }
 
@@ -316,7 +316,7 @@ fn provenance(report: &Report, joints: &[u32], model: &RobotModel) -> String {
 }
 
 /// The calibrated URDF for a report made with a nominal `model`: its axes, home
-/// configuration and `measurement_from_base`. It is the model's own text with the origins of
+/// configuration and `base_to_measurement`. It is the model's own text with the origins of
 /// the joints that moved rewritten (see [`crate::robot::calibrated_urdf_text`]).
 pub fn calibrated_urdf(model: &RobotModel, report: &Report) -> Result<String, CalibrationError> {
     let (robot, joints) = calibrated(model, report)?;

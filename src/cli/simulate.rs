@@ -198,12 +198,12 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         args.force,
     )?;
     let markers = load_marker_set(&args.markers)?;
-    let measurement_from_base = match (args.base_xyz, args.base_rpy_deg) {
+    let base_to_measurement = match (args.base_xyz, args.base_rpy_deg) {
         (Some([x, y, z]), Some([r, p, yaw])) => Isometry3::from_parts(
             Translation3::new(x, y, z),
             UnitQuaternion::from_euler_angles(r.to_radians(), p.to_radians(), yaw.to_radians()),
         ),
-        _ => paper::measurement_from_base(),
+        _ => paper::base_to_measurement(),
     };
     let robot = match &args.model {
         Some(path) => SimulatedRobot::Model(Box::new(load_model(path, &args.xacro.inputs())?)),
@@ -240,7 +240,7 @@ pub fn run(args: SimulateArgs) -> Result<ExitCode> {
         robot,
         markers,
         protocol: args.protocol.spec(),
-        measurement_from_base,
+        base_to_measurement,
         noise: Noise {
             sigma_mm: args.sigma,
             samples: args.samples,

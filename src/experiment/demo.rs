@@ -133,7 +133,7 @@ pub fn run(model: &RobotModel, folder: &Path, seed: u64) -> Result<Demo, Experim
         .chain
         .axes(&home)
         .into_iter()
-        .map(|(j, l)| (j, l.transformed(&scenario.measurement_from_base)))
+        .map(|(j, l)| (j, l.transformed(&scenario.base_to_measurement)))
         .collect();
     let truth = dh_from_axes(&true_axes, None, None, &[], &DhOptions::default());
     Ok(Demo {

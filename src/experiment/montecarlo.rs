@@ -25,7 +25,7 @@ impl Scenario {
                 "the Motoman AID 810 of the paper's Table 2".to_string(),
             )
             .expect("a DH robot has a flange"),
-            measurement_from_base: paper::measurement_from_base(),
+            base_to_measurement: paper::base_to_measurement(),
             markers: paper::bracket(),
             protocol: paper::protocol(),
             noise: paper::noise(paper::MONTE_CARLO_SAMPLES),
@@ -48,7 +48,7 @@ impl Scenario {
             .axes(&self.protocol.home_deg)
             .into_iter()
             .filter(|(j, _)| self.protocol.joints.contains(j))
-            .map(|(j, line)| (j, line.transformed(&self.measurement_from_base)))
+            .map(|(j, line)| (j, line.transformed(&self.base_to_measurement)))
             .collect()
     }
 

@@ -50,7 +50,7 @@ pub fn bracket() -> Vec<(String, Vector3<f64>)> {
 /// Where the robot base sits in the measurement frame (the calibration cube's edges): the cube
 /// corner 700 mm ahead of the base, 267 mm to its right and 1200 mm up, turned 15 deg about
 /// the vertical.
-pub fn measurement_from_base() -> Isometry3<f64> {
+pub fn base_to_measurement() -> Isometry3<f64> {
     let base_from_cube = Isometry3::from_parts(
         Translation3::new(700.0, -267.0, 1200.0),
         UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 15f64.to_radians()),

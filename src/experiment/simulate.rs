@@ -112,7 +112,7 @@ pub fn perturb(table: &DhTable, sigma_mm: f64, sigma_deg: f64, seed: u64) -> DhT
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
     pub robot: MountedRobot,
-    pub measurement_from_base: Isometry3<f64>,
+    pub base_to_measurement: Isometry3<f64>,
     pub markers: Vec<(String, Vector3<f64>)>,
     pub protocol: Protocol,
     pub noise: Noise,
@@ -124,7 +124,7 @@ pub struct Scenario {
 /// [`Scenario::simulate`] of an isotropic camera, the scenario given part by part.
 pub fn simulate(
     robot: &MountedRobot,
-    measurement_from_base: &Isometry3<f64>,
+    base_to_measurement: &Isometry3<f64>,
     markers: &[(String, Vector3<f64>)],
     protocol: &Protocol,
     noise: &Noise,
@@ -133,7 +133,7 @@ pub fn simulate(
 ) -> Vec<SimulatedRow> {
     Scenario {
         robot: robot.clone(),
-        measurement_from_base: *measurement_from_base,
+        base_to_measurement: *base_to_measurement,
         markers: markers.to_vec(),
         protocol: protocol.clone(),
         noise: *noise,
@@ -151,7 +151,7 @@ impl Scenario {
     pub fn simulate(&self, seed: u64) -> Vec<SimulatedRow> {
         let Scenario {
             robot,
-            measurement_from_base,
+            base_to_measurement,
             markers,
             protocol,
             noise,
@@ -172,7 +172,7 @@ impl Scenario {
                     .collect();
                 let commanded = q[index] + pose as f64 * protocol.step_deg;
                 q[index] += pose as f64 * protocol.step_deg * (1.0 + disturbances.gain_error);
-                let mount = measurement_from_base * robot.mount_pose(&q);
+                let mount = base_to_measurement * robot.mount_pose(&q);
                 for (marker, (_, local)) in markers.iter().enumerate() {
                     let truth = mount * Point3::from(*local);
                     // The square root of the camera's covariance there (a zero one has none).
@@ -323,8 +323,7 @@ pub struct Truth {
     pub frame: &'static str,
     pub robot: String,
     /// The robot base in the measurement frame (4 x 4, row-major, mm), named as in reports.
-    #[serde(rename = "base_to_measurement")]
-    pub measurement_from_base: [[f64; 4]; 4],
+    pub base_to_measurement: [[f64; 4]; 4],
     pub home_deg: Vec<f64>,
     pub axes: Vec<TruthAxis>,
     pub dh: Vec<TruthDh>,
@@ -389,10 +388,10 @@ pub fn model_truth(model: &RobotModel, home_deg: &[f64]) -> Vec<TruthDh> {
     .collect()
 }
 
-/// The truth of a simulation of `robot` placed by `measurement_from_base`.
+/// The truth of a simulation of `robot` placed by `base_to_measurement`.
 pub fn truth(
     robot: &MountedRobot,
-    measurement_from_base: &Isometry3<f64>,
+    base_to_measurement: &Isometry3<f64>,
     home_deg: &[f64],
     dh: Vec<TruthDh>,
 ) -> Truth {
@@ -401,7 +400,7 @@ pub fn truth(
         .axes(home_deg)
         .iter()
         .map(|(joint, line)| {
-            let measured = line.transformed(measurement_from_base);
+            let measured = line.transformed(base_to_measurement);
             TruthAxis {
                 joint: *joint,
                 direction: measured.direction.into(),
@@ -412,7 +411,7 @@ pub fn truth(
     Truth {
         frame: "measurement",
         robot: robot.described.clone(),
-        measurement_from_base: rows_of(&measurement_from_base.to_homogeneous()),
+        base_to_measurement: rows_of(&base_to_measurement.to_homogeneous()),
         home_deg: home_deg.to_vec(),
         axes,
         dh,

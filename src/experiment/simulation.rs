@@ -98,7 +98,7 @@ pub struct SimulationSpec {
     pub markers: MarkerSet,
     pub protocol: ProtocolSpec,
     /// The robot base in the measurement frame, mm.
-    pub measurement_from_base: Isometry3<f64>,
+    pub base_to_measurement: Isometry3<f64>,
     pub noise: Noise,
     /// A camera whose noise is not isotropic, in place of `noise.sigma_mm` (not for a take).
     pub camera: Option<NoiseModel>,
@@ -142,7 +142,7 @@ impl Scenario {
     pub fn simulate_validation(&self, plan: &ValidationPlan, seed: u64) -> Vec<ValidationRow> {
         simulate_validation(
             &self.robot,
-            &self.measurement_from_base,
+            &self.base_to_measurement,
             &self.markers,
             plan,
             &self.noise,
@@ -281,13 +281,13 @@ pub fn run(spec: &SimulationSpec) -> Result<SimulationOutputs, ExperimentError> 
     }
     let truth = truth(
         &robot,
-        &spec.measurement_from_base,
+        &spec.base_to_measurement,
         &protocol.home_deg,
         truth_dh,
     );
     let scenario = Scenario {
         robot,
-        measurement_from_base: spec.measurement_from_base,
+        base_to_measurement: spec.base_to_measurement,
         markers: markers.markers.clone(),
         protocol,
         noise: spec.noise,
@@ -330,7 +330,7 @@ fn take(
 ) -> SimulationOutputs {
     let recording = simulate_take(
         &scenario.robot,
-        &scenario.measurement_from_base,
+        &scenario.base_to_measurement,
         &scenario.markers,
         &scenario.protocol,
         take,

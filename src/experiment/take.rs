@@ -77,7 +77,7 @@ fn schedule(protocol: &Protocol, joints: usize, take: &TakeRecording) -> Vec<Vec
 /// Simulates the take for a seed; `markers` are in the mount's frame.
 pub fn simulate_take(
     robot: &MountedRobot,
-    measurement_from_base: &Isometry3<f64>,
+    base_to_measurement: &Isometry3<f64>,
     markers: &[(String, Vector3<f64>)],
     protocol: &Protocol,
     take: &TakeRecording,
@@ -96,7 +96,7 @@ pub fn simulate_take(
     let frames = schedule(protocol, robot.chain.len(), take);
     let mut points = Vec::with_capacity(frames.len() * markers.len());
     for q in &frames {
-        let mount = measurement_from_base * robot.mount_pose(q);
+        let mount = base_to_measurement * robot.mount_pose(q);
         for (marker, (_, local)) in markers.iter().enumerate() {
             noise[marker] =
                 noise[marker] * rho + Vector3::from_fn(|_, _| innovation.sample(&mut rng));

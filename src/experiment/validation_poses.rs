@@ -61,7 +61,7 @@ pub fn configurations(plan: &ValidationPlan, joints: usize, seed: u64) -> Vec<Ve
 /// gives independent noise.
 pub fn simulate_validation(
     robot: &MountedRobot,
-    measurement_from_base: &Isometry3<f64>,
+    base_to_measurement: &Isometry3<f64>,
     markers: &[(String, Vector3<f64>)],
     plan: &ValidationPlan,
     noise: &Noise,
@@ -83,7 +83,7 @@ pub fn simulate_validation(
                 home + (c - home) * (1.0 + plan.gain_error)
             })
             .collect();
-        let mount = measurement_from_base * robot.mount_pose(&q);
+        let mount = base_to_measurement * robot.mount_pose(&q);
         for (marker, (_, local)) in markers.iter().enumerate() {
             let truth = mount * Point3::from(*local);
             let root = camera.map(|c| {

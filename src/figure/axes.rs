@@ -100,7 +100,7 @@ pub fn add_calibrated(
     scene: &mut Scene,
     model: &RobotModel,
     report: &Report,
-    base_from_measurement: &Isometry3<f64>,
+    measurement_to_base: &Isometry3<f64>,
     nominal_axes: &[(u32, Line)],
     q_deg: &[f64],
     exaggerate: f64,
@@ -116,7 +116,7 @@ pub fn add_calibrated(
         .iter()
         .map(|axis| {
             let line = Line::new(axis.point.into(), axis.direction.into());
-            (axis.joint, line.transformed(base_from_measurement))
+            (axis.joint, line.transformed(measurement_to_base))
         })
         .collect();
     let measured_now = model

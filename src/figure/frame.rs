@@ -35,15 +35,15 @@ pub fn add_grid(scene: &mut Scene) {
     }
 }
 
-/// The calibration cube's visuals at the measurement frame (`base_from_measurement` in the
+/// The calibration cube's visuals at the measurement frame (`measurement_to_base` in the
 /// robot base frame), with the frame's x, y and z axes; its corners' survey targets (its
 /// spheres) are kept clear of labels.
 pub fn add_cube(
     scene: &mut Scene,
     cube: &urdf_rs::Robot,
-    base_from_measurement: &Isometry3<f64>,
+    measurement_to_base: &Isometry3<f64>,
 ) -> Vec<Warning> {
-    let frame = *base_from_measurement;
+    let frame = *measurement_to_base;
     let first = scene.items.len();
     let warnings = add_visuals(scene, cube, &|_| Some(frame), None, Layer::Cube);
     // The survey targets on its corners: labels are placed clear of them.

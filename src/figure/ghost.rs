@@ -80,7 +80,7 @@ pub fn add_ghost(
     let placed = report
         .nominal
         .as_ref()
-        .is_some_and(|n| n.measurement_from_base.is_some());
+        .is_some_and(|n| n.base_to_measurement.is_some());
     if !placed {
         // Nothing calibrated can be placed, and `build` already said so.
         return Vec::new();

@@ -13,9 +13,9 @@ use crate::io::measurements::Measurements;
 pub fn add_markers(
     scene: &mut Scene,
     measurements: &Measurements,
-    base_from_measurement: &Isometry3<f64>,
+    measurement_to_base: &Isometry3<f64>,
 ) {
-    let place = |p: &Vector3<f64>| mm_to_m(&(base_from_measurement * Point3::from(*p)).coords);
+    let place = |p: &Vector3<f64>| mm_to_m(&(measurement_to_base * Point3::from(*p)).coords);
     for joint in &measurements.joints {
         let n = joint.poses.len();
         for (k, pose) in joint.poses.iter().enumerate() {

@@ -16,10 +16,10 @@ use crate::calibration::accuracy::Validation;
 pub fn add_misses(
     scene: &mut Scene,
     validation: &Validation,
-    base_from_measurement: &Isometry3<f64>,
+    measurement_to_base: &Isometry3<f64>,
     exaggerate: f64,
 ) {
-    let place = |p: &Vector3<f64>| mm_to_m(&(base_from_measurement * Point3::from(*p)).coords);
+    let place = |p: &Vector3<f64>| mm_to_m(&(measurement_to_base * Point3::from(*p)).coords);
     for m in &validation.markers {
         let measured = Vector3::from(m.measured);
         let at = place(&measured);

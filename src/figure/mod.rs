@@ -77,7 +77,7 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<Warning>) {
     let Some(report) = inputs.report else {
         return (scene, warnings);
     };
-    let Some(measurement_from_base) = report
+    let Some(base_to_measurement) = report
         .nominal
         .as_ref()
         .and_then(|n| n.measurement_from_base_isometry())
@@ -87,21 +87,21 @@ pub fn build(inputs: &FigureInputs) -> (Scene, Vec<Warning>) {
         });
         return (scene, warnings);
     };
-    let base_from_measurement = measurement_from_base.inverse();
+    let measurement_to_base = base_to_measurement.inverse();
     axes::add_calibrated(
         &mut scene,
         model,
         report,
-        &base_from_measurement,
+        &measurement_to_base,
         &nominal_axes,
         q,
         inputs.exaggerate,
     );
     if let Some(m) = inputs.measurements {
-        markers::add_markers(&mut scene, m, &base_from_measurement);
+        markers::add_markers(&mut scene, m, &measurement_to_base);
     }
     if let Some(cube) = inputs.cube {
-        warnings.extend(frame::add_cube(&mut scene, cube, &base_from_measurement));
+        warnings.extend(frame::add_cube(&mut scene, cube, &measurement_to_base));
     }
     (scene, warnings)
 }

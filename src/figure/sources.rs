@@ -131,16 +131,16 @@ impl Sources {
             q_deg: q_deg.to_vec(),
             exaggerate,
         });
-        let base_from_measurement = self
+        let measurement_to_base = self
             .report
             .as_ref()
             .and_then(|r| r.nominal.as_ref())
             .and_then(|n| n.measurement_from_base_isometry())
             .map(|m| m.inverse());
-        if let (Some(validation), Some(base_from_measurement)) =
-            (&self.validation, base_from_measurement)
+        if let (Some(validation), Some(measurement_to_base)) =
+            (&self.validation, measurement_to_base)
         {
-            super::misses::add_misses(&mut scene, validation, &base_from_measurement, exaggerate);
+            super::misses::add_misses(&mut scene, validation, &measurement_to_base, exaggerate);
         }
         if let Some(report) = &self.report {
             warnings.extend(super::ghost::add_ghost(

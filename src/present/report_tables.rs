@@ -294,7 +294,7 @@ pub fn report_text(report: &Report) -> String {
         }
     }
     if let Some(nominal) = &report.nominal
-        && nominal.measurement_from_base.is_some()
+        && nominal.base_to_measurement.is_some()
     {
         let _ = writeln!(
             out,

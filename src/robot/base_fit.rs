@@ -20,7 +20,7 @@ pub const TILT_SCALE_MM: f64 = 1000.0;
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrameFit {
     /// Maps robot-base coordinates to measurement coordinates (mm).
-    pub measurement_from_base: Isometry3<f64>,
+    pub base_to_measurement: Isometry3<f64>,
     /// Per joint: angle between the mapped nominal and measured directions (deg) and distance
     /// of the measured axis point from the mapped nominal axis (mm).
     pub residuals: Vec<(u32, f64, f64)>,
@@ -65,13 +65,13 @@ fn initial_guess(pairs: &[(Line, Line)]) -> Option<Isometry3<f64>> {
 
 /// Fits the transform; `Ok(None)` with fewer than two axes or when they are all parallel, an
 /// error when the fit is still moving after [`MAX_FRAME_FIT_ITERATIONS`] iterations.
-pub fn fit_measurement_from_base(
+pub fn fit_base_to_measurement(
     pairs: &[(u32, Line, Line)],
 ) -> Result<Option<FrameFit>, RobotError> {
     fit_within(pairs, MAX_FRAME_FIT_ITERATIONS)
 }
 
-/// [`fit_measurement_from_base`] in at most `max_iterations` Gauss-Newton iterations.
+/// [`fit_base_to_measurement`] in at most `max_iterations` Gauss-Newton iterations.
 fn fit_within(
     pairs: &[(u32, Line, Line)],
     max_iterations: usize,
@@ -143,7 +143,7 @@ fn fit_within(
         })
         .collect();
     Ok(Some(FrameFit {
-        measurement_from_base: transform,
+        base_to_measurement: transform,
         residuals,
     }))
 }
@@ -178,6 +178,6 @@ mod tests {
         let fit = fit_within(&pairs, MAX_FRAME_FIT_ITERATIONS)
             .expect("converges")
             .expect("three axes fix the frame");
-        assert!((fit.measurement_from_base.translation.vector - shift).norm() < 2.0);
+        assert!((fit.base_to_measurement.translation.vector - shift).norm() < 2.0);
     }
 }

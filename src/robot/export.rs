@@ -12,17 +12,14 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use super::RobotError;
 use super::urdf::{RobotModel, pose_to_isometry};
 use super::urdf_text::{as_exported, edit_urdf_text};
-use crate::geometry::{Line, angle_between};
+use crate::geometry::{Line, MM_PER_M, angle_between};
 use crate::io::measurements::JointKind;
-
-/// URDF lengths are metres; axiscal works in millimetres.
-const M_PER_MM: f64 = 1e-3;
 
 /// Largest tilt accepted between a nominal and a measured axis.
 const MAX_TILT_DEG: f64 = 45.0;
 
 fn to_pose(transform: &Isometry3<f64>) -> urdf_rs::Pose {
-    let t = transform.translation.vector * M_PER_MM;
+    let t = transform.translation.vector * (1.0 / MM_PER_M);
     let (roll, pitch, yaw) = transform.rotation.to_rotation_matrix().euler_angles();
     urdf_rs::Pose {
         xyz: urdf_rs::Vec3([t.x, t.y, t.z]),
@@ -31,12 +28,12 @@ fn to_pose(transform: &Isometry3<f64>) -> urdf_rs::Pose {
 }
 
 /// The calibrated robot. `measured` are axes in the measurement frame;
-/// `measurement_from_base` maps the robot base into it; `home_deg` is the configuration they
+/// `base_to_measurement` maps the robot base into it; `home_deg` is the configuration they
 /// were measured in.
 pub fn calibrated_robot(
     model: &RobotModel,
     home_deg: &[f64],
-    measurement_from_base: &Isometry3<f64>,
+    base_to_measurement: &Isometry3<f64>,
     measured: &[(u32, Line)],
 ) -> Result<urdf_rs::Robot, RobotError> {
     let joints = model.chain.joints();
@@ -46,14 +43,14 @@ pub fn calibrated_robot(
     {
         return Err(RobotError::UnknownJoint { joint: *joint });
     }
-    let base_from_measurement = measurement_from_base.inverse();
+    let measurement_to_base = base_to_measurement.inverse();
     let mut robot = model.urdf.clone();
     let mut new_child = Isometry3::identity();
     for (joint, nominal_frame) in joints.iter().zip(model.chain.joint_frames(home_deg)) {
         let new_frame = match measured.iter().find(|(j, _)| *j == joint.number) {
             None => nominal_frame,
             Some((_, line)) => {
-                let in_base = line.transformed(&base_from_measurement);
+                let in_base = line.transformed(&measurement_to_base);
                 let nominal_axis = nominal_frame.rotation * *joint.axis;
                 let tilt = angle_between(&nominal_axis, &in_base.direction).to_degrees();
                 if tilt > MAX_TILT_DEG {

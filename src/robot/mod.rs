@@ -16,7 +16,7 @@ mod xacro;
 mod yaml;
 
 pub use crate::io::measurements::JointKind;
-pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_measurement_from_base};
+pub use base_fit::{FrameFit, TILT_SCALE_MM, fit_base_to_measurement};
 pub use chain::{Chain, ChainJoint, JointCount, JointKinds, LinkPoses};
 pub use export::{calibrated_robot, calibrated_urdf_text, exported_robot};
 pub use packages::PackageFinder;

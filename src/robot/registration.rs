@@ -4,7 +4,7 @@
 //! "registration only" model of published calibration comparisons (FIGAROH's baseline): what
 //! the nominal kinematics predict once nothing but the two frames is known.
 //!
-//! The point is `measurement_from_base * mount_pose(q) * point_in_mount`; the fit is
+//! The point is `base_to_measurement * mount_pose(q) * point_in_mount`; the fit is
 //! Levenberg-Marquardt on the 9 parameters, started from a Kabsch fit of the mount link's
 //! origins and from 8 turns of that start about the measurement z axis, keeping the best.
 
@@ -20,7 +20,7 @@ const MAX_REGISTRATION_ITERATIONS: usize = 200;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Registration {
     /// The robot base in the measurement frame (mm).
-    pub measurement_from_base: Isometry3<f64>,
+    pub base_to_measurement: Isometry3<f64>,
     /// The measured point in the mount link's frame (mm).
     pub point_in_mount: Vector3<f64>,
     /// The root mean square distance between the measured and the predicted points, mm.
@@ -52,8 +52,8 @@ impl Registration {
 
     fn parameters(&self) -> Parameters {
         Parameters {
-            rotation: self.measurement_from_base.rotation,
-            translation: self.measurement_from_base.translation.vector,
+            rotation: self.base_to_measurement.rotation,
+            translation: self.base_to_measurement.translation.vector,
             point: self.point_in_mount,
         }
     }
@@ -255,7 +255,7 @@ pub fn register_point(
     }
     let (p, iterations, _) = best.expect("at least one start");
     Ok(Registration {
-        measurement_from_base: Isometry3::from_parts(Translation3::from(p.translation), p.rotation),
+        base_to_measurement: Isometry3::from_parts(Translation3::from(p.translation), p.rotation),
         point_in_mount: p.point,
         rms_mm: rms(&poses, points, &p),
         iterations,

@@ -7,15 +7,13 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::assets::{AID810_PATH, AID810_URDF};
+use crate::geometry::MM_PER_M;
 use crate::io::InputError;
 use crate::io::measurements::JointKind;
 use crate::io::xml::check_xml_depth;
 use crate::limits::{MAX_ANGLE_DEG, MAX_COORDINATE_MM, MAX_JOINTS};
 use crate::robot::chain::{Chain, TreeJoint, TreeLink};
 use crate::robot::xacro::{XacroInputs, expand_xacro, is_xacro};
-
-/// URDF lengths are metres; axiscal works in millimetres.
-const MM_PER_M: f64 = 1000.0;
 
 /// A robot description read from URDF, with its kinematics.
 #[derive(Debug, Clone)]

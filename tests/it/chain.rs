@@ -90,7 +90,7 @@ fn configurations(scenario: &Scenario, count: usize, seed: u64) -> ValidationDat
                 .iter()
                 .map(|h| h + rng.random_range(-40.0..40.0))
                 .collect();
-            let mount = scenario.measurement_from_base
+            let mount = scenario.base_to_measurement
                 * scenario
                     .robot
                     .chain
@@ -140,7 +140,7 @@ fn all_axes(scenario: &Scenario) -> Vec<(u32, Line)> {
         .chain
         .axes(&scenario.protocol.home_deg)
         .into_iter()
-        .map(|(j, line)| (j, line.transformed(&scenario.measurement_from_base)))
+        .map(|(j, line)| (j, line.transformed(&scenario.base_to_measurement)))
         .collect()
 }
 
@@ -216,7 +216,7 @@ fn a_marker_on_the_last_axis_leaves_it_unobservable_and_named() {
     let mut scenario = perturbed(0.0, 1);
     // On joint 6's axis, 80 mm from its point nearest the flange's origin.
     let (_, axis6) = *scenario.true_axes().last().expect("joint 6");
-    let flange = scenario.measurement_from_base
+    let flange = scenario.base_to_measurement
         * scenario
             .robot
             .chain

@@ -346,7 +346,7 @@ fn a_nominal_model_registered_to_exact_points_recovers_both_frames() {
         .collect();
     let fit = register_point(chain, "tool", &configurations, &points).expect("registers");
     assert!(fit.rms_mm < 1e-9, "{}", fit.rms_mm);
-    assert_same(&fit.measurement_from_base, &base, "base");
+    assert_same(&fit.base_to_measurement, &base, "base");
     assert!((fit.point_in_mount - tool).norm() < 1e-9);
     let predicted = fit
         .predict(chain, "tool", &configurations[3])

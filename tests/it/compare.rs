@@ -129,10 +129,10 @@ fn a_camera_set_up_anew_is_refused_or_fitted_away() {
     let moved_camera = Isometry3::from_parts(
         Translation3::new(120.0, -60.0, 35.0),
         UnitQuaternion::from_scaled_axis(Vector3::new(0.05, -0.1, 0.2)),
-    ) * scenario().measurement_from_base;
+    ) * scenario().base_to_measurement;
     let new = report(
         &Scenario {
-            measurement_from_base: moved_camera,
+            base_to_measurement: moved_camera,
             ..tilted(0.2)
         },
         22,
@@ -234,9 +234,9 @@ fn a_moved_camera_without_a_model_is_said_to_be_one_rigid_motion() {
     let moved_camera = Isometry3::from_parts(
         Translation3::new(120.0, -60.0, 35.0),
         UnitQuaternion::from_scaled_axis(Vector3::new(0.05, -0.1, 0.2)),
-    ) * scenario().measurement_from_base;
+    ) * scenario().base_to_measurement;
     let moved = |scenario: Scenario| Scenario {
-        measurement_from_base: moved_camera,
+        base_to_measurement: moved_camera,
         ..scenario
     };
     let old = report(&scenario(), 41, None);

@@ -21,13 +21,13 @@ fn the_exported_model_puts_its_joints_on_the_measured_axes() {
     let calibrated = load_urdf(&path).expect("urdf-rs reads the exported file back");
 
     let nominal = report.nominal.as_ref().expect("nominal section");
-    let m = nominal.measurement_from_base.expect("frame fitted");
-    let measurement_from_base = Matrix4::from_fn(|i, j| m[i][j]);
+    let m = nominal.base_to_measurement.expect("frame fitted");
+    let base_to_measurement = Matrix4::from_fn(|i, j| m[i][j]);
     for (joint, line) in calibrated.chain.axes(&nominal.home_deg) {
-        let point = measurement_from_base
+        let point = base_to_measurement
             .transform_point(&Point3::from(line.point))
             .coords;
-        let direction = measurement_from_base.fixed_view::<3, 3>(0, 0) * line.direction;
+        let direction = base_to_measurement.fixed_view::<3, 3>(0, 0) * line.direction;
         match report.axes.iter().find(|a| a.joint == joint) {
             Some(measured) => {
                 let measured = Line::new(

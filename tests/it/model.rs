@@ -107,7 +107,7 @@ fn bad_urdf_files_are_clear_errors() {
 
 #[test]
 fn the_base_frame_fit_recovers_a_known_transform() {
-    use axiscal::robot::fit_measurement_from_base;
+    use axiscal::robot::fit_base_to_measurement;
     use nalgebra::{Translation3, UnitQuaternion};
     let model = load_urdf(&aid810()).expect("loads");
     let home = [0.0, 0.0, 0.0, 0.0, 30.0, 0.0];
@@ -129,17 +129,17 @@ fn the_base_frame_fit_recovers_a_known_transform() {
             (j, nominal, measured)
         })
         .collect();
-    let fit = fit_measurement_from_base(&pairs)
+    let fit = fit_base_to_measurement(&pairs)
         .expect("converges")
         .expect("four wrist axes fix the frame");
-    let error = fit.measurement_from_base.inverse() * truth;
+    let error = fit.base_to_measurement.inverse() * truth;
     assert!(error.translation.vector.norm() < 1e-9, "{error}");
     assert!(error.rotation.angle() < 1e-12);
     for (_, angle, distance) in fit.residuals {
         assert!(angle < 1e-9 && distance < 1e-9);
     }
     assert!(
-        fit_measurement_from_base(&pairs[..1]) == Ok(None),
+        fit_base_to_measurement(&pairs[..1]) == Ok(None),
         "one axis cannot fix a frame"
     );
 }

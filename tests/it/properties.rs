@@ -253,7 +253,7 @@ fn noise_free_simulation_recovers_the_papers_table_2() {
     };
     let rows = simulate(
         &scenario.robot,
-        &scenario.measurement_from_base,
+        &scenario.base_to_measurement,
         &scenario.markers,
         &scenario.protocol,
         &scenario.noise,

@@ -30,7 +30,7 @@ fn the_urdf_and_the_dh_chain_simulate_the_same_experiment() {
         .expect("tool0 exists");
     let protocol = protocol(&[1, 2, 3, 4, 5, 6]);
     let none = Disturbances::default();
-    let base = paper::measurement_from_base();
+    let base = paper::base_to_measurement();
     let from_urdf = simulate(
         &urdf,
         &base,
@@ -72,7 +72,7 @@ fn occlusions_leave_markers_out_and_outliers_are_displaced() {
         outlier_mm: 20.0,
         ..Disturbances::default()
     };
-    let base = paper::measurement_from_base();
+    let base = paper::base_to_measurement();
     let rows = simulate(
         &robot,
         &base,
@@ -119,7 +119,7 @@ fn simulated_samples_average_with_their_spread() {
     };
     let rows = simulate(
         &dh_robot(&aid810::table2()),
-        &paper::measurement_from_base(),
+        &paper::base_to_measurement(),
         &paper::bracket(),
         &protocol(&[4]),
         &noise,
@@ -145,7 +145,7 @@ fn random_dh_errors_are_seeded_and_recovered_from_noise_free_data() {
     assert_eq!(a, perturb(&nominal, 1.0, 0.5, 7));
     assert_ne!(a, perturb(&nominal, 1.0, 0.5, 8));
     let protocol = protocol(&[1, 2, 3, 4, 5, 6]);
-    let base = paper::measurement_from_base();
+    let base = paper::base_to_measurement();
     let rows = simulate(
         &dh_robot(&a),
         &base,

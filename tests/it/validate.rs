@@ -28,7 +28,7 @@ struct Run {
 
 fn run(robot: &MountedRobot, protocol: &Protocol, samples: usize, seed: u64) -> Run {
     let model = load_model_or_bundled(None, &XacroInputs::default()).expect("the bundled model");
-    let measurement_from_base = paper::measurement_from_base();
+    let base_to_measurement = paper::base_to_measurement();
     let markers = paper::bracket();
     let noise = Noise {
         sigma_mm: paper::SIGMA_MM,
@@ -36,7 +36,7 @@ fn run(robot: &MountedRobot, protocol: &Protocol, samples: usize, seed: u64) -> 
     };
     let rows = simulate(
         robot,
-        &measurement_from_base,
+        &base_to_measurement,
         &markers,
         protocol,
         &noise,
@@ -61,7 +61,7 @@ fn run(robot: &MountedRobot, protocol: &Protocol, samples: usize, seed: u64) -> 
     };
     let validation_rows = simulate_validation(
         robot,
-        &measurement_from_base,
+        &base_to_measurement,
         &markers,
         &plan,
         &noise,
@@ -82,7 +82,7 @@ fn run(robot: &MountedRobot, protocol: &Protocol, samples: usize, seed: u64) -> 
         .expect("a base fit");
     let flange = |q: &[f64]| fitted * model.chain.link_pose("tool0", q).expect("tool0");
     let true_position = |q: &[f64], local: &Vector3<f64>| {
-        (measurement_from_base
+        (base_to_measurement
             * robot.chain.link_pose(&robot.mount, q).expect("mount")
             * Point3::from(*local))
         .coords
@@ -176,7 +176,7 @@ fn urdf_truth() -> RobotModel {
         MountedRobot::new(Chain::from_dh(&table), "flange", "random".to_string()).expect("flange");
     let rows = simulate(
         &robot,
-        &paper::measurement_from_base(),
+        &paper::base_to_measurement(),
         &paper::bracket(),
         &all_joints(),
         &paper::noise(paper::SAMPLES),

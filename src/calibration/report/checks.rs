@@ -42,7 +42,7 @@ impl Report {
                 "nominal.home_deg holds an angle beyond +-{MAX_ANGLE_DEG} deg"
             ));
         }
-        if let Some(m) = nominal.measurement_from_base {
+        if let Some(m) = nominal.base_to_measurement {
             let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
             let rotation = h.fixed_view::<3, 3>(0, 0);
             let orthonormal =

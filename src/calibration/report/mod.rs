@@ -363,16 +363,15 @@ pub struct NominalReport {
     /// The rigid transform (4 x 4, row-major, mm) taking robot-base coordinates to the
     /// measurement frame that best fits the nominal axes to the measured ones; null with fewer
     /// than two non-parallel measured axes. Named `base_to_measurement` in the JSON.
-    #[serde(rename = "base_to_measurement")]
-    pub measurement_from_base: Option<[[f64; 4]; 4]>,
+    pub base_to_measurement: Option<[[f64; 4]; 4]>,
     /// How far each measured axis is from its nominal one after that transform.
     pub base_fit_residuals: Vec<BaseFitResidual>,
 }
 
 impl NominalReport {
-    /// `measurement_from_base` as a rigid transform, when the report has one.
+    /// `base_to_measurement` as a rigid transform, when the report has one.
     pub fn measurement_from_base_isometry(&self) -> Option<nalgebra::Isometry3<f64>> {
-        let m = self.measurement_from_base?;
+        let m = self.base_to_measurement?;
         let h = nalgebra::Matrix4::from_fn(|i, j| m[i][j]);
         Some(nalgebra::Isometry3::from_parts(
             nalgebra::Translation3::new(h[(0, 3)], h[(1, 3)], h[(2, 3)]),

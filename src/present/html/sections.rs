@@ -398,7 +398,7 @@ impl Page {
                 .push_str("<p>Not fitted: the report was solved without a nominal model.</p>\n");
             return;
         };
-        let Some(m) = nominal.measurement_from_base else {
+        let Some(m) = nominal.base_to_measurement else {
             self.out.push_str(
                 "<p>Not fitted: that takes at least two non-parallel measured axes.</p>\n",
             );

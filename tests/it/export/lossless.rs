@@ -54,7 +54,7 @@ fn ur5_seeded(seed: u64) -> (RobotModel, Report) {
     let home = vec![0.0, -60.0, 80.0, -40.0, 30.0, 10.0];
     let scenario = Scenario {
         robot: MountedRobot::new(truth.chain, "tool0", "a UR5".to_string()).expect("mount"),
-        measurement_from_base: Isometry3::from_parts(
+        base_to_measurement: Isometry3::from_parts(
             Translation3::new(1500.0, -300.0, 200.0),
             UnitQuaternion::from_euler_angles(0.1, -0.2, 2.0),
         ),

@@ -123,7 +123,7 @@ fn ros_xacro_expands_the_ur_yaml_to_the_calibrated_robot() {
     );
     let scenario = Scenario {
         robot: MountedRobot::new(truth.chain, "tool0", "a UR5e".to_string()).expect("mount"),
-        measurement_from_base: Isometry3::from_parts(
+        base_to_measurement: Isometry3::from_parts(
             Translation3::new(1200.0, 400.0, -300.0),
             UnitQuaternion::from_euler_angles(-0.1, 0.15, 2.5),
         ),
@@ -140,7 +140,7 @@ fn ros_xacro_expands_the_ur_yaml_to_the_calibrated_robot() {
     };
     let rows = simulate(
         &scenario.robot,
-        &scenario.measurement_from_base,
+        &scenario.base_to_measurement,
         &scenario.markers,
         &scenario.protocol,
         &scenario.noise,

@@ -56,11 +56,11 @@ fn markers_and_cube_corner_are_drawn_where_they_are() {
         .nominal
         .as_ref()
         .expect("nominal")
-        .measurement_from_base
+        .base_to_measurement
         .expect("frame");
-    let measurement_from_base =
+    let base_to_measurement =
         glam::Mat4::from_cols_array_2d(&m.map(|row| row.map(|v| v as f32))).transpose();
-    let base_from_measurement = measurement_from_base.inverse();
+    let measurement_to_base = base_to_measurement.inverse();
     // The cube corner at the measurement origin, and a marker of joint 4's reference pose.
     let marker = f.measurements.joints[1].poses[0].markers[0]
         .as_ref()
@@ -70,7 +70,7 @@ fn markers_and_cube_corner_are_drawn_where_they_are() {
         Vec3::ZERO,
         Vec3::new(marker.x as f32, marker.y as f32, marker.z as f32),
     ] {
-        let p = base_from_measurement.transform_point3(point_mm) * 1e-3;
+        let p = measurement_to_base.transform_point3(point_mm) * 1e-3;
         let (x, y) = camera.project(p, w, h, radius).expect("in view");
         let pixel = image.pixel(x.round() as u32, y.round() as u32);
         assert!(
@@ -101,7 +101,7 @@ fn validation() -> axiscal::calibration::accuracy::Validation {
     let noise = paper::noise(paper::SAMPLES);
     let rows = simulate_validation(
         &scenario.robot,
-        &scenario.measurement_from_base,
+        &scenario.base_to_measurement,
         &scenario.markers,
         &plan,
         &noise,
@@ -129,10 +129,10 @@ fn validation_errors_are_drawn_from_each_marker_to_its_exaggerated_predictions()
         .as_ref()
         .and_then(|n| n.measurement_from_base_isometry())
         .expect("a base fit");
-    let base_from_measurement = m.inverse();
+    let measurement_to_base = m.inverse();
     let scene_at = |exaggerate: f64| {
         let mut scene = Scene::new();
-        axiscal::figure::misses::add_misses(&mut scene, &v, &base_from_measurement, exaggerate);
+        axiscal::figure::misses::add_misses(&mut scene, &v, &measurement_to_base, exaggerate);
         scene
     };
     let exaggerated = scene_at(10.0);
@@ -140,7 +140,7 @@ fn validation_errors_are_drawn_from_each_marker_to_its_exaggerated_predictions()
     let (w, h) = (800, 600);
     let radius = axiscal::render::scene_radius(&exaggerated, &camera);
     let project = |p_mm: nalgebra::Vector3<f64>| {
-        let p = (base_from_measurement * nalgebra::Point3::from(p_mm)).coords * 1e-3;
+        let p = (measurement_to_base * nalgebra::Point3::from(p_mm)).coords * 1e-3;
         let (x, y) = camera
             .project(Vec3::new(p.x as f32, p.y as f32, p.z as f32), w, h, radius)
             .expect("in view");
