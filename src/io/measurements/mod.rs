@@ -3,23 +3,23 @@
 //! simulator; both average samples with the one [`SampleMean`]. The validation file
 //! ([`validation`]) holds markers at general configurations, read by the same rules.
 
+mod configurations;
 mod csv;
 mod rows;
-mod validation;
 mod write;
 
 use std::path::PathBuf;
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use configurations::{ValidationData, ValidationPose, parse_validation, read_validation};
 pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measurements};
-pub use validation::{ValidationData, ValidationPose, parse_validation, read_validation};
 // The row rules the pose file shares.
+pub(crate) use configurations::{joint_column, parse_joint_value};
 pub(crate) use rows::{
     Record, Rows, check_field_count, check_table_size, header_names, parse_coordinate, parse_index,
     text_field,
 };
-pub(crate) use validation::{joint_column, parse_joint_value};
 pub use write::{CsvWriter, measurements_csv, serialized_csv};
 
 /// How a joint moves, and so what its value in a configuration means.
