@@ -103,6 +103,7 @@ fn limit_values() -> Vec<(&'static str, f64)> {
         ("MAX_ITERATIONS", limits::MAX_ITERATIONS as f64),
         ("MAX_ML_ITERATIONS", limits::MAX_ML_ITERATIONS as f64),
         ("MAX_ROBUST_ROUNDS", limits::MAX_ROBUST_ROUNDS as f64),
+        ("MAX_NOISE_ROUNDS", limits::MAX_NOISE_ROUNDS as f64),
         (
             "MAX_FRAME_FIT_ITERATIONS",
             limits::MAX_FRAME_FIT_ITERATIONS as f64,
