@@ -40,7 +40,7 @@ fn number<T: std::str::FromStr>(
         InputError::new(
             path,
             format!("{what} is missing"),
-            "see the script format in the README",
+            "see the script format of `view` in docs/cli.md",
         )
         .at_line(line)
     })?;
