@@ -2,7 +2,7 @@
 //! forty times, and sharing one lavapipe device and one demo calibration (`common`). A module
 //! that needs a feature is compiled only with it; a test that runs the `axiscal` binary needs
 //! the `cli` feature (the binary's own), so `--no-default-features` tests the numeric core
-//! alone. `tests/fuzz.rs` is a binary of its own: it runs each reader in a child process.
+//! alone. `tests/fuzz/main.rs` is a binary of its own: it runs each reader in a child process.
 
 mod common;
 
