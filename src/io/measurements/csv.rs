@@ -12,13 +12,13 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use super::rows::{
-    Record, Rows, check_field_count, check_table_size, header_names, parse_index, parse_point,
-    text_field,
+    Record, Rows, check_field_count, check_table_size, header_names, parse_index,
+    parse_joint_number, parse_point, text_field,
 };
 use super::{JointMeasurements, Measurements, Pose, SampleMean};
 use crate::io::InputError;
 use crate::io::lines::{MAX_LINE_BYTES, read_lines_file};
-use crate::limits::{MAX_ANGLE_DEG, MAX_EFFECTIVE_SAMPLES, MAX_JOINTS};
+use crate::limits::{MAX_ANGLE_DEG, MAX_EFFECTIVE_SAMPLES};
 
 /// The columns a measurement file must have, in the order the documentation lists them.
 pub const REQUIRED_COLUMNS: [&str; 6] = ["joint", "pose", "marker", "x", "y", "z"];
@@ -101,16 +101,12 @@ pub fn parse_measurements(bytes: &[u8], path: &Path) -> Result<Measurements, Inp
         check_field_count(&record, &names, path, line)?;
         rows += 1;
         let field = |column: usize| text_field(&record, column, &names, path, line);
-        let joint = parse_index(field(columns.joint)?, path, line, "joint")?;
-        if joint == 0 || joint as usize > MAX_JOINTS {
-            return Err(InputError::new(
-                path,
-                format!("joint {joint}: joints are numbered 1 to {MAX_JOINTS} from the base"),
-                "number the joints as the robot's revolute joints, 1 for the one at the base",
-            )
-            .at_line(line)
-            .in_column("joint"));
-        }
+        let joint = parse_joint_number(
+            field(columns.joint)?,
+            path,
+            line,
+            "number the joints as the robot's revolute joints, 1 for the one at the base",
+        )?;
         let pose = parse_index(field(columns.pose)?, path, line, "pose")?;
         let marker_name = field(columns.marker)?;
         if marker_name.is_empty() {

@@ -18,7 +18,7 @@ pub use csv::{OPTIONAL_COLUMNS, REQUIRED_COLUMNS, parse_measurements, read_measu
 pub(crate) use configurations::{joint_column, parse_joint_value};
 pub(crate) use rows::{
     Record, Rows, check_field_count, check_table_size, header_names, parse_coordinate, parse_index,
-    text_field,
+    parse_joint_number, text_field,
 };
 pub use write::{CsvWriter, measurements_csv, serialized_csv};
 

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use super::REQUIRED_COLUMNS;
 use crate::io::InputError;
 use crate::io::lines::{Lines, MAX_LINE_BYTES, Separator};
-use crate::limits::{MAX_COORDINATE_MM, MAX_MARKERS, MAX_POSE_MARKERS, MAX_POSES};
+use crate::limits::{MAX_COORDINATE_MM, MAX_JOINTS, MAX_MARKERS, MAX_POSE_MARKERS, MAX_POSES};
 
 /// Every pose holds a slot for every marker (see [`assemble`], and the validation file's
 /// poses): a file may name at most
@@ -153,6 +153,27 @@ pub(crate) fn parse_index(
         .at_line(line)
         .in_column(column)
     })
+}
+
+/// A row's joint number from the `joint` column: 1 (the joint at the base) to `MAX_JOINTS`;
+/// `hint` says how the file's joints are numbered.
+pub(crate) fn parse_joint_number(
+    text: &str,
+    path: &Path,
+    line: u64,
+    hint: &str,
+) -> Result<u32, InputError> {
+    let joint = parse_index(text, path, line, "joint")?;
+    if joint == 0 || joint as usize > MAX_JOINTS {
+        return Err(InputError::new(
+            path,
+            format!("joint {joint}: joints are numbered 1 to {MAX_JOINTS} from the base"),
+            hint,
+        )
+        .at_line(line)
+        .in_column("joint"));
+    }
+    Ok(joint)
 }
 
 /// A row's point from its x, y and z columns (`field` gives a column's text), mm; `None`

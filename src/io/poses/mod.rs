@@ -30,7 +30,7 @@ use crate::io::InputError;
 use crate::io::lines::{MAX_LINE_BYTES, read_lines_file};
 use crate::io::measurements::{
     JointKind, Record, Rows, check_field_count, check_table_size, header_names, joint_column,
-    parse_coordinate, parse_index, parse_joint_value, text_field,
+    parse_coordinate, parse_index, parse_joint_number, parse_joint_value, text_field,
 };
 use crate::limits::MAX_JOINTS;
 
@@ -374,19 +374,12 @@ pub fn parse_poses(bytes: &[u8], path: &Path) -> Result<PoseFile, InputError> {
         check_field_count(&record, &names, path, line)?;
         let field = |column: usize| text_field(&record, column, &names, path, line);
         let joint = match columns.joint {
-            Some(c) => {
-                let joint = parse_index(field(c)?, path, line, "joint")?;
-                if joint == 0 || joint as usize > MAX_JOINTS {
-                    return Err(InputError::new(
-                        path,
-                        format!("joint {joint}: joints are numbered 1 to {MAX_JOINTS} from the base"),
-                        "number the joints as the robot's movable joints, 1 for the one at the base",
-                    )
-                    .at_line(line)
-                    .in_column("joint"));
-                }
-                Some(joint)
-            }
+            Some(c) => Some(parse_joint_number(
+                field(c)?,
+                path,
+                line,
+                "number the joints as the robot's movable joints, 1 for the one at the base",
+            )?),
             None => None,
         };
         let pose = parse_index(field(columns.pose)?, path, line, "pose")?;
